@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.25)
+project(voltex LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+# Binaries must run on a machine that has only libvulkan.so.1 and a C++ runtime (the NVIDIA
+# machine of the device tool): link the GCC runtime statically and find the few shared
+# libraries we do need (meshoptimizer) next to the binary.
+set(CMAKE_BUILD_RPATH "\$ORIGIN/../lib")
+add_link_options(-static-libstdc++ -static-libgcc)
+
+find_package(Vulkan REQUIRED)
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+find_package(meshoptimizer REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(GTest REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
+
+include(cmake/Shaders.cmake)
+add_subdirectory(shaders)
+add_subdirectory(src)
+add_subdirectory(apps)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,163 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_samplerless_texture_functions : require
+// Pass 4, deferred lighting: Cook-Torrance GGX for the sun, IBL split-sum and SSGI for the
+// ambient, and the shadow factor from either the RT mask (bindings 7/8 of set 2, as the spec)
+// or PCF over the shadow map. Writes HDR colour and, separately, the shadow factor it used
+// (the dump's shadow.png, so the dump shows what lighting actually applied).
+#include "shared/bindings.h"
+#include "shared/frame.h"
+#include "shared/shadow_map.h"
+#include "sky.glsl"
+
+layout(location = 0) in vec2 inUv;
+layout(location = 0) out vec4 outColor;
+layout(location = 1) out float outShadow;
+
+layout(std140, set = VOLTEX_SET_FRAME, binding = VOLTEX_BINDING_FRAME_UNIFORM) uniform FrameBlock {
+    FrameUniform frame;
+};
+
+layout(set = VOLTEX_SET_GBUFFER, binding = VOLTEX_BINDING_GBUFFER_POSITION) uniform texture2D gPosition;
+layout(set = VOLTEX_SET_GBUFFER, binding = VOLTEX_BINDING_GBUFFER_NORMAL) uniform texture2D gNormal;
+layout(set = VOLTEX_SET_GBUFFER, binding = VOLTEX_BINDING_GBUFFER_SHADING_NORMAL) uniform texture2D gShadingNormal;
+layout(set = VOLTEX_SET_GBUFFER, binding = VOLTEX_BINDING_GBUFFER_ALBEDO) uniform texture2D gAlbedo;
+layout(set = VOLTEX_SET_GBUFFER, binding = VOLTEX_BINDING_GBUFFER_MATERIAL) uniform texture2D gMaterial;
+layout(set = VOLTEX_SET_GBUFFER, binding = VOLTEX_BINDING_GBUFFER_DEPTH) uniform texture2D gDepth;
+
+layout(set = VOLTEX_SET_LIGHTING, binding = VOLTEX_BINDING_SHADOW_MAP) uniform texture2D t_shadow;
+layout(set = VOLTEX_SET_LIGHTING, binding = VOLTEX_BINDING_SHADOW_SAMPLER) uniform samplerShadow s_shadow;
+layout(std140, set = VOLTEX_SET_LIGHTING, binding = VOLTEX_BINDING_SHADOW_UNIFORM) uniform ShadowBlock {
+    ShadowUniform shadow;
+};
+layout(set = VOLTEX_SET_LIGHTING, binding = VOLTEX_BINDING_IRRADIANCE) uniform samplerCube t_irradiance;
+layout(set = VOLTEX_SET_LIGHTING, binding = VOLTEX_BINDING_PREFILTERED) uniform samplerCube t_prefiltered;
+layout(set = VOLTEX_SET_LIGHTING, binding = VOLTEX_BINDING_BRDF_LUT) uniform sampler2D t_brdf_lut;
+layout(set = VOLTEX_SET_LIGHTING, binding = VOLTEX_BINDING_SSGI) uniform sampler2D t_ssgi;
+layout(set = VOLTEX_SET_LIGHTING, binding = VOLTEX_BINDING_RT_SHADOW) uniform texture2D t_rt_shadow;
+layout(set = VOLTEX_SET_LIGHTING, binding = VOLTEX_BINDING_RT_SHADOW_SAMPLER) uniform sampler s_rt_shadow;
+
+const float PI = 3.14159265358979;
+
+float pcfShadow(vec3 worldPos, vec3 ng) {
+    // Normal offset (scaled to a shadow-map texel in world units) plus the slope-scaled
+    // raster bias of the shadow-map pass: together they keep lit faces acne-free.
+    vec4 clip = shadow.lightViewProj * vec4(worldPos + ng * shadow.params.z, 1.0);
+    vec3 ndc = clip.xyz / clip.w;
+    vec2 uv = ndc.xy * 0.5 + 0.5;
+    if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || ndc.z > 1.0) return 1.0;
+    float ref = ndc.z - shadow.params.w;
+    int r = int(shadow.params.y);
+    float sum = 0.0;
+    for (int y = -r; y <= r; ++y)
+        for (int x = -r; x <= r; ++x)
+            sum += texture(sampler2DShadow(t_shadow, s_shadow),
+                           vec3(uv + vec2(x, y) * shadow.params.x, ref));
+    return sum / float((2 * r + 1) * (2 * r + 1));
+}
+
+float distributionGGX(float NdotH, float a) {
+    float a2 = a * a;
+    float d = NdotH * NdotH * (a2 - 1.0) + 1.0;
+    return a2 / (PI * d * d);
+}
+
+float geometrySmith(float NdotV, float NdotL, float roughness) {
+    float k = (roughness + 1.0) * (roughness + 1.0) / 8.0;  // direct-light remapping
+    return (NdotV / (NdotV * (1.0 - k) + k)) * (NdotL / (NdotL * (1.0 - k) + k));
+}
+
+vec3 fresnelSchlick(float cosTheta, vec3 F0) {
+    return F0 + (1.0 - F0) * pow(clamp(1.0 - cosTheta, 0.0, 1.0), 5.0);
+}
+
+vec3 fresnelSchlickRoughness(float cosTheta, vec3 F0, float roughness) {
+    return F0 + (max(vec3(1.0 - roughness), F0) - F0) * pow(clamp(1.0 - cosTheta, 0.0, 1.0), 5.0);
+}
+
+vec3 viewRay(vec2 uv) {
+    vec4 a = frame.invViewProj * vec4(uv * 2.0 - 1.0, 0.0, 1.0);
+    vec4 b = frame.invViewProj * vec4(uv * 2.0 - 1.0, 1.0, 1.0);
+    return normalize(b.xyz / b.w - a.xyz / a.w);
+}
+
+void main() {
+    ivec2 px = ivec2(gl_FragCoord.xy);
+    vec2 uv = gl_FragCoord.xy * frame.viewport.zw;
+    uint viewMode = frame.options.y;
+    vec4 position = texelFetch(gPosition, px, 0);
+
+    if (position.w == 0.0) {  // background: coverage bit, never |position|
+        vec3 dir = viewRay(uv);
+        vec3 sky = frame.options.z != 0u ? textureLod(t_prefiltered, dir, 0.0).rgb : proceduralSky(dir);
+        outColor = vec4(viewMode == VOLTEX_VIEW_FINAL ? sky : vec3(0.0), 1.0);
+        outShadow = 1.0;
+        return;
+    }
+
+    vec3 P = position.xyz;
+    vec3 ng = normalize(texelFetch(gNormal, px, 0).xyz);
+    vec3 N = normalize(texelFetch(gShadingNormal, px, 0).xyz);
+    vec3 albedo = texelFetch(gAlbedo, px, 0).rgb;
+    vec2 mr = texelFetch(gMaterial, px, 0).xy;
+    float metallic = mr.x;
+    float roughness = clamp(mr.y, 0.04, 1.0);
+    vec3 V = normalize(frame.cameraPos.xyz - P);
+    vec3 L = -normalize(frame.lightDir.xyz);
+
+    // Shadow factor. A surface whose geometric normal faces away from the sun is unlit
+    // whatever the occluders (the RT pass applies the same rule before tracing).
+    float shadowFactor = 1.0;
+    uint source = frame.options.x;
+    if (source == VOLTEX_SHADOW_SOURCE_RT) {
+        shadowFactor = texture(sampler2D(t_rt_shadow, s_rt_shadow), uv).r;
+    } else if (source == VOLTEX_SHADOW_SOURCE_PCF) {
+        shadowFactor = dot(ng, L) > 0.0 ? pcfShadow(P, ng) : 0.0;
+    }
+
+    vec4 ssgi = frame.options.w != 0u ? texture(t_ssgi, uv) : vec4(0.0, 0.0, 0.0, 1.0);
+    float ao = ssgi.a;
+
+    vec3 F0 = mix(vec3(0.04), albedo, metallic);
+    float NdotV = max(dot(N, V), 1e-4);
+    float NdotL = max(dot(N, L), 0.0);
+    vec3 H = normalize(V + L);
+    float NdotH = max(dot(N, H), 0.0);
+    vec3 F = fresnelSchlick(max(dot(H, V), 0.0), F0);
+    float D = distributionGGX(NdotH, roughness * roughness);
+    float G = geometrySmith(NdotV, NdotL, roughness);
+    vec3 specular = D * G * F / max(4.0 * NdotV * NdotL, 1e-4);
+    vec3 kd = (1.0 - F) * (1.0 - metallic);
+    vec3 direct = (kd * albedo / PI + specular) * frame.lightColor.rgb * NdotL * shadowFactor;
+
+    vec3 ambient;
+    if (frame.options.z != 0u) {
+        // Split-sum IBL: irradiance for diffuse, prefiltered radiance * (F0 * A + B) for
+        // specular, the mip chosen by roughness.
+        vec3 Fr = fresnelSchlickRoughness(NdotV, F0, roughness);
+        vec3 kdA = (1.0 - Fr) * (1.0 - metallic);
+        vec3 R = reflect(-V, N);
+        float maxMip = float(textureQueryLevels(t_prefiltered) - 1);
+        vec3 prefiltered = textureLod(t_prefiltered, R, roughness * maxMip).rgb;
+        vec2 brdf = texture(t_brdf_lut, vec2(NdotV, roughness)).rg;
+        vec3 irradiance = texture(t_irradiance, N).rgb;
+        ambient = (kdA * albedo * irradiance + prefiltered * (Fr * brdf.x + brdf.y)) * frame.ambient.w;
+    } else {
+        ambient = frame.ambient.rgb * albedo * (1.0 - metallic) + frame.ambient.rgb * F0 * 0.5;
+    }
+    vec3 color = direct + ambient * ao + ssgi.rgb * albedo * (1.0 - metallic);
+
+    switch (viewMode) {
+        case VOLTEX_VIEW_ALBEDO: color = albedo; break;
+        case VOLTEX_VIEW_NORMAL: color = N * 0.5 + 0.5; break;
+        case VOLTEX_VIEW_POSITION: color = fract(P / max(frame.sceneScale.x * 0.25, 1e-6)); break;
+        case VOLTEX_VIEW_DEPTH: color = vec3(clamp(length(frame.cameraPos.xyz - P) /
+                                                   (4.0 * frame.sceneScale.x), 0.0, 1.0)); break;
+        case VOLTEX_VIEW_SHADOW: color = vec3(shadowFactor); break;
+        case VOLTEX_VIEW_SSGI: color = ssgi.rgb; break;
+        case VOLTEX_VIEW_AO: color = vec3(ao); break;
+        default: break;
+    }
+    outColor = vec4(color, 1.0);
+    outShadow = shadowFactor;
+}

@@ -1,0 +1,32 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Pass 1, G-buffer: transforms one instance's mesh to world and clip space.
+#include "shared/bindings.h"
+#include "shared/frame.h"
+
+layout(location = 0) in vec3 inPosition;
+layout(location = 1) in vec3 inNormal;
+layout(location = 2) in vec2 inUv;
+
+layout(std140, set = VOLTEX_SET_FRAME, binding = VOLTEX_BINDING_FRAME_UNIFORM) uniform FrameBlock {
+    FrameUniform frame;
+};
+layout(push_constant) uniform PushBlock { DrawPushConstants draw; };
+
+layout(location = 0) out vec3 outWorldPos;
+layout(location = 1) out vec3 outNormal;
+layout(location = 2) out vec2 outUv;
+
+mat3 cofactor(mat3 m) {
+    // Transforms normals like the inverse transpose, up to a positive-or-negative scale that
+    // the normalisation removes; exact for non-uniform scales and cheap (three crosses).
+    return mat3(cross(m[1], m[2]), cross(m[2], m[0]), cross(m[0], m[1]));
+}
+
+void main() {
+    vec4 world = draw.model * vec4(inPosition, 1.0);
+    outWorldPos = world.xyz;
+    outNormal = cofactor(mat3(draw.model)) * inNormal;
+    outUv = inUv;
+    gl_Position = frame.viewProj * world;
+}

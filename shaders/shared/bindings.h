@@ -1,0 +1,60 @@
+// Every descriptor set and binding number of every pass, defined once. The C++ set-layout
+// code and the GLSL `layout(set = ..., binding = ...)` declarations both use these names.
+#ifndef VOLTEX_BINDINGS_H
+#define VOLTEX_BINDINGS_H
+
+// ---- Set 0 of the raster passes: per-frame data and the packed scene geometry.
+#define VOLTEX_SET_FRAME 0
+#define VOLTEX_BINDING_FRAME_UNIFORM 0   // FrameUniform
+#define VOLTEX_BINDING_SCENE_VERTICES 1  // Vertex[] as floats (G-buffer: geometric normals)
+#define VOLTEX_BINDING_SCENE_INDICES 2   // uint[]
+
+// ---- G-buffer pass set 1: one set per material.
+#define VOLTEX_SET_MATERIAL 1
+#define VOLTEX_BINDING_BASE_COLOR_TEXTURE 0  // combined image sampler, sRGB
+
+// ---- G-buffer targets (colour attachment index = location in gbuffer.frag).
+#define VOLTEX_GBUFFER_POSITION 0        // RGBA32F: world position, w = 1 where covered
+#define VOLTEX_GBUFFER_NORMAL 1          // RGBA16F: geometric normal (shadow rays), camera-facing
+#define VOLTEX_GBUFFER_SHADING_NORMAL 2  // RGBA16F: interpolated normal (lighting)
+#define VOLTEX_GBUFFER_ALBEDO 3          // RGBA8 sRGB: base colour
+#define VOLTEX_GBUFFER_MATERIAL 4        // RGBA8: x metallic, y roughness
+#define VOLTEX_GBUFFER_COUNT 5
+
+// ---- Lighting pass set 1: the G-buffer as sampled images (texelFetch, no sampler).
+#define VOLTEX_SET_GBUFFER 1
+#define VOLTEX_BINDING_GBUFFER_POSITION 0
+#define VOLTEX_BINDING_GBUFFER_NORMAL 1
+#define VOLTEX_BINDING_GBUFFER_SHADING_NORMAL 2
+#define VOLTEX_BINDING_GBUFFER_ALBEDO 3
+#define VOLTEX_BINDING_GBUFFER_MATERIAL 4
+#define VOLTEX_BINDING_GBUFFER_DEPTH 5
+
+// ---- Lighting pass set 2 ("group 2" of the spec): shadow + IBL + SSGI in 0-6, RT in 7-8.
+#define VOLTEX_SET_LIGHTING 2
+#define VOLTEX_BINDING_SHADOW_MAP 0        // texture2D, D32 shadow map
+#define VOLTEX_BINDING_SHADOW_SAMPLER 1    // comparison sampler (PCF)
+#define VOLTEX_BINDING_SHADOW_UNIFORM 2    // ShadowUniform
+#define VOLTEX_BINDING_IRRADIANCE 3        // samplerCube, diffuse irradiance
+#define VOLTEX_BINDING_PREFILTERED 4       // samplerCube, GGX-prefiltered radiance, mip = roughness
+#define VOLTEX_BINDING_BRDF_LUT 5          // sampler2D, split-sum (scale, bias)
+#define VOLTEX_BINDING_SSGI 6              // sampler2D, rgb indirect diffuse, a ambient occlusion
+#define VOLTEX_BINDING_RT_SHADOW 7         // texture2D, R8 mask from the RT shadow pass
+#define VOLTEX_BINDING_RT_SHADOW_SAMPLER 8 // filtering sampler
+
+// ---- RT shadow pass (compute or ray-tracing pipeline), the spec's two groups.
+#define VOLTEX_SET_RT_GBUFFER 0
+#define VOLTEX_BINDING_RT_POSITION 0       // texture2D, G-buffer world position
+#define VOLTEX_BINDING_RT_NORMAL 1         // texture2D, G-buffer geometric normal
+#define VOLTEX_SET_RT_DATA 1
+#define VOLTEX_BINDING_RT_TLAS 0           // accelerationStructureEXT
+#define VOLTEX_BINDING_RT_OUTPUT 1         // image2D r8, writeonly
+#define VOLTEX_BINDING_RT_UNIFORM 2        // RtShadowUniform
+
+#define VOLTEX_RT_SHADOW_WORKGROUP 8       // 8x8 threads, as the spec
+
+// ---- Tonemap set 0.
+#define VOLTEX_BINDING_TONEMAP_HDR 0       // texture2D, lighting output
+#define VOLTEX_BINDING_TONEMAP_UNIFORM 1   // FrameUniform
+
+#endif

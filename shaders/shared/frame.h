@@ -1,0 +1,46 @@
+// Per-frame uniforms shared by the raster passes, and the G-buffer draw push constants.
+#ifndef VOLTEX_FRAME_H
+#define VOLTEX_FRAME_H
+#include "interop.h"
+
+// FrameUniform.options.x: where the lighting pass takes the shadow factor from.
+#define VOLTEX_SHADOW_SOURCE_NONE 0
+#define VOLTEX_SHADOW_SOURCE_PCF 1
+#define VOLTEX_SHADOW_SOURCE_RT 2
+
+// FrameUniform.options.y: which buffer the frame shows (deferred_demo --view).
+#define VOLTEX_VIEW_FINAL 0
+#define VOLTEX_VIEW_ALBEDO 1
+#define VOLTEX_VIEW_NORMAL 2
+#define VOLTEX_VIEW_POSITION 3
+#define VOLTEX_VIEW_DEPTH 4
+#define VOLTEX_VIEW_SHADOW 5
+#define VOLTEX_VIEW_SSGI 6
+#define VOLTEX_VIEW_AO 7
+
+VOLTEX_BEGIN_NAMESPACE
+
+struct FrameUniform {
+    mat4 viewProj;
+    mat4 invViewProj;
+    vec4 cameraPos;    // xyz world
+    vec4 lightDir;     // xyz: the direction light travels (unit)
+    vec4 lightColor;   // rgb: sun colour * intensity
+    vec4 ambient;      // rgb: constant ambient used when IBL is off; w: IBL intensity
+    uvec4 options;     // x shadow source, y view mode, z IBL on, w SSGI on
+    vec4 viewport;     // width, height, 1/width, 1/height
+    vec4 sceneScale;   // x: scene radius (world units), for debug views and SSGI radii
+};
+VOLTEX_ASSERT_SIZE(FrameUniform, 240);
+
+// G-buffer draw: one per instance. 112 bytes, within the 128 every device guarantees.
+struct DrawPushConstants {
+    mat4 model;           // object -> world
+    vec4 baseColor;       // linear RGBA factor
+    vec4 material;        // x metallic, y roughness, z 1 if a base colour texture is bound
+    uvec4 geometry;       // x first index, y vertex offset (into the packed scene buffers)
+};
+VOLTEX_ASSERT_SIZE(DrawPushConstants, 112);
+
+VOLTEX_END_NAMESPACE
+#endif

@@ -1,0 +1,23 @@
+# voltex_scene: CPU scene data, loaders and built-in scenes (no Vulkan; unit-testable).
+file(GLOB_RECURSE scene_sources CONFIGURE_DEPENDS scene/*.cpp)
+add_library(voltex_scene STATIC ${scene_sources})
+target_include_directories(voltex_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
+target_link_libraries(voltex_scene PUBLIC meshoptimizer::meshoptimizer)
+target_precompile_headers(voltex_scene PRIVATE <glm/glm.hpp> <vector> <string> <memory>)
+
+# voltex: the Vulkan layer (gpu/), the passes (renderer/) and the application layer (app/:
+# CLI parsing, dumps, image files) shared by deferred_demo, voltex_bench and the tests.
+file(GLOB_RECURSE voltex_sources CONFIGURE_DEPENDS gpu/*.cpp renderer/*.cpp app/*.cpp)
+add_library(voltex STATIC ${voltex_sources})
+target_include_directories(voltex PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
+target_link_libraries(voltex PUBLIC voltex_scene voltex_shaders Vulkan::Vulkan)
+target_precompile_headers(voltex PRIVATE
+  <vulkan/vulkan.h> <glm/glm.hpp> <glm/gtc/matrix_transform.hpp>
+  <vector> <string> <memory> <span> <functional> <stdexcept>)
+
+# voltex_reference: the independent CPU visibility reference (Embree) and dump readers, used
+# by the tests and by voltex_bench; never by the renderer itself.
+file(GLOB_RECURSE reference_sources CONFIGURE_DEPENDS reference/*.cpp)
+add_library(voltex_reference STATIC ${reference_sources})
+target_include_directories(voltex_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(voltex_reference PUBLIC voltex_scene embree)

@@ -1,0 +1,153 @@
+#include "app/demo.h"
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "gpu/vk_check.h"
+#include "scene/image_io.h"
+
+namespace voltex {
+
+Scene prepareScene(const DemoOptions& o) {
+    Scene scene = loadScene(o.scene);
+    if (scene.instances.empty() || scene.triangleCount() == 0)
+        throw SceneError(o.scene + ": the scene contains no triangles");
+    if (!scene.hasCamera) fitCameraToBounds(scene);
+    if (o.scale != 1.0f || o.translate != glm::vec3(0.0f)) transformScene(scene, o.scale, o.translate);
+    if (o.camera) {
+        scene.camera.eye = o.camera->first;
+        scene.camera.target = o.camera->second;
+    }
+    if (o.lightDir) scene.light.direction = *o.lightDir;
+    return scene;
+}
+
+DemoFrame renderDemoFrame(const GpuContext& ctx, const DemoOptions& o) {
+    DemoFrame f;
+    f.scene = prepareScene(o);
+    f.choice = chooseShadowBackend(o.shadows, ctx);
+    RenderSettings rs;
+    rs.width = o.width;
+    rs.height = o.height;
+    rs.backend = f.choice.backend;
+    rs.viewMode = o.viewMode;
+    rs.ibl.enabled = o.ibl;
+    rs.ibl.environment = o.env;
+    rs.ssgi = o.ssgi;
+    rs.shadowMapResolution = o.shadowMapSize;
+    f.pipeline = std::make_unique<DeferredPipeline>(ctx, f.scene, rs);
+    f.timings = f.pipeline->renderFrame();
+    return f;
+}
+
+namespace {
+std::string json(const glm::vec3& v) {
+    std::ostringstream s;
+    s << std::setprecision(9) << "[" << v.x << ", " << v.y << ", " << v.z << "]";
+    return s.str();
+}
+std::string quoted(const std::string& text) {
+    std::string out = "\"";
+    for (char c : text) {
+        if (c == '"' || c == '\\') out += '\\';
+        if (static_cast<unsigned char>(c) < 0x20) continue;
+        out += c;
+    }
+    return out + "\"";
+}
+}  // namespace
+
+void writeDump(const std::filesystem::path& dir, const DemoFrame& f, const GpuContext& ctx,
+               const DemoOptions& o) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw UserError(dir.string() + ": cannot create the dump directory (" + ec.message() + ")");
+    const DeferredPipeline& p = *f.pipeline;
+    writePfm(dir / "position.pfm", p.readPositions());
+    writePfm(dir / "normal.pfm", p.readNormals());
+    writePng(dir / "shadow.png", p.readShadowFactor());
+    writePng(dir / "final.png", p.readFinal());
+
+    std::ofstream js(dir / "info.json");
+    js << std::setprecision(9);
+    js << "{\n";
+    js << "  \"backend\": " << quoted(backendName(f.choice.backend)) << ",\n";
+    js << "  \"backend_reason\": " << quoted(f.choice.reason) << ",\n";
+    js << "  \"device\": " << quoted(ctx.deviceName()) << ",\n";
+    js << "  \"driver\": " << quoted(ctx.driverInfo()) << ",\n";
+    js << "  \"scene\": " << quoted(o.scene) << ",\n";
+    js << "  \"scale\": " << o.scale << ",\n";
+    js << "  \"translate\": " << json(o.translate) << ",\n";
+    js << "  \"width\": " << o.width << ",\n  \"height\": " << o.height << ",\n";
+    js << "  \"light_direction\": " << json(glm::normalize(p.light().direction)) << ",\n";
+    js << "  \"camera\": {\"eye\": " << json(p.camera().eye) << ", \"target\": " << json(p.camera().target)
+       << ", \"up\": " << json(p.camera().up) << ", \"yfov_radians\": " << p.camera().yfov << "},\n";
+    js << "  \"triangles\": " << p.gpuScene().triangleCount() << ",\n";
+    if (const RtAccelStats* a = p.accelStats()) {
+        js << "  \"accel\": {\"blas_count\": " << a->blasCount << ", \"instances\": " << a->instanceCount
+           << ", \"blas_bytes\": " << a->blasBytes << ", \"blas_compacted_bytes\": " << a->blasCompactedBytes
+           << ", \"tlas_bytes\": " << a->tlasBytes << ", \"blas_build_ms\": " << a->blasBuildMs
+           << ", \"blas_compact_ms\": " << a->blasCompactMs << ", \"tlas_build_ms\": " << a->tlasBuildMs
+           << "},\n";
+    }
+    js << "  \"gpu_ms\": {";
+    for (size_t i = 0; i < f.timings.passes.size(); ++i)
+        js << (i ? ", " : "") << quoted(f.timings.passes[i].first) << ": " << f.timings.passes[i].second;
+    js << (f.timings.passes.empty() ? "" : ", ") << "\"frame\": " << f.timings.frameMs << "}\n";
+    js << "}\n";
+    if (!js) throw UserError((dir / "info.json").string() + ": cannot write");
+}
+
+int demoMain(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+    try {
+        DemoOptions o = parseDemoArgs(args);
+        if (o.help) {
+            out << demoUsage();
+            return 0;
+        }
+        GpuContextOptions co;
+        co.validation = o.validation;
+        co.gpuFilter = o.gpu;
+        co.maskedFeatures = o.maskedFeatures;
+        GpuContext ctx(co);
+        DemoFrame f = renderDemoFrame(ctx, o);
+
+        std::filesystem::path outPath(o.out);
+        if (outPath.has_parent_path()) std::filesystem::create_directories(outPath.parent_path());
+        writePng(outPath, f.pipeline->readFinal());
+        if (!o.dumpDir.empty()) writeDump(o.dumpDir, f, ctx, o);
+
+        out << "wrote " << outPath.string() << " (" << o.width << "x" << o.height << ")\n";
+        out << "gpu: " << ctx.deviceName() << " [" << ctx.driverInfo() << "]\n";
+        out << "shadows: " << backendName(f.choice.backend) << " (" << f.choice.reason << ")\n";
+        if (const RtAccelStats* a = f.pipeline->accelStats())
+            out << std::fixed << std::setprecision(2) << "accel: " << a->blasCount << " BLAS "
+                << a->blasBytes / 1024.0 << " KiB -> " << a->blasCompactedBytes / 1024.0
+                << " KiB compacted, TLAS " << a->tlasBytes / 1024.0 << " KiB (" << a->instanceCount
+                << " instances); build " << a->blasBuildMs << " + " << a->blasCompactMs << " + "
+                << a->tlasBuildMs << " ms\n";
+        out << std::fixed << std::setprecision(3) << "gpu ms:";
+        for (const auto& [name, ms] : f.timings.passes) out << " " << name << "=" << ms;
+        out << " frame=" << f.timings.frameMs << "\n";
+        if (!o.dumpDir.empty()) out << "dump: " << o.dumpDir << "\n";
+        if (ctx.validationEnabled() && ctx.validationCounters().total() > 0) {
+            err << "error: " << ctx.validationCounters().errors << " validation errors and "
+                << ctx.validationCounters().warnings << " warnings\n";
+            return 3;
+        }
+        return 0;
+    } catch (const UserError& e) {
+        err << "error: " << e.what() << "\n";
+        return e.exitCode;
+    } catch (const SceneError& e) {
+        err << "error: " << e.what() << "\n";
+        return 1;
+    } catch (const std::exception& e) {
+        err << "error: " << e.what() << "\n";
+        return 1;
+    }
+}
+
+}  // namespace voltex

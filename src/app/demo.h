@@ -1,0 +1,35 @@
+// The deferred_demo flow as a library, so GPU tests drive exactly what users run:
+// options -> scene -> backend choice -> one frame -> PNG and optional dump.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <ostream>
+
+#include "app/cli.h"
+#include "renderer/deferred_pipeline.h"
+
+namespace voltex {
+
+// Loads the scene named by the options and applies --scale/--translate, then the camera and
+// light overrides (in the transformed space). Throws SceneError.
+Scene prepareScene(const DemoOptions& options);
+
+struct DemoFrame {
+    Scene scene;
+    BackendChoice choice;
+    std::unique_ptr<DeferredPipeline> pipeline;
+    FrameTimings timings;
+};
+
+DemoFrame renderDemoFrame(const GpuContext& ctx, const DemoOptions& options);
+
+// The dump contract: position.pfm, normal.pfm, shadow.png, final.png, info.json.
+void writeDump(const std::filesystem::path& dir, const DemoFrame& frame, const GpuContext& ctx,
+               const DemoOptions& options);
+
+// The whole program: parses, renders, writes, reports. Returns the exit code; every error is
+// one line on `err`.
+int demoMain(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+}  // namespace voltex

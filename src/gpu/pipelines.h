@@ -1,0 +1,89 @@
+// Descriptor and pipeline helpers: thin, explicit wrappers over the C API so that each pass
+// reads as "these bindings, this shader, these attachments".
+#pragma once
+
+#include <initializer_list>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "gpu/gpu_context.h"
+
+namespace voltex {
+
+struct DescriptorBinding {
+    uint32_t binding;
+    VkDescriptorType type;
+    VkShaderStageFlags stages;
+};
+
+UniqueDescriptorSetLayout createSetLayout(const GpuContext& ctx,
+                                          std::initializer_list<DescriptorBinding> bindings,
+                                          const char* name);
+
+// A pool for one pass's sets; sized for its few sets, never freed individually.
+class DescriptorPool {
+public:
+    DescriptorPool() = default;
+    DescriptorPool(const GpuContext& ctx, uint32_t maxSets);
+    VkDescriptorSet allocate(VkDescriptorSetLayout layout) const;
+
+private:
+    VkDevice device_ = VK_NULL_HANDLE;
+    UniqueDescriptorPool pool_;
+};
+
+// Collects writes for one set and applies them in one vkUpdateDescriptorSets call.
+class DescriptorWriter {
+public:
+    DescriptorWriter& image(uint32_t binding, VkImageView view, VkImageLayout layout,
+                            VkDescriptorType type = VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
+                            VkSampler sampler = VK_NULL_HANDLE);
+    DescriptorWriter& sampler(uint32_t binding, VkSampler sampler);
+    DescriptorWriter& buffer(uint32_t binding, VkBuffer buffer, VkDescriptorType type,
+                             VkDeviceSize size = VK_WHOLE_SIZE);
+    DescriptorWriter& accelerationStructure(uint32_t binding, VkAccelerationStructureKHR as);
+    void update(VkDevice device, VkDescriptorSet set);
+
+private:
+    struct Pending {
+        uint32_t binding;
+        VkDescriptorType type;
+        size_t info;  // index into the matching info vector
+    };
+    std::vector<Pending> pending_;
+    std::vector<VkDescriptorImageInfo> images_;
+    std::vector<VkDescriptorBufferInfo> buffers_;
+    std::vector<VkAccelerationStructureKHR> accels_;
+};
+
+UniqueShaderModule createShaderModule(const GpuContext& ctx, std::string_view shaderName);
+
+UniquePipelineLayout createPipelineLayout(const GpuContext& ctx,
+                                          std::initializer_list<VkDescriptorSetLayout> sets,
+                                          uint32_t pushConstantBytes = 0,
+                                          VkShaderStageFlags pushStages = VK_SHADER_STAGE_ALL);
+
+UniquePipeline createComputePipeline(const GpuContext& ctx, VkPipelineLayout layout,
+                                     std::string_view shaderName);
+
+struct GraphicsPipelineDesc {
+    std::string vertexShader;
+    std::string fragmentShader;  // empty: depth-only
+    std::vector<VkFormat> colorFormats;
+    VkFormat depthFormat = VK_FORMAT_UNDEFINED;
+    bool meshVertexInput = false;  // voltex::Vertex at binding 0; else no vertex input
+    VkCullModeFlags cullMode = VK_CULL_MODE_NONE;
+    bool depthTest = false;
+    bool depthWrite = false;
+    bool depthBias = false;  // dynamic depth bias (shadow map)
+};
+
+UniquePipeline createGraphicsPipeline(const GpuContext& ctx, VkPipelineLayout layout,
+                                      const GraphicsPipelineDesc& desc);
+
+// Samplers used across passes.
+UniqueSampler createSampler(const GpuContext& ctx, VkFilter filter, VkSamplerAddressMode address,
+                            bool compare = false, float maxLod = 0.0f);
+
+}  // namespace voltex

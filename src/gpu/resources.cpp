@@ -1,0 +1,211 @@
+#include "gpu/resources.h"
+
+#include <cstring>
+
+#include "gpu/vk_check.h"
+
+namespace voltex {
+
+Buffer::Buffer(const GpuContext& ctx, VkDeviceSize size, VkBufferUsageFlags usage,
+               VkMemoryPropertyFlags memory, const char* name)
+    : size_(size) {
+    VkDevice dev = ctx.device();
+    if (!ctx.features().bufferDeviceAddress) usage &= ~VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT;
+    VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    bi.size = size > 0 ? size : 4;
+    bi.usage = usage;
+    VkBuffer raw;
+    VK_CHECK(vkCreateBuffer(dev, &bi, nullptr, &raw));
+    buffer_ = UniqueBuffer(dev, raw);
+    ctx.setName(raw, VK_OBJECT_TYPE_BUFFER, name);
+
+    VkMemoryRequirements req;
+    vkGetBufferMemoryRequirements(dev, raw, &req);
+    VkMemoryAllocateFlagsInfo flags{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_FLAGS_INFO};
+    flags.flags = VK_MEMORY_ALLOCATE_DEVICE_ADDRESS_BIT;
+    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    if (usage & VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT) ai.pNext = &flags;
+    ai.allocationSize = req.size;
+    ai.memoryTypeIndex = ctx.findMemoryType(req.memoryTypeBits, memory);
+    VkDeviceMemory mem;
+    VK_CHECK(vkAllocateMemory(dev, &ai, nullptr, &mem));
+    memory_ = UniqueMemory(dev, mem);
+    VK_CHECK(vkBindBufferMemory(dev, raw, mem, 0));
+    if (memory & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT)
+        VK_CHECK(vkMapMemory(dev, mem, 0, VK_WHOLE_SIZE, 0, &mapped_));
+    if (usage & VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT) {
+        VkBufferDeviceAddressInfo info{VK_STRUCTURE_TYPE_BUFFER_DEVICE_ADDRESS_INFO};
+        info.buffer = raw;
+        address_ = vkGetBufferDeviceAddress(dev, &info);
+    }
+}
+
+Buffer createDeviceBuffer(const GpuContext& ctx, const void* data, VkDeviceSize size,
+                          VkBufferUsageFlags usage, const char* name) {
+    Buffer buffer(ctx, size, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                  VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, name);
+    if (size == 0) return buffer;
+    Buffer staging(ctx, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                   VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
+                   "staging");
+    memcpy(staging.data(), data, size);
+    ctx.submitAndWait([&](VkCommandBuffer cmd) {
+        VkBufferCopy region{0, 0, size};
+        vkCmdCopyBuffer(cmd, staging, buffer, 1, &region);
+    });
+    return buffer;
+}
+
+bool isDepthFormat(VkFormat format) {
+    return format == VK_FORMAT_D32_SFLOAT || format == VK_FORMAT_D16_UNORM ||
+           format == VK_FORMAT_D24_UNORM_S8_UINT || format == VK_FORMAT_D32_SFLOAT_S8_UINT;
+}
+
+uint32_t formatBytesPerPixel(VkFormat format) {
+    switch (format) {
+        case VK_FORMAT_R8_UNORM: return 1;
+        case VK_FORMAT_R8G8_UNORM: return 2;
+        case VK_FORMAT_R16_SFLOAT: return 2;
+        case VK_FORMAT_R8G8B8A8_UNORM:
+        case VK_FORMAT_R8G8B8A8_SRGB:
+        case VK_FORMAT_B8G8R8A8_UNORM:
+        case VK_FORMAT_B8G8R8A8_SRGB:
+        case VK_FORMAT_R32_SFLOAT:
+        case VK_FORMAT_D32_SFLOAT:
+        case VK_FORMAT_R16G16_SFLOAT:
+        case VK_FORMAT_A2B10G10R10_UNORM_PACK32:
+            return 4;
+        case VK_FORMAT_R16G16B16A16_SFLOAT:
+        case VK_FORMAT_R32G32_SFLOAT:
+            return 8;
+        case VK_FORMAT_R32G32B32A32_SFLOAT: return 16;
+        default: throw std::logic_error("formatBytesPerPixel: unhandled format");
+    }
+}
+
+VkImageAspectFlags Image::aspect() const {
+    return isDepthFormat(desc_.format) ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
+}
+
+Image::Image(const GpuContext& ctx, const ImageDesc& desc) : desc_(desc) {
+    VkDevice dev = ctx.device();
+    VkImageCreateInfo ii{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+    ii.flags = desc.cube ? VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT : 0;
+    ii.imageType = VK_IMAGE_TYPE_2D;
+    ii.format = desc.format;
+    ii.extent = {desc.width, desc.height, 1};
+    ii.mipLevels = desc.mipLevels;
+    ii.arrayLayers = desc.layers;
+    ii.samples = VK_SAMPLE_COUNT_1_BIT;
+    ii.tiling = VK_IMAGE_TILING_OPTIMAL;
+    ii.usage = desc.usage;
+    ii.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    VkImage raw;
+    VK_CHECK(vkCreateImage(dev, &ii, nullptr, &raw));
+    image_ = UniqueImage(dev, raw);
+    ctx.setName(raw, VK_OBJECT_TYPE_IMAGE, desc.name);
+
+    VkMemoryRequirements req;
+    vkGetImageMemoryRequirements(dev, raw, &req);
+    VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    ai.allocationSize = req.size;
+    ai.memoryTypeIndex = ctx.findMemoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    VkDeviceMemory mem;
+    VK_CHECK(vkAllocateMemory(dev, &ai, nullptr, &mem));
+    memory_ = UniqueMemory(dev, mem);
+    VK_CHECK(vkBindImageMemory(dev, raw, mem, 0));
+
+    auto makeView = [&](uint32_t baseMip, uint32_t mipCount) {
+        VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+        vi.image = raw;
+        vi.viewType = desc.cube ? VK_IMAGE_VIEW_TYPE_CUBE
+                                : (desc.layers > 1 ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D);
+        vi.format = desc.format;
+        vi.subresourceRange = {aspect(), baseMip, mipCount, 0, desc.layers};
+        VkImageView view;
+        VK_CHECK(vkCreateImageView(dev, &vi, nullptr, &view));
+        return UniqueImageView(dev, view);
+    };
+    view_ = makeView(0, desc.mipLevels);
+    if (desc.mipLevels > 1)
+        for (uint32_t m = 0; m < desc.mipLevels; ++m) mipViews_.push_back(makeView(m, 1));
+}
+
+void transitionImage(VkCommandBuffer cmd, const Image& image, VkImageLayout from, VkImageLayout to,
+                     VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
+                     VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess) {
+    VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+    b.srcStageMask = srcStage;
+    b.srcAccessMask = srcAccess;
+    b.dstStageMask = dstStage;
+    b.dstAccessMask = dstAccess;
+    b.oldLayout = from;
+    b.newLayout = to;
+    b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.image = image;
+    b.subresourceRange = {image.aspect(), 0, VK_REMAINING_MIP_LEVELS, 0, VK_REMAINING_ARRAY_LAYERS};
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.imageMemoryBarrierCount = 1;
+    dep.pImageMemoryBarriers = &b;
+    vkCmdPipelineBarrier2(cmd, &dep);
+}
+
+void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
+                   VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess) {
+    VkMemoryBarrier2 b{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+    b.srcStageMask = srcStage;
+    b.srcAccessMask = srcAccess;
+    b.dstStageMask = dstStage;
+    b.dstAccessMask = dstAccess;
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.memoryBarrierCount = 1;
+    dep.pMemoryBarriers = &b;
+    vkCmdPipelineBarrier2(cmd, &dep);
+}
+
+void uploadImage(const GpuContext& ctx, const Image& image, const void* pixels, size_t bytes) {
+    Buffer staging(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                   VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
+                   "image staging");
+    memcpy(staging.data(), pixels, bytes);
+    ctx.submitAndWait([&](VkCommandBuffer cmd) {
+        transitionImage(cmd, image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                        VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_COPY_BIT,
+                        VK_ACCESS_2_TRANSFER_WRITE_BIT);
+        VkBufferImageCopy region{};
+        region.imageSubresource = {image.aspect(), 0, 0, 1};
+        region.imageExtent = {image.width(), image.height(), 1};
+        vkCmdCopyBufferToImage(cmd, staging, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+        transitionImage(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                        VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                        VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                        VK_ACCESS_2_SHADER_READ_BIT);
+    });
+}
+
+std::vector<uint8_t> readbackImage(const GpuContext& ctx, const Image& image, VkImageLayout layout) {
+    size_t bytes = size_t(image.width()) * image.height() * formatBytesPerPixel(image.format());
+    Buffer staging(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                   VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
+                   "readback");
+    ctx.submitAndWait([&](VkCommandBuffer cmd) {
+        transitionImage(cmd, image, layout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                        VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
+                        VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+        VkBufferImageCopy region{};
+        region.imageSubresource = {image.aspect(), 0, 0, 1};
+        region.imageExtent = {image.width(), image.height(), 1};
+        vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging, 1, &region);
+        transitionImage(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, layout,
+                        VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                        VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+    });
+    std::vector<uint8_t> out(bytes);
+    memcpy(out.data(), staging.data(), bytes);
+    return out;
+}
+
+}  // namespace voltex

@@ -1,0 +1,155 @@
+#include "renderer/gbuffer_pass.h"
+
+#include "shaders/shared/bindings.h"
+#include "shaders/shared/frame.h"
+
+namespace voltex {
+
+namespace {
+constexpr VkImageUsageFlags kTargetUsage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT |
+                                           VK_IMAGE_USAGE_SAMPLED_BIT |
+                                           VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+constexpr VkFormat kFormats[VOLTEX_GBUFFER_COUNT] = {
+    VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
+    VK_FORMAT_R8G8B8A8_SRGB, VK_FORMAT_R8G8B8A8_UNORM};
+}  // namespace
+
+GBuffer::GBuffer(const GpuContext& ctx, uint32_t w, uint32_t h)
+    : width(w),
+      height(h),
+      position(ctx, {kFormats[VOLTEX_GBUFFER_POSITION], w, h, 1, 1, false, kTargetUsage, "gbuffer position"}),
+      normal(ctx, {kFormats[VOLTEX_GBUFFER_NORMAL], w, h, 1, 1, false, kTargetUsage, "gbuffer normal"}),
+      shadingNormal(ctx, {kFormats[VOLTEX_GBUFFER_SHADING_NORMAL], w, h, 1, 1, false, kTargetUsage,
+                          "gbuffer shading normal"}),
+      albedo(ctx, {kFormats[VOLTEX_GBUFFER_ALBEDO], w, h, 1, 1, false, kTargetUsage, "gbuffer albedo"}),
+      material(ctx, {kFormats[VOLTEX_GBUFFER_MATERIAL], w, h, 1, 1, false, kTargetUsage, "gbuffer material"}),
+      depth(ctx, {VK_FORMAT_D32_SFLOAT, w, h, 1, 1, false,
+                  VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
+                      VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                  "gbuffer depth"}) {}
+
+GBufferPass::GBufferPass(const GpuContext& ctx, const GpuScene& scene, const Buffer& frameUniform)
+    : ctx_(ctx), scene_(scene) {
+    const VkShaderStageFlags vf = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    frameLayout_ = createSetLayout(
+        ctx,
+        {{VOLTEX_BINDING_FRAME_UNIFORM, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, vf},
+         {VOLTEX_BINDING_SCENE_VERTICES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
+         {VOLTEX_BINDING_SCENE_INDICES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}},
+        "gbuffer frame");
+    materialLayout_ = createSetLayout(
+        ctx,
+        {{VOLTEX_BINDING_BASE_COLOR_TEXTURE, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+          VK_SHADER_STAGE_FRAGMENT_BIT}},
+        "gbuffer material");
+    layout_ = createPipelineLayout(ctx, {frameLayout_, materialLayout_}, sizeof(gpu::DrawPushConstants),
+                                   vf);
+
+    GraphicsPipelineDesc desc;
+    desc.vertexShader = "gbuffer.vert";
+    desc.fragmentShader = "gbuffer.frag";
+    desc.colorFormats.assign(std::begin(kFormats), std::end(kFormats));
+    desc.depthFormat = VK_FORMAT_D32_SFLOAT;
+    desc.meshVertexInput = true;
+    desc.cullMode = VK_CULL_MODE_NONE;  // glTF content is often single-sided: draw both faces
+    desc.depthTest = true;
+    desc.depthWrite = true;
+    pipeline_ = createGraphicsPipeline(ctx, layout_, desc);
+
+    size_t materialCount = std::max<size_t>(scene.scene().materials.size(), 1);
+    pool_ = DescriptorPool(ctx, uint32_t(materialCount + 1));
+    frameSet_ = pool_.allocate(frameLayout_);
+    DescriptorWriter()
+        .buffer(VOLTEX_BINDING_FRAME_UNIFORM, frameUniform, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER)
+        .buffer(VOLTEX_BINDING_SCENE_VERTICES, scene.vertexBuffer(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
+        .buffer(VOLTEX_BINDING_SCENE_INDICES, scene.indexBuffer(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
+        .update(ctx.device(), frameSet_);
+    for (size_t m = 0; m < materialCount; ++m) {
+        VkDescriptorSet set = pool_.allocate(materialLayout_);
+        DescriptorWriter()
+            .image(VOLTEX_BINDING_BASE_COLOR_TEXTURE, scene.baseColorView(uint32_t(m)),
+                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                   scene.textureSampler())
+            .update(ctx.device(), set);
+        materialSets_.push_back(set);
+    }
+}
+
+void GBufferPass::record(VkCommandBuffer cmd, const GBuffer& g) const {
+    const Image* targets[VOLTEX_GBUFFER_COUNT] = {&g.position, &g.normal, &g.shadingNormal,
+                                                  &g.albedo, &g.material};
+    for (const Image* t : targets)
+        transitionImage(cmd, *t, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                        VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
+                        VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                        VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+    transitionImage(cmd, g.depth, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                    VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
+                    VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                    VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+
+    VkRenderingAttachmentInfo colors[VOLTEX_GBUFFER_COUNT];
+    for (int i = 0; i < VOLTEX_GBUFFER_COUNT; ++i) {
+        colors[i] = {VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+        colors[i].imageView = targets[i]->view();
+        colors[i].imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+        colors[i].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;  // zero: position.w = 0 is background
+        colors[i].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    }
+    VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    depth.imageView = g.depth.view();
+    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    depth.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    depth.clearValue.depthStencil = {1.0f, 0};
+    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    ri.renderArea = {{0, 0}, {g.width, g.height}};
+    ri.layerCount = 1;
+    ri.colorAttachmentCount = VOLTEX_GBUFFER_COUNT;
+    ri.pColorAttachments = colors;
+    ri.pDepthAttachment = &depth;
+    vkCmdBeginRendering(cmd, &ri);
+
+    VkViewport vp{0, 0, float(g.width), float(g.height), 0, 1};
+    VkRect2D sc{{0, 0}, {g.width, g.height}};
+    vkCmdSetViewport(cmd, 0, 1, &vp);
+    vkCmdSetScissor(cmd, 0, 1, &sc);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, VOLTEX_SET_FRAME, 1,
+                            &frameSet_, 0, nullptr);
+    VkDeviceSize offset = 0;
+    VkBuffer vb = scene_.vertexBuffer();
+    vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
+    vkCmdBindIndexBuffer(cmd, scene_.indexBuffer(), 0, VK_INDEX_TYPE_UINT32);
+
+    const Scene& s = scene_.scene();
+    for (const Instance& inst : s.instances) {
+        const GpuMeshRange& r = scene_.meshes()[inst.mesh];
+        const Material& mat = s.materials[r.material];
+        gpu::DrawPushConstants pc;
+        pc.model = inst.transform;
+        pc.baseColor = mat.baseColorFactor;
+        pc.material = {mat.metallic, mat.roughness, mat.baseColorTexture >= 0 ? 1.0f : 0.0f, 0.0f};
+        pc.geometry = {r.firstIndex, r.vertexOffset, 0, 0};
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, VOLTEX_SET_MATERIAL, 1,
+                                &materialSets_[r.material], 0, nullptr);
+        vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                           sizeof pc, &pc);
+        vkCmdDrawIndexed(cmd, r.indexCount, 1, r.firstIndex, int32_t(r.vertexOffset), 0);
+    }
+    vkCmdEndRendering(cmd);
+
+    for (const Image* t : targets)
+        transitionImage(cmd, *t, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                        VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                        VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                        VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                        VK_ACCESS_2_SHADER_READ_BIT);
+    transitionImage(cmd, g.depth, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                    VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                    VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                    VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                    VK_ACCESS_2_SHADER_READ_BIT);
+}
+
+}  // namespace voltex

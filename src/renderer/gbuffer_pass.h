@@ -1,0 +1,42 @@
+// GBufferPass (pass 1): rasterises every instance into the G-buffer.
+//
+// Inputs : GpuScene (packed geometry, materials), the frame uniform buffer (viewProj, camera).
+// Outputs: GBuffer, left in SHADER_READ_ONLY_OPTIMAL:
+//   position       RGBA32F  world xyz, w = 1 where a surface was drawn (the coverage bit)
+//   normal         RGBA16F  geometric (face) normal, camera-facing, for shadow rays
+//   shadingNormal  RGBA16F  interpolated vertex normal, for lighting
+//   albedo         RGBA8 sRGB
+//   material       RGBA8    x metallic, y roughness
+//   depth          D32F
+#pragma once
+
+#include "gpu/pipelines.h"
+#include "gpu/resources.h"
+#include "renderer/gpu_scene.h"
+
+namespace voltex {
+
+struct GBuffer {
+    GBuffer(const GpuContext& ctx, uint32_t width, uint32_t height);
+    uint32_t width, height;
+    Image position, normal, shadingNormal, albedo, material, depth;
+};
+
+class GBufferPass {
+public:
+    GBufferPass(const GpuContext& ctx, const GpuScene& scene, const Buffer& frameUniform);
+    void record(VkCommandBuffer cmd, const GBuffer& gbuffer) const;
+
+private:
+    const GpuContext& ctx_;
+    const GpuScene& scene_;
+    UniqueDescriptorSetLayout frameLayout_;
+    UniqueDescriptorSetLayout materialLayout_;
+    UniquePipelineLayout layout_;
+    UniquePipeline pipeline_;
+    DescriptorPool pool_;
+    VkDescriptorSet frameSet_ = VK_NULL_HANDLE;
+    std::vector<VkDescriptorSet> materialSets_;
+};
+
+}  // namespace voltex

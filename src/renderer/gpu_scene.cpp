@@ -1,0 +1,68 @@
+#include "renderer/gpu_scene.h"
+
+#include <meshoptimizer.h>
+
+#include "gpu/pipelines.h"
+
+namespace voltex {
+
+GpuScene::GpuScene(const GpuContext& ctx, const Scene& scene) : scene_(scene) {
+    std::vector<Vertex> vertices;
+    std::vector<uint32_t> indices;
+    for (const Mesh& mesh : scene.meshes) {
+        GpuMeshRange range;
+        range.firstIndex = uint32_t(indices.size());
+        range.indexCount = uint32_t(mesh.indices.size());
+        range.vertexOffset = uint32_t(vertices.size());
+        range.vertexCount = uint32_t(mesh.vertices.size());
+        range.material = mesh.material < scene.materials.size() ? mesh.material : 0;
+        meshes_.push_back(range);
+        size_t base = indices.size();
+        indices.resize(base + mesh.indices.size());
+        if (!mesh.indices.empty())
+            meshopt_spatialSortTriangles(indices.data() + base, mesh.indices.data(), mesh.indices.size(),
+                                         &mesh.vertices[0].position.x, mesh.vertices.size(),
+                                         sizeof(Vertex));
+        vertices.insert(vertices.end(), mesh.vertices.begin(), mesh.vertices.end());
+    }
+    if (vertices.empty()) vertices.push_back({});
+    if (indices.empty()) indices = {0, 0, 0};
+
+    // Read by the vertex stage, the G-buffer fragment shader (geometric normals) and the
+    // acceleration-structure builder.
+    VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
+                               VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT;
+    if (ctx.features().accelerationStructure)
+        usage |= VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR;
+    vertices_ = createDeviceBuffer(ctx, std::span<const Vertex>(vertices),
+                                   usage | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "scene vertices");
+    indices_ = createDeviceBuffer(ctx, std::span<const uint32_t>(indices),
+                                  usage | VK_BUFFER_USAGE_INDEX_BUFFER_BIT, "scene indices");
+
+    for (const Texture& t : scene.textures) {
+        Image image(ctx, {VK_FORMAT_R8G8B8A8_SRGB, t.width, t.height, 1, 1, false,
+                          VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                          "base colour texture"});
+        uploadImage(ctx, image, t.rgba.data(), t.rgba.size());
+        textures_.push_back(std::move(image));
+    }
+    white_ = Image(ctx, {VK_FORMAT_R8G8B8A8_SRGB, 1, 1, 1, 1, false,
+                         VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, "white"});
+    const uint8_t white[4] = {255, 255, 255, 255};
+    uploadImage(ctx, white_, white, 4);
+    sampler_ = createSampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_REPEAT);
+
+    bounds_ = scene.bounds();
+    if (bounds_.empty()) bounds_.grow(glm::vec3(0.0f));
+    triangles_ = scene.triangleCount();
+}
+
+VkImageView GpuScene::baseColorView(uint32_t material) const {
+    if (material < scene_.materials.size()) {
+        int32_t t = scene_.materials[material].baseColorTexture;
+        if (t >= 0 && size_t(t) < textures_.size()) return textures_[t].view();
+    }
+    return white_.view();
+}
+
+}  // namespace voltex

@@ -1,0 +1,50 @@
+// GpuScene: the scene's geometry and textures on the GPU, uploaded once at load.
+//
+// All meshes share one vertex and one index buffer (ranges per mesh), which keeps the
+// allocation count tiny and lets the G-buffer fetch triangles by index for geometric
+// normals. Triangles are spatially sorted (meshoptimizer) before upload: lavapipe's BVH
+// builder is ~100x slower to trace on file-order triangles, and locality helps rasterisers.
+#pragma once
+
+#include <vector>
+
+#include "gpu/resources.h"
+#include "scene/scene.h"
+
+namespace voltex {
+
+struct GpuMeshRange {
+    uint32_t firstIndex = 0;
+    uint32_t indexCount = 0;
+    uint32_t vertexOffset = 0;
+    uint32_t vertexCount = 0;
+    uint32_t material = 0;
+};
+
+class GpuScene {
+public:
+    GpuScene(const GpuContext& ctx, const Scene& scene);
+
+    const Scene& scene() const { return scene_; }
+    const Buffer& vertexBuffer() const { return vertices_; }
+    const Buffer& indexBuffer() const { return indices_; }
+    const std::vector<GpuMeshRange>& meshes() const { return meshes_; }
+    // Base colour texture view per material (a 1x1 white one where none is set).
+    VkImageView baseColorView(uint32_t material) const;
+    VkSampler textureSampler() const { return sampler_; }
+    Bounds bounds() const { return bounds_; }
+    size_t triangleCount() const { return triangles_; }
+
+private:
+    Scene scene_;  // CPU copy: instances, materials, camera and light are read per frame
+    Buffer vertices_;
+    Buffer indices_;
+    std::vector<GpuMeshRange> meshes_;
+    std::vector<Image> textures_;
+    Image white_;
+    UniqueSampler sampler_;
+    Bounds bounds_;
+    size_t triangles_ = 0;
+};
+
+}  // namespace voltex

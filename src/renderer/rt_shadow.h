@@ -1,0 +1,62 @@
+// RT shadow pass (pass 3, the spec's rt_shadow.rs): one shadow ray per G-buffer pixel toward
+// the sun, written as an R8 mask (1 = lit, 0 = occluded) that the lighting pass samples.
+//
+// Inputs : G-buffer position and geometric normal (group 0), TLAS (group 1 binding 0),
+//          RtShadowUniform (group 1 binding 2).
+// Outputs: RtShadowResources::shadow_texture, R8_UNORM, left in SHADER_READ_ONLY_OPTIMAL.
+// Two variants trace the same rays with the same shared GLSL (rt_shadow_common.glsl):
+//   RayQuery  compute shader, 8x8 workgroups (VK_KHR_ray_query)
+//   Pipeline  raygen + miss with a shader binding table (VK_KHR_ray_tracing_pipeline only,
+//             e.g. NVIDIA H100/H200 which expose no ray queries)
+#pragma once
+
+#include "gpu/pipelines.h"
+#include "gpu/resources.h"
+#include "renderer/gbuffer_pass.h"
+#include "renderer/rt_accel.h"
+
+namespace voltex {
+
+// The spec's RtShadowResources: the mask texture, its view, the uniform buffer and the size.
+// Recreated by resize().
+struct RtShadowResources {
+    RtShadowResources(const GpuContext& ctx, uint32_t width, uint32_t height);
+    void resize(const GpuContext& ctx, uint32_t width, uint32_t height);
+    VkImageView shadow_view() const { return shadow_texture.view(); }
+
+    Image shadow_texture;   // R8_UNORM, STORAGE | SAMPLED
+    Buffer uniform_buffer;  // RtShadowUniform, host-visible
+    uint32_t width = 0;
+    uint32_t height = 0;
+};
+
+enum class RtShadowVariant { RayQuery, Pipeline };
+
+class RtShadowPass {
+public:
+    RtShadowPass(const GpuContext& ctx, RtShadowVariant variant);
+
+    RtShadowVariant variant() const { return variant_; }
+    // Binds the G-buffer, TLAS and resources; call again after a resize.
+    void setInputs(const GBuffer& gbuffer, const RtAccel& accel, const RtShadowResources& resources);
+    // Writes the uniform for this light and records the trace.
+    void record(VkCommandBuffer cmd, RtShadowResources& resources, const glm::vec3& lightDirection) const;
+
+private:
+    void createRayTracingPipeline();
+
+    const GpuContext& ctx_;
+    RtShadowVariant variant_;
+    VkShaderStageFlags stage_;
+    VkPipelineBindPoint bindPoint_;
+    UniqueDescriptorSetLayout gbufferLayout_, dataLayout_;
+    UniquePipelineLayout layout_;
+    UniquePipeline pipeline_;
+    DescriptorPool pool_;
+    VkDescriptorSet sets_[2] = {};
+    // Ray-tracing pipeline only: shader binding table and its regions.
+    Buffer sbt_;
+    VkStridedDeviceAddressRegionKHR raygenRegion_{}, missRegion_{}, hitRegion_{}, callableRegion_{};
+};
+
+}  // namespace voltex

@@ -1,0 +1,98 @@
+#include "renderer/shadow_map_pass.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "shaders/shared/shadow_map.h"
+
+namespace voltex {
+
+ShadowMapPass::ShadowMapPass(const GpuContext& ctx, const GpuScene& scene, uint32_t resolution)
+    : ctx_(ctx), scene_(scene), resolution_(resolution) {
+    map_ = Image(ctx, {VK_FORMAT_D32_SFLOAT, resolution, resolution, 1, 1, false,
+                       VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
+                       "shadow map"});
+    uniform_ = Buffer(ctx, sizeof(gpu::ShadowUniform), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                      VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
+                      "shadow uniform");
+    // Outside the map counts as lit (border white + compare LESS_OR_EQUAL -> 1).
+    sampler_ = createSampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER, true);
+
+    setLayout_ = createSetLayout(
+        ctx, {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_VERTEX_BIT}}, "shadow map");
+    layout_ = createPipelineLayout(ctx, {setLayout_}, sizeof(gpu::ShadowDrawPushConstants),
+                                   VK_SHADER_STAGE_VERTEX_BIT);
+    GraphicsPipelineDesc desc;
+    desc.vertexShader = "shadow_map.vert";
+    desc.depthFormat = VK_FORMAT_D32_SFLOAT;
+    desc.meshVertexInput = true;
+    desc.depthTest = true;
+    desc.depthWrite = true;
+    desc.depthBias = true;
+    pipeline_ = createGraphicsPipeline(ctx, layout_, desc);
+    pool_ = DescriptorPool(ctx, 1);
+    set_ = pool_.allocate(setLayout_);
+    DescriptorWriter().buffer(0, uniform_, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER).update(ctx.device(), set_);
+    setLight({0, -1, 0});
+}
+
+void ShadowMapPass::setLight(const glm::vec3& lightDirection) {
+    Bounds b = scene_.bounds();
+    glm::vec3 c = b.center();
+    float r = std::max(b.radius(), 1e-4f);
+    glm::vec3 d = glm::normalize(lightDirection);
+    glm::vec3 up = std::abs(d.y) > 0.99f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+    glm::mat4 view = glm::lookAt(c - d * (2.0f * r), c, up);
+    glm::mat4 proj = glm::orthoRH_ZO(-r, r, -r, r, r * 0.5f, r * 3.5f);
+    float texelWorld = 2.0f * r / float(resolution_);
+
+    gpu::ShadowUniform u;
+    u.lightViewProj = proj * view;
+    u.params = {1.0f / float(resolution_), 2.0f,  // 5x5 PCF
+                1.5f * texelWorld,                // normal offset: 1.5 texels in world units
+                texelWorld / (3.0f * r)};         // constant bias: one texel of depth
+    uniform_.write(u);
+}
+
+void ShadowMapPass::record(VkCommandBuffer cmd) const {
+    transitionImage(cmd, map_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                    VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
+                    VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                    VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+    VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    depth.imageView = map_.view();
+    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    depth.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    depth.clearValue.depthStencil = {1.0f, 0};
+    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    ri.renderArea = {{0, 0}, {resolution_, resolution_}};
+    ri.layerCount = 1;
+    ri.pDepthAttachment = &depth;
+    vkCmdBeginRendering(cmd, &ri);
+    VkViewport vp{0, 0, float(resolution_), float(resolution_), 0, 1};
+    VkRect2D sc{{0, 0}, {resolution_, resolution_}};
+    vkCmdSetViewport(cmd, 0, 1, &vp);
+    vkCmdSetScissor(cmd, 0, 1, &sc);
+    // Slope-scaled bias: grows with the depth slope of each triangle, so grazing faces get
+    // the larger bias they need and faces toward the sun keep contact shadows.
+    vkCmdSetDepthBias(cmd, 0.0f, 0.0f, 1.5f);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, 1, &set_, 0, nullptr);
+    VkDeviceSize offset = 0;
+    VkBuffer vb = scene_.vertexBuffer();
+    vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
+    vkCmdBindIndexBuffer(cmd, scene_.indexBuffer(), 0, VK_INDEX_TYPE_UINT32);
+    for (const Instance& inst : scene_.scene().instances) {
+        const GpuMeshRange& r = scene_.meshes()[inst.mesh];
+        gpu::ShadowDrawPushConstants pc{inst.transform};
+        vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof pc, &pc);
+        vkCmdDrawIndexed(cmd, r.indexCount, 1, r.firstIndex, int32_t(r.vertexOffset), 0);
+    }
+    vkCmdEndRendering(cmd);
+    transitionImage(cmd, map_, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                    VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                    VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                    VK_ACCESS_2_SHADER_READ_BIT);
+}
+
+}  // namespace voltex

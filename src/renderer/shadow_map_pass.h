@@ -1,0 +1,44 @@
+// ShadowMapPass (pass 1b): depth of every instance seen from the sun, for PCF.
+//
+// Inputs : GpuScene, light direction.
+// Outputs: shadow map D32F (resolution², default 2048), left in SHADER_READ_ONLY_OPTIMAL, and
+//          the ShadowUniform buffer (light view-projection fitted to the scene's bounding
+//          sphere, PCF and bias parameters) that the lighting pass reads.
+// The orthographic frustum is fitted to the whole scene's bounds: simple and stable, at the
+// price of resolution on big scenes (that is the PCF path's known weakness RT fixes).
+#pragma once
+
+#include "gpu/pipelines.h"
+#include "gpu/resources.h"
+#include "renderer/gpu_scene.h"
+
+namespace voltex {
+
+class ShadowMapPass {
+public:
+    ShadowMapPass(const GpuContext& ctx, const GpuScene& scene, uint32_t resolution = 2048);
+
+    // Updates the uniform for this light; call before record().
+    void setLight(const glm::vec3& lightDirection);
+    void record(VkCommandBuffer cmd) const;
+
+    const Image& shadowMap() const { return map_; }
+    const Buffer& uniformBuffer() const { return uniform_; }
+    VkSampler comparisonSampler() const { return sampler_; }
+    uint32_t resolution() const { return resolution_; }
+
+private:
+    const GpuContext& ctx_;
+    const GpuScene& scene_;
+    uint32_t resolution_;
+    Image map_;
+    Buffer uniform_;
+    UniqueSampler sampler_;
+    UniqueDescriptorSetLayout setLayout_;
+    UniquePipelineLayout layout_;
+    UniquePipeline pipeline_;
+    DescriptorPool pool_;
+    VkDescriptorSet set_ = VK_NULL_HANDLE;
+};
+
+}  // namespace voltex

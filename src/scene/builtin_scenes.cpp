@@ -1,0 +1,283 @@
+// Built-in scenes, generated in code so the demo and the tests need no files.
+//
+//  default    ground, pillars, an overhang (slab on two pillars) that shades the world
+//             origin, a thin fence, a sphere; a sun that makes every shadow obvious
+//  instances  many instances of three meshes with rotations and non-uniform scales
+//  terrain    a low-poly smooth-shaded heightfield under a sun 8 degrees above the horizon
+//  thin       slats and wires (a few cm) over a floor: thin occluders that BVHs must not miss
+#include <cmath>
+#include <random>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "scene/scene.h"
+
+namespace voltex {
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+
+uint32_t addMaterial(Scene& s, glm::vec3 color, float roughness, float metallic = 0.0f) {
+    Material m;
+    m.baseColorFactor = glm::vec4(color, 1.0f);
+    m.roughness = roughness;
+    m.metallic = metallic;
+    s.materials.push_back(m);
+    return uint32_t(s.materials.size() - 1);
+}
+
+uint32_t addMesh(Scene& s, Mesh mesh) {
+    s.meshes.push_back(std::move(mesh));
+    return uint32_t(s.meshes.size() - 1);
+}
+
+void addInstance(Scene& s, uint32_t mesh, const glm::mat4& t) { s.instances.push_back({mesh, t}); }
+
+glm::mat4 trs(glm::vec3 t, glm::vec3 scale, float yawDeg = 0.0f, glm::vec3 axis = {0, 1, 0}) {
+    glm::mat4 m = glm::translate(glm::mat4(1.0f), t);
+    m = glm::rotate(m, glm::radians(yawDeg), axis);
+    return glm::scale(m, scale);
+}
+
+void quad(Mesh& m, glm::vec3 o, glm::vec3 u, glm::vec3 v) {
+    glm::vec3 n = glm::normalize(glm::cross(u, v));
+    uint32_t b = uint32_t(m.vertices.size());
+    m.vertices.push_back({o, n, {0, 0}});
+    m.vertices.push_back({o + u, n, {1, 0}});
+    m.vertices.push_back({o + u + v, n, {1, 1}});
+    m.vertices.push_back({o + v, n, {0, 1}});
+    m.indices.insert(m.indices.end(), {b, b + 1, b + 2, b, b + 2, b + 3});
+}
+
+// Unit cube centred at the origin, flat-shaded, counter-clockwise outward faces.
+Mesh makeCube(uint32_t material) {
+    Mesh m;
+    m.name = "cube";
+    m.material = material;
+    const glm::vec3 X{1, 0, 0}, Y{0, 1, 0}, Z{0, 0, 1};
+    quad(m, glm::vec3(-0.5f, -0.5f, 0.5f), X, Y);   // +Z
+    quad(m, glm::vec3(0.5f, -0.5f, 0.5f), -Z, Y);   // +X
+    quad(m, glm::vec3(0.5f, -0.5f, -0.5f), -X, Y);  // -Z
+    quad(m, glm::vec3(-0.5f, -0.5f, -0.5f), Z, Y);  // -X
+    quad(m, glm::vec3(-0.5f, 0.5f, 0.5f), X, -Z);   // +Y
+    quad(m, glm::vec3(-0.5f, -0.5f, -0.5f), X, Z);  // -Y
+    return m;
+}
+
+Mesh makeGround(uint32_t material, float half) {
+    Mesh m;
+    m.name = "ground";
+    m.material = material;
+    // A grid rather than one quad keeps raster interpolation error small on big grounds.
+    const int n = 8;
+    float step = 2.0f * half / n;
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+            quad(m, {-half + i * step, 0.0f, -half + (j + 1) * step}, {step, 0, 0}, {0, 0, -step});
+    return m;
+}
+
+Mesh makeSphere(uint32_t material, int slices = 48, int stacks = 24) {
+    Mesh m;
+    m.name = "sphere";
+    m.material = material;
+    for (int j = 0; j <= stacks; ++j) {
+        float v = float(j) / stacks, theta = v * kPi;
+        for (int i = 0; i <= slices; ++i) {
+            float u = float(i) / slices, phi = u * 2.0f * kPi;
+            glm::vec3 n{std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi)};
+            m.vertices.push_back({n * 0.5f, n, {u, v}});
+        }
+    }
+    for (int j = 0; j < stacks; ++j)
+        for (int i = 0; i < slices; ++i) {
+            uint32_t a = j * (slices + 1) + i, b = a + slices + 1;
+            m.indices.insert(m.indices.end(), {a, a + 1, b, a + 1, b + 1, b});
+        }
+    return m;
+}
+
+// Cylinder of radius 0.5 along Y from -0.5 to 0.5, capped.
+Mesh makeCylinder(uint32_t material, int segments = 16) {
+    Mesh m;
+    m.name = "cylinder";
+    m.material = material;
+    for (int i = 0; i <= segments; ++i) {
+        float a = 2.0f * kPi * i / segments;
+        glm::vec3 n{std::cos(a), 0.0f, -std::sin(a)};
+        m.vertices.push_back({n * 0.5f + glm::vec3(0, -0.5f, 0), n, {float(i) / segments, 0}});
+        m.vertices.push_back({n * 0.5f + glm::vec3(0, 0.5f, 0), n, {float(i) / segments, 1}});
+    }
+    for (int i = 0; i < segments; ++i) {
+        uint32_t a = 2 * i;
+        m.indices.insert(m.indices.end(), {a, a + 2, a + 1, a + 1, a + 2, a + 3});
+    }
+    for (int cap = 0; cap < 2; ++cap) {
+        float y = cap ? 0.5f : -0.5f;
+        glm::vec3 n{0, cap ? 1.0f : -1.0f, 0};
+        uint32_t centre = uint32_t(m.vertices.size());
+        m.vertices.push_back({{0, y, 0}, n, {0.5f, 0.5f}});
+        for (int i = 0; i <= segments; ++i) {
+            float a = 2.0f * kPi * i / segments;
+            m.vertices.push_back({{0.5f * std::cos(a), y, -0.5f * std::sin(a)}, n, {0, 0}});
+        }
+        for (int i = 0; i < segments; ++i) {
+            uint32_t a = centre + 1 + i;
+            if (cap) m.indices.insert(m.indices.end(), {centre, a, a + 1});
+            else m.indices.insert(m.indices.end(), {centre, a + 1, a});
+        }
+    }
+    return m;
+}
+
+Scene makeDefault() {
+    Scene s;
+    s.name = "default";
+    uint32_t groundMat = addMaterial(s, {0.70f, 0.68f, 0.64f}, 0.9f);
+    uint32_t stoneMat = addMaterial(s, {0.75f, 0.30f, 0.22f}, 0.6f);
+    uint32_t slabMat = addMaterial(s, {0.30f, 0.45f, 0.70f}, 0.5f);
+    uint32_t fenceMat = addMaterial(s, {0.55f, 0.42f, 0.28f}, 0.8f);
+    uint32_t sphereMat = addMaterial(s, {0.90f, 0.80f, 0.30f}, 0.25f, 1.0f);
+
+    uint32_t ground = addMesh(s, makeGround(groundMat, 12.0f));
+    uint32_t cube = addMesh(s, makeCube(stoneMat));
+    uint32_t slab = addMesh(s, makeCube(slabMat));
+    uint32_t post = addMesh(s, makeCube(fenceMat));
+    uint32_t sphere = addMesh(s, makeSphere(sphereMat));
+
+    addInstance(s, ground, glm::mat4(1.0f));
+    // Pillars.
+    addInstance(s, cube, trs({-4.0f, 1.5f, -2.5f}, {1.0f, 3.0f, 1.0f}));
+    addInstance(s, cube, trs({-1.5f, 0.6f, -4.0f}, {1.2f, 1.2f, 1.2f}, 30.0f));
+    addInstance(s, cube, trs({3.5f, 1.0f, -3.0f}, {0.8f, 2.0f, 0.8f}, 15.0f));
+    // Overhang: a slab on two pillars whose shadow covers the world origin.
+    addInstance(s, cube, trs({-0.2f, 0.9f, 1.5f}, {0.4f, 1.8f, 0.4f}));
+    addInstance(s, cube, trs({2.6f, 0.9f, 1.5f}, {0.4f, 1.8f, 0.4f}));
+    addInstance(s, slab, trs({1.2f, 1.95f, 1.0f}, {3.6f, 0.3f, 2.4f}));
+    // Fence: thin posts and two rails (5 cm and 4 cm thick).
+    for (int i = 0; i < 9; ++i)
+        addInstance(s, post, trs({-6.0f + i * 0.5f, 0.5f, 3.5f}, {0.05f, 1.0f, 0.05f}));
+    addInstance(s, post, trs({-4.0f, 0.85f, 3.5f}, {4.2f, 0.04f, 0.04f}));
+    addInstance(s, post, trs({-4.0f, 0.45f, 3.5f}, {4.2f, 0.04f, 0.04f}));
+    // Sphere.
+    addInstance(s, sphere, trs({4.0f, 1.0f, 2.0f}, glm::vec3(2.0f)));
+
+    s.camera.eye = {7.5f, 6.0f, 11.0f};
+    s.camera.target = {0.0f, 0.5f, 0.0f};
+    s.hasCamera = true;
+    // Sun from the front-right, high enough that the slab's shadow lands on the origin.
+    s.light.direction = glm::normalize(glm::vec3(-0.35f, -1.0f, -0.55f));
+    s.light.intensity = 3.0f;
+    s.hasLight = true;
+    return s;
+}
+
+Scene makeInstances() {
+    Scene s;
+    s.name = "instances";
+    uint32_t groundMat = addMaterial(s, {0.65f, 0.65f, 0.62f}, 0.9f);
+    uint32_t a = addMaterial(s, {0.8f, 0.3f, 0.2f}, 0.5f);
+    uint32_t b = addMaterial(s, {0.2f, 0.6f, 0.3f}, 0.5f);
+    uint32_t c = addMaterial(s, {0.3f, 0.4f, 0.8f}, 0.4f);
+    uint32_t ground = addMesh(s, makeGround(groundMat, 14.0f));
+    uint32_t meshes[3] = {addMesh(s, makeCube(a)), addMesh(s, makeSphere(b, 24, 12)),
+                          addMesh(s, makeCylinder(c, 12))};
+    addInstance(s, ground, glm::mat4(1.0f));
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+    for (int i = 0; i < 160; ++i) {
+        glm::vec3 scale{0.2f + 1.2f * u01(rng), 0.2f + 2.0f * u01(rng), 0.2f + 1.2f * u01(rng)};
+        glm::vec3 axis = glm::normalize(glm::vec3(u01(rng) - 0.5f, 1.0f, u01(rng) - 0.5f));
+        glm::vec3 pos{-11.0f + 22.0f * u01(rng), 0.3f + 2.5f * u01(rng), -11.0f + 22.0f * u01(rng)};
+        glm::mat4 t = glm::translate(glm::mat4(1.0f), pos);
+        t = glm::rotate(t, u01(rng) * 2.0f * kPi, axis);
+        t = glm::scale(t, scale);
+        addInstance(s, meshes[i % 3], t);
+    }
+    s.camera.eye = {12.0f, 11.0f, 16.0f};
+    s.camera.target = {0.0f, 0.0f, 0.0f};
+    s.hasCamera = true;
+    s.light.direction = glm::normalize(glm::vec3(0.5f, -1.0f, -0.3f));
+    s.hasLight = true;
+    return s;
+}
+
+// Low-poly rolling hills (a 48x48 grid over 40 m) with smooth vertex normals: at a grazing
+// sun the smooth normals disagree with the faces, the classic terminator/acne trap.
+Scene makeTerrain() {
+    Scene s;
+    s.name = "terrain";
+    uint32_t mat = addMaterial(s, {0.45f, 0.55f, 0.30f}, 0.95f);
+    const int n = 48;
+    const float size = 40.0f;
+    auto height = [](float x, float z) {
+        return 1.6f * std::sin(0.21f * x) * std::cos(0.17f * z) + 0.9f * std::sin(0.43f * x + 0.31f * z) +
+               0.35f * std::cos(0.9f * z - 0.2f * x);
+    };
+    Mesh m;
+    m.name = "terrain";
+    m.material = mat;
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) {
+            float x = -size / 2 + size * i / n, z = -size / 2 + size * j / n;
+            const float e = 0.05f;
+            glm::vec3 dx{2 * e, height(x + e, z) - height(x - e, z), 0};
+            glm::vec3 dz{0, height(x, z + e) - height(x, z - e), 2 * e};
+            glm::vec3 normal = glm::normalize(glm::cross(dz, dx));
+            m.vertices.push_back({{x, height(x, z), z}, normal, {float(i) / n, float(j) / n}});
+        }
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            uint32_t a = j * (n + 1) + i, b = a + n + 1;
+            m.indices.insert(m.indices.end(), {a, b, a + 1, a + 1, b, b + 1});
+        }
+    addInstance(s, addMesh(s, std::move(m)), glm::mat4(1.0f));
+    s.camera.eye = {-14.0f, 9.0f, 20.0f};
+    s.camera.target = {2.0f, 0.0f, 0.0f};
+    s.hasCamera = true;
+    // 8 degrees above the horizon.
+    float elev = glm::radians(8.0f), az = glm::radians(35.0f);
+    s.light.direction = -glm::vec3(std::cos(elev) * std::cos(az), std::sin(elev), std::cos(elev) * std::sin(az));
+    s.hasLight = true;
+    return s;
+}
+
+// Slats 2 cm thick with 3 cm gaps, and wires 1 cm across: occluders thinner than a pixel's
+// footprint on the floor, which a shadow map resolves poorly and a BVH must not lose.
+Scene makeThin() {
+    Scene s;
+    s.name = "thin";
+    uint32_t floorMat = addMaterial(s, {0.8f, 0.8f, 0.78f}, 0.9f);
+    uint32_t woodMat = addMaterial(s, {0.6f, 0.45f, 0.3f}, 0.7f);
+    uint32_t wireMat = addMaterial(s, {0.3f, 0.3f, 0.32f}, 0.3f, 1.0f);
+    uint32_t floor = addMesh(s, makeGround(floorMat, 4.0f));
+    uint32_t slat = addMesh(s, makeCube(woodMat));
+    uint32_t wire = addMesh(s, makeCylinder(wireMat, 8));
+    addInstance(s, floor, glm::mat4(1.0f));
+    for (int i = 0; i < 24; ++i)  // a slatted bench top 1 m above the floor
+        addInstance(s, slat, trs({-1.8f + i * 0.05f, 1.0f, -0.5f}, {0.02f, 0.02f, 1.6f}));
+    for (int i = 0; i < 8; ++i)  // wires strung horizontally, 1 cm diameter
+        addInstance(s, wire, trs({1.0f, 0.8f + 0.12f * i, 0.3f - 0.1f * i}, {0.01f, 3.0f, 0.01f}, 90.0f, {1, 0, 0}));
+    s.camera.eye = {0.5f, 3.2f, 3.6f};
+    s.camera.target = {0.0f, 0.0f, -0.3f};
+    s.hasCamera = true;
+    s.light.direction = glm::normalize(glm::vec3(0.25f, -1.0f, 0.15f));
+    s.hasLight = true;
+    return s;
+}
+
+}  // namespace
+
+std::vector<std::string> builtinSceneNames() { return {"default", "instances", "terrain", "thin"}; }
+
+Scene makeBuiltinScene(const std::string& name) {
+    if (name == "default") return makeDefault();
+    if (name == "instances") return makeInstances();
+    if (name == "terrain") return makeTerrain();
+    if (name == "thin") return makeThin();
+    std::string list;
+    for (const std::string& n : builtinSceneNames()) list += (list.empty() ? "" : ", ") + n;
+    throw SceneError("builtin:" + name + ": no such built-in scene (available: " + list + ")");
+}
+
+}  // namespace voltex

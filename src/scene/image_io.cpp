@@ -1,0 +1,220 @@
+// PNG through stb and PFM by hand. The stb implementations live in this translation unit only:
+// the glTF and OBJ loaders decode their textures through decodeImageRgba8, so tinygltf is
+// built without its own copy of stb_image.
+#include "scene/image_io.h"
+
+#include <bit>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#define STB_IMAGE_IMPLEMENTATION
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#include <stb/stb_image.h>
+#include <stb/stb_image_write.h>
+
+namespace voltex {
+namespace {
+
+std::runtime_error imageError(const std::filesystem::path& path, const std::string& reason) {
+    return std::runtime_error(path.string() + ": " + reason);
+}
+
+// Caps what a header may claim before we allocate: 2^28 pixels is 3 GiB of vec3, far above any
+// image this project writes, and it keeps width*height*channels*4 well inside size_t.
+constexpr uint64_t kMaxPixels = uint64_t(1) << 28;
+
+std::vector<uint8_t> readWholeFile(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        throw imageError(path, std::filesystem::exists(path) ? "cannot open file for reading"
+                                                             : "file not found");
+    }
+    std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                               std::istreambuf_iterator<char>());
+    if (in.bad()) throw imageError(path, "read error");
+    return bytes;
+}
+
+uint32_t byteSwap32(uint32_t v) {
+    return (v >> 24) | ((v >> 8) & 0xff00u) | ((v << 8) & 0xff0000u) | (v << 24);
+}
+
+// Reads one whitespace-delimited token of the PFM header starting at `pos`.
+std::string headerToken(const std::vector<uint8_t>& bytes, size_t& pos) {
+    while (pos < bytes.size() && std::isspace(bytes[pos])) ++pos;
+    size_t start = pos;
+    while (pos < bytes.size() && !std::isspace(bytes[pos]) && pos - start < 64) ++pos;
+    return std::string(bytes.begin() + ptrdiff_t(start), bytes.begin() + ptrdiff_t(pos));
+}
+
+bool parseDimension(const std::string& token, uint32_t& out) {
+    if (token.empty() || token.size() > 9) return false;
+    for (char c : token) {
+        if (c < '0' || c > '9') return false;
+    }
+    out = uint32_t(std::stoul(token));
+    return out > 0;
+}
+
+}  // namespace
+
+void writePng(const std::filesystem::path& path, const Image8& image) {
+    if (image.width == 0 || image.height == 0) throw imageError(path, "cannot write an empty image");
+    if (image.channels < 1 || image.channels > 4) {
+        throw imageError(path, "PNG needs 1 to 4 channels, got " + std::to_string(image.channels));
+    }
+    if (uint64_t(image.width) * image.height > kMaxPixels ||
+        image.width > uint32_t(std::numeric_limits<int>::max() / 4)) {
+        throw imageError(path, "image is too large for PNG");
+    }
+    size_t expected = size_t(image.width) * image.height * image.channels;
+    if (image.pixels.size() != expected) {
+        throw imageError(path, "pixel buffer holds " + std::to_string(image.pixels.size()) +
+                                   " bytes, expected " + std::to_string(expected));
+    }
+    int stride = int(image.width * image.channels);
+    if (!stbi_write_png(path.string().c_str(), int(image.width), int(image.height),
+                        int(image.channels), image.pixels.data(), stride)) {
+        throw imageError(path, "cannot write PNG file");
+    }
+}
+
+Image8 readPng(const std::filesystem::path& path) {
+    // Read the bytes ourselves so "file not found" is told apart from a decode failure.
+    std::vector<uint8_t> bytes = readWholeFile(path);
+    if (bytes.size() > size_t(std::numeric_limits<int>::max())) throw imageError(path, "file too large");
+    int w = 0, h = 0, c = 0;
+    if (!stbi_info_from_memory(bytes.data(), int(bytes.size()), &w, &h, &c)) {
+        throw imageError(path, std::string("cannot decode image (") + stbi_failure_reason() + ")");
+    }
+    // Gray+alpha is widened to RGBA so callers only ever see 1, 3 or 4 channels.
+    int want = c == 2 ? 4 : c;
+    stbi_uc* data = stbi_load_from_memory(bytes.data(), int(bytes.size()), &w, &h, &c, want);
+    if (!data) {
+        throw imageError(path, std::string("cannot decode image (") + stbi_failure_reason() + ")");
+    }
+    Image8 image;
+    image.width = uint32_t(w);
+    image.height = uint32_t(h);
+    image.channels = uint32_t(want);
+    image.pixels.assign(data, data + size_t(w) * size_t(h) * size_t(want));
+    stbi_image_free(data);
+    return image;
+}
+
+void writePfm(const std::filesystem::path& path, const ImageRgb32f& image) {
+    if (image.width == 0 || image.height == 0) throw imageError(path, "cannot write an empty image");
+    if (uint64_t(image.width) * image.height > kMaxPixels) throw imageError(path, "image too large");
+    if (image.pixels.size() != size_t(image.width) * image.height) {
+        throw imageError(path, "pixel buffer holds " + std::to_string(image.pixels.size()) +
+                                   " pixels, expected " +
+                                   std::to_string(size_t(image.width) * image.height));
+    }
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    if (!out) throw imageError(path, "cannot open file for writing");
+    // Always little-endian (negative scale), whatever the host, so files compare byte for byte.
+    out << "PF\n" << image.width << " " << image.height << "\n-1.0\n";
+    std::vector<uint32_t> row(size_t(image.width) * 3);
+    for (uint32_t y = image.height; y-- > 0;) {  // the file stores the bottom row first
+        const glm::vec3* src = image.pixels.data() + size_t(y) * image.width;
+        for (uint32_t x = 0; x < image.width; ++x) {
+            for (int c = 0; c < 3; ++c) {
+                uint32_t bits = std::bit_cast<uint32_t>(src[x][c]);
+                if constexpr (std::endian::native == std::endian::big) bits = byteSwap32(bits);
+                row[size_t(x) * 3 + size_t(c)] = bits;
+            }
+        }
+        out.write(reinterpret_cast<const char*>(row.data()), std::streamsize(row.size() * 4));
+    }
+    out.flush();
+    if (!out) throw imageError(path, "write error");
+}
+
+ImageRgb32f readPfm(const std::filesystem::path& path) {
+    std::vector<uint8_t> bytes = readWholeFile(path);
+    size_t pos = 0;
+    std::string magic = headerToken(bytes, pos);
+    uint32_t channels = 0;
+    if (magic == "PF") {
+        channels = 3;
+    } else if (magic == "Pf") {
+        channels = 1;
+    } else {
+        throw imageError(path, "not a PFM file (header must start with PF or Pf)");
+    }
+    ImageRgb32f image;
+    if (!parseDimension(headerToken(bytes, pos), image.width) ||
+        !parseDimension(headerToken(bytes, pos), image.height)) {
+        throw imageError(path, "malformed PFM header (width and height must be positive integers)");
+    }
+    std::string scaleToken = headerToken(bytes, pos);
+    double scale = 0.0;
+    try {
+        size_t used = 0;
+        scale = std::stod(scaleToken, &used);
+        if (used != scaleToken.size()) scale = 0.0;
+    } catch (const std::exception&) {
+        scale = 0.0;
+    }
+    if (scale == 0.0 || !std::isfinite(scale)) {
+        throw imageError(path, "malformed PFM header (scale must be a non-zero number)");
+    }
+    // Exactly one whitespace byte separates the header from the raster.
+    if (pos >= bytes.size() || !std::isspace(bytes[pos])) {
+        throw imageError(path, "malformed PFM header (no raster after the scale)");
+    }
+    ++pos;
+    if (uint64_t(image.width) * image.height > kMaxPixels) throw imageError(path, "image too large");
+    size_t floats = size_t(image.width) * image.height * channels;
+    if (bytes.size() - pos < floats * 4) {
+        throw imageError(path, "raster is truncated (" + std::to_string(bytes.size() - pos) +
+                                   " bytes, expected " + std::to_string(floats * 4) + ")");
+    }
+    bool fileLittle = scale < 0.0;
+    bool swap = fileLittle != (std::endian::native == std::endian::little);
+    image.pixels.resize(size_t(image.width) * image.height);
+    const uint8_t* src = bytes.data() + pos;
+    for (uint32_t fileRow = 0; fileRow < image.height; ++fileRow) {
+        uint32_t y = image.height - 1 - fileRow;  // bottom row first in the file
+        glm::vec3* dst = image.pixels.data() + size_t(y) * image.width;
+        for (uint32_t x = 0; x < image.width; ++x) {
+            float v[3];
+            for (uint32_t c = 0; c < channels; ++c) {
+                uint32_t bits;
+                std::memcpy(&bits, src, 4);
+                src += 4;
+                if (swap) bits = byteSwap32(bits);
+                v[c] = std::bit_cast<float>(bits);
+            }
+            dst[x] = channels == 3 ? glm::vec3(v[0], v[1], v[2]) : glm::vec3(v[0]);
+        }
+    }
+    return image;
+}
+
+Image8 decodeImageRgba8(const uint8_t* data, size_t size) {
+    if (!data || size == 0) throw std::runtime_error("cannot decode image (no data)");
+    if (size > size_t(std::numeric_limits<int>::max())) {
+        throw std::runtime_error("cannot decode image (larger than 2 GiB)");
+    }
+    int w = 0, h = 0, c = 0;
+    stbi_uc* pixels = stbi_load_from_memory(data, int(size), &w, &h, &c, 4);
+    if (!pixels) {
+        throw std::runtime_error(std::string("cannot decode image (") + stbi_failure_reason() +
+                                 ")");
+    }
+    Image8 image;
+    image.width = uint32_t(w);
+    image.height = uint32_t(h);
+    image.channels = 4;
+    image.pixels.assign(pixels, pixels + size_t(w) * size_t(h) * 4);
+    stbi_image_free(pixels);
+    return image;
+}
+
+}  // namespace voltex

@@ -1,0 +1,428 @@
+// Wavefront OBJ (+ MTL) -> Scene through tinyobjloader.
+//
+// tinyobjloader is lenient: it reads "abc" as 0, keeps out-of-range face indices with only a
+// warning and silently drops polygons that use them. A scene that renders wrongly without a
+// word is worse than an error, so a light pre-scan checks every number and face index first,
+// and the parsed indices are checked again before use.
+#define TINYOBJLOADER_IMPLEMENTATION
+#include <tiny_obj_loader.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string_view>
+#include <unordered_map>
+
+#include "scene/image_io.h"
+#include "scene/mesh_util.h"
+#include "scene/scene.h"
+
+namespace voltex {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool isSpace(char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
+
+std::vector<std::string_view> splitTokens(std::string_view line) {
+    std::vector<std::string_view> tokens;
+    size_t i = 0;
+    while (i < line.size()) {
+        while (i < line.size() && isSpace(line[i])) ++i;
+        size_t start = i;
+        while (i < line.size() && !isSpace(line[i])) ++i;
+        if (i > start) tokens.push_back(line.substr(start, i - start));
+    }
+    return tokens;
+}
+
+bool parseFiniteNumber(std::string_view token) {
+    if (!token.empty() && token[0] == '+') token.remove_prefix(1);  // from_chars rejects '+'
+    double value = 0.0;
+    auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+    return ec == std::errc() && end == token.data() + token.size() && std::isfinite(value);
+}
+
+// Checks one OBJ index ("3", "-1"): non-zero, and within the `total` elements of the file
+// when positive or the `soFar` elements defined above this line when negative (relative).
+bool checkIndex(std::string_view text, size_t soFar, size_t total) {
+    long long index = 0;
+    auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), index);
+    if (ec != std::errc() || end != text.data() + text.size() || index == 0) return false;
+    return index > 0 ? size_t(index) <= total : size_t(-index) <= soFar;
+}
+
+class ObjPrescan {
+public:
+    ObjPrescan(const fs::path& path, const std::string& text) : path_(path), text_(text) {}
+
+    void run() {
+        // Pass 1 checks coordinates and counts them, because positive face indices may refer
+        // to vertices defined further down; pass 2 checks the faces.
+        forEachLine([&](size_t lineNo, const std::vector<std::string_view>& t) {
+            if (t[0] == "v") {
+                checkNumbers(lineNo, t, 3, "vertex");
+                ++total_[0];
+            } else if (t[0] == "vt") {
+                checkNumbers(lineNo, t, 1, "texture coordinate");
+                ++total_[1];
+            } else if (t[0] == "vn") {
+                checkNumbers(lineNo, t, 3, "normal");
+                ++total_[2];
+            }
+        });
+        size_t soFar[3] = {0, 0, 0};
+        forEachLine([&](size_t lineNo, const std::vector<std::string_view>& t) {
+            if (t[0] == "v") ++soFar[0];
+            if (t[0] == "vt") ++soFar[1];
+            if (t[0] == "vn") ++soFar[2];
+            if (t[0] == "f") checkFace(lineNo, t, soFar);
+        });
+    }
+
+private:
+    template <typename F>
+    void forEachLine(F&& visit) const {
+        std::string_view all(text_);
+        size_t lineNo = 0;
+        for (size_t pos = 0; pos < all.size();) {
+            size_t end = all.find('\n', pos);
+            if (end == std::string_view::npos) end = all.size();
+            std::string_view line = all.substr(pos, end - pos);
+            pos = end + 1;
+            ++lineNo;
+            if (size_t hash = line.find('#'); hash != std::string_view::npos) {
+                line = line.substr(0, hash);
+            }
+            std::vector<std::string_view> tokens = splitTokens(line);
+            if (!tokens.empty()) visit(lineNo, tokens);
+        }
+    }
+
+    void checkNumbers(size_t lineNo, const std::vector<std::string_view>& t, size_t minCount,
+                      const char* what) const {
+        if (t.size() - 1 < minCount) {
+            throw sceneError(path_, "line " + std::to_string(lineNo) + ": " + what + " needs " +
+                                        std::to_string(minCount) + " numbers");
+        }
+        for (size_t i = 1; i < t.size(); ++i) {
+            if (!parseFiniteNumber(t[i])) {
+                throw sceneError(path_, "line " + std::to_string(lineNo) + ": malformed number '" +
+                                            std::string(t[i]) + "' in a " + what);
+            }
+        }
+    }
+
+    void checkFace(size_t lineNo, const std::vector<std::string_view>& t,
+                   const size_t soFar[3]) const {
+        static const char* const kinds[3] = {"vertex", "texture coordinate", "normal"};
+        for (size_t i = 1; i < t.size(); ++i) {
+            // "v", "v/vt", "v//vn" or "v/vt/vn"; empty parts are absent, except the vertex.
+            std::string_view rest = t[i];
+            for (int part = 0; part < 3 && !(part > 0 && rest.empty()); ++part) {
+                size_t slash = rest.find('/');
+                std::string_view text = rest.substr(0, slash);
+                rest = slash == std::string_view::npos ? std::string_view() : rest.substr(slash + 1);
+                if (text.empty() && part > 0) continue;
+                if (!checkIndex(text, soFar[part], total_[part])) {
+                    throw sceneError(path_, "line " + std::to_string(lineNo) + ": face " +
+                                                kinds[part] + " index '" + std::string(text) +
+                                                "' is malformed or out of range (" +
+                                                std::to_string(total_[part]) + " defined)");
+                }
+                if (slash == std::string_view::npos) break;
+            }
+        }
+    }
+
+    const fs::path& path_;
+    const std::string& text_;
+    size_t total_[3] = {0, 0, 0};  // v, vt, vn
+};
+
+// Opens each mtllib relative to the OBJ's folder. tinyobjloader's own file reader splits its
+// search path on ':', which breaks on folders whose name contains one.
+class MtlReader : public tinyobj::MaterialReader {
+public:
+    explicit MtlReader(fs::path folder) : folder_(std::move(folder)) {}
+
+    bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
+                    std::map<std::string, int>* materialMap, std::string* warn,
+                    std::string* err) override {
+        fs::path file = fs::path(name).is_absolute() ? fs::path(name) : folder_ / name;
+        std::ifstream in(file);
+        if (!in) {
+            if (warn) *warn += "material library '" + name + "' not found\n";
+            return false;
+        }
+        tinyobj::LoadMtl(materialMap, materials, &in, warn, err);
+        return true;
+    }
+
+private:
+    fs::path folder_;
+};
+
+struct VertexKey {
+    int v, vn, vt;
+    bool operator==(const VertexKey&) const = default;
+};
+
+struct VertexKeyHash {
+    size_t operator()(const VertexKey& k) const {
+        uint64_t h = uint64_t(uint32_t(k.v)) * 0x9E3779B97F4A7C15ull;
+        h ^= uint64_t(uint32_t(k.vn)) * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
+        h ^= uint64_t(uint32_t(k.vt)) * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
+        return size_t(h);
+    }
+};
+
+// One output mesh: the faces of one shape that use one material.
+struct MeshBuilder {
+    Mesh mesh;
+    std::unordered_map<VertexKey, uint32_t, VertexKeyHash> remap;
+    std::vector<int> positionOf;  // OBJ position index of each output vertex
+    std::vector<bool> hadNormal;  // whether the file gave that vertex a normal
+};
+
+class ObjLoader {
+public:
+    explicit ObjLoader(const fs::path& path) : path_(path) {}
+
+    Scene load() {
+        std::string text = readText();
+        ObjPrescan(path_, text).run();
+        parse(text);
+        convertMaterials();
+        buildMeshes();
+        if (scene_.triangleCount() == 0) throw error("contains no triangles");
+        if (scene_.materials.empty()) scene_.materials.push_back(Material{});
+        scene_.name = path_.stem().string();
+        fitCameraToBounds(scene_);
+        return std::move(scene_);
+    }
+
+private:
+    SceneError error(const std::string& reason) const { return sceneError(path_, reason); }
+
+    void warn(const std::string& message) const {
+        std::cerr << "warning: " << path_.string() << ": " << message << "\n";
+    }
+
+    std::string readText() const {
+        std::error_code ec;
+        if (!fs::exists(path_, ec)) throw error("file not found");
+        std::ifstream in(path_, std::ios::binary);
+        if (!in) throw error("cannot open file for reading");
+        std::ostringstream ss;
+        ss << in.rdbuf();
+        return ss.str();
+    }
+
+    void parse(const std::string& text) {
+        std::istringstream stream(text);
+        MtlReader mtl(path_.parent_path());
+        std::string warnings, err;
+        bool ok = tinyobj::LoadObj(&attrib_, &shapes_, &materials_, &warnings, &err, &stream,
+                                   &mtl, /*triangulate=*/true, /*default_vcols_fallback=*/false);
+        if (!ok) {
+            std::string reason = err.substr(0, err.find('\n'));
+            throw error(reason.empty() ? "tinyobjloader could not parse the file" : reason);
+        }
+        // Index warnings are already errors from the pre-scan; pass the rest (e.g. a missing
+        // material library) on, one line each.
+        std::istringstream lines(warnings);
+        for (std::string line; std::getline(lines, line);) {
+            if (line.find_first_not_of(" \t\r.") != std::string::npos) warn(line);
+        }
+    }
+
+    void convertMaterials() {
+        for (const tinyobj::material_t& m : materials_) {
+            Material out;
+            out.baseColorFactor = glm::vec4(float(m.diffuse[0]), float(m.diffuse[1]),
+                                            float(m.diffuse[2]), float(m.dissolve));
+            out.baseColorFactor = glm::clamp(out.baseColorFactor, glm::vec4(0.0f), glm::vec4(1.0f));
+            if (!std::isfinite(out.baseColorFactor.x + out.baseColorFactor.y +
+                               out.baseColorFactor.z + out.baseColorFactor.w)) {
+                out.baseColorFactor = glm::vec4(1.0f);
+            }
+            out.metallic = 0.0f;
+            // Blinn-Phong exponent to GGX roughness, the usual alpha = sqrt(2 / (Ns + 2)).
+            float ns = std::isfinite(m.shininess) ? std::max(float(m.shininess), 0.0f) : 0.0f;
+            out.roughness = std::clamp(std::sqrt(2.0f / (ns + 2.0f)), 0.05f, 1.0f);
+            if (!m.diffuse_texname.empty()) out.baseColorTexture = loadTexture(m.diffuse_texname);
+            scene_.materials.push_back(out);
+        }
+    }
+
+    int32_t loadTexture(std::string name) {
+        std::replace(name.begin(), name.end(), '\\', '/');  // files exported on Windows
+        fs::path file = fs::path(name).is_absolute() ? fs::path(name) : path_.parent_path() / name;
+        auto known = textureOfFile_.find(file.string());
+        if (known != textureOfFile_.end()) return known->second;
+        int32_t result = -1;
+        std::ifstream in(file, std::ios::binary);
+        if (!in) {
+            warn("texture '" + name + "' not found; its material is drawn untextured");
+        } else {
+            std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                       std::istreambuf_iterator<char>());
+            try {
+                Image8 image = decodeImageRgba8(bytes.data(), bytes.size());
+                Texture tex;
+                tex.width = image.width;
+                tex.height = image.height;
+                tex.rgba = std::move(image.pixels);
+                result = int32_t(scene_.textures.size());
+                scene_.textures.push_back(std::move(tex));
+            } catch (const std::runtime_error& e) {
+                warn("texture '" + name + "': " + e.what() + "; its material is drawn untextured");
+            }
+        }
+        textureOfFile_[file.string()] = result;
+        return result;
+    }
+
+    uint32_t materialIndex(int objMaterial) {
+        if (objMaterial >= 0 && size_t(objMaterial) < materials_.size()) {
+            return uint32_t(objMaterial);  // converted one to one
+        }
+        if (defaultMaterial_ < 0) {
+            defaultMaterial_ = int(scene_.materials.size());
+            scene_.materials.push_back(Material{});
+        }
+        return uint32_t(defaultMaterial_);
+    }
+
+    void checkIndex(int index, size_t count, const char* what, const std::string& shape) const {
+        if (index < 0 || size_t(index) >= count) {
+            throw error("shape '" + shape + "' uses " + what + " " + std::to_string(index + 1) +
+                        ", but the file defines " + std::to_string(count));
+        }
+    }
+
+    uint32_t addVertex(MeshBuilder& b, const tinyobj::index_t& idx, const std::string& shape) {
+        const size_t positions = attrib_.vertices.size() / 3;
+        const size_t normals = attrib_.normals.size() / 3;
+        const size_t uvs = attrib_.texcoords.size() / 2;
+        checkIndex(idx.vertex_index, positions, "vertex", shape);
+        if (idx.normal_index != -1) checkIndex(idx.normal_index, normals, "normal", shape);
+        if (idx.texcoord_index != -1) checkIndex(idx.texcoord_index, uvs, "texcoord", shape);
+
+        VertexKey key{idx.vertex_index, idx.normal_index, idx.texcoord_index};
+        auto [it, inserted] = b.remap.try_emplace(key, uint32_t(b.mesh.vertices.size()));
+        if (!inserted) return it->second;
+
+        Vertex v{glm::vec3(0.0f), glm::vec3(0.0f), glm::vec2(0.0f)};
+        const float* p = &attrib_.vertices[size_t(idx.vertex_index) * 3];
+        v.position = glm::vec3(p[0], p[1], p[2]);
+        if (idx.normal_index >= 0) {
+            const float* n = &attrib_.normals[size_t(idx.normal_index) * 3];
+            v.normal = glm::vec3(n[0], n[1], n[2]);
+        }
+        if (idx.texcoord_index >= 0) {
+            const float* t = &attrib_.texcoords[size_t(idx.texcoord_index) * 2];
+            v.uv = glm::vec2(t[0], 1.0f - t[1]);  // OBJ's v runs up, our images start at the top
+        }
+        b.mesh.vertices.push_back(v);
+        b.positionOf.push_back(idx.vertex_index);
+        b.hadNormal.push_back(idx.normal_index >= 0);
+        return it->second;
+    }
+
+    // Smooth normals for the vertices the file gave none, accumulated per OBJ position so that
+    // vertices split only by their texture coordinate still shade as one surface.
+    static void fillMissingNormals(MeshBuilder& b) {
+        const std::vector<bool>& hadNormal = b.hadNormal;
+        if (std::all_of(hadNormal.begin(), hadNormal.end(), [](bool had) { return had; })) return;
+        std::unordered_map<int, glm::vec3> sum;
+        const Mesh& m = b.mesh;
+        for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+            uint32_t i0 = m.indices[t], i1 = m.indices[t + 1], i2 = m.indices[t + 2];
+            glm::vec3 n = glm::cross(m.vertices[i1].position - m.vertices[i0].position,
+                                     m.vertices[i2].position - m.vertices[i0].position);
+            for (uint32_t i : {i0, i1, i2}) {
+                if (!hadNormal[i]) sum[b.positionOf[i]] += n;
+            }
+        }
+        for (size_t i = 0; i < b.mesh.vertices.size(); ++i) {
+            if (hadNormal[i]) continue;
+            glm::vec3 n = sum[b.positionOf[i]];
+            float len = glm::length(n);
+            b.mesh.vertices[i].normal =
+                len > 0.0f && std::isfinite(len) ? n / len : glm::vec3(0.0f, 0.0f, 1.0f);
+        }
+    }
+
+    void buildMeshes() {
+        for (size_t s = 0; s < shapes_.size(); ++s) {
+            const tinyobj::shape_t& shape = shapes_[s];
+            const std::string shapeName = shape.name.empty() ? "shape " + std::to_string(s)
+                                                             : shape.name;
+            std::vector<MeshBuilder> builders;
+            std::map<uint32_t, size_t> builderOfMaterial;
+            size_t offset = 0;
+            const auto& faces = shape.mesh.num_face_vertices;
+            for (size_t f = 0; f < faces.size(); ++f) {
+                const size_t count = faces[f];
+                if (offset + count > shape.mesh.indices.size()) {
+                    throw error("shape '" + shapeName + "' has inconsistent face data");
+                }
+                int objMaterial = f < shape.mesh.material_ids.size() ? shape.mesh.material_ids[f]
+                                                                      : -1;
+                uint32_t material = materialIndex(objMaterial);
+                auto [it, inserted] = builderOfMaterial.try_emplace(material, builders.size());
+                if (inserted) {
+                    builders.emplace_back();
+                    builders.back().mesh.material = material;
+                }
+                MeshBuilder& b = builders[it->second];
+                std::vector<uint32_t> polygon;
+                for (size_t k = 0; k < count; ++k) {
+                    polygon.push_back(addVertex(b, shape.mesh.indices[offset + k], shapeName));
+                }
+                // tinyobjloader already triangulated; a fan covers anything it left as is.
+                for (size_t k = 1; k + 1 < polygon.size(); ++k) {
+                    b.mesh.indices.insert(b.mesh.indices.end(),
+                                          {polygon[0], polygon[k], polygon[k + 1]});
+                }
+                offset += count;
+            }
+            for (size_t i = 0; i < builders.size(); ++i) {
+                MeshBuilder& b = builders[i];
+                if (b.mesh.indices.empty()) continue;
+                b.mesh.name = shapeName;
+                if (builders.size() > 1 && b.mesh.material < materials_.size()) {
+                    b.mesh.name += "/" + materials_[b.mesh.material].name;
+                }
+                fillMissingNormals(b);
+                validateMesh(path_, b.mesh);
+                scene_.instances.push_back(Instance{uint32_t(scene_.meshes.size()), glm::mat4(1.0f)});
+                scene_.meshes.push_back(std::move(b.mesh));
+            }
+        }
+    }
+
+    fs::path path_;
+    tinyobj::attrib_t attrib_;
+    std::vector<tinyobj::shape_t> shapes_;
+    std::vector<tinyobj::material_t> materials_;
+    Scene scene_;
+    std::map<std::string, int32_t> textureOfFile_;
+    int defaultMaterial_ = -1;
+};
+
+}  // namespace
+
+Scene loadObj(const std::filesystem::path& path) {
+    return ObjLoader(path).load();
+}
+
+}  // namespace voltex

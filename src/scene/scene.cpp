@@ -1,0 +1,116 @@
+// Scene-level operations that do not depend on a file format.
+#include "scene/scene.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "scene/mesh_util.h"
+
+namespace voltex {
+namespace {
+
+Bounds localBounds(const Mesh& mesh) {
+    Bounds b;
+    for (const Vertex& v : mesh.vertices) b.grow(v.position);
+    return b;
+}
+
+// True when the upper 3x3 is diagonal: then the transformed box of the corners is exact.
+bool isAxisAligned(const glm::mat4& m) {
+    for (int c = 0; c < 3; ++c) {
+        for (int r = 0; r < 3; ++r) {
+            if (r != c && m[c][r] != 0.0f) return false;
+        }
+    }
+    return true;
+}
+
+}  // namespace
+
+Bounds Scene::bounds() const {
+    // Per-mesh boxes are computed once; an instance that only scales and translates maps its
+    // box exactly, a rotated one is bounded vertex by vertex so the result stays tight.
+    std::vector<Bounds> meshBounds(meshes.size());
+    std::vector<bool> haveBounds(meshes.size(), false);
+    Bounds result;
+    for (const Instance& inst : instances) {
+        if (inst.mesh >= meshes.size()) continue;
+        const Mesh& mesh = meshes[inst.mesh];
+        if (isAxisAligned(inst.transform)) {
+            if (!haveBounds[inst.mesh]) {
+                meshBounds[inst.mesh] = localBounds(mesh);
+                haveBounds[inst.mesh] = true;
+            }
+            const Bounds& b = meshBounds[inst.mesh];
+            if (b.empty()) continue;
+            for (int corner = 0; corner < 8; ++corner) {
+                glm::vec3 p((corner & 1) ? b.max.x : b.min.x, (corner & 2) ? b.max.y : b.min.y,
+                            (corner & 4) ? b.max.z : b.min.z);
+                result.grow(glm::vec3(inst.transform * glm::vec4(p, 1.0f)));
+            }
+        } else {
+            for (const Vertex& v : mesh.vertices) {
+                result.grow(glm::vec3(inst.transform * glm::vec4(v.position, 1.0f)));
+            }
+        }
+    }
+    return result;
+}
+
+size_t Scene::triangleCount() const {
+    size_t count = 0;
+    for (const Instance& inst : instances) {
+        if (inst.mesh < meshes.size()) count += meshes[inst.mesh].indices.size() / 3;
+    }
+    return count;
+}
+
+Scene loadSceneFile(const std::filesystem::path& path) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw sceneError(path, "file not found");
+    if (std::filesystem::is_directory(path, ec)) {
+        throw sceneError(path, "is a directory, not a scene file");
+    }
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
+    if (ext == ".gltf" || ext == ".glb") return loadGltf(path);
+    if (ext == ".obj") return loadObj(path);
+    throw sceneError(path, "unknown scene file extension '" + path.extension().string() +
+                               "' (expected .gltf, .glb or .obj)");
+}
+
+Scene loadScene(const std::string& spec) {
+    static const std::string prefix = "builtin:";
+    if (spec.rfind(prefix, 0) == 0) return makeBuiltinScene(spec.substr(prefix.size()));
+    return loadSceneFile(spec);
+}
+
+void transformScene(Scene& scene, float scale, const glm::vec3& translate) {
+    glm::mat4 t = glm::scale(glm::translate(glm::mat4(1.0f), translate), glm::vec3(scale));
+    for (Instance& inst : scene.instances) inst.transform = t * inst.transform;
+    scene.camera.eye = glm::vec3(t * glm::vec4(scene.camera.eye, 1.0f));
+    scene.camera.target = glm::vec3(t * glm::vec4(scene.camera.target, 1.0f));
+}
+
+void fitCameraToBounds(Scene& scene) {
+    if (scene.hasCamera) return;
+    Bounds b = scene.bounds();
+    Camera cam;  // keeps the default 50 degree field of view and +Y up
+    if (!b.empty()) {
+        float radius = b.radius();
+        if (!(radius > 0.0f) || !std::isfinite(radius)) radius = 1.0f;
+        // Front-above, slightly to the right: shows the top and two sides of a box.
+        glm::vec3 dir = glm::normalize(glm::vec3(0.6f, 0.5f, 1.0f));
+        // The sphere fits the vertical field of view when sin(yfov/2) = radius / distance.
+        float distance = radius / std::sin(cam.yfov * 0.5f);
+        cam.target = b.center();
+        cam.eye = cam.target + dir * distance;
+    }
+    scene.camera = cam;
+}
+
+}  // namespace voltex

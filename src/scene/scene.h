@@ -1,0 +1,121 @@
+// Scene description shared by the loaders, the renderer and the CPU reference.
+//
+// A Scene is plain CPU data: meshes (one per glTF primitive / OBJ shape), materials,
+// RGBA8 textures, instances with 4x4 world transforms, a camera and a directional light.
+// Everything is in world units of the source file; nothing here touches Vulkan.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace voltex {
+
+// A loader or generator failure the user can act on. what() is one sentence that names the
+// file and the reason, e.g. "scene.gltf: accessor 3 reads past the end of buffer 0".
+class SceneError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct Vertex {
+    glm::vec3 position;
+    glm::vec3 normal;
+    glm::vec2 uv;
+};
+static_assert(sizeof(Vertex) == 32, "Vertex is uploaded as-is to the GPU");
+
+struct Mesh {
+    std::string name;
+    std::vector<Vertex> vertices;
+    std::vector<uint32_t> indices;  // triangle list, counter-clockwise front faces
+    uint32_t material = 0;          // index into Scene::materials
+};
+
+struct Texture {
+    uint32_t width = 0;
+    uint32_t height = 0;
+    std::vector<uint8_t> rgba;  // width*height*4 bytes, sRGB-encoded colour
+};
+
+struct Material {
+    glm::vec4 baseColorFactor{1.0f};  // linear RGBA
+    int32_t baseColorTexture = -1;    // index into Scene::textures, -1 = none
+    float metallic = 0.0f;
+    float roughness = 0.5f;
+};
+
+struct Instance {
+    uint32_t mesh = 0;               // index into Scene::meshes
+    glm::mat4 transform{1.0f};       // object -> world
+};
+
+struct Camera {
+    glm::vec3 eye{0.0f, 2.0f, 5.0f};
+    glm::vec3 target{0.0f};
+    glm::vec3 up{0.0f, 1.0f, 0.0f};
+    float yfov = glm::radians(50.0f);  // vertical field of view, radians
+};
+
+struct DirectionalLight {
+    glm::vec3 direction{-0.4f, -1.0f, -0.3f};  // the direction light TRAVELS (sun -> scene)
+    glm::vec3 color{1.0f};
+    float intensity = 3.0f;
+};
+
+struct Bounds {
+    glm::vec3 min{std::numeric_limits<float>::max()};
+    glm::vec3 max{-std::numeric_limits<float>::max()};
+    bool empty() const { return min.x > max.x; }
+    glm::vec3 center() const { return (min + max) * 0.5f; }
+    glm::vec3 extent() const { return max - min; }
+    float radius() const { return glm::length(max - min) * 0.5f; }
+    void grow(const glm::vec3& p) {
+        min = glm::min(min, p);
+        max = glm::max(max, p);
+    }
+};
+
+struct Scene {
+    std::string name;
+    std::vector<Mesh> meshes;
+    std::vector<Material> materials;
+    std::vector<Texture> textures;
+    std::vector<Instance> instances;
+    Camera camera;
+    DirectionalLight light;
+    bool hasCamera = false;  // the file provided a camera (else one is fitted to the bounds)
+    bool hasLight = false;   // the file provided a directional light
+
+    // World-space bounds of all instanced geometry.
+    Bounds bounds() const;
+    size_t triangleCount() const;  // over instances
+};
+
+// Loads .gltf, .glb or .obj by extension. Throws SceneError with one clear sentence.
+Scene loadSceneFile(const std::filesystem::path& path);
+Scene loadGltf(const std::filesystem::path& path);
+Scene loadObj(const std::filesystem::path& path);
+
+// Built-in scenes generated in code (no files). Names: "default", "instances", "terrain",
+// "thin", "origin". Throws SceneError for an unknown name.
+Scene makeBuiltinScene(const std::string& name);
+std::vector<std::string> builtinSceneNames();
+
+// "builtin:NAME" or a file path.
+Scene loadScene(const std::string& spec);
+
+// Applies world = T * world to every instance, the camera and nothing else (light direction
+// is unchanged because a uniform scale plus translation keeps directions).
+void transformScene(Scene& scene, float scale, const glm::vec3& translate);
+
+// When the scene has no camera, places one that frames the bounds from the front-above.
+void fitCameraToBounds(Scene& scene);
+
+}  // namespace voltex

@@ -1,0 +1,204 @@
+// PNG and PFM files: round trips, the PFM row order and byte order against hand-written bytes,
+// and malformed headers.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "scene/image_io.h"
+
+namespace voltex {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ImageIoTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        dir_ = fs::temp_directory_path() /
+               ("voltex_image_io_" + std::string(info->name()) + "_" + std::to_string(getpid()));
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    fs::path file(const std::string& name) const { return dir_ / name; }
+
+    void writeBytes(const fs::path& path, const std::string& bytes) const {
+        std::ofstream out(path, std::ios::binary);
+        out.write(bytes.data(), std::streamsize(bytes.size()));
+    }
+
+    std::string readBytes(const fs::path& path) const {
+        std::ifstream in(path, std::ios::binary);
+        return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    }
+
+    fs::path dir_;
+};
+
+std::string floatBytesLE(std::initializer_list<float> values) {
+    std::string out;
+    for (float v : values) {
+        uint32_t bits;
+        std::memcpy(&bits, &v, 4);
+        for (int i = 0; i < 4; ++i) out.push_back(char((bits >> (8 * i)) & 0xff));
+    }
+    return out;
+}
+
+std::string floatBytesBE(std::initializer_list<float> values) {
+    std::string out;
+    for (float v : values) {
+        uint32_t bits;
+        std::memcpy(&bits, &v, 4);
+        for (int i = 3; i >= 0; --i) out.push_back(char((bits >> (8 * i)) & 0xff));
+    }
+    return out;
+}
+
+// Expects `call` to throw std::runtime_error whose message starts with "PATH: ".
+template <typename F>
+void expectErrorNaming(const fs::path& path, F&& call) {
+    try {
+        call();
+        ADD_FAILURE() << "no exception for " << path;
+    } catch (const std::runtime_error& e) {
+        EXPECT_EQ(std::string(e.what()).rfind(path.string() + ": ", 0), 0u) << e.what();
+    }
+}
+
+TEST_F(ImageIoTest, PngRoundTripKeepsPixelsAndChannels) {
+    for (uint32_t channels : {1u, 3u, 4u}) {
+        Image8 image;
+        image.width = 5;
+        image.height = 3;
+        image.channels = channels;
+        for (uint32_t i = 0; i < image.width * image.height * channels; ++i) {
+            image.pixels.push_back(uint8_t(i * 37 + channels));
+        }
+        fs::path path = file("round_trip_" + std::to_string(channels) + ".png");
+        writePng(path, image);
+        Image8 back = readPng(path);
+        EXPECT_EQ(back.width, image.width);
+        EXPECT_EQ(back.height, image.height);
+        EXPECT_EQ(back.channels, channels);
+        EXPECT_EQ(back.pixels, image.pixels);
+    }
+}
+
+TEST_F(ImageIoTest, PngRejectsBadInput) {
+    Image8 wrongSize;
+    wrongSize.width = 2;
+    wrongSize.height = 2;
+    wrongSize.channels = 3;
+    wrongSize.pixels.resize(5);
+    expectErrorNaming(file("bad.png"), [&] { writePng(file("bad.png"), wrongSize); });
+    expectErrorNaming(file("missing.png"), [&] { readPng(file("missing.png")); });
+    writeBytes(file("not_a.png"), "definitely not an image");
+    expectErrorNaming(file("not_a.png"), [&] { readPng(file("not_a.png")); });
+}
+
+TEST_F(ImageIoTest, PfmRoundTripIsExact) {
+    ImageRgb32f image;
+    image.width = 4;
+    image.height = 3;
+    for (uint32_t i = 0; i < 12; ++i) {
+        image.pixels.emplace_back(float(i) * 0.5f, -float(i) * 1e-3f, 1e6f + float(i));
+    }
+    writePfm(file("round_trip.pfm"), image);
+    ImageRgb32f back = readPfm(file("round_trip.pfm"));
+    EXPECT_EQ(back.width, 4u);
+    EXPECT_EQ(back.height, 3u);
+    ASSERT_EQ(back.pixels.size(), image.pixels.size());
+    for (size_t i = 0; i < image.pixels.size(); ++i) EXPECT_EQ(back.pixels[i], image.pixels[i]);
+}
+
+TEST_F(ImageIoTest, PfmWritesBottomRowFirstLittleEndian) {
+    ImageRgb32f image;
+    image.width = 2;
+    image.height = 2;
+    image.pixels = {{1, 2, 3}, {4, 5, 6},      // top row
+                    {7, 8, 9}, {10, 11, 12}};  // bottom row
+    writePfm(file("order.pfm"), image);
+    std::string expected = "PF\n2 2\n-1.0\n" + floatBytesLE({7, 8, 9, 10, 11, 12}) +
+                           floatBytesLE({1, 2, 3, 4, 5, 6});
+    EXPECT_EQ(readBytes(file("order.pfm")), expected);
+}
+
+TEST_F(ImageIoTest, PfmReadsHandWrittenLittleEndianBottomToTop) {
+    // The first row in the file is the bottom of the image.
+    writeBytes(file("le.pfm"), "PF\n1 2\n-1.0\n" + floatBytesLE({0.25f, 0.5f, 0.75f}) +
+                                   floatBytesLE({1.0f, 2.0f, 3.0f}));
+    ImageRgb32f image = readPfm(file("le.pfm"));
+    ASSERT_EQ(image.width, 1u);
+    ASSERT_EQ(image.height, 2u);
+    EXPECT_EQ(image.pixels[0], glm::vec3(1.0f, 2.0f, 3.0f));      // top
+    EXPECT_EQ(image.pixels[1], glm::vec3(0.25f, 0.5f, 0.75f));  // bottom
+}
+
+TEST_F(ImageIoTest, PfmReadsBigEndian) {
+    writeBytes(file("be.pfm"), "PF\n2 1\n1.0\n" + floatBytesBE({1.5f, -2.0f, 3.25f, 4, 5, 6}));
+    ImageRgb32f image = readPfm(file("be.pfm"));
+    ASSERT_EQ(image.pixels.size(), 2u);
+    EXPECT_EQ(image.pixels[0], glm::vec3(1.5f, -2.0f, 3.25f));
+    EXPECT_EQ(image.pixels[1], glm::vec3(4.0f, 5.0f, 6.0f));
+}
+
+TEST_F(ImageIoTest, PfmReadsOneChannelAsGray) {
+    // Whitespace between header fields may be any mix of blanks and newlines.
+    writeBytes(file("gray.pfm"), "Pf 2  2\n-1\n" + floatBytesLE({1, 2, 3, 4}));
+    ImageRgb32f image = readPfm(file("gray.pfm"));
+    ASSERT_EQ(image.pixels.size(), 4u);
+    EXPECT_EQ(image.pixels[0], glm::vec3(3.0f));  // top-left comes from the second file row
+    EXPECT_EQ(image.pixels[1], glm::vec3(4.0f));
+    EXPECT_EQ(image.pixels[2], glm::vec3(1.0f));
+    EXPECT_EQ(image.pixels[3], glm::vec3(2.0f));
+}
+
+TEST_F(ImageIoTest, PfmRejectsMalformedHeaders) {
+    const std::string raster = floatBytesLE({1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12});
+    const std::pair<const char*, std::string> cases[] = {
+        {"magic.pfm", "P6\n2 2\n-1.0\n" + raster},
+        {"width.pfm", "PF\n-2 2\n-1.0\n" + raster},
+        {"height.pfm", "PF\n2 x\n-1.0\n" + raster},
+        {"zero_size.pfm", "PF\n0 2\n-1.0\n" + raster},
+        {"scale.pfm", "PF\n2 2\nabc\n" + raster},
+        {"zero_scale.pfm", "PF\n2 2\n0\n" + raster},
+        {"truncated.pfm", "PF\n2 2\n-1.0\n" + raster.substr(0, 20)},
+        {"header_only.pfm", "PF\n2 2\n"},
+        {"huge.pfm", "PF\n999999999 999999999\n-1.0\n" + raster},
+        {"empty.pfm", ""},
+    };
+    for (const auto& [name, bytes] : cases) {
+        SCOPED_TRACE(name);
+        writeBytes(file(name), bytes);
+        expectErrorNaming(file(name), [&] { readPfm(file(name)); });
+    }
+    expectErrorNaming(file("missing.pfm"), [&] { readPfm(file("missing.pfm")); });
+}
+
+TEST_F(ImageIoTest, DecodeImageRgba8ExpandsToFourChannels) {
+    Image8 rgb;
+    rgb.width = 2;
+    rgb.height = 1;
+    rgb.channels = 3;
+    rgb.pixels = {10, 20, 30, 40, 50, 60};
+    writePng(file("rgb.png"), rgb);
+    std::string bytes = readBytes(file("rgb.png"));
+    Image8 decoded =
+        decodeImageRgba8(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
+    EXPECT_EQ(decoded.channels, 4u);
+    EXPECT_EQ(decoded.pixels, (std::vector<uint8_t>{10, 20, 30, 255, 40, 50, 60, 255}));
+
+    const uint8_t garbage[] = {1, 2, 3, 4, 5, 6, 7, 8};
+    EXPECT_THROW(decodeImageRgba8(garbage, sizeof(garbage)), std::runtime_error);
+    EXPECT_THROW(decodeImageRgba8(nullptr, 0), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace voltex

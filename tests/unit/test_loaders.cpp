@@ -1,0 +1,342 @@
+// glTF and OBJ loaders: real assets from Debian packages, the hand-made files in tests/data
+// (see tests/data/gltf/make_test_files.py), and malformed input that must fail with a
+// SceneError naming the file.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "scene/image_io.h"
+#include "scene/scene.h"
+
+namespace voltex {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kData = VOLTEX_TEST_DATA_DIR;
+const fs::path kAssimp = "/usr/share/assimp/models/glTF2";
+
+// Everything the renderer relies on, for every mesh and instance.
+void expectRenderable(const Scene& scene) {
+    ASSERT_FALSE(scene.meshes.empty());
+    ASSERT_FALSE(scene.instances.empty());
+    ASSERT_FALSE(scene.materials.empty());
+    EXPECT_GT(scene.triangleCount(), 0u);
+    for (const Mesh& mesh : scene.meshes) {
+        SCOPED_TRACE(mesh.name);
+        EXPECT_EQ(mesh.indices.size() % 3, 0u);
+        EXPECT_LT(mesh.material, scene.materials.size());
+        for (uint32_t index : mesh.indices) ASSERT_LT(index, mesh.vertices.size());
+        for (const Vertex& v : mesh.vertices) {
+            ASSERT_TRUE(std::isfinite(v.position.x + v.position.y + v.position.z));
+            ASSERT_TRUE(std::isfinite(v.normal.x + v.normal.y + v.normal.z));
+            ASSERT_NEAR(glm::length(v.normal), 1.0f, 1e-3f);
+        }
+    }
+    for (const Instance& inst : scene.instances) EXPECT_LT(inst.mesh, scene.meshes.size());
+    for (const Material& m : scene.materials) {
+        EXPECT_LT(m.baseColorTexture, int32_t(scene.textures.size()));
+    }
+    for (const Texture& t : scene.textures) {
+        EXPECT_GT(t.width, 0u);
+        EXPECT_EQ(t.rgba.size(), size_t(t.width) * t.height * 4);
+    }
+    Bounds b = scene.bounds();
+    ASSERT_FALSE(b.empty());
+    EXPECT_TRUE(std::isfinite(b.min.x + b.min.y + b.min.z + b.max.x + b.max.y + b.max.z));
+    EXPECT_GT(b.radius(), 0.0f);
+}
+
+// The loader must throw a SceneError whose message starts with "PATH: ".
+void expectSceneError(const fs::path& path, const std::string& mentions = "") {
+    SCOPED_TRACE(path.string());
+    EXPECT_THROW(loadSceneFile(path), SceneError);
+    try {
+        loadSceneFile(path);
+    } catch (const SceneError& e) {
+        std::string what = e.what();
+        EXPECT_EQ(what.rfind(path.string() + ": ", 0), 0u) << what;
+        if (!mentions.empty()) {
+            EXPECT_NE(what.find(mentions), std::string::npos) << what;
+        }
+    } catch (const std::exception& e) {
+        ADD_FAILURE() << "not a SceneError: " << e.what();
+    }
+}
+
+void expectVec3Near(const glm::vec3& a, const glm::vec3& b, float eps = 1e-5f) {
+    EXPECT_NEAR(a.x, b.x, eps);
+    EXPECT_NEAR(a.y, b.y, eps);
+    EXPECT_NEAR(a.z, b.z, eps);
+}
+
+void expectMat4Near(const glm::mat4& a, const glm::mat4& b) {
+    for (int c = 0; c < 4; ++c) {
+        for (int r = 0; r < 4; ++r) EXPECT_NEAR(a[c][r], b[c][r], 1e-5f) << c << "," << r;
+    }
+}
+
+// A scratch folder per test, removed afterwards.
+class TempDir {
+public:
+    TempDir() {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        path_ = fs::temp_directory_path() / ("voltex_loaders_" + std::string(info->name()) + "_" +
+                                             std::to_string(getpid()));
+        fs::create_directories(path_);
+    }
+    ~TempDir() { fs::remove_all(path_); }
+    const fs::path& path() const { return path_; }
+    fs::path write(const std::string& name, const std::string& text) const {
+        std::ofstream(path_ / name, std::ios::binary) << text;
+        return path_ / name;
+    }
+
+private:
+    fs::path path_;
+};
+
+// ---- real assets -------------------------------------------------------------------------
+
+TEST(GltfLoader, LoadsTwoCylinderEngineGlb) {
+    fs::path path = kAssimp / "2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
+    if (!fs::exists(path)) GTEST_SKIP() << path << " missing (package assimp-testmodels)";
+    Scene scene = loadSceneFile(path);
+    expectRenderable(scene);
+    EXPECT_GT(scene.meshes.size(), 10u);
+    // Its meshes are reused by several nodes: more instances than meshes.
+    EXPECT_GT(scene.instances.size(), scene.meshes.size());
+    EXPECT_EQ(scene.name, "2CylinderEngine");
+    // The file has a camera node; either way the camera must look somewhere.
+    EXPECT_GT(glm::length(scene.camera.target - scene.camera.eye), 0.0f);
+}
+
+TEST(GltfLoader, DecodesBaseColorTexture) {
+    fs::path path = kAssimp / "BoxTextured-glTF/BoxTextured.gltf";
+    if (!fs::exists(path)) GTEST_SKIP() << path << " missing (package assimp-testmodels)";
+    Scene scene = loadSceneFile(path);
+    expectRenderable(scene);
+    ASSERT_EQ(scene.textures.size(), 1u);
+    Image8 png = readPng(path.parent_path() / "CesiumLogoFlat.png");
+    EXPECT_EQ(scene.textures[0].width, png.width);
+    EXPECT_EQ(scene.textures[0].height, png.height);
+    EXPECT_EQ(scene.materials.at(scene.meshes[0].material).baseColorTexture, 0);
+}
+
+TEST(GltfLoader, DecodesTextureFromGlbBufferView) {
+    fs::path path = kAssimp / "BoxTextured-glTF-Binary/BoxTextured.glb";
+    if (!fs::exists(path)) GTEST_SKIP() << path << " missing (package assimp-testmodels)";
+    Scene scene = loadSceneFile(path);
+    expectRenderable(scene);
+    EXPECT_EQ(scene.textures.size(), 1u);
+}
+
+TEST(GltfLoader, RejectsDracoCompression) {
+    fs::path path = kAssimp / "draco/2CylinderEngine.gltf";
+    if (!fs::exists(path)) GTEST_SKIP() << path << " missing (package assimp-testmodels)";
+    expectSceneError(path, "KHR_draco_mesh_compression");
+}
+
+TEST(GltfLoader, RejectsAssimpBrokenSamples) {
+    // Upstream's own malformed test files, where present.
+    for (const char* name : {"IndexOutOfRange/IndexOutOfRange.gltf",
+                             "IndexOutOfRange/AllIndicesOutOfRange.gltf",
+                             "MissingBin/BoxTextured.gltf", "RecursiveNodes/RecursiveNodes.gltf"}) {
+        fs::path path = kAssimp / name;
+        if (fs::exists(path)) expectSceneError(path);
+    }
+}
+
+TEST(ObjLoader, LoadsGlmark2Bunny) {
+    fs::path path = "/usr/share/glmark2/models/bunny.obj";
+    if (!fs::exists(path)) GTEST_SKIP() << path << " missing (package glmark2-data)";
+    Scene scene = loadSceneFile(path);
+    expectRenderable(scene);
+    EXPECT_EQ(scene.instances.size(), scene.meshes.size());
+    EXPECT_GT(scene.triangleCount(), 60000u);
+}
+
+// Sweet Home 3D furniture ships as zip archives (.sh3f); unpack one model with its MTL and
+// JPEG texture when unzip is available.
+TEST(ObjLoader, LoadsSweetHome3dFurnitureWithTexture) {
+    fs::path archive = "/usr/share/sweethome3d/furniture/BlendSwap-CC-0.sh3f";
+    if (!fs::exists(archive)) GTEST_SKIP() << archive << " missing (sweethome3d-furniture)";
+    TempDir tmp;
+    std::string cmd = "unzip -q -o '" + archive.string() + "' 'blendswap-cc-0/rock2/*' -d '" +
+                      tmp.path().string() + "' >/dev/null 2>&1";
+    fs::path obj = tmp.path() / "blendswap-cc-0/rock2/rock2.obj";
+    if (std::system(cmd.c_str()) != 0 || !fs::exists(obj)) GTEST_SKIP() << "cannot unzip";
+    Scene scene = loadSceneFile(obj);
+    expectRenderable(scene);
+    ASSERT_EQ(scene.textures.size(), 1u);
+    ASSERT_EQ(scene.materials.size(), 1u);
+    EXPECT_EQ(scene.materials[0].baseColorTexture, 0);
+    expectVec3Near(glm::vec3(scene.materials[0].baseColorFactor), glm::vec3(0.8f));
+}
+
+// ---- hand-made glTF --------------------------------------------------------------------
+
+TEST(GltfLoader, AccumulatesNodeTransforms) {
+    Scene scene = loadSceneFile(kData / "gltf/hierarchy.gltf");
+    expectRenderable(scene);
+    ASSERT_EQ(scene.meshes.size(), 1u);  // one mesh shared by two nodes
+    ASSERT_EQ(scene.instances.size(), 2u);
+    // Parent translate(10,0,0), child scale 2.
+    glm::mat4 expected = glm::scale(glm::translate(glm::mat4(1.0f), glm::vec3(10, 0, 0)),
+                                    glm::vec3(2.0f));
+    expectMat4Near(scene.instances[0].transform, expected);
+    expectVec3Near(glm::vec3(scene.instances[0].transform * glm::vec4(1, 1, 0, 1)),
+                   glm::vec3(12, 2, 0));
+    expectMat4Near(scene.instances[1].transform,
+                   glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, 5)));
+    Bounds b = scene.bounds();
+    expectVec3Near(b.min, glm::vec3(0, 0, 0));
+    expectVec3Near(b.max, glm::vec3(12, 2, 5));
+    EXPECT_EQ(scene.triangleCount(), 2u);
+}
+
+TEST(GltfLoader, ReadsCameraAndDirectionalLight) {
+    Scene scene = loadSceneFile(kData / "gltf/camera_light.gltf");
+    ASSERT_TRUE(scene.hasCamera);
+    expectVec3Near(scene.camera.eye, glm::vec3(0, 1, 5));
+    expectVec3Near(scene.camera.target, glm::vec3(0, 1, 4));
+    expectVec3Near(scene.camera.up, glm::vec3(0, 1, 0));
+    EXPECT_NEAR(scene.camera.yfov, 0.8f, 1e-6f);
+    ASSERT_TRUE(scene.hasLight);
+    // The point light comes first and is skipped; the sun is rotated -90 degrees about X.
+    expectVec3Near(scene.light.direction, glm::vec3(0, -1, 0));
+    expectVec3Near(scene.light.color, glm::vec3(1.0f, 0.9f, 0.8f));
+    EXPECT_FLOAT_EQ(scene.light.intensity, 2.5f);
+}
+
+TEST(GltfLoader, MapsLuxIntensityToRendererScale) {
+    Scene scene = loadSceneFile(kData / "gltf/light_lux.gltf");
+    ASSERT_TRUE(scene.hasLight);
+    expectVec3Near(scene.light.direction, glm::vec3(0, 0, -1));
+    EXPECT_FLOAT_EQ(scene.light.intensity, 3.0f);
+    // No camera in the file: one is fitted to the bounds.
+    EXPECT_FALSE(scene.hasCamera);
+    expectVec3Near(scene.camera.target, scene.bounds().center());
+}
+
+TEST(GltfLoader, GeneratesIndicesAndNormals) {
+    Scene scene = loadSceneFile(kData / "gltf/no_indices_no_normals.gltf");
+    expectRenderable(scene);
+    ASSERT_EQ(scene.meshes.size(), 1u);
+    EXPECT_EQ(scene.meshes[0].indices, (std::vector<uint32_t>{0, 1, 2}));
+    for (const Vertex& v : scene.meshes[0].vertices) expectVec3Near(v.normal, glm::vec3(0, 0, 1));
+    // No material in the file: a default one is added.
+    ASSERT_EQ(scene.materials.size(), 1u);
+    EXPECT_EQ(scene.materials[0].baseColorTexture, -1);
+}
+
+TEST(GltfLoader, ReadsStridedAndSparseAccessors) {
+    Scene scene = loadSceneFile(kData / "gltf/strided_sparse.gltf");
+    ASSERT_EQ(scene.meshes.size(), 1u);
+    const auto& v = scene.meshes[0].vertices;
+    ASSERT_EQ(v.size(), 3u);
+    expectVec3Near(v[0].position, glm::vec3(0, 0, 0));
+    expectVec3Near(v[1].position, glm::vec3(1, 0, 0));
+    expectVec3Near(v[2].position, glm::vec3(0, 3, 0));  // replaced by the sparse value
+}
+
+TEST(GltfLoader, MalformedFilesThrowSceneError) {
+    expectSceneError(kData / "gltf/truncated.gltf");
+    expectSceneError(kData / "gltf/accessor_out_of_bounds.gltf", "accessor 0");
+    expectSceneError(kData / "gltf/view_out_of_bounds.gltf", "buffer view 0");
+    expectSceneError(kData / "gltf/missing_bin.gltf");
+    expectSceneError(kData / "gltf/index_out_of_range.gltf", "out of range");
+    expectSceneError(kData / "gltf/node_cycle.gltf", "cycle");
+    expectSceneError(kData / "gltf/nan_position.gltf", "non-finite");
+    expectSceneError(kData / "gltf/points_only.gltf", "contains no triangles");
+}
+
+// ---- OBJ -------------------------------------------------------------------------------
+
+TEST(ObjLoader, MissingMaterialLibraryIsOnlyAWarning) {
+    Scene scene = loadSceneFile(kData / "obj/quad_missing_mtl.obj");
+    expectRenderable(scene);
+    ASSERT_EQ(scene.meshes.size(), 1u);
+    EXPECT_EQ(scene.meshes[0].vertices.size(), 4u);  // shared corners are de-duplicated
+    EXPECT_EQ(scene.meshes[0].indices.size(), 6u);
+    for (const Vertex& v : scene.meshes[0].vertices) expectVec3Near(v.normal, glm::vec3(0, 0, 1));
+    EXPECT_EQ(scene.materials.size(), 1u);
+}
+
+TEST(ObjLoader, ReadsMaterialsTexturesAndSplitsByMaterial) {
+    TempDir tmp;
+    Image8 png;
+    png.width = 2;
+    png.height = 2;
+    png.channels = 3;
+    png.pixels = {255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 255};
+    writePng(tmp.path() / "checker.png", png);
+    tmp.write("two.mtl",
+              "newmtl red\nKd 1 0 0\nNs 10\n\n"
+              "newmtl textured\nKd 0.5 0.5 0.5\nmap_Kd checker.png\n\n"
+              "newmtl broken\nKd 0 0 1\nmap_Kd no_such_texture.png\n");
+    fs::path obj = tmp.write("two.obj",
+                             "mtllib two.mtl\n"
+                             "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
+                             "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+                             "vn 0 0 1\n"
+                             "o thing\nusemtl red\nf 1/1/1 2/2/1 3/3/1 4/4/1\n"
+                             "usemtl textured\nf 2/1/1 5/2/1 6/3/1\n"
+                             "usemtl broken\nf 2/1/1 6/3/1 3/4/1\n");
+    Scene scene = loadSceneFile(obj);
+    expectRenderable(scene);
+    ASSERT_EQ(scene.meshes.size(), 3u);  // one per material used by the shape
+    ASSERT_EQ(scene.instances.size(), 3u);
+    ASSERT_EQ(scene.materials.size(), 3u);
+    ASSERT_EQ(scene.textures.size(), 1u);  // the missing texture is a warning
+    EXPECT_EQ(scene.materials[0].baseColorFactor, glm::vec4(1, 0, 0, 1));
+    EXPECT_NEAR(scene.materials[0].roughness, std::sqrt(2.0f / 12.0f), 1e-6f);
+    EXPECT_EQ(scene.materials[1].baseColorTexture, 0);
+    EXPECT_EQ(scene.materials[2].baseColorTexture, -1);
+    EXPECT_EQ(scene.textures[0].width, 2u);
+    EXPECT_EQ(scene.textures[0].rgba[0], 255);  // red top-left, alpha added
+    EXPECT_EQ(scene.textures[0].rgba[3], 255);
+    // The red quad: vt (0,0) is the bottom-left of the image, so v is flipped.
+    const Mesh& quad = scene.meshes[0];
+    EXPECT_EQ(quad.material, 0u);
+    EXPECT_EQ(quad.vertices[0].uv, glm::vec2(0.0f, 1.0f));
+    EXPECT_EQ(quad.indices.size(), 6u);
+}
+
+TEST(ObjLoader, MalformedFilesThrowSceneError) {
+    expectSceneError(kData / "obj/garbage_number.obj", "abc");
+    expectSceneError(kData / "obj/index_out_of_range.obj", "out of range");
+    expectSceneError(kData / "obj/negative_index_out_of_range.obj", "out of range");
+    expectSceneError(kData / "obj/empty.obj", "contains no triangles");
+    expectSceneError(kData / "obj/no_faces.obj", "contains no triangles");
+}
+
+// ---- dispatch ----------------------------------------------------------------------------
+
+TEST(LoadSceneFile, ReportsMissingFilesAndUnknownExtensions) {
+    expectSceneError(kData / "does_not_exist.gltf", "file not found");
+    expectSceneError(kData / "does_not_exist.obj", "file not found");
+    TempDir tmp;
+    expectSceneError(tmp.write("scene.fbx", "whatever"), "unknown scene file extension");
+    EXPECT_THROW(loadScene((kData / "nope.glb").string()), SceneError);
+}
+
+TEST(LoadSceneFile, ExtensionIsCaseInsensitive) {
+    TempDir tmp;
+    fs::path upper = tmp.path() / "TRIANGLE.GLTF";
+    fs::copy_file(kData / "gltf/hierarchy.gltf", upper);
+    EXPECT_EQ(loadSceneFile(upper).instances.size(), 2u);
+    fs::path obj = tmp.path() / "QUAD.Obj";
+    fs::copy_file(kData / "obj/quad_missing_mtl.obj", obj);
+    EXPECT_EQ(loadSceneFile(obj).meshes.size(), 1u);
+}
+
+}  // namespace
+}  // namespace voltex
