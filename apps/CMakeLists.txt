@@ -1,2 +1,3 @@
 add_executable(deferred_demo deferred_demo/main.cpp)
 target_link_libraries(deferred_demo PRIVATE voltex)
+add_subdirectory(voltex_reference)

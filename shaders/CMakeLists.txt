@@ -1,4 +1,7 @@
 voltex_add_shaders(TARGET voltex_shaders SOURCES
   gbuffer.vert gbuffer.frag shadow_map.vert fullscreen.vert
   deferred_lighting.frag tonemap.frag
-  rt_shadow.comp rt_shadow.rgen rt_shadow.rmiss)
+  rt_shadow.comp rt_shadow.rgen rt_shadow.rmiss
+  ibl_environment.comp ibl_downsample.comp ibl_irradiance.comp ibl_prefilter.comp ibl_brdf_lut.comp
+  ssgi_prepare.comp ssgi_trace.comp ssgi_denoise.comp ssgi_upsample.comp
+  rt_bare_gen.comp rt_bare.comp rt_bare.rgen)  # voltex_bench's bare shadow-ray kernel

@@ -11,6 +11,9 @@ file(GLOB_RECURSE voltex_sources CONFIGURE_DEPENDS gpu/*.cpp renderer/*.cpp app/
 add_library(voltex STATIC ${voltex_sources})
 target_include_directories(voltex PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
 target_link_libraries(voltex PUBLIC voltex_scene voltex_shaders Vulkan::Vulkan)
+# OpenEXR (HDR environment maps for IBL) is used only inside renderer/ibl.cpp.
+find_package(OpenEXR 3 REQUIRED)
+target_link_libraries(voltex PRIVATE OpenEXR::OpenEXR)
 target_precompile_headers(voltex PRIVATE
   <vulkan/vulkan.h> <glm/glm.hpp> <glm/gtc/matrix_transform.hpp>
   <vector> <string> <memory> <span> <functional> <stdexcept>)

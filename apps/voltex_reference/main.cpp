@@ -166,8 +166,11 @@ int run(const Options& o) {
     }
     if (!(glm::length(*light) > 0.0)) throw UsageError("the light direction is a zero vector.");
     const double scale = o.scale ? *o.scale : info.scale.value_or(1.0);
-    const glm::dvec3 translate = o.translate ? *o.translate : info.translate.value_or(glm::dvec3(0.0));
-    if (!(scale > 0.0) || !std::isfinite(scale)) throw UsageError("the scene scale must be positive.");
+    const glm::dvec3 translate =
+        o.translate ? *o.translate : info.translate.value_or(glm::dvec3(0.0));
+    if (!(scale > 0.0) || !std::isfinite(scale)) {
+        throw UsageError("the scene scale must be positive.");
+    }
 
     // The same float transform the renderer applied (transformScene takes float arguments).
     voltex::Scene scene = voltex::loadScene(*spec);

@@ -86,7 +86,7 @@ DeferredPipeline::DeferredPipeline(const GpuContext& ctx, const Scene& scene,
 
 DeferredPipeline::~DeferredPipeline() = default;
 
-void DeferredPipeline::updateFrameUniform() {
+glm::mat4 DeferredPipeline::viewProjection() const {
     const Bounds b = scene_->bounds();
     const float radius = std::max(b.radius(), 1e-6f);
     const float dist = glm::length(camera_.eye - b.center());
@@ -95,10 +95,14 @@ void DeferredPipeline::updateFrameUniform() {
     const float aspect = float(settings_.width) / float(settings_.height);
     glm::mat4 proj = glm::perspectiveRH_ZO(camera_.yfov, aspect, znear, zfar);
     proj[1][1] *= -1.0f;  // Vulkan's clip-space y points down
-    glm::mat4 view = glm::lookAt(camera_.eye, camera_.target, camera_.up);
+    return proj * glm::lookAt(camera_.eye, camera_.target, camera_.up);
+}
 
+void DeferredPipeline::updateFrameUniform() {
+    const Bounds b = scene_->bounds();
+    const float radius = std::max(b.radius(), 1e-6f);
     gpu::FrameUniform u{};
-    u.viewProj = proj * view;
+    u.viewProj = viewProjection();
     u.invViewProj = glm::inverse(u.viewProj);
     u.cameraPos = glm::vec4(camera_.eye, 1.0f);
     u.lightDir = glm::vec4(glm::normalize(light_.direction), 0.0f);

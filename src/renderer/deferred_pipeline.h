@@ -57,6 +57,8 @@ public:
     const DirectionalLight& light() const { return light_; }
 
     FrameTimings renderFrame();
+    // World -> Vulkan clip space for the current camera (y down), as the G-buffer uses it.
+    glm::mat4 viewProjection() const;
 
     // Readbacks of the last frame (top row first).
     Image8 readFinal() const;
@@ -65,6 +67,11 @@ public:
     ImageRgb32f readNormals() const;   // geometric normals the shadow pass used; NaN background
 
     const RtAccelStats* accelStats() const { return accel_ ? &accel_->stats() : nullptr; }
+    // The last frame's resources, for voltex_bench's bare shadow-ray kernel (it traces the RT
+    // pass's rays through the same TLAS). rtAccel/rtShadowResources are null with PCF.
+    const GBuffer& gbuffer() const { return *gbuffer_; }
+    const RtAccel* rtAccel() const { return accel_.get(); }
+    const RtShadowResources* rtShadowResources() const { return rtResources_.get(); }
     const GpuScene& gpuScene() const { return *scene_; }
     const RenderSettings& settings() const { return settings_; }
     const Ibl& ibl() const { return *ibl_; }

@@ -1,10 +1,113 @@
 #include "renderer/ibl.h"
 
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include <ImfRgbaFile.h>
+#include <ImfTestFile.h>
+
+#include "gpu/gpu_timer.h"
 #include "gpu/vk_check.h"
+#include "shaders/shared/ibl.h"
 
 namespace voltex {
 
 namespace {
+
+// ---- Environment sources.
+
+struct EnvironmentSource {
+    uint32_t kind = VOLTEX_IBL_SOURCE_SKY;
+    glm::vec3 color{0.0f};
+    std::string path;
+};
+
+EnvironmentSource parseEnvironment(const std::string& spec) {
+    EnvironmentSource s;
+    if (spec.empty() || spec == "sky") return s;
+    const std::string prefix = "constant:";
+    if (spec.rfind(prefix, 0) == 0) {
+        std::stringstream ss(spec.substr(prefix.size()));
+        std::string item;
+        std::vector<float> v;
+        bool valid = true;
+        while (valid && std::getline(ss, item, ',')) {
+            size_t used = 0;
+            float f = -1.0f;
+            try {
+                f = std::stof(item, &used);
+            } catch (...) {
+                used = 0;
+            }
+            valid = used != 0 && used == item.size() && std::isfinite(f) && f >= 0.0f;
+            v.push_back(f);
+        }
+        if (!valid || v.size() != 3)
+            throw UserError("environment '" + spec + "' must be constant:R,G,B with three non-negative numbers", 2);
+        s.kind = VOLTEX_IBL_SOURCE_CONSTANT;
+        s.color = {v[0], v[1], v[2]};
+        return s;
+    }
+    s.kind = VOLTEX_IBL_SOURCE_EQUIRECT;
+    s.path = spec;
+    return s;
+}
+
+struct HalfImage {
+    uint32_t width = 0, height = 0;
+    std::vector<uint16_t> rgba;  // IEEE half floats, top row first
+};
+
+std::string firstLine(const std::string& text) {
+    std::string line = text.substr(0, text.find('\n'));
+    return line.empty() ? "unknown error" : line;
+}
+
+// Reads an OpenEXR file through the RGBA interface (which also converts luminance/chroma
+// files) into RGBA halves. Non-finite and negative radiance would poison every convolution
+// downstream, so NaN and negatives become 0 and +inf the largest half.
+HalfImage loadEquirectExr(const std::string& path, uint32_t maxDimension) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (!fs::exists(path, ec)) throw UserError("environment map " + path + " does not exist");
+    if (!fs::is_regular_file(path, ec)) throw UserError("environment map " + path + " is not a regular file");
+    if (!Imf::isOpenExrFile(path.c_str()))
+        throw UserError("environment map " + path + " is not an OpenEXR file");
+    try {
+        Imf::RgbaInputFile file(path.c_str());
+        const Imath::Box2i dw = file.dataWindow();
+        const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
+        if (w < 2 || h < 2 || w > int64_t(maxDimension) || h > int64_t(maxDimension))
+            throw UserError("environment map " + path + " is " + std::to_string(w) + "x" + std::to_string(h) +
+                            ", outside 2.." + std::to_string(maxDimension) + " texels per side");
+        std::vector<Imf::Rgba> pixels(size_t(w * h));
+        // The frame buffer is addressed with data-window coordinates (OpenEXR's idiom).
+        file.setFrameBuffer(pixels.data() - dw.min.x - int64_t(dw.min.y) * w, 1, size_t(w));
+        file.readPixels(dw.min.y, dw.max.y);
+
+        HalfImage out{uint32_t(w), uint32_t(h), std::vector<uint16_t>(pixels.size() * 4)};
+        const uint16_t kOne = 0x3C00, kMaxHalf = 0x7BFF;
+        for (size_t i = 0; i < pixels.size(); ++i) {
+            const half c[3] = {pixels[i].r, pixels[i].g, pixels[i].b};
+            for (int k = 0; k < 3; ++k) {
+                uint16_t bits = c[k].bits();
+                if (c[k].isNan() || c[k].isNegative()) bits = 0;
+                else if (c[k].isInfinity()) bits = kMaxHalf;
+                out.rgba[4 * i + k] = bits;
+            }
+            out.rgba[4 * i + 3] = kOne;
+        }
+        return out;
+    } catch (const UserError&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw UserError("environment map " + path + " could not be read as OpenEXR: " + firstLine(e.what()));
+    }
+}
+
+// ---- Placeholders (IBL off).
+
 Image makeConstantCube(const GpuContext& ctx, const char* name) {
     Image image(ctx, {VK_FORMAT_R16G16B16A16_SFLOAT, 1, 1, 1, 6, true,
                       VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, name});
@@ -22,11 +125,47 @@ Image makeConstantCube(const GpuContext& ctx, const char* name) {
     });
     return image;
 }
+
+// ---- Precompute kernels: one compute pipeline with a (source, target) set and the push
+// constants of shared/ibl.h.
+
+struct Kernel {
+    UniqueDescriptorSetLayout setLayout;
+    UniquePipelineLayout layout;
+    UniquePipeline pipeline;
+};
+
+Kernel makeKernel(const GpuContext& ctx, const char* shader, VkDescriptorType source,
+                  VkDescriptorType target) {
+    const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
+    Kernel k;
+    if (source == VK_DESCRIPTOR_TYPE_MAX_ENUM)
+        k.setLayout = createSetLayout(ctx, {{VOLTEX_BINDING_IBL_TARGET, target, cs}}, shader);
+    else
+        k.setLayout = createSetLayout(
+            ctx, {{VOLTEX_BINDING_IBL_SOURCE, source, cs}, {VOLTEX_BINDING_IBL_TARGET, target, cs}}, shader);
+    k.layout = createPipelineLayout(ctx, {k.setLayout}, sizeof(gpu::IblPushConstants), cs);
+    k.pipeline = createComputePipeline(ctx, k.layout, shader);
+    return k;
+}
+
+uint32_t groups(uint32_t n) { return (n + VOLTEX_IBL_WORKGROUP - 1) / VOLTEX_IBL_WORKGROUP; }
+
+void computeToComputeBarrier(VkCommandBuffer cmd) {
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                  VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+}
+
 }  // namespace
 
 Ibl::Ibl(const GpuContext& ctx, const IblOptions& options) {
-    if (options.enabled)
-        throw UserError("image-based lighting is not implemented yet (use --ibl off)", 2);
+    sampler_ = createSampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, false, 16.0f);
+    if (options.enabled) {
+        precompute(ctx, options);
+        enabled_ = true;
+        return;
+    }
     irradiance_ = makeConstantCube(ctx, "irradiance placeholder");
     prefiltered_ = makeConstantCube(ctx, "prefiltered placeholder");
     brdfLut_ = Image(ctx, {VK_FORMAT_R16G16_SFLOAT, 1, 1, 1, 1, false,
@@ -34,7 +173,166 @@ Ibl::Ibl(const GpuContext& ctx, const IblOptions& options) {
                            "brdf lut placeholder"});
     const uint16_t zero[2] = {0, 0};
     uploadImage(ctx, brdfLut_, zero, sizeof zero);
-    sampler_ = createSampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, false, 16.0f);
+}
+
+void Ibl::precompute(const GpuContext& ctx, const IblOptions& options) {
+    // Parse and load first: a bad file must fail before any GPU work.
+    const EnvironmentSource source = parseEnvironment(options.environment);
+    HalfImage equirectPixels;
+    if (source.kind == VOLTEX_IBL_SOURCE_EQUIRECT)
+        equirectPixels = loadEquirectExr(source.path, ctx.properties().limits.maxImageDimension2D);
+    else
+        equirectPixels = {1, 1, {0, 0, 0, 0x3C00}};  // bound but unread
+    Image equirect(ctx, {VK_FORMAT_R16G16B16A16_SFLOAT, equirectPixels.width, equirectPixels.height, 1,
+                         1, false, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                         "ibl equirect"});
+    uploadImage(ctx, equirect, equirectPixels.rgba.data(), equirectPixels.rgba.size() * sizeof(uint16_t));
+    // Repeat wraps the u seam; the shader clamps v so the poles never wrap.
+    UniqueSampler equirectSampler = createSampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_REPEAT);
+
+    const VkImageUsageFlags cubeUsage =
+        VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    const VkFormat hdr = VK_FORMAT_R16G16B16A16_SFLOAT;
+    Image environment(ctx, {hdr, VOLTEX_IBL_ENVIRONMENT_SIZE, VOLTEX_IBL_ENVIRONMENT_SIZE,
+                            VOLTEX_IBL_ENVIRONMENT_MIPS, 6, true, cubeUsage, "ibl environment"});
+    irradiance_ = Image(ctx, {hdr, VOLTEX_IBL_IRRADIANCE_SIZE, VOLTEX_IBL_IRRADIANCE_SIZE, 1, 6, true,
+                              cubeUsage, "ibl irradiance"});
+    prefiltered_ = Image(ctx, {hdr, VOLTEX_IBL_PREFILTERED_SIZE, VOLTEX_IBL_PREFILTERED_SIZE,
+                               VOLTEX_IBL_PREFILTERED_MIPS, 6, true, cubeUsage, "ibl prefiltered"});
+    brdfLut_ = Image(ctx, {VK_FORMAT_R16G16_SFLOAT, VOLTEX_IBL_BRDF_LUT_SIZE, VOLTEX_IBL_BRDF_LUT_SIZE, 1, 1,
+                           false,
+                           VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
+                               VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                           "ibl brdf lut"});
+    const VkDeviceSize lutBytes = VkDeviceSize(VOLTEX_IBL_BRDF_LUT_SIZE) * VOLTEX_IBL_BRDF_LUT_SIZE * 4;
+    Buffer lutBuffer(ctx, lutBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                     VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "ibl brdf lut buffer");
+
+    const VkDescriptorType cis = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+    const VkDescriptorType storage = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+    Kernel envKernel = makeKernel(ctx, "ibl_environment.comp", cis, storage);
+    Kernel downKernel = makeKernel(ctx, "ibl_downsample.comp", storage, storage);
+    Kernel irrKernel = makeKernel(ctx, "ibl_irradiance.comp", cis, storage);
+    Kernel preKernel = makeKernel(ctx, "ibl_prefilter.comp", cis, storage);
+    Kernel lutKernel = makeKernel(ctx, "ibl_brdf_lut.comp", VK_DESCRIPTOR_TYPE_MAX_ENUM,
+                                  VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+
+    // One set per dispatch: the environment, 8 downsamples, irradiance, 7 prefilter mips, LUT.
+    DescriptorPool pool(ctx, VOLTEX_IBL_ENVIRONMENT_MIPS + VOLTEX_IBL_PREFILTERED_MIPS + 3);
+    const VkImageLayout general = VK_IMAGE_LAYOUT_GENERAL, ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+    VkDescriptorSet envSet = pool.allocate(envKernel.setLayout);
+    DescriptorWriter()
+        .image(VOLTEX_BINDING_IBL_SOURCE, equirect.view(), ro, cis, equirectSampler)
+        .image(VOLTEX_BINDING_IBL_TARGET, environment.mipView(0), general, storage)
+        .update(ctx.device(), envSet);
+    std::vector<VkDescriptorSet> downSets;
+    for (uint32_t m = 1; m < VOLTEX_IBL_ENVIRONMENT_MIPS; ++m) {
+        downSets.push_back(pool.allocate(downKernel.setLayout));
+        DescriptorWriter()
+            .image(VOLTEX_BINDING_IBL_SOURCE, environment.mipView(m - 1), general, storage)
+            .image(VOLTEX_BINDING_IBL_TARGET, environment.mipView(m), general, storage)
+            .update(ctx.device(), downSets.back());
+    }
+    VkDescriptorSet irrSet = pool.allocate(irrKernel.setLayout);
+    DescriptorWriter()
+        .image(VOLTEX_BINDING_IBL_SOURCE, environment.view(), ro, cis, sampler_)
+        .image(VOLTEX_BINDING_IBL_TARGET, irradiance_.view(), general, storage)
+        .update(ctx.device(), irrSet);
+    std::vector<VkDescriptorSet> preSets;
+    for (uint32_t m = 0; m < VOLTEX_IBL_PREFILTERED_MIPS; ++m) {
+        preSets.push_back(pool.allocate(preKernel.setLayout));
+        DescriptorWriter()
+            .image(VOLTEX_BINDING_IBL_SOURCE, environment.view(), ro, cis, sampler_)
+            .image(VOLTEX_BINDING_IBL_TARGET, prefiltered_.mipView(m), general, storage)
+            .update(ctx.device(), preSets.back());
+    }
+    VkDescriptorSet lutSet = pool.allocate(lutKernel.setLayout);
+    DescriptorWriter()
+        .buffer(VOLTEX_BINDING_IBL_TARGET, lutBuffer, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
+        .update(ctx.device(), lutSet);
+
+    auto dispatch = [](VkCommandBuffer cmd, const Kernel& k, VkDescriptorSet set,
+                       const gpu::IblPushConstants& pc, uint32_t size, uint32_t faces) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, k.pipeline);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, k.layout, 0, 1, &set, 0, nullptr);
+        vkCmdPushConstants(cmd, k.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
+        vkCmdDispatch(cmd, groups(size), groups(size), faces);
+    };
+    auto toGeneral = [](VkCommandBuffer cmd, const Image& image) {
+        transitionImage(cmd, image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
+                        VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                        VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+    };
+    auto toReadOnly = [](VkCommandBuffer cmd, const Image& image) {
+        transitionImage(cmd, image, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                        VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+    };
+
+    GpuTimer timer(ctx, 4);
+    ctx.submitAndWait([&](VkCommandBuffer cmd) {
+        timer.begin(cmd);
+
+        timer.scope(cmd, "ibl_environment");
+        toGeneral(cmd, environment);
+        gpu::IblPushConstants pc{};
+        pc.color = glm::vec4(source.color, 1.0f);
+        pc.config = {source.kind, VOLTEX_IBL_ENVIRONMENT_SIZE, 0, 0};
+        dispatch(cmd, envKernel, envSet, pc, VOLTEX_IBL_ENVIRONMENT_SIZE, 6);
+        for (uint32_t m = 1; m < VOLTEX_IBL_ENVIRONMENT_MIPS; ++m) {
+            computeToComputeBarrier(cmd);
+            pc = {};
+            pc.config = {0, VOLTEX_IBL_ENVIRONMENT_SIZE >> m, VOLTEX_IBL_ENVIRONMENT_SIZE >> (m - 1), 0};
+            dispatch(cmd, downKernel, downSets[m - 1], pc, VOLTEX_IBL_ENVIRONMENT_SIZE >> m, 6);
+        }
+        toReadOnly(cmd, environment);
+        timer.end(cmd);
+
+        timer.scope(cmd, "ibl_irradiance");
+        toGeneral(cmd, irradiance_);
+        pc = {};
+        pc.params.x = float(VOLTEX_IBL_IRRADIANCE_SOURCE_MIP);
+        pc.config = {0, VOLTEX_IBL_IRRADIANCE_SIZE, VOLTEX_IBL_ENVIRONMENT_SIZE >> VOLTEX_IBL_IRRADIANCE_SOURCE_MIP, 0};
+        dispatch(cmd, irrKernel, irrSet, pc, VOLTEX_IBL_IRRADIANCE_SIZE, 6);
+        toReadOnly(cmd, irradiance_);
+        timer.end(cmd);
+
+        timer.scope(cmd, "ibl_prefilter");
+        toGeneral(cmd, prefiltered_);
+        const float envTexelSolidAngle =
+            4.0f * 3.14159265f / (6.0f * VOLTEX_IBL_ENVIRONMENT_SIZE * VOLTEX_IBL_ENVIRONMENT_SIZE);
+        for (uint32_t m = 0; m < VOLTEX_IBL_PREFILTERED_MIPS; ++m) {
+            pc = {};
+            pc.params = {float(m) / float(VOLTEX_IBL_PREFILTERED_MIPS - 1), envTexelSolidAngle, 0, 0};
+            pc.config = {64, VOLTEX_IBL_PREFILTERED_SIZE >> m, 0, 0};
+            dispatch(cmd, preKernel, preSets[m], pc, VOLTEX_IBL_PREFILTERED_SIZE >> m, 6);
+        }
+        toReadOnly(cmd, prefiltered_);
+        timer.end(cmd);
+
+        timer.scope(cmd, "ibl_brdf_lut");
+        pc = {};
+        pc.config = {VOLTEX_IBL_BRDF_LUT_SAMPLES, VOLTEX_IBL_BRDF_LUT_SIZE, 0, 0};
+        dispatch(cmd, lutKernel, lutSet, pc, VOLTEX_IBL_BRDF_LUT_SIZE, 1);
+        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+        transitionImage(cmd, brdfLut_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                        VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_COPY_BIT,
+                        VK_ACCESS_2_TRANSFER_WRITE_BIT);
+        VkBufferImageCopy region{};
+        region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        region.imageExtent = {VOLTEX_IBL_BRDF_LUT_SIZE, VOLTEX_IBL_BRDF_LUT_SIZE, 1};
+        vkCmdCopyBufferToImage(cmd, lutBuffer, brdfLut_, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+        transitionImage(cmd, brdfLut_, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                        VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                        VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                        VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+        timer.end(cmd);
+    });
+    timings_ = timer.results();
+    precomputeMs_ = 0.0;
+    for (const auto& t : timings_) precomputeMs_ += t.second;
 }
 
 }  // namespace voltex

@@ -151,9 +151,9 @@ Scene makeDefault() {
     addInstance(s, cube, trs({-1.5f, 0.6f, -4.0f}, {1.2f, 1.2f, 1.2f}, 30.0f));
     addInstance(s, cube, trs({3.5f, 1.0f, -3.0f}, {0.8f, 2.0f, 0.8f}, 15.0f));
     // Overhang: a slab on two pillars whose shadow covers the world origin.
-    addInstance(s, cube, trs({-0.2f, 0.9f, 1.5f}, {0.4f, 1.8f, 0.4f}));
-    addInstance(s, cube, trs({2.6f, 0.9f, 1.5f}, {0.4f, 1.8f, 0.4f}));
-    addInstance(s, slab, trs({1.2f, 1.95f, 1.0f}, {3.6f, 0.3f, 2.4f}));
+    addInstance(s, cube, trs({0.9f, 0.9f, -0.6f}, {0.4f, 1.8f, 0.4f}));
+    addInstance(s, cube, trs({3.5f, 0.9f, -0.6f}, {0.4f, 1.8f, 0.4f}));
+    addInstance(s, slab, trs({2.2f, 1.95f, -0.6f}, {3.2f, 0.3f, 2.0f}));
     // Fence: thin posts and two rails (5 cm and 4 cm thick).
     for (int i = 0; i < 9; ++i)
         addInstance(s, post, trs({-6.0f + i * 0.5f, 0.5f, 3.5f}, {0.05f, 1.0f, 0.05f}));
@@ -165,8 +165,9 @@ Scene makeDefault() {
     s.camera.eye = {7.5f, 6.0f, 11.0f};
     s.camera.target = {0.0f, 0.5f, 0.0f};
     s.hasCamera = true;
-    // Sun from the front-right, high enough that the slab's shadow lands on the origin.
-    s.light.direction = glm::normalize(glm::vec3(-0.35f, -1.0f, -0.55f));
+    // Afternoon sun from the right (about 37 degrees up): long shadows that fall toward the
+    // viewer's left, the slab's covering the world origin.
+    s.light.direction = glm::normalize(glm::vec3(-0.75f, -0.6f, 0.25f));
     s.light.intensity = 3.0f;
     s.hasLight = true;
     return s;
@@ -242,7 +243,7 @@ Scene makeTerrain() {
     return s;
 }
 
-// Slats 2 cm thick with 3 cm gaps, and wires 1 cm across: occluders thinner than a pixel's
+// Slats 2 cm thick with 4 cm gaps, and wires 8 mm across: occluders thinner than a pixel's
 // footprint on the floor, which a shadow map resolves poorly and a BVH must not lose.
 Scene makeThin() {
     Scene s;
@@ -250,18 +251,22 @@ Scene makeThin() {
     uint32_t floorMat = addMaterial(s, {0.8f, 0.8f, 0.78f}, 0.9f);
     uint32_t woodMat = addMaterial(s, {0.6f, 0.45f, 0.3f}, 0.7f);
     uint32_t wireMat = addMaterial(s, {0.3f, 0.3f, 0.32f}, 0.3f, 1.0f);
-    uint32_t floor = addMesh(s, makeGround(floorMat, 4.0f));
+    uint32_t floor = addMesh(s, makeGround(floorMat, 2.0f));
     uint32_t slat = addMesh(s, makeCube(woodMat));
     uint32_t wire = addMesh(s, makeCylinder(wireMat, 8));
     addInstance(s, floor, glm::mat4(1.0f));
-    for (int i = 0; i < 24; ++i)  // a slatted bench top 1 m above the floor
-        addInstance(s, slat, trs({-1.8f + i * 0.05f, 1.0f, -0.5f}, {0.02f, 0.02f, 1.6f}));
-    for (int i = 0; i < 8; ++i)  // wires strung horizontally, 1 cm diameter
-        addInstance(s, wire, trs({1.0f, 0.8f + 0.12f * i, 0.3f - 0.1f * i}, {0.01f, 3.0f, 0.01f}, 90.0f, {1, 0, 0}));
-    s.camera.eye = {0.5f, 3.2f, 3.6f};
-    s.camera.target = {0.0f, 0.0f, -0.3f};
+    // A slatted bench top 0.6 m above the floor: 2 cm slats with 4 cm gaps.
+    for (int i = 0; i < 20; ++i)
+        addInstance(s, slat, trs({-0.6f + i * 0.06f, 0.6f, -0.2f}, {0.02f, 0.02f, 1.2f}));
+    // Wires 8 mm across, strung along x at several heights.
+    for (int i = 0; i < 6; ++i)
+        addInstance(s, wire, trs({0.0f, 0.25f + 0.06f * i, 0.75f + 0.08f * i}, {0.008f, 1.6f, 0.008f},
+                                 90.0f, {0, 0, 1}));
+    // Low camera: it sees the floor under the bench, where the slats' shadows fall.
+    s.camera.eye = {0.2f, 0.5f, 2.1f};
+    s.camera.target = {-0.1f, 0.0f, 0.0f};
     s.hasCamera = true;
-    s.light.direction = glm::normalize(glm::vec3(0.25f, -1.0f, 0.15f));
+    s.light.direction = glm::normalize(glm::vec3(0.2f, -1.0f, -0.25f));
     s.hasLight = true;
     return s;
 }

@@ -40,9 +40,15 @@ constexpr int kMaxNodeDepth = 4096;
 
 // Required extensions whose data we cannot read; anything else required is ignorable for a
 // visibility renderer (materials, texture transforms) or handled (quantised attributes).
+// EXT_mesh_gpu_instancing is listed because, when required, the file has no per-node fallback.
 const char* const kUnsupportedExtensions[] = {
-    "KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_meshopt_compression",
-    "KHR_texture_basisu",         "EXT_texture_webp",        "EXT_texture_avif",
+    "KHR_draco_mesh_compression",
+    "EXT_meshopt_compression",
+    "KHR_meshopt_compression",
+    "KHR_texture_basisu",
+    "EXT_texture_webp",
+    "EXT_texture_avif",
+    "EXT_mesh_gpu_instancing",
 };
 
 // Encoded bytes of images that tinygltf read from a URI, by image index.
@@ -274,8 +280,7 @@ private:
         const tinygltf::Buffer& buffer = model_.buffers[size_t(view.buffer)];
         if (view.byteOffset > buffer.data.size() ||
             view.byteLength > buffer.data.size() - view.byteOffset) {
-            throw error(viewName + " reads past the end of buffer " +
-                        std::to_string(view.buffer));
+            throw error(viewName + " reads past the end of buffer " + std::to_string(view.buffer));
         }
         if (count > 0) {
             // count <= 2^31 and stride, elementSize <= 2^16: no overflow in 64 bits.
@@ -342,14 +347,14 @@ private:
                             std::to_string(sparse.indices.componentType));
             }
             size_t n = size_t(sparse.count);
-            size_t indexSize = size_t(
-                tinygltf::GetComponentSizeInBytes(uint32_t(sparse.indices.componentType)));
+            size_t indexSize =
+                size_t(tinygltf::GetComponentSizeInBytes(uint32_t(sparse.indices.componentType)));
             const uint8_t* indices =
-                viewData(sparse.indices.bufferView, size_t(sparse.indices.byteOffset), indexSize,
-                         n, indexSize, name + " sparse indices");
+                viewData(sparse.indices.bufferView, size_t(sparse.indices.byteOffset), indexSize, n,
+                         indexSize, name + " sparse indices");
             const uint8_t* values =
-                viewData(sparse.values.bufferView, size_t(sparse.values.byteOffset), elementSize,
-                         n, elementSize, name + " sparse values");
+                viewData(sparse.values.bufferView, size_t(sparse.values.byteOffset), elementSize, n,
+                         elementSize, name + " sparse values");
             for (size_t k = 0; k < n; ++k) {
                 uint32_t target =
                     readComponentAsIndex(indices + k * indexSize, sparse.indices.componentType);
@@ -372,10 +377,9 @@ private:
     }
 
     std::vector<uint32_t> readIndices(int index, const std::string& user) const {
-        return readAccessor<uint32_t>(index, 1, user, true,
-                                      [](const uint8_t* p, int type, bool) {
-                                          return readComponentAsIndex(p, type);
-                                      });
+        return readAccessor<uint32_t>(index, 1, user, true, [](const uint8_t* p, int type, bool) {
+            return readComponentAsIndex(p, type);
+        });
     }
 
     // ---- materials and textures ------------------------------------------------------------
@@ -386,12 +390,11 @@ private:
             const tinygltf::PbrMetallicRoughness& pbr = gm.pbrMetallicRoughness;
             Material m;
             if (pbr.baseColorFactor.size() == 4) {
-                m.baseColorFactor = glm::vec4(float(pbr.baseColorFactor[0]),
-                                              float(pbr.baseColorFactor[1]),
-                                              float(pbr.baseColorFactor[2]),
-                                              float(pbr.baseColorFactor[3]));
-                if (!std::isfinite(m.baseColorFactor.x + m.baseColorFactor.y +
-                                   m.baseColorFactor.z + m.baseColorFactor.w)) {
+                m.baseColorFactor =
+                    glm::vec4(float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]),
+                              float(pbr.baseColorFactor[2]), float(pbr.baseColorFactor[3]));
+                if (!std::isfinite(m.baseColorFactor.x + m.baseColorFactor.y + m.baseColorFactor.z +
+                                   m.baseColorFactor.w)) {
                     m.baseColorFactor = glm::vec4(1.0f);
                 }
             }
@@ -413,13 +416,13 @@ private:
             throw error(user + " refers to missing texture " + std::to_string(info.index));
         }
         if (info.texCoord != 0) {
-            warn(user + " samples its base colour with TEXCOORD_" +
-                 std::to_string(info.texCoord) + "; Voltex uses TEXCOORD_0");
+            warn(user + " samples its base colour with TEXCOORD_" + std::to_string(info.texCoord) +
+                 "; Voltex uses TEXCOORD_0");
         }
         int source = model_.textures[size_t(info.index)].source;
         if (source < 0) {
-            warn("texture " + std::to_string(info.index) +
-                 " has no image Voltex can decode; " + user + " is drawn untextured");
+            warn("texture " + std::to_string(info.index) + " has no image Voltex can decode; " +
+                 user + " is drawn untextured");
             return -1;
         }
         if (size_t(source) >= model_.images.size()) {
@@ -512,7 +515,8 @@ private:
         std::vector<float> positions = readFloats(position->second, 3, label + " POSITION");
         const size_t vertexCount = positions.size() / 3;
         if (vertexCount > size_t(UINT32_MAX)) throw error(label + " has too many vertices");
-        mesh.vertices.resize(vertexCount, Vertex{glm::vec3(0.0f), glm::vec3(0.0f), glm::vec2(0.0f)});
+        mesh.vertices.resize(vertexCount,
+                             Vertex{glm::vec3(0.0f), glm::vec3(0.0f), glm::vec2(0.0f)});
         for (size_t i = 0; i < vertexCount; ++i) {
             mesh.vertices[i].position = glm::make_vec3(&positions[i * 3]);
         }
@@ -559,8 +563,8 @@ private:
     void requireCount(size_t count, size_t vertexCount, const std::string& label,
                       const char* semantic) const {
         if (count != vertexCount) {
-            throw error(label + " has " + std::to_string(count) + " " + semantic +
-                        " values for " + std::to_string(vertexCount) + " positions");
+            throw error(label + " has " + std::to_string(count) + " " + semantic + " values for " +
+                        std::to_string(vertexCount) + " positions");
         }
     }
 
@@ -578,8 +582,8 @@ private:
             // Every other triangle is flipped back to keep counter-clockwise winding.
             for (size_t i = 0; i + 2 < order.size(); ++i) {
                 bool even = (i % 2) == 0;
-                tris.insert(tris.end(), {order[even ? i : i + 1], order[even ? i + 1 : i],
-                                         order[i + 2]});
+                tris.insert(tris.end(),
+                            {order[even ? i : i + 1], order[even ? i + 1 : i], order[i + 2]});
             }
         } else {  // TRIANGLE_FAN
             for (size_t i = 1; i + 1 < order.size(); ++i) {
@@ -597,9 +601,9 @@ private:
             m = glm::mat4(glm::make_mat4(node.matrix.data()));  // both column-major
         } else {
             if (node.translation.size() == 3) {
-                m = glm::translate(m, glm::vec3(float(node.translation[0]),
-                                                float(node.translation[1]),
-                                                float(node.translation[2])));
+                m = glm::translate(m,
+                                   glm::vec3(float(node.translation[0]), float(node.translation[1]),
+                                             float(node.translation[2])));
             }
             if (node.rotation.size() == 4) {
                 // glTF stores (x, y, z, w); glm::quat's constructor takes w first.
@@ -609,8 +613,8 @@ private:
                 if (len > 0.0f && std::isfinite(len)) m *= glm::mat4_cast(q / len);
             }
             if (node.scale.size() == 3) {
-                m = glm::scale(m, glm::vec3(float(node.scale[0]), float(node.scale[1]),
-                                            float(node.scale[2])));
+                m = glm::scale(
+                    m, glm::vec3(float(node.scale[0]), float(node.scale[1]), float(node.scale[2])));
             }
         }
         if (!isFiniteMatrix(m)) {
@@ -622,10 +626,10 @@ private:
     void traverseScene() {
         std::vector<int> roots;
         if (!model_.scenes.empty()) {
-            size_t s = (model_.defaultScene >= 0 &&
-                        size_t(model_.defaultScene) < model_.scenes.size())
-                           ? size_t(model_.defaultScene)
-                           : 0;
+            size_t s =
+                (model_.defaultScene >= 0 && size_t(model_.defaultScene) < model_.scenes.size())
+                    ? size_t(model_.defaultScene)
+                    : 0;
             roots = model_.scenes[s].nodes;
         } else {
             // No scene: every node that is nobody's child is a root.
@@ -730,8 +734,6 @@ private:
 
 }  // namespace
 
-Scene loadGltf(const std::filesystem::path& path) {
-    return GltfLoader(path).load();
-}
+Scene loadGltf(const std::filesystem::path& path) { return GltfLoader(path).load(); }
 
 }  // namespace voltex

@@ -13,6 +13,12 @@
 #include <string>
 
 #define STB_IMAGE_IMPLEMENTATION
+// glTF allows PNG and JPEG; OBJ material libraries also point at TGA and BMP. Leaving out the
+// other decoders keeps this translation unit quicker to build.
+#define STBI_ONLY_PNG
+#define STBI_ONLY_JPEG
+#define STBI_ONLY_TGA
+#define STBI_ONLY_BMP
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
@@ -64,7 +70,9 @@ bool parseDimension(const std::string& token, uint32_t& out) {
 }  // namespace
 
 void writePng(const std::filesystem::path& path, const Image8& image) {
-    if (image.width == 0 || image.height == 0) throw imageError(path, "cannot write an empty image");
+    if (image.width == 0 || image.height == 0) {
+        throw imageError(path, "cannot write an empty image");
+    }
     if (image.channels < 1 || image.channels > 4) {
         throw imageError(path, "PNG needs 1 to 4 channels, got " + std::to_string(image.channels));
     }
@@ -87,7 +95,9 @@ void writePng(const std::filesystem::path& path, const Image8& image) {
 Image8 readPng(const std::filesystem::path& path) {
     // Read the bytes ourselves so "file not found" is told apart from a decode failure.
     std::vector<uint8_t> bytes = readWholeFile(path);
-    if (bytes.size() > size_t(std::numeric_limits<int>::max())) throw imageError(path, "file too large");
+    if (bytes.size() > size_t(std::numeric_limits<int>::max())) {
+        throw imageError(path, "file too large");
+    }
     int w = 0, h = 0, c = 0;
     if (!stbi_info_from_memory(bytes.data(), int(bytes.size()), &w, &h, &c)) {
         throw imageError(path, std::string("cannot decode image (") + stbi_failure_reason() + ")");
@@ -108,8 +118,12 @@ Image8 readPng(const std::filesystem::path& path) {
 }
 
 void writePfm(const std::filesystem::path& path, const ImageRgb32f& image) {
-    if (image.width == 0 || image.height == 0) throw imageError(path, "cannot write an empty image");
-    if (uint64_t(image.width) * image.height > kMaxPixels) throw imageError(path, "image too large");
+    if (image.width == 0 || image.height == 0) {
+        throw imageError(path, "cannot write an empty image");
+    }
+    if (uint64_t(image.width) * image.height > kMaxPixels) {
+        throw imageError(path, "image too large");
+    }
     if (image.pixels.size() != size_t(image.width) * image.height) {
         throw imageError(path, "pixel buffer holds " + std::to_string(image.pixels.size()) +
                                    " pixels, expected " +
@@ -169,7 +183,9 @@ ImageRgb32f readPfm(const std::filesystem::path& path) {
         throw imageError(path, "malformed PFM header (no raster after the scale)");
     }
     ++pos;
-    if (uint64_t(image.width) * image.height > kMaxPixels) throw imageError(path, "image too large");
+    if (uint64_t(image.width) * image.height > kMaxPixels) {
+        throw imageError(path, "image too large");
+    }
     size_t floats = size_t(image.width) * image.height * channels;
     if (bytes.size() - pos < floats * 4) {
         throw imageError(path, "raster is truncated (" + std::to_string(bytes.size() - pos) +

@@ -9,9 +9,7 @@ bool isFinite(const glm::vec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
-bool isUsableNormal(const glm::vec3& n) {
-    return isFinite(n) && glm::dot(n, n) > 1e-12f;
-}
+bool isUsableNormal(const glm::vec3& n) { return isFinite(n) && glm::dot(n, n) > 1e-12f; }
 
 std::vector<glm::vec3> smoothNormals(const Mesh& mesh) {
     std::vector<glm::vec3> normals(mesh.vertices.size(), glm::vec3(0.0f));
@@ -52,16 +50,15 @@ void validateMesh(const std::filesystem::path& path, Mesh& mesh) {
     for (size_t i = 0; i < mesh.indices.size(); ++i) {
         if (mesh.indices[i] >= count) {
             throw sceneError(path, label + " index " + std::to_string(mesh.indices[i]) +
-                                       " is out of range (" + std::to_string(count) +
-                                       " vertices)");
+                                       " is out of range (" + std::to_string(count) + " vertices)");
         }
     }
     bool badNormal = false;
     for (size_t i = 0; i < count; ++i) {
         Vertex& v = mesh.vertices[i];
         if (!isFinite(v.position)) {
-            throw sceneError(path, label + " vertex " + std::to_string(i) +
-                                       " has a non-finite position");
+            throw sceneError(path,
+                             label + " vertex " + std::to_string(i) + " has a non-finite position");
         }
         if (!std::isfinite(v.uv.x) || !std::isfinite(v.uv.y)) v.uv = glm::vec2(0.0f);
         if (!isUsableNormal(v.normal)) badNormal = true;

@@ -26,9 +26,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool isSpace(char c) {
-    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
-}
+bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
 std::vector<std::string_view> splitTokens(std::string_view line) {
     std::vector<std::string_view> tokens;
@@ -128,7 +126,8 @@ private:
             for (int part = 0; part < 3 && !(part > 0 && rest.empty()); ++part) {
                 size_t slash = rest.find('/');
                 std::string_view text = rest.substr(0, slash);
-                rest = slash == std::string_view::npos ? std::string_view() : rest.substr(slash + 1);
+                rest =
+                    slash == std::string_view::npos ? std::string_view() : rest.substr(slash + 1);
                 if (text.empty() && part > 0) continue;
                 if (!checkIndex(text, soFar[part], total_[part])) {
                     throw sceneError(path_, "line " + std::to_string(lineNo) + ": face " +
@@ -229,8 +228,8 @@ private:
         std::istringstream stream(text);
         MtlReader mtl(path_.parent_path());
         std::string warnings, err;
-        bool ok = tinyobj::LoadObj(&attrib_, &shapes_, &materials_, &warnings, &err, &stream,
-                                   &mtl, /*triangulate=*/true, /*default_vcols_fallback=*/false);
+        bool ok = tinyobj::LoadObj(&attrib_, &shapes_, &materials_, &warnings, &err, &stream, &mtl,
+                                   /*triangulate=*/true, /*default_vcols_fallback=*/false);
         if (!ok) {
             std::string reason = err.substr(0, err.find('\n'));
             throw error(reason.empty() ? "tinyobjloader could not parse the file" : reason);
@@ -364,8 +363,8 @@ private:
     void buildMeshes() {
         for (size_t s = 0; s < shapes_.size(); ++s) {
             const tinyobj::shape_t& shape = shapes_[s];
-            const std::string shapeName = shape.name.empty() ? "shape " + std::to_string(s)
-                                                             : shape.name;
+            const std::string shapeName =
+                shape.name.empty() ? "shape " + std::to_string(s) : shape.name;
             std::vector<MeshBuilder> builders;
             std::map<uint32_t, size_t> builderOfMaterial;
             size_t offset = 0;
@@ -375,8 +374,8 @@ private:
                 if (offset + count > shape.mesh.indices.size()) {
                     throw error("shape '" + shapeName + "' has inconsistent face data");
                 }
-                int objMaterial = f < shape.mesh.material_ids.size() ? shape.mesh.material_ids[f]
-                                                                      : -1;
+                int objMaterial =
+                    f < shape.mesh.material_ids.size() ? shape.mesh.material_ids[f] : -1;
                 uint32_t material = materialIndex(objMaterial);
                 auto [it, inserted] = builderOfMaterial.try_emplace(material, builders.size());
                 if (inserted) {
@@ -404,7 +403,8 @@ private:
                 }
                 fillMissingNormals(b);
                 validateMesh(path_, b.mesh);
-                scene_.instances.push_back(Instance{uint32_t(scene_.meshes.size()), glm::mat4(1.0f)});
+                scene_.instances.push_back(
+                    Instance{uint32_t(scene_.meshes.size()), glm::mat4(1.0f)});
                 scene_.meshes.push_back(std::move(b.mesh));
             }
         }
@@ -421,8 +421,6 @@ private:
 
 }  // namespace
 
-Scene loadObj(const std::filesystem::path& path) {
-    return ObjLoader(path).load();
-}
+Scene loadObj(const std::filesystem::path& path) { return ObjLoader(path).load(); }
 
 }  // namespace voltex

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "reference/embree_reference.h"
@@ -563,9 +565,10 @@ TEST(DiffImage, ColoursEachCase) {
 struct TempDir {
     std::filesystem::path path;
     TempDir() {
+        // Unique per process and test, so parallel ctest runs do not share a directory.
+        const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
         path = std::filesystem::temp_directory_path() /
-               ("voltex_ref_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-                "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+               ("voltex_ref_test_" + std::to_string(::getpid()) + "_" + test->name());
         std::filesystem::remove_all(path);
         std::filesystem::create_directories(path);
     }

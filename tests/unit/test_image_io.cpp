@@ -122,11 +122,13 @@ TEST_F(ImageIoTest, PfmWritesBottomRowFirstLittleEndian) {
     ImageRgb32f image;
     image.width = 2;
     image.height = 2;
-    image.pixels = {{1, 2, 3}, {4, 5, 6},      // top row
-                    {7, 8, 9}, {10, 11, 12}};  // bottom row
+    image.pixels = {{1, 2, 3},
+                    {4, 5, 6},  // top row
+                    {7, 8, 9},
+                    {10, 11, 12}};  // bottom row
     writePfm(file("order.pfm"), image);
-    std::string expected = "PF\n2 2\n-1.0\n" + floatBytesLE({7, 8, 9, 10, 11, 12}) +
-                           floatBytesLE({1, 2, 3, 4, 5, 6});
+    std::string expected =
+        "PF\n2 2\n-1.0\n" + floatBytesLE({7, 8, 9, 10, 11, 12}) + floatBytesLE({1, 2, 3, 4, 5, 6});
     EXPECT_EQ(readBytes(file("order.pfm")), expected);
 }
 
@@ -137,7 +139,7 @@ TEST_F(ImageIoTest, PfmReadsHandWrittenLittleEndianBottomToTop) {
     ImageRgb32f image = readPfm(file("le.pfm"));
     ASSERT_EQ(image.width, 1u);
     ASSERT_EQ(image.height, 2u);
-    EXPECT_EQ(image.pixels[0], glm::vec3(1.0f, 2.0f, 3.0f));      // top
+    EXPECT_EQ(image.pixels[0], glm::vec3(1.0f, 2.0f, 3.0f));    // top
     EXPECT_EQ(image.pixels[1], glm::vec3(0.25f, 0.5f, 0.75f));  // bottom
 }
 
@@ -190,8 +192,7 @@ TEST_F(ImageIoTest, DecodeImageRgba8ExpandsToFourChannels) {
     rgb.pixels = {10, 20, 30, 40, 50, 60};
     writePng(file("rgb.png"), rgb);
     std::string bytes = readBytes(file("rgb.png"));
-    Image8 decoded =
-        decodeImageRgba8(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
+    Image8 decoded = decodeImageRgba8(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
     EXPECT_EQ(decoded.channels, 4u);
     EXPECT_EQ(decoded.pixels, (std::vector<uint8_t>{10, 20, 30, 255, 40, 50, 60, 255}));
 

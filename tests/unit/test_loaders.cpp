@@ -88,8 +88,8 @@ class TempDir {
 public:
     TempDir() {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path_ = fs::temp_directory_path() / ("voltex_loaders_" + std::string(info->name()) + "_" +
-                                             std::to_string(getpid()));
+        path_ = fs::temp_directory_path() /
+                ("voltex_loaders_" + std::string(info->name()) + "_" + std::to_string(getpid()));
         fs::create_directories(path_);
     }
     ~TempDir() { fs::remove_all(path_); }
@@ -146,9 +146,9 @@ TEST(GltfLoader, RejectsDracoCompression) {
 
 TEST(GltfLoader, RejectsAssimpBrokenSamples) {
     // Upstream's own malformed test files, where present.
-    for (const char* name : {"IndexOutOfRange/IndexOutOfRange.gltf",
-                             "IndexOutOfRange/AllIndicesOutOfRange.gltf",
-                             "MissingBin/BoxTextured.gltf", "RecursiveNodes/RecursiveNodes.gltf"}) {
+    for (const char* name :
+         {"IndexOutOfRange/IndexOutOfRange.gltf", "IndexOutOfRange/AllIndicesOutOfRange.gltf",
+          "MissingBin/BoxTextured.gltf", "RecursiveNodes/RecursiveNodes.gltf"}) {
         fs::path path = kAssimp / name;
         if (fs::exists(path)) expectSceneError(path);
     }
@@ -189,8 +189,8 @@ TEST(GltfLoader, AccumulatesNodeTransforms) {
     ASSERT_EQ(scene.meshes.size(), 1u);  // one mesh shared by two nodes
     ASSERT_EQ(scene.instances.size(), 2u);
     // Parent translate(10,0,0), child scale 2.
-    glm::mat4 expected = glm::scale(glm::translate(glm::mat4(1.0f), glm::vec3(10, 0, 0)),
-                                    glm::vec3(2.0f));
+    glm::mat4 expected =
+        glm::scale(glm::translate(glm::mat4(1.0f), glm::vec3(10, 0, 0)), glm::vec3(2.0f));
     expectMat4Near(scene.instances[0].transform, expected);
     expectVec3Near(glm::vec3(scene.instances[0].transform * glm::vec4(1, 1, 0, 1)),
                    glm::vec3(12, 2, 0));

@@ -45,8 +45,8 @@ TEST(Scene, EmptySceneHasEmptyBounds) {
 TEST(Scene, BoundsAndTrianglesAreOverInstances) {
     Scene scene = cubeScene();
     scene.instances.push_back(Instance{0, glm::mat4(1.0f)});
-    glm::mat4 moved = glm::scale(glm::translate(glm::mat4(1.0f), glm::vec3(5, 0, 0)),
-                                 glm::vec3(2, 1, 1));
+    glm::mat4 moved =
+        glm::scale(glm::translate(glm::mat4(1.0f), glm::vec3(5, 0, 0)), glm::vec3(2, 1, 1));
     scene.instances.push_back(Instance{0, moved});
     EXPECT_EQ(scene.triangleCount(), 24u);
     Bounds b = scene.bounds();

@@ -1,0 +1,63 @@
+// The bare shadow-ray kernel: the RT shadow pass's rays traced with nothing around them.
+//
+// generateShadowRays() runs rt_bare_gen.comp once over the pipeline's G-buffer; it calls the
+// pass's own rtShadowSetup() (rt_shadow_common.glsl), so origins (with the self-intersection
+// offset) and directions are bit-identical to what the pass traces. The dense per-pixel result
+// is read back and compacted on the CPU to the traced rays only, in 8x8-tile order: the order
+// in which the pass's 8x8 workgroups visit them, so a 64-ray group of the bare kernel is as
+// coherent as a workgroup of the pass. The ray count is therefore counted on the CPU, once,
+// from this readback; the timed kernels carry no counter.
+//
+// BareShadowKernel uploads the rays once (device-local) and times one dispatch per call with
+// GPU timestamps: rt_bare.comp (ray query) or rt_bare.rgen + rt_shadow.rmiss (pipeline).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "gpu/gpu_timer.h"
+#include "gpu/pipelines.h"
+#include "gpu/resources.h"
+#include "renderer/deferred_pipeline.h"
+#include "renderer/rt_shadow.h"
+#include "shaders/shared/rt_bare.h"
+
+namespace voltex::bench {
+
+struct ShadowRays {
+    uint32_t width = 0, height = 0;
+    uint64_t coveredPixels = 0;         // pixels with geometry (the G-buffer coverage bit)
+    std::vector<gpu::BareRay> rays;     // the traced rays only, 8x8-tile order
+    std::vector<uint32_t> pixels;       // y * width + x of each ray
+};
+
+// The rays of the pipeline's last frame (call after renderFrame()). RT backends only.
+ShadowRays generateShadowRays(const GpuContext& ctx, const DeferredPipeline& pipeline);
+
+class BareShadowKernel {
+public:
+    BareShadowKernel(const GpuContext& ctx, RtShadowVariant variant, VkAccelerationStructureKHR tlas,
+                     const ShadowRays& rays);
+    // Traces every ray once; GPU milliseconds of the dispatch.
+    double trace();
+    // 1 = occluded, per ray, from the last trace().
+    std::vector<uint32_t> readHits() const;
+
+private:
+    void createRayTracingPipeline();
+
+    const GpuContext& ctx_;
+    RtShadowVariant variant_;
+    uint32_t count_ = 0;
+    Buffer rays_, hits_;
+    UniqueDescriptorSetLayout setLayout_;
+    UniquePipelineLayout layout_;
+    UniquePipeline pipeline_;
+    DescriptorPool pool_;
+    VkDescriptorSet set_ = VK_NULL_HANDLE;
+    Buffer sbt_;
+    VkStridedDeviceAddressRegionKHR raygen_{}, miss_{}, hit_{}, callable_{};
+    GpuTimer timer_;
+};
+
+}  // namespace voltex::bench

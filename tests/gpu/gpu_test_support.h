@@ -1,0 +1,80 @@
+// Shared helpers for the GPU tests (lavapipe in CI).
+//
+// Every context has the validation layer on, and every test ends by asserting that the
+// layer said nothing. Tests that need ray tracing FAIL, loudly, when the device lacks it:
+// CI's lavapipe has ray queries and ray-tracing pipelines, so a skip would hide a broken
+// setup rather than a missing feature.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "app/demo.h"
+#include "gpu/gpu_context.h"
+#include "reference/embree_reference.h"
+
+namespace voltex::test {
+
+inline std::unique_ptr<GpuContext> makeContext(uint32_t maskedFeatures = 0) {
+    GpuContextOptions o;
+    o.validation = true;
+    o.maskedFeatures = maskedFeatures;
+    return std::make_unique<GpuContext>(o);
+}
+
+inline void requireRayTracing(const GpuContext& ctx) {
+    ASSERT_TRUE(ctx.features().rayQuery && ctx.features().rayTracingPipeline)
+        << ctx.deviceName() << " lacks ray queries or ray-tracing pipelines (" << ctx.featureReport()
+        << "): install mesa-vulkan-drivers from bookworm-backports (scripts/setup)";
+}
+
+#define EXPECT_VALIDATION_CLEAN(ctx)                                                 \
+    EXPECT_EQ((ctx).validationCounters().total(), 0u)                                \
+        << (ctx).validationCounters().errors << " validation errors, "               \
+        << (ctx).validationCounters().warnings << " warnings (see stderr)"
+
+inline std::filesystem::path outputDir(const std::string& name) {
+    std::filesystem::path dir = std::filesystem::path(VOLTEX_TEST_OUTPUT_DIR) / name;
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+inline DemoOptions options(const std::string& scene, ShadowMode mode, uint32_t w = 480, uint32_t h = 270) {
+    DemoOptions o;
+    o.scene = scene;
+    o.shadows = mode;
+    o.width = w;
+    o.height = h;
+    return o;
+}
+
+struct ReferenceResult {
+    reference::Agreement agreement;  // away from shadow edges and silhouettes (radius 2)
+    reference::Agreement allPixels;  // every covered pixel (radius 0)
+    reference::DumpInfo info;
+};
+
+// The dump contract end to end: writes DIR with writeDump, reads it back with the reference's
+// own readers, rebuilds the scene from info.json and traces it with Embree.
+inline ReferenceResult checkAgainstReference(const DemoFrame& frame, const GpuContext& ctx,
+                                             const DemoOptions& o, const std::string& name) {
+    std::filesystem::path dir = outputDir(name);
+    writeDump(dir, frame, ctx, o);
+    ReferenceResult r;
+    r.info = reference::readDumpInfo(dir);
+    reference::DumpData dump = reference::readDump(dir);
+    Scene scene = loadScene(*r.info.scene);
+    if (!scene.hasCamera) fitCameraToBounds(scene);
+    transformScene(scene, float(r.info.scale.value_or(1.0)), glm::vec3(r.info.translate.value_or(glm::dvec3(0))));
+    reference::EmbreeScene embree(scene);
+    reference::ReferenceMask mask = reference::traceReference(embree, dump, *r.info.lightDirection, embree.radius());
+    r.agreement = reference::compareMasks(dump.shadow, mask);
+    r.allPixels = reference::compareMasks(dump.shadow, mask, 0);
+    reference::writeDiffImage(dir / "diff.png", dump.shadow, mask);
+    return r;
+}
+
+}  // namespace voltex::test

@@ -1,0 +1,155 @@
+// deferred_demo end to end through demoMain: outputs, the dump contract, and bad input
+// (one error line, the right exit code, never a crash).
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "gpu_test_support.h"
+#include "scene/image_io.h"
+
+namespace voltex {
+namespace {
+
+struct DemoRun {
+    int code;
+    std::string out, err;
+};
+
+DemoRun runDemo(std::vector<std::string> args) {
+    std::ostringstream out, err;
+    args.insert(args.begin(), "--validation");
+    int code = demoMain(args, out, err);
+    return {code, out.str(), err.str()};
+}
+
+size_t lines(const std::string& s) { return size_t(std::count(s.begin(), s.end(), '\n')); }
+
+TEST(DemoCli, WritesPngAndReportsGpuAndBackend) {
+    std::string png = (test::outputDir("cli") / "demo.png").string();
+    DemoRun r = runDemo({"--width", "160", "--height", "90", "--out", png});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err, "");  // includes: no validation messages
+    EXPECT_NE(r.out.find("wrote " + png), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("gpu: "), std::string::npos);
+    EXPECT_NE(r.out.find("shadows: rayquery"), std::string::npos) << r.out;
+    Image8 img = readPng(png);
+    EXPECT_EQ(img.width, 160u);
+    EXPECT_EQ(img.height, 90u);
+}
+
+TEST(DemoCli, DumpContract) {
+    std::filesystem::path dir = test::outputDir("cli_dump");
+    DemoRun r = runDemo({"--width", "96", "--height", "64", "--out", (dir / "x.png").string(), "--dump-dir",
+                 dir.string(), "--shadows", "pipeline"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const char* f : {"position.pfm", "normal.pfm", "shadow.png", "final.png", "info.json"})
+        EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+
+    // PFM: "PF", size, negative scale (little-endian), rows bottom to top.
+    std::ifstream pfm(dir / "position.pfm", std::ios::binary);
+    std::string magic, scale;
+    int w = 0, h = 0;
+    pfm >> magic >> w >> h >> scale;
+    EXPECT_EQ(magic, "PF");
+    EXPECT_EQ(w, 96);
+    EXPECT_EQ(h, 64);
+    EXPECT_LT(std::stof(scale), 0.0f);
+    pfm.get();
+    std::vector<float> raw(size_t(w) * h * 3);
+    pfm.read(reinterpret_cast<char*>(raw.data()), raw.size() * 4);
+    ASSERT_TRUE(pfm);
+    // The file's first row is the image's bottom row: the ground (covered, y ~ 0) in the default
+    // scene; the file's last row is the image's top row: sky (NaN in all three channels).
+    EXPECT_FALSE(std::isnan(raw[0]));
+    EXPECT_NEAR(raw[1], 0.0f, 0.05f);
+    size_t top = size_t(h - 1) * w * 3;
+    EXPECT_TRUE(std::isnan(raw[top]) && std::isnan(raw[top + 1]) && std::isnan(raw[top + 2]));
+
+    ImageRgb32f normal = readPfm(dir / "normal.pfm");
+    for (const glm::vec3& n : normal.pixels)
+        if (!std::isnan(n.x)) EXPECT_NEAR(glm::length(n), 1.0f, 1e-3f);
+    Image8 shadow = readPng(dir / "shadow.png");
+    EXPECT_EQ(shadow.channels, 1u);
+    EXPECT_TRUE(std::any_of(shadow.pixels.begin(), shadow.pixels.end(), [](uint8_t v) { return v == 0; }));
+    EXPECT_TRUE(std::any_of(shadow.pixels.begin(), shadow.pixels.end(), [](uint8_t v) { return v == 255; }));
+
+    reference::DumpInfo info = reference::readDumpInfo(dir);
+    EXPECT_EQ(info.backend.value_or(""), "pipeline");
+    ASSERT_TRUE(info.lightDirection.has_value());
+    EXPECT_NEAR(glm::length(*info.lightDirection), 1.0f, 1e-5f);
+    std::ifstream js(dir / "info.json");
+    std::string text((std::istreambuf_iterator<char>(js)), {});
+    for (const char* key : {"\"device\"", "\"camera\"", "\"gpu_ms\"", "\"rt_shadow\"", "\"gbuffer\""})
+        EXPECT_NE(text.find(key), std::string::npos) << key;
+}
+
+TEST(DemoCli, PcfDumpHasShadowToo) {
+    std::filesystem::path dir = test::outputDir("cli_dump_pcf");
+    DemoRun r = runDemo({"--width", "96", "--height", "64", "--out", (dir / "x.png").string(), "--dump-dir",
+                 dir.string(), "--shadows", "pcf"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    Image8 shadow = readPng(dir / "shadow.png");
+    EXPECT_TRUE(std::any_of(shadow.pixels.begin(), shadow.pixels.end(), [](uint8_t v) { return v < 64; }));
+}
+
+TEST(DemoCli, BadInputGivesOneLineAndExitCode) {
+    struct Case {
+        std::vector<std::string> args;
+        int code;
+        const char* mention;
+    };
+    const std::string data = VOLTEX_TEST_DATA_DIR;
+    std::vector<Case> cases = {
+        {{"--bogus"}, 2, "--bogus"},
+        {{"--width", "0"}, 2, "--width"},
+        {{"--width", "12abc"}, 2, "--width"},
+        {{"--shadows", "magic"}, 2, "--shadows"},
+        {{"--light-dir", "0,0,0"}, 2, "--light-dir"},
+        {{"--light-dir", "1,2"}, 2, "--light-dir"},
+        {{"--mask-features", "warp"}, 2, "warp"},
+        {{"--scene"}, 2, "--scene"},
+        {{"--scene", "/nonexistent/scene.gltf"}, 1, "/nonexistent/scene.gltf"},
+        {{"--scene", "builtin:nope"}, 1, "builtin:nope"},
+        {{"--scene", data + "/gltf/truncated.gltf"}, 1, "truncated.gltf"},
+        {{"--scene", data + "/obj/empty.obj"}, 1, "empty.obj"},
+        {{"--scene", "/usr/share/assimp/models/glTF2/draco/2CylinderEngine.gltf"}, 1, "draco"},
+        {{"--shadows", "rayquery", "--mask-features", "rayquery"}, 2, "ray_query"},
+        {{"--shadows", "pipeline", "--mask-features", "accel"}, 2, "ray_tracing_pipeline"},
+        {{"--gpu", "no-such-gpu"}, 1, "no-such-gpu"},
+    };
+    for (const Case& c : cases) {
+        std::vector<std::string> args = c.args;
+        args.insert(args.end(), {"--width", "32", "--height", "32", "--out",
+                                 (test::outputDir("cli") / "bad.png").string()});
+        if (c.args.size() == 1 && c.args[0] == "--scene") args = {"--width", "32", "--scene"};
+        DemoRun r = runDemo(args);
+        EXPECT_EQ(r.code, c.code) << c.args[0] << ": " << r.err;
+        EXPECT_EQ(lines(r.err), 1u) << r.err;
+        EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
+        EXPECT_NE(r.err.find(c.mention), std::string::npos) << r.err;
+    }
+}
+
+TEST(DemoCli, HelpExitsZero) {
+    DemoRun r = runDemo({"--help"});
+    EXPECT_EQ(r.code, 0);
+    EXPECT_NE(r.out.find("--shadows"), std::string::npos);
+}
+
+TEST(ThirdPartyContent, GltfEngineAndObjBunnyRender) {
+    for (const char* scene : {"/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb",
+                              "/usr/share/glmark2/models/bunny.obj"}) {
+        auto ctx = test::makeContext();
+        DemoFrame f = renderDemoFrame(*ctx, test::options(scene, ShadowMode::Auto, 200, 150));
+        ImageRgb32f pos = f.pipeline->readPositions();
+        size_t covered = std::count_if(pos.pixels.begin(), pos.pixels.end(),
+                                       [](const glm::vec3& p) { return !std::isnan(p.x); });
+        EXPECT_GT(covered, pos.pixels.size() / 20) << scene << ": the model should fill the view";
+        writePng(test::outputDir("third_party") / (std::filesystem::path(scene).stem().string() + ".png"),
+                 f.pipeline->readFinal());
+        EXPECT_VALIDATION_CLEAN(*ctx);
+    }
+}
+
+}  // namespace
+}  // namespace voltex

@@ -1,0 +1,78 @@
+// deferred_demo CLI parsing (no GPU).
+#include <gtest/gtest.h>
+
+#include "app/cli.h"
+#include "gpu/gpu_context.h"
+#include "gpu/vk_check.h"
+#include "shaders/shared/frame.h"
+
+namespace voltex {
+namespace {
+
+TEST(DemoCli, Defaults) {
+    DemoOptions o = parseDemoArgs({});
+    EXPECT_EQ(o.scene, "builtin:default");
+    EXPECT_EQ(o.width, 1280u);
+    EXPECT_EQ(o.height, 720u);
+    EXPECT_EQ(o.out, "out/deferred_demo.png");
+    EXPECT_EQ(o.shadows, ShadowMode::Auto);
+    EXPECT_FALSE(o.lightDir.has_value());
+    EXPECT_FALSE(o.validation);
+}
+
+TEST(DemoCli, ParsesEveryFlag) {
+    DemoOptions o = parseDemoArgs({"--scene", "a.glb", "--width", "64", "--height", "48", "--out", "x.png",
+                                   "--shadows", "pipeline", "--light-dir", "0,-2,0", "--camera",
+                                   "1,2,3,4,5,6", "--gpu", "nvidia", "--validation", "--mask-features",
+                                   "rayquery", "--dump-dir", "d", "--scale", "0.01", "--translate",
+                                   "20000,0,0", "--ibl", "on", "--ssgi", "on", "--env", "e.exr", "--view",
+                                   "shadow", "--shadow-map-size", "1024"});
+    EXPECT_EQ(o.scene, "a.glb");
+    EXPECT_EQ(o.width, 64u);
+    EXPECT_EQ(o.height, 48u);
+    EXPECT_EQ(o.shadows, ShadowMode::Pipeline);
+    ASSERT_TRUE(o.lightDir);
+    EXPECT_FLOAT_EQ(o.lightDir->y, -1.0f);  // normalised
+    ASSERT_TRUE(o.camera);
+    EXPECT_FLOAT_EQ(o.camera->second.z, 6.0f);
+    EXPECT_EQ(o.gpu, "nvidia");
+    EXPECT_TRUE(o.validation);
+    EXPECT_EQ(o.maskedFeatures, uint32_t(kFeatureRayQuery));
+    EXPECT_EQ(o.dumpDir, "d");
+    EXPECT_FLOAT_EQ(o.scale, 0.01f);
+    EXPECT_FLOAT_EQ(o.translate.x, 20000.0f);
+    EXPECT_TRUE(o.ibl);
+    EXPECT_TRUE(o.ssgi);
+    EXPECT_EQ(o.env, "e.exr");
+    EXPECT_EQ(o.viewMode, uint32_t(VOLTEX_VIEW_SHADOW));
+    EXPECT_EQ(o.shadowMapSize, 1024u);
+}
+
+TEST(DemoCli, BadValuesAreUsageErrors) {
+    const std::vector<std::vector<std::string>> bad = {
+        {"--nope"},          {"--width"},          {"--width", "-3"},   {"--width", "1e3"},
+        {"--height", "0"},   {"--shadows", "rtx"}, {"--light-dir", "a,b,c"},
+        {"--light-dir", "0,0,0"}, {"--camera", "1,2,3"}, {"--camera", "1,1,1,1,1,1"},
+        {"--scale", "0"},    {"--scale", "nan"},   {"--ibl", "yes"},    {"--view", "x"},
+        {"--mask-features", "warp"}, {"--shadow-map-size", "5"}};
+    for (const auto& args : bad) {
+        try {
+            parseDemoArgs(args);
+            ADD_FAILURE() << "accepted " << args[0];
+        } catch (const UserError& e) {
+            EXPECT_EQ(e.exitCode, 2) << args[0];
+            EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "one line";
+        }
+    }
+}
+
+TEST(FeatureMask, ParsesLists) {
+    EXPECT_EQ(parseFeatureMask(""), 0u);
+    EXPECT_EQ(parseFeatureMask("none"), 0u);
+    EXPECT_EQ(parseFeatureMask("rayquery,pipeline"), uint32_t(kFeatureRayQuery | kFeatureRayTracingPipeline));
+    EXPECT_EQ(parseFeatureMask("accel") & kFeatureRayQuery, uint32_t(kFeatureRayQuery));
+    EXPECT_THROW(parseFeatureMask("rayquery,bogus"), UserError);
+}
+
+}  // namespace
+}  // namespace voltex
