@@ -18,6 +18,18 @@ add_link_options(-static-libstdc++ -static-libgcc)
 find_package(Vulkan REQUIRED)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 find_package(meshoptimizer REQUIRED)
+# Ship libmeshoptimizer beside the binaries (build/lib, found through the RPATH) so that
+# build/bin + build/lib run on a machine without Debian's packages.
+get_target_property(_meshopt_lib meshoptimizer::meshoptimizer IMPORTED_LOCATION_NONE)
+if(NOT _meshopt_lib)
+  get_target_property(_meshopt_lib meshoptimizer::meshoptimizer LOCATION)
+endif()
+get_filename_component(_meshopt_real ${_meshopt_lib} REALPATH)
+get_target_property(_meshopt_soname meshoptimizer::meshoptimizer IMPORTED_SONAME_NONE)
+if(NOT _meshopt_soname)
+  set(_meshopt_soname libmeshoptimizer.so.2d)
+endif()
+file(COPY_FILE ${_meshopt_real} ${CMAKE_BINARY_DIR}/lib/${_meshopt_soname} ONLY_IF_DIFFERENT)
 find_package(embree 3 REQUIRED)
 find_package(GTest REQUIRED)
 
