@@ -29,6 +29,7 @@ get_target_property(_meshopt_soname meshoptimizer::meshoptimizer IMPORTED_SONAME
 if(NOT _meshopt_soname)
   set(_meshopt_soname libmeshoptimizer.so.2d)
 endif()
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 file(COPY_FILE ${_meshopt_real} ${CMAKE_BINARY_DIR}/lib/${_meshopt_soname} ONLY_IF_DIFFERENT)
 find_package(embree 3 REQUIRED)
 find_package(GTest REQUIRED)
