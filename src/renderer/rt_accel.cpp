@@ -101,7 +101,7 @@ RtAccel::RtAccel(const GpuContext& ctx, const GpuScene& scene) : ctx_(ctx) {
         vi.instanceShaderBindingTableRecordOffset = 0;
         // Shadows must not depend on winding: glTF and OBJ content is often single-sided.
         vi.flags = VK_GEOMETRY_INSTANCE_TRIANGLE_FACING_CULL_DISABLE_BIT_KHR;
-        vi.accelerationStructureReference = blasList_[inst.mesh].address;
+        // accelerationStructureReference is filled in once the BLASes are compacted.
         instances.push_back(vi);
     }
     stats_.instanceCount = uint32_t(instances.size());
@@ -110,8 +110,6 @@ RtAccel::RtAccel(const GpuContext& ctx, const GpuScene& scene) : ctx_(ctx) {
                             VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT,
                         VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
                         "tlas instances");
-    if (!instances.empty())
-        memcpy(instances_.data(), instances.data(), instances.size() * sizeof(instances[0]));
 
     VkAccelerationStructureGeometryKHR tlasGeometry{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
     tlasGeometry.geometryType = VK_GEOMETRY_TYPE_INSTANCES_KHR;
@@ -197,17 +195,12 @@ RtAccel::RtAccel(const GpuContext& ctx, const GpuScene& scene) : ctx_(ctx) {
     stats_.blasCompactMs = compactTimer.results()[0].second;
     blasList_ = std::move(compactList);  // the uncompacted BLASes are freed here
 
-    // ---- TLAS over the compacted BLASes.
-    std::vector<VkAccelerationStructureInstanceKHR>* list = &instances;
-    {
-        size_t k = 0;
-        for (size_t i = 0; i < s.instances.size(); ++i) {
-            if (meshes[s.instances[i].mesh].indexCount == 0) continue;
-            (*list)[k++].accelerationStructureReference = blasList_[s.instances[i].mesh].address;
-        }
-        if (!list->empty())
-            memcpy(instances_.data(), list->data(), list->size() * sizeof((*list)[0]));
-    }
+    // ---- TLAS over the compacted BLASes: point the instances at their new addresses.
+    for (size_t i = 0, k = 0; i < s.instances.size(); ++i)
+        if (meshes[s.instances[i].mesh].indexCount != 0)
+            instances[k++].accelerationStructureReference = blasList_[s.instances[i].mesh].address;
+    if (!instances.empty())
+        memcpy(instances_.data(), instances.data(), instances.size() * sizeof(instances[0]));
     tlas_ = create(VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR, tlasSizes.accelerationStructureSize, "tlas");
     stats_.tlasBytes = tlasSizes.accelerationStructureSize;
     tlasBuild.dstAccelerationStructure = tlas_.handle;
