@@ -36,12 +36,12 @@ find_package(GTest REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 
+include(CTest)  # before apps/: voltex_bench registers its CI test there
 include(cmake/Shaders.cmake)
 add_subdirectory(shaders)
 add_subdirectory(src)
 add_subdirectory(apps)
 
-include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

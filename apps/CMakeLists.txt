@@ -1,3 +1,4 @@
 add_executable(deferred_demo deferred_demo/main.cpp)
 target_link_libraries(deferred_demo PRIVATE voltex)
 add_subdirectory(voltex_reference)
+add_subdirectory(voltex_bench)

@@ -89,7 +89,9 @@ void main() {
 
     if (position.w == 0.0) {  // background: coverage bit, never |position|
         vec3 dir = viewRay(uv);
-        vec3 sky = frame.options.z != 0u ? textureLod(t_prefiltered, dir, 0.0).rgb : proceduralSky(dir);
+        // With IBL the environment itself: prefiltered mip 0 is roughness 0.
+        vec3 sky = frame.options.z != 0u ? textureLod(t_prefiltered, dir, 0.0).rgb * frame.ambient.w
+                                         : proceduralSky(dir);
         outColor = vec4(viewMode == VOLTEX_VIEW_FINAL ? sky : vec3(0.0), 1.0);
         outShadow = 1.0;
         return;
@@ -115,7 +117,8 @@ void main() {
         shadowFactor = dot(ng, L) > 0.0 ? pcfShadow(P, ng) : 0.0;
     }
 
-    vec4 ssgi = frame.options.w != 0u ? texture(t_ssgi, uv) : vec4(0.0, 0.0, 0.0, 1.0);
+    // SSGI: rgb indirect diffuse irradiance / pi, a ambient occlusion (1 = open).
+    vec4 ssgi = frame.options.w != 0u ? textureLod(t_ssgi, uv, 0.0) : vec4(0.0, 0.0, 0.0, 1.0);
     float ao = ssgi.a;
 
     vec3 F0 = mix(vec3(0.04), albedo, metallic);
@@ -130,22 +133,41 @@ void main() {
     vec3 kd = (1.0 - F) * (1.0 - metallic);
     vec3 direct = (kd * albedo / PI + specular) * frame.lightColor.rgb * NdotL * shadowFactor;
 
-    vec3 ambient;
+    // Ambient light: a diffuse part (occluded by AO), a specular part (occluded by the
+    // specular occlusion derived from AO), and SSGI's indirect diffuse on top. The
+    // diffuse response is shared with SSGI so both see the same energy split.
+    vec3 ambientDiffuse, ambientSpecular, diffuseResponse;
     if (frame.options.z != 0u) {
-        // Split-sum IBL: irradiance for diffuse, prefiltered radiance * (F0 * A + B) for
-        // specular, the mip chosen by roughness.
+        // Split-sum IBL (Karis 2013) with Fdez-Aguera's (2019) multiple-scattering
+        // compensation. FssEss = Fr A + B from the LUT is the single-scattered specular
+        // albedo; FmsEms is the energy single-scattering GGX loses, returned as
+        // diffuse-like light; the diffuse lobe gets only what the specular lobes leave.
+        // The plain split sum, kd = (1 - F) beside F A + B, misses a white furnace by up to
+        // 3% at roughness 1 and by up to 20% at grazing angles on smooth dielectrics
+        // (tests/gpu/test_ibl.cpp); this sums to exactly 1 for a white dielectric or metal
+        // under a uniform environment, at any roughness and N.V.
+        vec2 brdf = textureLod(t_brdf_lut, vec2(NdotV, roughness), 0.0).rg;
         vec3 Fr = fresnelSchlickRoughness(NdotV, F0, roughness);
-        vec3 kdA = (1.0 - Fr) * (1.0 - metallic);
+        vec3 FssEss = Fr * brdf.x + brdf.y;
+        float Ems = 1.0 - (brdf.x + brdf.y);
+        vec3 Favg = F0 + (1.0 - F0) / 21.0;
+        vec3 FmsEms = Ems * FssEss * Favg / (1.0 - Favg * Ems);
+        diffuseResponse = albedo * (1.0 - metallic) * (1.0 - FssEss - FmsEms);
         vec3 R = reflect(-V, N);
-        float maxMip = float(textureQueryLevels(t_prefiltered) - 1);
+        float maxMip = float(textureQueryLevels(t_prefiltered) - 1);  // mip = roughness * maxMip
         vec3 prefiltered = textureLod(t_prefiltered, R, roughness * maxMip).rgb;
-        vec2 brdf = texture(t_brdf_lut, vec2(NdotV, roughness)).rg;
-        vec3 irradiance = texture(t_irradiance, N).rgb;
-        ambient = (kdA * albedo * irradiance + prefiltered * (Fr * brdf.x + brdf.y)) * frame.ambient.w;
+        vec3 irradiance = textureLod(t_irradiance, N, 0.0).rgb;  // E / pi
+        ambientDiffuse = (diffuseResponse + FmsEms) * irradiance * frame.ambient.w;
+        ambientSpecular = FssEss * prefiltered * frame.ambient.w;
     } else {
-        ambient = frame.ambient.rgb * albedo * (1.0 - metallic) + frame.ambient.rgb * F0 * 0.5;
+        diffuseResponse = albedo * (1.0 - metallic);
+        ambientDiffuse = frame.ambient.rgb * albedo * (1.0 - metallic);
+        ambientSpecular = frame.ambient.rgb * F0 * 0.5;
     }
-    vec3 color = direct + ambient * ao + ssgi.rgb * albedo * (1.0 - metallic);
+    // Specular occlusion from AO (Lagarde and de Rousiers 2014); exactly 1 where ao = 1.
+    float specularAo = clamp(pow(NdotV + ao, exp2(-16.0 * roughness - 1.0)) - 1.0 + ao, 0.0, 1.0);
+    vec3 ambient = ambientDiffuse * ao + ambientSpecular * specularAo;
+    vec3 color = direct + ambient + ssgi.rgb * diffuseResponse;
 
     switch (viewMode) {
         case VOLTEX_VIEW_ALBEDO: color = albedo; break;

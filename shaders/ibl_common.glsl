@@ -45,12 +45,17 @@ float radicalInverseVdC(uint bits) {
 
 vec2 hammersley(uint i, uint n) { return vec2(float(i) / float(n), radicalInverseVdC(i)); }
 
-// A half vector distributed as D(h) (n.h) around n (Karis 2013, "Real Shading in UE4").
-vec3 importanceSampleGGX(vec2 xi, float alpha, vec3 n) {
+// A half vector distributed as D(h) (n.h) about +z (Karis 2013, "Real Shading in UE4").
+vec3 sampleGGXLocal(vec2 xi, float alpha) {
     float phi = 2.0 * PI * xi.x;
     float cosTheta = sqrt((1.0 - xi.y) / (1.0 + (alpha * alpha - 1.0) * xi.y));
     float sinTheta = sqrt(max(1.0 - cosTheta * cosTheta, 0.0));
-    vec3 h = vec3(sinTheta * cos(phi), sinTheta * sin(phi), cosTheta);
+    return vec3(sinTheta * cos(phi), sinTheta * sin(phi), cosTheta);
+}
+
+// The same about n, through an arbitrary tangent frame.
+vec3 importanceSampleGGX(vec2 xi, float alpha, vec3 n) {
+    vec3 h = sampleGGXLocal(xi, alpha);
     vec3 up = abs(n.z) < 0.999 ? vec3(0.0, 0.0, 1.0) : vec3(1.0, 0.0, 0.0);
     vec3 tx = normalize(cross(up, n));
     vec3 ty = cross(n, tx);

@@ -3,8 +3,8 @@
 // IBL precompute 3: irradiance cube. Stores E(n) / pi, the cosine-weighted mean radiance,
 // so the lighting pass multiplies it by the diffuse albedo and nothing else.
 //
-// A deterministic Riemann sum over every texel of one small environment mip (32x32x6 =
-// 6144 texels, each with its exact solid angle) rather than Monte Carlo: irradiance is
+// A deterministic Riemann sum over every texel of one small environment mip (16x16x6 =
+// 1536 texels, each with its exact solid angle) rather than Monte Carlo: irradiance is
 // smooth, so this is noise-free and accurate to well under 1% (tests/gpu/test_ibl.cpp
 // checks it against closed forms). Each workgroup stages 64 source texels at a time in
 // shared memory, so a texel is fetched once per workgroup instead of once per thread. The

@@ -6,7 +6,7 @@
 //
 // Mip-filtered importance sampling (Colbert and Krivanek, GPU Gems 3 ch. 20): each sample
 // reads the environment mip whose texel covers the sample's share of the lobe's solid
-// angle, 1 / (N pdf), so 64 samples give a smooth result instead of fireflies.
+// angle, 1 / (N pdf), so 32-64 samples give a smooth result instead of fireflies.
 #include "shared/ibl.h"
 #include "ibl_common.glsl"
 

@@ -24,6 +24,11 @@ void main() {
     if (i >= pc.rayCount) return;
     // Member by member: a whole-struct copy becomes OpCopyLogical, which some tools reject.
     vec4 origin = rays[i].origin, direction = rays[i].direction;
+    // A dense list (every pixel, as the pass sees them) carries pixels without a ray.
+    if (origin.w == 0.0) {
+        hits[i] = 0u;
+        return;
+    }
     rayQueryEXT rq;
     rayQueryInitializeEXT(rq, tlas, gl_RayFlagsTerminateOnFirstHitEXT | gl_RayFlagsOpaqueEXT, 0xFF,
                           origin.xyz, 0.0, direction.xyz, direction.w);

@@ -16,7 +16,7 @@
 #define VOLTEX_IBL_ENVIRONMENT_SIZE 256     // = a 1024x512 equirect's 90 degrees, texel for texel
 #define VOLTEX_IBL_ENVIRONMENT_MIPS 9       // 256 .. 1
 #define VOLTEX_IBL_IRRADIANCE_SIZE 32
-#define VOLTEX_IBL_IRRADIANCE_SOURCE_MIP 3  // the irradiance sum runs over this 32x32 mip
+#define VOLTEX_IBL_IRRADIANCE_SOURCE_MIP 4  // the irradiance sum runs over this 16x16 mip
 #define VOLTEX_IBL_PREFILTERED_SIZE 256     // mip 0 = roughness 0 = the environment itself
 #define VOLTEX_IBL_PREFILTERED_MIPS 7       // 256 .. 4; roughness step 1/6
 #define VOLTEX_IBL_BRDF_LUT_SIZE 128        // u = N.V, v = roughness, texel centres

@@ -4,7 +4,7 @@
 //
 //   rt_bare_gen.comp  G-buffer -> one BareRay per pixel (dense), through rtShadowSetup() of
 //                     rt_shadow_common.glsl: origins and directions exactly as the pass makes them
-//   rt_bare.comp      ray-query variant: BareRay[i] -> hit[i]
+//   rt_bare.comp      ray-query variant: BareRay[i] -> hit[i] (no trace where origin.w = 0)
 //   rt_bare.rgen      ray-tracing-pipeline variant (miss shader: rt_shadow.rmiss)
 #ifndef VOLTEX_RT_BARE_H
 #define VOLTEX_RT_BARE_H

@@ -23,11 +23,12 @@
 #define VOLTEX_BINDING_SSGI_GBUFFER_NORMAL 2    // texture2D, geometric normal (camera-facing)
 #define VOLTEX_BINDING_SSGI_GBUFFER_SHADING 3   // texture2D, shading normal
 #define VOLTEX_BINDING_SSGI_GBUFFER_ALBEDO 4    // texture2D, sRGB albedo (linear on read)
-#define VOLTEX_BINDING_SSGI_POSITION 5          // image2D rgba32f, trace-res world pos, w = coverage
-#define VOLTEX_BINDING_SSGI_NORMAL 6            // image2D rgba16f, trace-res geometric normal
-#define VOLTEX_BINDING_SSGI_RADIANCE 7          // image2D rgba16f, trace-res outgoing radiance
-#define VOLTEX_BINDING_SSGI_SOURCE 8            // image2D rgba16f, what this dispatch filters
-#define VOLTEX_BINDING_SSGI_TARGET 9            // image2D rgba16f, what this dispatch writes
+#define VOLTEX_BINDING_SSGI_GBUFFER_MATERIAL 5  // texture2D, x metallic
+#define VOLTEX_BINDING_SSGI_POSITION 6          // image2D rgba32f, trace-res world pos, w = coverage
+#define VOLTEX_BINDING_SSGI_NORMAL 7            // image2D rgba16f, trace-res geometric normal
+#define VOLTEX_BINDING_SSGI_RADIANCE 8          // image2D rgba16f, trace-res outgoing radiance
+#define VOLTEX_BINDING_SSGI_SOURCE 9            // image2D rgba16f, what this dispatch filters
+#define VOLTEX_BINDING_SSGI_TARGET 10           // image2D rgba16f, what this dispatch writes
 
 VOLTEX_BEGIN_NAMESPACE
 

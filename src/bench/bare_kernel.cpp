@@ -84,6 +84,7 @@ ShadowRays generateShadowRays(const GpuContext& ctx, const DeferredPipeline& pip
     ShadowRays out;
     out.width = w;
     out.height = h;
+    out.dense.reserve(size_t(w) * h);
     const uint32_t t = VOLTEX_RT_SHADOW_WORKGROUP;
     for (uint32_t ty = 0; ty < h; ty += t)
         for (uint32_t tx = 0; tx < w; tx += t)
@@ -91,6 +92,7 @@ ShadowRays generateShadowRays(const GpuContext& ctx, const DeferredPipeline& pip
                 for (uint32_t x = tx; x < std::min(w, tx + t); ++x) {
                     const uint32_t p = y * w + x;
                     if (pos[4 * size_t(p) + 3] != 0.0f) ++out.coveredPixels;
+                    out.dense.push_back(all[p]);
                     if (all[p].origin.w != 1.0f) continue;
                     out.rays.push_back(all[p]);
                     out.pixels.push_back(p);
@@ -99,16 +101,16 @@ ShadowRays generateShadowRays(const GpuContext& ctx, const DeferredPipeline& pip
 }
 
 BareShadowKernel::BareShadowKernel(const GpuContext& ctx, RtShadowVariant variant, VkAccelerationStructureKHR tlas,
-                                   const ShadowRays& rays)
-    : ctx_(ctx), variant_(variant), count_(uint32_t(rays.rays.size())), timer_(ctx, 2) {
+                                   const std::vector<gpu::BareRay>& rays)
+    : ctx_(ctx), variant_(variant), count_(uint32_t(rays.size())), timer_(ctx, 2) {
     const VkShaderStageFlags stage =
         variant == RtShadowVariant::RayQuery ? VK_SHADER_STAGE_COMPUTE_BIT : VK_SHADER_STAGE_RAYGEN_BIT_KHR;
     // Uploaded once here: nothing but the trace happens inside the timed region.
-    if (rays.rays.empty())
+    if (rays.empty())
         rays_ = Buffer(ctx, sizeof(gpu::BareRay), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
                        "bare rays");
     else
-        rays_ = createDeviceBuffer(ctx, rays.rays.data(), rays.rays.size() * sizeof(gpu::BareRay),
+        rays_ = createDeviceBuffer(ctx, rays.data(), rays.size() * sizeof(gpu::BareRay),
                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "bare rays");
     hits_ = Buffer(ctx, std::max<VkDeviceSize>(count_, 1) * 4,
                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,

@@ -127,6 +127,7 @@ BenchOptions parseBenchArgs(const std::vector<std::string>& args) {
         else if (a == "--model") o.modelPath = value();
         else if (a == "--json") o.jsonPath = value();
         else if (a == "--plot") o.plotPath = value();
+        else if (a == "--images") o.imagesDir = value();
         else if (a == "--from-json") o.fromJson = value();
         else bad("unknown option '" + a + "' (see --help)");
     }
@@ -159,6 +160,7 @@ backends also rays/s, a bare shadow-ray kernel on the same rays, and Embree on t
                               [build's share/voltex_bench/bunny.obj, else glmark2-data's]
   --json FILE                 write every number for machines
   --plot FILE.png             draw RT pass ms vs triangle count per backend (needs gnuplot)
+  --images DIR                write each configuration's last frame to DIR/SCENE_WxH_BACKEND.png
   --from-json FILE            no GPU: print the table of a saved --json run (and --plot it)
   --gpu SUBSTRING             pick the Vulkan device whose name contains SUBSTRING
   --mask-features LIST        pretend the device lacks: rayquery,pipeline,accel

@@ -35,6 +35,7 @@ struct BenchOptions {
     std::string modelPath;  // empty: defaultModelPath()
     std::string jsonPath;
     std::string plotPath;
+    std::string imagesDir;  // --images: the last frame of every configuration as PNG
     std::string fromJson;  // re-report a saved run instead of measuring
     std::string commandLine;  // as typed, for the report
     bool help = false;

@@ -45,6 +45,7 @@ struct ConfigResult {
     uint64_t occluded = 0;  // of those, rays that hit something (from the bare kernel)
     AccelResult accel;
     Stat bareMs;            // the bare kernel on the same rays, same TLAS
+    Stat bareDenseMs;       // the same kernel over every pixel in the pass's order (see bare_kernel.h)
     uint64_t bareMismatches = 0;  // rays where the bare kernel and the pass's mask disagree
 
     const Stat* pass(const std::string& name) const;
@@ -68,6 +69,9 @@ struct BenchReport {
     std::string device, driver, date, command;
     uint32_t warmup = 0, frames = 0;
     bool validation = false;
+    // The host's 1-minute load average before and after: on a CPU driver (lavapipe) every
+    // other process competes with the "GPU", so a loaded host explains noisy numbers.
+    double loadBefore = -1, loadAfter = -1;
     std::string embreeNote;  // why the Embree comparison is absent, if it is
     std::vector<ConfigResult> configs;
     std::vector<EmbreeResult> embree;

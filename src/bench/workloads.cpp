@@ -1,7 +1,5 @@
 #include "bench/workloads.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -17,8 +15,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int kModelGrid = 8;             // 8x8 model instances on the terrain
-constexpr float kTerrainSize = 40.0f;     // metres, square, centred at the origin
+constexpr int kModelGrid = 8;             // 8x8 model instances on the terrain...
+constexpr float kGridSize = 40.0f;        // ...over the central 40 m
+constexpr float kTerrainSize = 80.0f;     // metres, square, centred at the origin: the frame
+                                          // shows terrain to its corners, few sky pixels
 constexpr float kModelHeight = 2.5f;      // metres
 constexpr uint64_t kMinSeries = 1000, kMaxSeries = 100'000'000;
 
@@ -127,7 +127,7 @@ Scene makeSeries(uint64_t budget, const fs::path& modelPath) {
     ground.baseColorFactor = {0.46f, 0.52f, 0.34f, 1.0f};
     ground.roughness = 0.95f;
     Material model;
-    model.baseColorFactor = {0.85f, 0.80f, 0.74f, 1.0f};
+    model.baseColorFactor = {0.70f, 0.64f, 0.58f, 1.0f};
     model.roughness = 0.6f;
     s.materials = {ground, model};
 
@@ -145,19 +145,19 @@ Scene makeSeries(uint64_t budget, const fs::path& modelPath) {
     s.instances.push_back({0, glm::mat4(1.0f)});
 
     // A regular grid with a deterministic yaw per instance, each sunk 5 cm into the ground.
-    const float spacing = kTerrainSize / float(kModelGrid + 1);
+    const float spacing = kGridSize / float(kModelGrid + 1);
     for (int j = 0; j < kModelGrid; ++j)
         for (int i = 0; i < kModelGrid; ++i) {
-            float x = -kTerrainSize / 2 + spacing * float(i + 1), z = -kTerrainSize / 2 + spacing * float(j + 1);
+            float x = -kGridSize / 2 + spacing * float(i + 1), z = -kGridSize / 2 + spacing * float(j + 1);
             glm::mat4 t = glm::translate(glm::mat4(1.0f), {x, terrainHeight(x, z) - 0.05f, z});
             t = glm::rotate(t, glm::radians(float((i * 7 + j * 13) % 12) * 30.0f), {0.0f, 1.0f, 0.0f});
             s.instances.push_back({1, t});
         }
 
-    // Looking down at the terrain so it fills the frame (few background pixels, so nearly
-    // every pixel traces a ray); sun 35 degrees above the horizon, shadows across the grid.
-    s.camera.eye = {0.0f, 25.0f, 27.0f};
-    s.camera.target = {0.0f, -1.0f, -1.5f};
+    // Looking down at the grid with terrain to the frame's edges (few background pixels, so
+    // nearly every pixel traces a ray); sun 35 degrees up, shadows across the grid.
+    s.camera.eye = {0.0f, 22.0f, 28.0f};
+    s.camera.target = {0.0f, -1.0f, -1.0f};
     s.hasCamera = true;
     const float elev = glm::radians(35.0f), az = glm::radians(30.0f);
     s.light.direction = -glm::vec3(std::cos(elev) * std::cos(az), std::sin(elev), std::cos(elev) * std::sin(az));
@@ -207,12 +207,15 @@ WorkloadSpec parseWorkload(const std::string& item) {
 }
 
 fs::path defaultModelPath() {
+    // build/bin/../share/voltex_bench (the build copies it there) or gpu-bundle/bin/../data
+    // (scripts/gpu-bundle): a carried tree finds its model where glmark2-data is not installed.
     std::error_code ec;
-    fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    if (!ec) {
-        fs::path carried = exe.parent_path().parent_path() / "share" / "voltex_bench" / "bunny.obj";
-        if (fs::is_regular_file(carried, ec)) return carried;
-    }
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec)
+        for (const char* dir : {"share/voltex_bench", "data"}) {
+            fs::path carried = exe.parent_path().parent_path() / dir / "bunny.obj";
+            if (fs::is_regular_file(carried, ec)) return carried;
+        }
     return "/usr/share/glmark2/models/bunny.obj";
 }
 

@@ -28,8 +28,9 @@ struct WorkloadSpec {
 // (.gltf, .glb, .obj). Throws UserError (exit 2) with one sentence for anything else.
 WorkloadSpec parseWorkload(const std::string& item);
 
-// The model the series instances: $ORIGIN/../share/voltex_bench/bunny.obj (copied there by the
-// build, so a carried build/ tree has it), else glmark2-data's bunny.obj.
+// The model the series instances: bin/../share/voltex_bench/bunny.obj (copied there by the
+// build) or bin/../data/bunny.obj (scripts/gpu-bundle), so a carried tree has it; else
+// glmark2-data's /usr/share/glmark2/models/bunny.obj.
 std::filesystem::path defaultModelPath();
 
 // Builds the scene, camera and light included. Throws SceneError (a loader's sentence) or

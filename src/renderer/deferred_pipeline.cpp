@@ -215,4 +215,14 @@ ImageRgb32f DeferredPipeline::readNormals() const {
     return img;
 }
 
+std::vector<glm::vec4> DeferredPipeline::readHdr() const {
+    std::vector<uint8_t> raw = readbackImage(ctx_, lightingPass_->hdr(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    const uint16_t* h = reinterpret_cast<const uint16_t*>(raw.data());
+    std::vector<glm::vec4> img(size_t(settings_.width) * settings_.height);
+    for (size_t i = 0; i < img.size(); ++i)
+        img[i] = {halfToFloat(h[4 * i]), halfToFloat(h[4 * i + 1]), halfToFloat(h[4 * i + 2]),
+                  halfToFloat(h[4 * i + 3])};
+    return img;
+}
+
 }  // namespace voltex

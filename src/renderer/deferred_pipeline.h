@@ -42,7 +42,7 @@ struct RenderSettings {
 
 struct FrameTimings {
     std::vector<std::pair<std::string, double>> passes;  // GPU ms, recording order
-    double frameMs = 0;                                  // first to last timestamp
+    double frameMs = 0;                                  // sum of the pass scopes
     double get(const std::string& name) const;           // 0 if the pass did not run
 };
 
@@ -65,6 +65,7 @@ public:
     Image8 readShadowFactor() const;   // what lighting applied, 255 lit
     ImageRgb32f readPositions() const; // NaN where background
     ImageRgb32f readNormals() const;   // geometric normals the shadow pass used; NaN background
+    std::vector<glm::vec4> readHdr() const;  // lighting's linear HDR RGBA (before tonemap)
 
     const RtAccelStats* accelStats() const { return accel_ ? &accel_->stats() : nullptr; }
     // The last frame's resources, for voltex_bench's bare shadow-ray kernel (it traces the RT

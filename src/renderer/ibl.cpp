@@ -59,9 +59,15 @@ struct HalfImage {
     std::vector<uint16_t> rgba;  // IEEE half floats, top row first
 };
 
-std::string firstLine(const std::string& text) {
-    std::string line = text.substr(0, text.find('\n'));
-    return line.empty() ? "unknown error" : line;
+// OpenEXR's messages read "Error reading pixel data from image file "X". Early end of file:
+// read 1784 out of 88847 requested bytes."; keep the part after the file name, one line, no
+// final period, so the whole error stays one sentence.
+std::string exrReason(const std::string& what) {
+    std::string text = what.substr(0, what.find('\n'));
+    size_t cut = text.find("\". ");
+    if (cut != std::string::npos) text = text.substr(cut + 3);
+    while (!text.empty() && (text.back() == '.' || text.back() == ' ')) text.pop_back();
+    return text.empty() ? "unknown error" : text;
 }
 
 // Reads an OpenEXR file through the RGBA interface (which also converts luminance/chroma
@@ -102,7 +108,7 @@ HalfImage loadEquirectExr(const std::string& path, uint32_t maxDimension) {
     } catch (const UserError&) {
         throw;
     } catch (const std::exception& e) {
-        throw UserError("environment map " + path + " could not be read as OpenEXR: " + firstLine(e.what()));
+        throw UserError("environment map " + path + " is a damaged OpenEXR file (" + exrReason(e.what()) + ")");
     }
 }
 
@@ -305,7 +311,8 @@ void Ibl::precompute(const GpuContext& ctx, const IblOptions& options) {
         for (uint32_t m = 0; m < VOLTEX_IBL_PREFILTERED_MIPS; ++m) {
             pc = {};
             pc.params = {float(m) / float(VOLTEX_IBL_PREFILTERED_MIPS - 1), envTexelSolidAngle, 0, 0};
-            pc.config = {64, VOLTEX_IBL_PREFILTERED_SIZE >> m, 0, 0};
+            // Narrow lobes need fewer samples: the mip filtering covers the gaps.
+            pc.config = {m <= 2 ? 32u : 64u, VOLTEX_IBL_PREFILTERED_SIZE >> m, 0, 0};
             dispatch(cmd, preKernel, preSets[m], pc, VOLTEX_IBL_PREFILTERED_SIZE >> m, 6);
         }
         toReadOnly(cmd, prefiltered_);

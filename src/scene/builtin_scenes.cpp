@@ -133,7 +133,7 @@ Mesh makeCylinder(uint32_t material, int segments = 16) {
 Scene makeDefault() {
     Scene s;
     s.name = "default";
-    uint32_t groundMat = addMaterial(s, {0.70f, 0.68f, 0.64f}, 0.9f);
+    uint32_t groundMat = addMaterial(s, {0.58f, 0.56f, 0.52f}, 0.9f);
     uint32_t stoneMat = addMaterial(s, {0.75f, 0.30f, 0.22f}, 0.6f);
     uint32_t slabMat = addMaterial(s, {0.30f, 0.45f, 0.70f}, 0.5f);
     uint32_t fenceMat = addMaterial(s, {0.55f, 0.42f, 0.28f}, 0.8f);
@@ -168,7 +168,7 @@ Scene makeDefault() {
     // Afternoon sun from the right (about 37 degrees up): long shadows that fall toward the
     // viewer's left, the slab's covering the world origin.
     s.light.direction = glm::normalize(glm::vec3(-0.75f, -0.6f, 0.25f));
-    s.light.intensity = 3.0f;
+    s.light.intensity = 2.5f;
     s.hasLight = true;
     return s;
 }

@@ -66,7 +66,7 @@ struct Camera {
 struct DirectionalLight {
     glm::vec3 direction{-0.4f, -1.0f, -0.3f};  // the direction light TRAVELS (sun -> scene)
     glm::vec3 color{1.0f};
-    float intensity = 3.0f;
+    float intensity = 2.5f;
 };
 
 struct Bounds {

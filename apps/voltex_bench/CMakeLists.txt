@@ -1,0 +1,39 @@
+# voltex_bench (issue 6). The measuring code is a library in src/bench/ (added here, not in
+# src/CMakeLists.txt). The Embree comparison is a separate program, bin/voltex_bench_embree, so
+# voltex_bench itself needs only libvulkan.so.1 where it runs (see src/bench/embree_tool.h).
+set(bench_dir ${PROJECT_SOURCE_DIR}/src/bench)
+
+# Shared by both programs: the workloads (both must build bit-identical scenes) and the files
+# they exchange. No Vulkan library here, only its headers (UserError, the GPU ray struct).
+add_library(voltex_bench_common STATIC ${bench_dir}/workloads.cpp ${bench_dir}/embree_tool.cpp)
+target_link_libraries(voltex_bench_common PUBLIC voltex_scene Vulkan::Headers)
+
+add_library(voltex_bench_lib STATIC
+  ${bench_dir}/bench.cpp ${bench_dir}/options.cpp ${bench_dir}/bare_kernel.cpp
+  ${bench_dir}/report.cpp)
+target_link_libraries(voltex_bench_lib PUBLIC voltex voltex_bench_common)
+# Same flags as voltex, so its precompiled header (Vulkan, glm, the standard headers) serves.
+target_precompile_headers(voltex_bench_lib REUSE_FROM voltex)
+
+add_executable(voltex_bench main.cpp)
+target_link_libraries(voltex_bench PRIVATE voltex_bench_lib)
+
+add_executable(voltex_bench_embree ${bench_dir}/embree_tool_main.cpp)
+target_link_libraries(voltex_bench_embree PRIVATE voltex_reference voltex_bench_common)
+# Building the benchmark builds its CPU side too.
+add_dependencies(voltex_bench voltex_bench_embree)
+
+# The triangle series' model beside bin/, so a carried build tree finds it where glmark2-data
+# is not installed (the GPU machine).
+set(bench_model /usr/share/glmark2/models/bunny.obj)
+if(EXISTS ${bench_model})
+  configure_file(${bench_model} ${CMAKE_BINARY_DIR}/share/voltex_bench/bunny.obj COPYONLY)
+endif()
+
+# Seconds on lavapipe; prints the table. No timing asserts: it fails on a crash, a bare-kernel
+# setup error, or any validation message (exit 3).
+add_test(NAME bench_ci COMMAND voltex_bench --preset ci --validation)
+set_tests_properties(bench_ci PROPERTIES TIMEOUT 600)
+# Usage errors are one line and exit code 2.
+add_test(NAME bench_bad_flag
+  COMMAND sh -c "$<TARGET_FILE:voltex_bench> --resolutions 1280 2>&1; test $? -eq 2")
