@@ -80,8 +80,8 @@ Renders a scene with the Voltex deferred renderer and writes a PNG (headless).
   --light-dir x,y,z           direction the sunlight travels      [the scene's]
   --camera ex,ey,ez,tx,ty,tz  camera eye and target               [the scene's]
   --scale S, --translate x,y,z  transform the whole scene (and camera) first
-  --ibl on|off, --ssgi on|off image-based lighting, screen-space GI   [off, off]
-  --env PATH|sky              HDR environment (EXR) for IBL        [sky]
+  --ibl on|off, --ssgi on|off image-based lighting, screen-space GI   [on, on]
+  --env PATH|sky|constant:R,G,B  HDR environment (EXR) for IBL     [sky]
   --view MODE                 final | albedo | normal | position | depth | shadow | ssgi | ao
   --shadow-map-size N         PCF shadow map resolution           [2048]
   --dump-dir DIR              also write position.pfm, normal.pfm, shadow.png, final.png, info.json

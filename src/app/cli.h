@@ -25,8 +25,8 @@ struct DemoOptions {
     std::string dumpDir;
     float scale = 1.0f;
     glm::vec3 translate{0.0f};
-    bool ibl = false;
-    bool ssgi = false;
+    bool ibl = true;   // the demo shows the whole engine by default
+    bool ssgi = true;
     std::string env = "sky";
     uint32_t viewMode = 0;
     uint32_t shadowMapSize = 2048;

@@ -92,6 +92,9 @@ void writeDump(const std::filesystem::path& dir, const DemoFrame& f, const GpuCo
            << ", \"blas_compact_ms\": " << a->blasCompactMs << ", \"tlas_build_ms\": " << a->tlasBuildMs
            << "},\n";
     }
+    js << "  \"ibl\": " << (p.ibl().enabled() ? "true" : "false") << ",\n";
+    js << "  \"ssgi\": " << (p.settings().ssgi ? "true" : "false") << ",\n";
+    if (p.ibl().enabled()) js << "  \"ibl_precompute_ms\": " << p.ibl().precomputeMs() << ",\n";
     js << "  \"gpu_ms\": {";
     for (size_t i = 0; i < f.timings.passes.size(); ++i)
         js << (i ? ", " : "") << quoted(f.timings.passes[i].first) << ": " << f.timings.passes[i].second;
@@ -128,6 +131,9 @@ int demoMain(const std::vector<std::string>& args, std::ostream& out, std::ostre
                 << " KiB compacted, TLAS " << a->tlasBytes / 1024.0 << " KiB (" << a->instanceCount
                 << " instances); build " << a->blasBuildMs << " + " << a->blasCompactMs << " + "
                 << a->tlasBuildMs << " ms\n";
+        if (f.pipeline->ibl().enabled())
+            out << std::fixed << std::setprecision(2) << "ibl: " << o.env << ", precomputed in "
+                << f.pipeline->ibl().precomputeMs() << " ms (GPU)\n";
         out << std::fixed << std::setprecision(3) << "gpu ms:";
         for (const auto& [name, ms] : f.timings.passes) out << " " << name << "=" << ms;
         out << " frame=" << f.timings.frameMs << "\n";

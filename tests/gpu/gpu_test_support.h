@@ -48,6 +48,9 @@ inline DemoOptions options(const std::string& scene, ShadowMode mode, uint32_t w
     o.shadows = mode;
     o.width = w;
     o.height = h;
+    // Shadow and golden tests pin the direct-light image; IBL and SSGI have their own tests.
+    o.ibl = false;
+    o.ssgi = false;
     return o;
 }
 

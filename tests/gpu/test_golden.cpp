@@ -15,6 +15,7 @@ struct Golden {
     const char* file;
     const char* scene;
     ShadowMode mode;
+    bool iblAndSsgi = false;
 };
 
 void PrintTo(const Golden& g, std::ostream* os) { *os << g.file; }
@@ -24,7 +25,9 @@ class GoldenImage : public ::testing::TestWithParam<Golden> {};
 TEST_P(GoldenImage, MatchesWithinTolerance) {
     const Golden& g = GetParam();
     auto ctx = test::makeContext();
-    DemoFrame f = renderDemoFrame(*ctx, test::options(g.scene, g.mode, 320, 180));
+    DemoOptions o = test::options(g.scene, g.mode, 320, 180);
+    o.ibl = o.ssgi = g.iblAndSsgi;
+    DemoFrame f = renderDemoFrame(*ctx, o);
     Image8 image = f.pipeline->readFinal();
     std::filesystem::path golden = std::filesystem::path(VOLTEX_GOLDEN_DIR) / g.file;
     writePng(test::outputDir("golden") / g.file, image);
@@ -54,7 +57,8 @@ TEST_P(GoldenImage, MatchesWithinTolerance) {
 INSTANTIATE_TEST_SUITE_P(BuiltinScenes, GoldenImage,
                          ::testing::Values(Golden{"default_rayquery.png", "builtin:default", ShadowMode::RayQuery},
                                            Golden{"default_pcf.png", "builtin:default", ShadowMode::Pcf},
-                                           Golden{"terrain_pipeline.png", "builtin:terrain", ShadowMode::Pipeline}),
+                                           Golden{"terrain_pipeline.png", "builtin:terrain", ShadowMode::Pipeline},
+                                           Golden{"default_ibl_ssgi.png", "builtin:default", ShadowMode::RayQuery, true}),
                          [](const auto& info) {
                              std::string n = info.param.file;
                              return n.substr(0, n.find('.'));

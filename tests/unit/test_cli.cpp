@@ -18,6 +18,8 @@ TEST(DemoCli, Defaults) {
     EXPECT_EQ(o.shadows, ShadowMode::Auto);
     EXPECT_FALSE(o.lightDir.has_value());
     EXPECT_FALSE(o.validation);
+    EXPECT_TRUE(o.ibl);
+    EXPECT_TRUE(o.ssgi);
 }
 
 TEST(DemoCli, ParsesEveryFlag) {
@@ -25,7 +27,7 @@ TEST(DemoCli, ParsesEveryFlag) {
                                    "--shadows", "pipeline", "--light-dir", "0,-2,0", "--camera",
                                    "1,2,3,4,5,6", "--gpu", "nvidia", "--validation", "--mask-features",
                                    "rayquery", "--dump-dir", "d", "--scale", "0.01", "--translate",
-                                   "20000,0,0", "--ibl", "on", "--ssgi", "on", "--env", "e.exr", "--view",
+                                   "20000,0,0", "--ibl", "off", "--ssgi", "off", "--env", "e.exr", "--view",
                                    "shadow", "--shadow-map-size", "1024"});
     EXPECT_EQ(o.scene, "a.glb");
     EXPECT_EQ(o.width, 64u);
@@ -41,8 +43,8 @@ TEST(DemoCli, ParsesEveryFlag) {
     EXPECT_EQ(o.dumpDir, "d");
     EXPECT_FLOAT_EQ(o.scale, 0.01f);
     EXPECT_FLOAT_EQ(o.translate.x, 20000.0f);
-    EXPECT_TRUE(o.ibl);
-    EXPECT_TRUE(o.ssgi);
+    EXPECT_FALSE(o.ibl);
+    EXPECT_FALSE(o.ssgi);
     EXPECT_EQ(o.env, "e.exr");
     EXPECT_EQ(o.viewMode, uint32_t(VOLTEX_VIEW_SHADOW));
     EXPECT_EQ(o.shadowMapSize, 1024u);
