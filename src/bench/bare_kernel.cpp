@@ -10,8 +10,6 @@ namespace voltex::bench {
 
 namespace {
 
-VkDeviceSize alignUp(VkDeviceSize v, VkDeviceSize a) { return (v + a - 1) / a * a; }
-
 // A host-visible buffer the GPU writes and the CPU reads: cached memory where the device has
 // it (reading write-combined memory is an order of magnitude slower on discrete GPUs).
 Buffer readbackBuffer(const GpuContext& ctx, VkDeviceSize size, VkBufferUsageFlags usage, const char* name) {
@@ -125,7 +123,8 @@ BareShadowKernel::BareShadowKernel(const GpuContext& ctx, RtShadowVariant varian
     if (variant == RtShadowVariant::RayQuery)
         pipeline_ = createComputePipeline(ctx, layout_, "rt_bare.comp");
     else
-        createRayTracingPipeline();
+        rtPipeline_ = VisibilityRayPipeline(ctx, layout_, "rt_bare.rgen", "rt_shadow.rmiss",
+                                            "bare kernel pipeline");
     pool_ = DescriptorPool(ctx, 1);
     set_ = pool_.allocate(setLayout_);
     DescriptorWriter()
@@ -135,52 +134,6 @@ BareShadowKernel::BareShadowKernel(const GpuContext& ctx, RtShadowVariant varian
         .update(ctx.device(), set_);
 }
 
-void BareShadowKernel::createRayTracingPipeline() {
-    // The RT shadow pass's pipeline shape (rt_shadow.cpp): raygen, the same miss shader, and an
-    // empty triangle hit group that never runs (opaque geometry, closest hit skipped).
-    UniqueShaderModule rgen = createShaderModule(ctx_, "rt_bare.rgen");
-    UniqueShaderModule rmiss = createShaderModule(ctx_, "rt_shadow.rmiss");
-    VkPipelineShaderStageCreateInfo stages[2] = {
-        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_RAYGEN_BIT_KHR, rgen, "main", nullptr},
-        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_MISS_BIT_KHR, rmiss, "main", nullptr}};
-    VkRayTracingShaderGroupCreateInfoKHR groups[3];
-    for (auto& gr : groups) {
-        gr = {VK_STRUCTURE_TYPE_RAY_TRACING_SHADER_GROUP_CREATE_INFO_KHR};
-        gr.generalShader = gr.closestHitShader = gr.anyHitShader = gr.intersectionShader = VK_SHADER_UNUSED_KHR;
-    }
-    groups[0].type = VK_RAY_TRACING_SHADER_GROUP_TYPE_GENERAL_KHR;
-    groups[0].generalShader = 0;
-    groups[1].type = VK_RAY_TRACING_SHADER_GROUP_TYPE_GENERAL_KHR;
-    groups[1].generalShader = 1;
-    groups[2].type = VK_RAY_TRACING_SHADER_GROUP_TYPE_TRIANGLES_HIT_GROUP_KHR;
-    VkRayTracingPipelineCreateInfoKHR ci{VK_STRUCTURE_TYPE_RAY_TRACING_PIPELINE_CREATE_INFO_KHR};
-    ci.stageCount = 2;
-    ci.pStages = stages;
-    ci.groupCount = 3;
-    ci.pGroups = groups;
-    ci.maxPipelineRayRecursionDepth = 1;
-    ci.layout = layout_;
-    VkPipeline raw;
-    VK_CHECK(vkx.createRayTracingPipelines(ctx_.device(), VK_NULL_HANDLE, VK_NULL_HANDLE, 1, &ci, nullptr, &raw));
-    pipeline_ = UniquePipeline(ctx_.device(), raw);
-    ctx_.setName(raw, VK_OBJECT_TYPE_PIPELINE, "bare kernel pipeline");
-
-    const auto& p = ctx_.rtPipelineProperties();
-    const VkDeviceSize handleSize = p.shaderGroupHandleSize;
-    const VkDeviceSize stride = alignUp(handleSize, p.shaderGroupHandleAlignment);
-    const VkDeviceSize region = alignUp(stride, p.shaderGroupBaseAlignment);
-    std::vector<uint8_t> handles(handleSize * 3);
-    VK_CHECK(vkx.getRayTracingShaderGroupHandles(ctx_.device(), pipeline_, 0, 3, handles.size(), handles.data()));
-    sbt_ = Buffer(ctx_, region * 3 + p.shaderGroupBaseAlignment,
-                  VK_BUFFER_USAGE_SHADER_BINDING_TABLE_BIT_KHR | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT,
-                  VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT, "bare kernel sbt");
-    VkDeviceAddress base = alignUp(sbt_.address(), p.shaderGroupBaseAlignment);
-    auto* bytes = static_cast<uint8_t*>(sbt_.data()) + (base - sbt_.address());
-    for (int i = 0; i < 3; ++i) memcpy(bytes + i * region, handles.data() + i * handleSize, handleSize);
-    raygen_ = {base, region, region};
-    miss_ = {base + region, stride, stride};
-    hit_ = {base + 2 * region, stride, stride};
-}
 
 double BareShadowKernel::trace() {
     if (count_ == 0) return 0.0;
@@ -191,7 +144,7 @@ double BareShadowKernel::trace() {
     const VkPhysicalDeviceLimits& limits = ctx_.properties().limits;
     ctx_.submitAndWait([&](VkCommandBuffer cmd) {
         timer_.begin(cmd);
-        vkCmdBindPipeline(cmd, bind, pipeline_);
+        vkCmdBindPipeline(cmd, bind, rtPipeline_ ? rtPipeline_.pipeline() : pipeline_.get());
         vkCmdBindDescriptorSets(cmd, bind, layout_, 0, 1, &set_, 0, nullptr);
         vkCmdPushConstants(cmd, layout_, stage, 0, sizeof push, &push);
         timer_.scope(cmd, "bare");
@@ -204,7 +157,7 @@ double BareShadowKernel::trace() {
             // order above); rows of the widest allowed launch beyond that.
             const uint64_t maxWidth = uint64_t(limits.maxComputeWorkGroupCount[0]) * limits.maxComputeWorkGroupSize[0];
             const uint32_t width = uint32_t(std::min<uint64_t>(count_, maxWidth / 64 * 64));
-            vkx.cmdTraceRays(cmd, &raygen_, &miss_, &hit_, &callable_, width, (count_ + width - 1) / width, 1);
+            rtPipeline_.traceRays(cmd, width, (count_ + width - 1) / width);
         }
         timer_.end(cmd);
     });

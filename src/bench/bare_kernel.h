@@ -49,7 +49,6 @@ public:
     std::vector<uint32_t> readHits() const;
 
 private:
-    void createRayTracingPipeline();
 
     const GpuContext& ctx_;
     RtShadowVariant variant_;
@@ -60,8 +59,7 @@ private:
     UniquePipeline pipeline_;
     DescriptorPool pool_;
     VkDescriptorSet set_ = VK_NULL_HANDLE;
-    Buffer sbt_;
-    VkStridedDeviceAddressRegionKHR raygen_{}, miss_{}, hit_{}, callable_{};
+    VisibilityRayPipeline rtPipeline_;  // ray-tracing-pipeline variant only
     GpuTimer timer_;
 };
 

@@ -1,16 +1,10 @@
 #include "renderer/rt_shadow.h"
 
-#include <cstring>
-
 #include "gpu/vk_check.h"
 #include "shaders/shared/bindings.h"
 #include "shaders/shared/rt_shadow.h"
 
 namespace voltex {
-
-namespace {
-VkDeviceSize alignUp(VkDeviceSize v, VkDeviceSize a) { return (v + a - 1) / a * a; }
-}  // namespace
 
 RtShadowResources::RtShadowResources(const GpuContext& ctx, uint32_t w, uint32_t h) {
     resize(ctx, w, h);
@@ -56,62 +50,11 @@ RtShadowPass::RtShadowPass(const GpuContext& ctx, RtShadowVariant variant)
     if (variant == RtShadowVariant::RayQuery)
         pipeline_ = createComputePipeline(ctx, layout_, "rt_shadow.comp");
     else
-        createRayTracingPipeline();
+        rtPipeline_ = VisibilityRayPipeline(ctx, layout_, "rt_shadow.rgen", "rt_shadow.rmiss",
+                                            "rt shadow pipeline");
     pool_ = DescriptorPool(ctx, 2);
     sets_[0] = pool_.allocate(gbufferLayout_);
     sets_[1] = pool_.allocate(dataLayout_);
-}
-
-void RtShadowPass::createRayTracingPipeline() {
-    UniqueShaderModule rgen = createShaderModule(ctx_, "rt_shadow.rgen");
-    UniqueShaderModule rmiss = createShaderModule(ctx_, "rt_shadow.rmiss");
-    VkPipelineShaderStageCreateInfo stages[2] = {
-        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_RAYGEN_BIT_KHR, rgen, "main", nullptr},
-        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_MISS_BIT_KHR, rmiss, "main", nullptr}};
-    VkRayTracingShaderGroupCreateInfoKHR groups[3];
-    for (auto& g : groups) {
-        g = {VK_STRUCTURE_TYPE_RAY_TRACING_SHADER_GROUP_CREATE_INFO_KHR};
-        g.generalShader = g.closestHitShader = g.anyHitShader = g.intersectionShader = VK_SHADER_UNUSED_KHR;
-    }
-    groups[0].type = VK_RAY_TRACING_SHADER_GROUP_TYPE_GENERAL_KHR;
-    groups[0].generalShader = 0;
-    groups[1].type = VK_RAY_TRACING_SHADER_GROUP_TYPE_GENERAL_KHR;
-    groups[1].generalShader = 1;
-    // An empty triangle hit group: hits need a record to index, but with SkipClosestHit and
-    // opaque geometry no hit shader ever runs.
-    groups[2].type = VK_RAY_TRACING_SHADER_GROUP_TYPE_TRIANGLES_HIT_GROUP_KHR;
-
-    VkRayTracingPipelineCreateInfoKHR ci{VK_STRUCTURE_TYPE_RAY_TRACING_PIPELINE_CREATE_INFO_KHR};
-    ci.stageCount = 2;
-    ci.pStages = stages;
-    ci.groupCount = 3;
-    ci.pGroups = groups;
-    ci.maxPipelineRayRecursionDepth = 1;
-    ci.layout = layout_;
-    VkPipeline raw;
-    VK_CHECK(vkx.createRayTracingPipelines(ctx_.device(), VK_NULL_HANDLE, VK_NULL_HANDLE, 1, &ci, nullptr, &raw));
-    pipeline_ = UniquePipeline(ctx_.device(), raw);
-    ctx_.setName(raw, VK_OBJECT_TYPE_PIPELINE, "rt shadow pipeline");
-
-    // Shader binding table: one record per group, each region aligned to the device's
-    // base alignment and each record to its handle alignment.
-    const auto& p = ctx_.rtPipelineProperties();
-    const VkDeviceSize handleSize = p.shaderGroupHandleSize;
-    const VkDeviceSize stride = alignUp(handleSize, p.shaderGroupHandleAlignment);
-    const VkDeviceSize region = alignUp(stride, p.shaderGroupBaseAlignment);
-    std::vector<uint8_t> handles(handleSize * 3);
-    VK_CHECK(vkx.getRayTracingShaderGroupHandles(ctx_.device(), pipeline_, 0, 3, handles.size(), handles.data()));
-    sbt_ = Buffer(ctx_, region * 3 + p.shaderGroupBaseAlignment,
-                  VK_BUFFER_USAGE_SHADER_BINDING_TABLE_BIT_KHR | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT,
-                  VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
-                  "rt shadow sbt");
-    VkDeviceAddress base = alignUp(sbt_.address(), p.shaderGroupBaseAlignment);
-    auto* bytes = static_cast<uint8_t*>(sbt_.data()) + (base - sbt_.address());
-    for (int g = 0; g < 3; ++g) memcpy(bytes + g * region, handles.data() + g * handleSize, handleSize);
-    // The raygen region's size must equal its stride.
-    raygenRegion_ = {base, region, region};
-    missRegion_ = {base + region, stride, stride};
-    hitRegion_ = {base + 2 * region, stride, stride};
 }
 
 void RtShadowPass::setInputs(const GBuffer& g, const RtAccel& accel, const RtShadowResources& r) {
@@ -139,13 +82,13 @@ void RtShadowPass::record(VkCommandBuffer cmd, RtShadowResources& r, const glm::
                                             : VK_PIPELINE_STAGE_2_RAY_TRACING_SHADER_BIT_KHR;
     transitionImage(cmd, r.shadow_texture, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
                     VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0, stage, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-    vkCmdBindPipeline(cmd, bindPoint_, pipeline_);
+    vkCmdBindPipeline(cmd, bindPoint_, rtPipeline_ ? rtPipeline_.pipeline() : pipeline_.get());
     vkCmdBindDescriptorSets(cmd, bindPoint_, layout_, 0, 2, sets_, 0, nullptr);
     if (variant_ == RtShadowVariant::RayQuery) {
         const uint32_t g = VOLTEX_RT_SHADOW_WORKGROUP;
         vkCmdDispatch(cmd, (r.width + g - 1) / g, (r.height + g - 1) / g, 1);
     } else {
-        vkx.cmdTraceRays(cmd, &raygenRegion_, &missRegion_, &hitRegion_, &callableRegion_, r.width, r.height, 1);
+        rtPipeline_.traceRays(cmd, r.width, r.height);
     }
     transitionImage(cmd, r.shadow_texture, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                     stage, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,

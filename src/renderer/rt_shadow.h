@@ -11,6 +11,7 @@
 #pragma once
 
 #include "gpu/pipelines.h"
+#include "gpu/ray_tracing_pipeline.h"
 #include "gpu/resources.h"
 #include "renderer/gbuffer_pass.h"
 #include "renderer/rt_accel.h"
@@ -43,20 +44,16 @@ public:
     void record(VkCommandBuffer cmd, RtShadowResources& resources, const glm::vec3& lightDirection) const;
 
 private:
-    void createRayTracingPipeline();
-
     const GpuContext& ctx_;
     RtShadowVariant variant_;
     VkShaderStageFlags stage_;
     VkPipelineBindPoint bindPoint_;
     UniqueDescriptorSetLayout gbufferLayout_, dataLayout_;
     UniquePipelineLayout layout_;
-    UniquePipeline pipeline_;
+    UniquePipeline pipeline_;           // RayQuery: the compute pipeline
+    VisibilityRayPipeline rtPipeline_;  // Pipeline: raygen + miss and the binding table
     DescriptorPool pool_;
     VkDescriptorSet sets_[2] = {};
-    // Ray-tracing pipeline only: shader binding table and its regions.
-    Buffer sbt_;
-    VkStridedDeviceAddressRegionKHR raygenRegion_{}, missRegion_{}, hitRegion_{}, callableRegion_{};
 };
 
 }  // namespace voltex

@@ -66,8 +66,11 @@ TEST(DemoCli, DumpContract) {
     EXPECT_TRUE(std::isnan(raw[top]) && std::isnan(raw[top + 1]) && std::isnan(raw[top + 2]));
 
     ImageRgb32f normal = readPfm(dir / "normal.pfm");
-    for (const glm::vec3& n : normal.pixels)
-        if (!std::isnan(n.x)) EXPECT_NEAR(glm::length(n), 1.0f, 1e-3f);
+    for (const glm::vec3& n : normal.pixels) {
+        if (!std::isnan(n.x)) {
+            EXPECT_NEAR(glm::length(n), 1.0f, 1e-3f);
+        }
+    }
     Image8 shadow = readPng(dir / "shadow.png");
     EXPECT_EQ(shadow.channels, 1u);
     EXPECT_TRUE(std::any_of(shadow.pixels.begin(), shadow.pixels.end(), [](uint8_t v) { return v == 0; }));
