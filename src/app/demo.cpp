@@ -103,8 +103,27 @@ void writeDump(const std::filesystem::path& dir, const DemoFrame& f, const GpuCo
     if (!js) throw UserError((dir / "info.json").string() + ": cannot write");
 }
 
-int demoMain(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+int runReportingErrors(std::ostream& err, const std::function<int()>& body) {
     try {
+        return body();
+    } catch (const UserError& e) {
+        err << "error: " << e.what() << "\n";
+        return e.exitCode;
+    } catch (const std::exception& e) {  // SceneError, VulkanError, I/O
+        err << "error: " << e.what() << "\n";
+        return 1;
+    }
+}
+
+int validationExitCode(const GpuContext& ctx, std::ostream& err) {
+    if (!ctx.validationEnabled() || ctx.validationCounters().total() == 0) return 0;
+    err << "error: " << ctx.validationCounters().errors << " validation errors and "
+        << ctx.validationCounters().warnings << " warnings\n";
+    return 3;
+}
+
+int demoMain(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+    return runReportingErrors(err, [&]() -> int {
         DemoOptions o = parseDemoArgs(args);
         if (o.help) {
             out << demoUsage();
@@ -138,22 +157,8 @@ int demoMain(const std::vector<std::string>& args, std::ostream& out, std::ostre
         for (const auto& [name, ms] : f.timings.passes) out << " " << name << "=" << ms;
         out << " frame=" << f.timings.frameMs << "\n";
         if (!o.dumpDir.empty()) out << "dump: " << o.dumpDir << "\n";
-        if (ctx.validationEnabled() && ctx.validationCounters().total() > 0) {
-            err << "error: " << ctx.validationCounters().errors << " validation errors and "
-                << ctx.validationCounters().warnings << " warnings\n";
-            return 3;
-        }
-        return 0;
-    } catch (const UserError& e) {
-        err << "error: " << e.what() << "\n";
-        return e.exitCode;
-    } catch (const SceneError& e) {
-        err << "error: " << e.what() << "\n";
-        return 1;
-    } catch (const std::exception& e) {
-        err << "error: " << e.what() << "\n";
-        return 1;
-    }
+        return validationExitCode(ctx, err);
+    });
 }
 
 }  // namespace voltex

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <ostream>
 
@@ -27,6 +28,14 @@ DemoFrame renderDemoFrame(const GpuContext& ctx, const DemoOptions& options);
 // The dump contract: position.pfm, normal.pfm, shadow.png, final.png, info.json.
 void writeDump(const std::filesystem::path& dir, const DemoFrame& frame, const GpuContext& ctx,
                const DemoOptions& options);
+
+// The apps' error policy: runs `body` and turns what a user can act on into one
+// "error: ..." line on `err` and an exit code (UserError: its own; SceneError and anything
+// else: 1). Never lets an exception escape main.
+int runReportingErrors(std::ostream& err, const std::function<int()>& body);
+
+// 0, or 3 with one line on `err` when the validation layer reported anything.
+int validationExitCode(const GpuContext& ctx, std::ostream& err);
 
 // The whole program: parses, renders, writes, reports. Returns the exit code; every error is
 // one line on `err`.

@@ -1,5 +1,7 @@
 #include "bench/bench.h"
 
+#include "app/demo.h"
+
 #include <unistd.h>
 
 #include <chrono>
@@ -202,7 +204,7 @@ struct PendingEmbree {
 }  // namespace
 
 int benchMain(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-    try {
+    return runReportingErrors(err, [&]() -> int {
         BenchOptions o = parseBenchArgs(args);
         if (o.help) {
             out << benchUsage();
@@ -325,22 +327,8 @@ int benchMain(const std::vector<std::string>& args, std::ostream& out, std::ostr
         if (!o.jsonPath.empty()) writeJson(report, o.jsonPath);
         if (!o.plotPath.empty()) writePlot(report, o.plotPath);
 
-        if (ctx.validationEnabled() && ctx.validationCounters().total() > 0) {
-            err << "error: " << ctx.validationCounters().errors << " validation errors and "
-                << ctx.validationCounters().warnings << " warnings\n";
-            return 3;
-        }
-        return 0;
-    } catch (const UserError& e) {
-        err << "error: " << e.what() << "\n";
-        return e.exitCode;
-    } catch (const SceneError& e) {
-        err << "error: " << e.what() << "\n";
-        return 1;
-    } catch (const std::exception& e) {
-        err << "error: " << e.what() << "\n";
-        return 1;
-    }
+        return validationExitCode(ctx, err);
+    });
 }
 
 }  // namespace voltex::bench
