@@ -14,21 +14,20 @@ layout(std140, set = VOLTEX_SET_RT_DATA, binding = VOLTEX_BINDING_RT_UNIFORM) un
 // miss occluders in a kilometre-sized scene).
 const float kRayTMax = 3.0e38;
 
-// Ray Tracing Gems ch. 6, "A Fast and Robust Method for Avoiding Self-Intersection"
-// (Wächter & Binder): offset the origin along the normal by a fixed number of float ULPs, so
-// the offset scales with |p| (a 5 cm diorama and a city block 20 km from the origin alike);
-// near the origin, where ULPs vanish, fall back to a tiny absolute offset.
+// Self-intersection offset, scaled by the position's magnitude. After Ray Tracing Gems
+// ch. 6 (Wächter & Binder): the error of a float position is a few ULPs of its largest
+// coordinate, so move the origin along the normal by 256 ULPs of max|p|, or by a tiny
+// absolute 1/65536 near the world origin where ULPs vanish. RTG's own version offsets each
+// component by ULPs of that component, which fails on real hardware far from the origin: a
+// ground plane at y = 0 in a city block 20 km out got only the absolute 1/65536 along y, and
+// the H100's intersection arithmetic (done relative to the whole origin, in instance space)
+// reported the plane itself as an occluder on ~5% of the pixels. Scaling by max|p| holds from
+// a 5 cm diorama to that block (tests/gpu/test_rt_reference.cpp, and the H100's dumps).
 vec3 offsetRayOrigin(vec3 p, vec3 n) {
-    const float kOrigin = 1.0 / 32.0;
-    const float kFloatScale = 1.0 / 65536.0;
-    const float kIntScale = 256.0;
-    ivec3 ofi = ivec3(kIntScale * n);
-    vec3 pi = vec3(intBitsToFloat(floatBitsToInt(p.x) + (p.x < 0.0 ? -ofi.x : ofi.x)),
-                   intBitsToFloat(floatBitsToInt(p.y) + (p.y < 0.0 ? -ofi.y : ofi.y)),
-                   intBitsToFloat(floatBitsToInt(p.z) + (p.z < 0.0 ? -ofi.z : ofi.z)));
-    return vec3(abs(p.x) < kOrigin ? p.x + kFloatScale * n.x : pi.x,
-                abs(p.y) < kOrigin ? p.y + kFloatScale * n.y : pi.y,
-                abs(p.z) < kOrigin ? p.z + kFloatScale * n.z : pi.z);
+    const float kOriginFloor = 1.0 / 65536.0;
+    const float kUlpScale = 256.0 / 8388608.0;  // 256 ULPs at 2^-23 relative spacing
+    float magnitude = max(abs(p.x), max(abs(p.y), abs(p.z)));
+    return p + n * max(kOriginFloor, magnitude * kUlpScale);
 }
 
 struct ShadowRay {
