@@ -234,6 +234,13 @@ UniquePipeline createGraphicsPipeline(const GpuContext& ctx, VkPipelineLayout la
     return {ctx.device(), raw};
 }
 
+void setViewportAndScissor(VkCommandBuffer cmd, uint32_t width, uint32_t height) {
+    VkViewport vp{0, 0, float(width), float(height), 0, 1};
+    VkRect2D sc{{0, 0}, {width, height}};
+    vkCmdSetViewport(cmd, 0, 1, &vp);
+    vkCmdSetScissor(cmd, 0, 1, &sc);
+}
+
 UniqueSampler createSampler(const GpuContext& ctx, VkFilter filter, VkSamplerAddressMode address,
                             bool compare, float maxLod) {
     VkSamplerCreateInfo ci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};

@@ -82,6 +82,9 @@ struct GraphicsPipelineDesc {
 UniquePipeline createGraphicsPipeline(const GpuContext& ctx, VkPipelineLayout layout,
                                       const GraphicsPipelineDesc& desc);
 
+// Full-target viewport (depth 0..1) and scissor: the dynamic state every raster pass sets.
+void setViewportAndScissor(VkCommandBuffer cmd, uint32_t width, uint32_t height);
+
 // Samplers used across passes.
 UniqueSampler createSampler(const GpuContext& ctx, VkFilter filter, VkSamplerAddressMode address,
                             bool compare = false, float maxLod = 0.0f);

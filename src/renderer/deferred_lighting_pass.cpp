@@ -103,10 +103,7 @@ void DeferredLightingPass::record(VkCommandBuffer cmd) const {
     ri.colorAttachmentCount = 2;
     ri.pColorAttachments = colors;
     vkCmdBeginRendering(cmd, &ri);
-    VkViewport vp{0, 0, float(width_), float(height_), 0, 1};
-    VkRect2D sc{{0, 0}, {width_, height_}};
-    vkCmdSetViewport(cmd, 0, 1, &vp);
-    vkCmdSetScissor(cmd, 0, 1, &sc);
+    setViewportAndScissor(cmd, width_, height_);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, 3, sets_, 0, nullptr);
     vkCmdDraw(cmd, 3, 1, 0, 0);

@@ -110,10 +110,7 @@ void GBufferPass::record(VkCommandBuffer cmd, const GBuffer& g) const {
     ri.pDepthAttachment = &depth;
     vkCmdBeginRendering(cmd, &ri);
 
-    VkViewport vp{0, 0, float(g.width), float(g.height), 0, 1};
-    VkRect2D sc{{0, 0}, {g.width, g.height}};
-    vkCmdSetViewport(cmd, 0, 1, &vp);
-    vkCmdSetScissor(cmd, 0, 1, &sc);
+    setViewportAndScissor(cmd, g.width, g.height);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, VOLTEX_SET_FRAME, 1,
                             &frameSet_, 0, nullptr);

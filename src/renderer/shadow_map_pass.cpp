@@ -69,10 +69,7 @@ void ShadowMapPass::record(VkCommandBuffer cmd) const {
     ri.layerCount = 1;
     ri.pDepthAttachment = &depth;
     vkCmdBeginRendering(cmd, &ri);
-    VkViewport vp{0, 0, float(resolution_), float(resolution_), 0, 1};
-    VkRect2D sc{{0, 0}, {resolution_, resolution_}};
-    vkCmdSetViewport(cmd, 0, 1, &vp);
-    vkCmdSetScissor(cmd, 0, 1, &sc);
+    setViewportAndScissor(cmd, resolution_, resolution_);
     // Slope-scaled bias: grows with the depth slope of each triangle, so grazing faces get
     // the larger bias they need and faces toward the sun keep contact shadows.
     vkCmdSetDepthBias(cmd, 0.0f, 0.0f, 1.5f);
