@@ -1,10 +1,24 @@
 #include "gpu/resources.h"
 
 #include <cstring>
+#include <string>
 
 #include "gpu/vk_check.h"
 
 namespace voltex {
+
+namespace {
+// Allocation failures are the one Vulkan error a user causes (a huge --width, a huge scene):
+// say what did not fit, in one sentence, instead of naming the call.
+void checkAllocation(VkResult r, const char* what, VkDeviceSize bytes, const char* call,
+                     const char* file, int line) {
+    if (r == VK_ERROR_OUT_OF_DEVICE_MEMORY || r == VK_ERROR_OUT_OF_HOST_MEMORY)
+        throw UserError("not enough GPU memory for " + std::string(what) + " (" +
+                        std::to_string(bytes >> 20) + " MiB, " + vkResultName(r) + ")");
+    if (r != VK_SUCCESS) throwVulkanError(r, call, file, line);
+}
+#define VOLTEX_CHECK_ALLOC(call, what, bytes) checkAllocation((call), what, bytes, #call, __FILE__, __LINE__)
+}  // namespace
 
 Buffer::Buffer(const GpuContext& ctx, VkDeviceSize size, VkBufferUsageFlags usage,
                VkMemoryPropertyFlags memory, const char* name)
@@ -15,7 +29,7 @@ Buffer::Buffer(const GpuContext& ctx, VkDeviceSize size, VkBufferUsageFlags usag
     bi.size = size > 0 ? size : 4;
     bi.usage = usage;
     VkBuffer raw;
-    VK_CHECK(vkCreateBuffer(dev, &bi, nullptr, &raw));
+    VOLTEX_CHECK_ALLOC(vkCreateBuffer(dev, &bi, nullptr, &raw), name, bi.size);
     buffer_ = UniqueBuffer(dev, raw);
     ctx.setName(raw, VK_OBJECT_TYPE_BUFFER, name);
 
@@ -28,9 +42,9 @@ Buffer::Buffer(const GpuContext& ctx, VkDeviceSize size, VkBufferUsageFlags usag
     ai.allocationSize = req.size;
     ai.memoryTypeIndex = ctx.findMemoryType(req.memoryTypeBits, memory);
     VkDeviceMemory mem;
-    VK_CHECK(vkAllocateMemory(dev, &ai, nullptr, &mem));
+    VOLTEX_CHECK_ALLOC(vkAllocateMemory(dev, &ai, nullptr, &mem), name, req.size);
     memory_ = UniqueMemory(dev, mem);
-    VK_CHECK(vkBindBufferMemory(dev, raw, mem, 0));
+    VOLTEX_CHECK_ALLOC(vkBindBufferMemory(dev, raw, mem, 0), name, req.size);
     if (memory & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT)
         VK_CHECK(vkMapMemory(dev, mem, 0, VK_WHOLE_SIZE, 0, &mapped_));
     if (usage & VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT) {
@@ -101,7 +115,8 @@ Image::Image(const GpuContext& ctx, const ImageDesc& desc) : desc_(desc) {
     ii.usage = desc.usage;
     ii.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
     VkImage raw;
-    VK_CHECK(vkCreateImage(dev, &ii, nullptr, &raw));
+    VOLTEX_CHECK_ALLOC(vkCreateImage(dev, &ii, nullptr, &raw), desc.name,
+                       VkDeviceSize(desc.width) * desc.height * 16);
     image_ = UniqueImage(dev, raw);
     ctx.setName(raw, VK_OBJECT_TYPE_IMAGE, desc.name);
 
@@ -111,9 +126,9 @@ Image::Image(const GpuContext& ctx, const ImageDesc& desc) : desc_(desc) {
     ai.allocationSize = req.size;
     ai.memoryTypeIndex = ctx.findMemoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
     VkDeviceMemory mem;
-    VK_CHECK(vkAllocateMemory(dev, &ai, nullptr, &mem));
+    VOLTEX_CHECK_ALLOC(vkAllocateMemory(dev, &ai, nullptr, &mem), desc.name, req.size);
     memory_ = UniqueMemory(dev, mem);
-    VK_CHECK(vkBindImageMemory(dev, raw, mem, 0));
+    VOLTEX_CHECK_ALLOC(vkBindImageMemory(dev, raw, mem, 0), desc.name, req.size);
 
     auto makeView = [&](uint32_t baseMip, uint32_t mipCount) {
         VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
