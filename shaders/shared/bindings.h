@@ -42,6 +42,14 @@
 #define VOLTEX_BINDING_RT_SHADOW 7         // texture2D, R8 mask from the RT shadow pass
 #define VOLTEX_BINDING_RT_SHADOW_SAMPLER 8 // filtering sampler
 
+// ---- Lighting pass set 3: its outputs, as storage images (a compute pass).
+#define VOLTEX_SET_LIGHTING_OUTPUT 3
+#define VOLTEX_BINDING_LIGHTING_HDR 0      // image2D rgba16f: HDR colour
+#define VOLTEX_BINDING_LIGHTING_SHADOW 1   // image2D r8: the shadow factor applied
+
+// Full-screen compute passes (lighting, tonemap) run 8x8 threads per workgroup.
+#define VOLTEX_SCREEN_WORKGROUP 8
+
 // ---- RT shadow pass (compute or ray-tracing pipeline), the spec's two groups.
 #define VOLTEX_SET_RT_GBUFFER 0
 #define VOLTEX_BINDING_RT_POSITION 0       // texture2D, G-buffer world position
@@ -56,5 +64,6 @@
 // ---- Tonemap set 0.
 #define VOLTEX_BINDING_TONEMAP_HDR 0       // texture2D, lighting output
 #define VOLTEX_BINDING_TONEMAP_UNIFORM 1   // FrameUniform
+#define VOLTEX_BINDING_TONEMAP_OUTPUT 2    // image2D rgba8: display-ready colour
 
 #endif

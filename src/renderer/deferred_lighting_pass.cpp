@@ -5,8 +5,8 @@
 namespace voltex {
 
 namespace {
-constexpr VkImageUsageFlags kOutUsage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT |
-                                        VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+constexpr VkImageUsageFlags kOutUsage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
+                                        VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
 }
 
 DeferredLightingPass::DeferredLightingPass(const GpuContext& ctx, uint32_t width, uint32_t height)
@@ -18,7 +18,7 @@ DeferredLightingPass::DeferredLightingPass(const GpuContext& ctx, uint32_t width
     // texel exactly, so the mask reaches lighting unblurred.
     rtSampler_ = createSampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
 
-    const VkShaderStageFlags fs = VK_SHADER_STAGE_FRAGMENT_BIT;
+    const VkShaderStageFlags fs = VK_SHADER_STAGE_COMPUTE_BIT;
     const VkDescriptorType img = VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE;
     const VkDescriptorType cis = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
     frameLayout_ = createSetLayout(
@@ -43,16 +43,22 @@ DeferredLightingPass::DeferredLightingPass(const GpuContext& ctx, uint32_t width
          {VOLTEX_BINDING_RT_SHADOW, img, fs},
          {VOLTEX_BINDING_RT_SHADOW_SAMPLER, VK_DESCRIPTOR_TYPE_SAMPLER, fs}},
         "lighting group 2");
-    layout_ = createPipelineLayout(ctx, {frameLayout_, gbufferLayout_, lightingLayout_});
-    GraphicsPipelineDesc desc;
-    desc.vertexShader = "fullscreen.vert";
-    desc.fragmentShader = "deferred_lighting.frag";
-    desc.colorFormats = {VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R8_UNORM};
-    pipeline_ = createGraphicsPipeline(ctx, layout_, desc);
-    pool_ = DescriptorPool(ctx, 3);
+    outputLayout_ = createSetLayout(ctx,
+                                    {{VOLTEX_BINDING_LIGHTING_HDR, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, fs},
+                                     {VOLTEX_BINDING_LIGHTING_SHADOW, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, fs}},
+                                    "lighting output");
+    layout_ = createPipelineLayout(ctx, {frameLayout_, gbufferLayout_, lightingLayout_, outputLayout_});
+    pipeline_ = createComputePipeline(ctx, layout_, "deferred_lighting.comp");
+    pool_ = DescriptorPool(ctx, 4);
     sets_[0] = pool_.allocate(frameLayout_);
     sets_[1] = pool_.allocate(gbufferLayout_);
     sets_[2] = pool_.allocate(lightingLayout_);
+    sets_[3] = pool_.allocate(outputLayout_);
+    DescriptorWriter()
+        .image(VOLTEX_BINDING_LIGHTING_HDR, hdr_.view(), VK_IMAGE_LAYOUT_GENERAL, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)
+        .image(VOLTEX_BINDING_LIGHTING_SHADOW, shadowFactor_.view(), VK_IMAGE_LAYOUT_GENERAL,
+               VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)
+        .update(ctx.device(), sets_[3]);
 }
 
 void DeferredLightingPass::setInputs(const Inputs& in) {
@@ -83,37 +89,19 @@ void DeferredLightingPass::setInputs(const Inputs& in) {
 }
 
 void DeferredLightingPass::record(VkCommandBuffer cmd) const {
-    for (const Image* t : {&hdr_, &shadowFactor_})
-        transitionImage(cmd, *t, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                        VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
-                        VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                        VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-    VkRenderingAttachmentInfo colors[2];
     const Image* targets[2] = {&hdr_, &shadowFactor_};
-    for (int i = 0; i < 2; ++i) {
-        colors[i] = {VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-        colors[i].imageView = targets[i]->view();
-        colors[i].imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-        colors[i].loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;  // every pixel is written
-        colors[i].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-    }
-    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    ri.renderArea = {{0, 0}, {width_, height_}};
-    ri.layerCount = 1;
-    ri.colorAttachmentCount = 2;
-    ri.pColorAttachments = colors;
-    vkCmdBeginRendering(cmd, &ri);
-    setViewportAndScissor(cmd, width_, height_);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, 3, sets_, 0, nullptr);
-    vkCmdDraw(cmd, 3, 1, 0, 0);
-    vkCmdEndRendering(cmd);
     for (const Image* t : targets)
-        transitionImage(cmd, *t, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                        VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                        VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                        VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                        VK_ACCESS_2_SHADER_READ_BIT);
+        transitionImage(cmd, *t, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
+                        VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                        VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 4, sets_, 0, nullptr);
+    const uint32_t g = VOLTEX_SCREEN_WORKGROUP;
+    vkCmdDispatch(cmd, (width_ + g - 1) / g, (height_ + g - 1) / g, 1);
+    for (const Image* t : targets)
+        transitionImage(cmd, *t, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                        VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_SHADER_READ_BIT);
 }
 
 }  // namespace voltex

@@ -1,10 +1,10 @@
-// DeferredLightingPass (pass 4): full-screen PBR lighting from the G-buffer.
+// DeferredLightingPass (pass 4): PBR lighting from the G-buffer, a compute pass (8x8).
 //
 // Inputs : frame uniform (set 0); G-buffer (set 1); set 2 = the spec's "group 2":
 //          0 shadow map, 1 comparison sampler, 2 ShadowUniform, 3 irradiance,
 //          4 prefiltered radiance, 5 BRDF LUT, 6 SSGI, 7 RT shadow mask, 8 its sampler.
 // Outputs: HDR colour RGBA16F, and the shadow factor it applied as R8 (the dump's
-//          shadow.png), both left in SHADER_READ_ONLY_OPTIMAL.
+//          shadow.png), written as storage images (set 3), left in SHADER_READ_ONLY_OPTIMAL.
 // The shadow source (RT mask, PCF or none) is a uniform, not a pipeline variant: every
 // binding stays valid in every mode, so the same pass serves every backend.
 #pragma once
@@ -43,11 +43,11 @@ private:
     Image hdr_;
     Image shadowFactor_;
     UniqueSampler rtSampler_;
-    UniqueDescriptorSetLayout frameLayout_, gbufferLayout_, lightingLayout_;
+    UniqueDescriptorSetLayout frameLayout_, gbufferLayout_, lightingLayout_, outputLayout_;
     UniquePipelineLayout layout_;
     UniquePipeline pipeline_;
     DescriptorPool pool_;
-    VkDescriptorSet sets_[3] = {};
+    VkDescriptorSet sets_[4] = {};
 };
 
 }  // namespace voltex

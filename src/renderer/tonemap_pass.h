@@ -1,8 +1,8 @@
-// TonemapPass (pass 5): HDR -> display.
+// TonemapPass (pass 5): HDR -> display, a compute pass (8x8).
 //
 // Inputs : HDR RGBA16F from lighting, frame uniform (view mode).
-// Outputs: RGBA8 UNORM, sRGB-encoded in the shader (debug views pass through), left in
-//          TRANSFER_SRC_OPTIMAL for readback to PNG.
+// Outputs: RGBA8 UNORM storage image, sRGB-encoded in the shader (debug views pass
+//          through), left in TRANSFER_SRC_OPTIMAL for readback to PNG.
 #pragma once
 
 #include "gpu/pipelines.h"

@@ -2,12 +2,13 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_samplerless_texture_functions : require
 // Pass 5, tonemap: ACES (Narkowicz fit) and sRGB encoding into an RGBA8 UNORM image. Debug
-// views pass through unchanged so their values can be read off the PNG.
+// views pass through unchanged so their values can be read off the PNG. Compute, like
+// lighting, for the same reason.
 #include "shared/bindings.h"
 #include "shared/frame.h"
 
-layout(location = 0) in vec2 inUv;
-layout(location = 0) out vec4 outColor;
+layout(local_size_x = VOLTEX_SCREEN_WORKGROUP, local_size_y = VOLTEX_SCREEN_WORKGROUP) in;
+layout(set = 0, binding = VOLTEX_BINDING_TONEMAP_OUTPUT, rgba8) uniform writeonly image2D outLdr;
 layout(set = 0, binding = VOLTEX_BINDING_TONEMAP_HDR) uniform texture2D hdr;
 layout(std140, set = 0, binding = VOLTEX_BINDING_TONEMAP_UNIFORM) uniform FrameBlock {
     FrameUniform frame;
@@ -22,8 +23,10 @@ vec3 srgbEncode(vec3 c) {
 }
 
 void main() {
-    vec3 c = texelFetch(hdr, ivec2(gl_FragCoord.xy), 0).rgb;
+    ivec2 px = ivec2(gl_GlobalInvocationID.xy);
+    if (px.x >= int(frame.viewport.x) || px.y >= int(frame.viewport.y)) return;
+    vec3 c = texelFetch(hdr, px, 0).rgb;
     if (frame.options.y == VOLTEX_VIEW_FINAL) c = srgbEncode(aces(c));
     else c = clamp(c, 0.0, 1.0);
-    outColor = vec4(c, 1.0);
+    imageStore(outLdr, px, vec4(c, 1.0));
 }

@@ -5,14 +5,17 @@
 // ambient, and the shadow factor from either the RT mask (bindings 7/8 of set 2, as the spec)
 // or PCF over the shadow map. Writes HDR colour and, separately, the shadow factor it used
 // (the dump's shadow.png, so the dump shows what lighting actually applied).
+// A compute shader, not a full-screen fragment pass: one thread per pixel is all it needs,
+// and on compute-first GPUs (NVIDIA H100: few graphics-capable TPCs) fragment throughput,
+// not memory, bounded the full-screen version (docs/benchmarks.md).
 #include "shared/bindings.h"
 #include "shared/frame.h"
 #include "shared/shadow_map.h"
 #include "sky.glsl"
 
-layout(location = 0) in vec2 inUv;
-layout(location = 0) out vec4 outColor;
-layout(location = 1) out float outShadow;
+layout(local_size_x = VOLTEX_SCREEN_WORKGROUP, local_size_y = VOLTEX_SCREEN_WORKGROUP) in;
+layout(set = VOLTEX_SET_LIGHTING_OUTPUT, binding = VOLTEX_BINDING_LIGHTING_HDR, rgba16f) uniform writeonly image2D outHdr;
+layout(set = VOLTEX_SET_LIGHTING_OUTPUT, binding = VOLTEX_BINDING_LIGHTING_SHADOW, r8) uniform writeonly image2D outShadowFactor;
 
 layout(std140, set = VOLTEX_SET_FRAME, binding = VOLTEX_BINDING_FRAME_UNIFORM) uniform FrameBlock {
     FrameUniform frame;
@@ -51,8 +54,8 @@ float pcfShadow(vec3 worldPos, vec3 ng) {
     float sum = 0.0;
     for (int y = -r; y <= r; ++y)
         for (int x = -r; x <= r; ++x)
-            sum += texture(sampler2DShadow(t_shadow, s_shadow),
-                           vec3(uv + vec2(x, y) * shadow.params.x, ref));
+            sum += textureLod(sampler2DShadow(t_shadow, s_shadow),
+                              vec3(uv + vec2(x, y) * shadow.params.x, ref), 0.0);
     return sum / float((2 * r + 1) * (2 * r + 1));
 }
 
@@ -82,8 +85,9 @@ vec3 viewRay(vec2 uv) {
 }
 
 void main() {
-    ivec2 px = ivec2(gl_FragCoord.xy);
-    vec2 uv = gl_FragCoord.xy * frame.viewport.zw;
+    ivec2 px = ivec2(gl_GlobalInvocationID.xy);
+    if (px.x >= int(frame.viewport.x) || px.y >= int(frame.viewport.y)) return;
+    vec2 uv = (vec2(px) + 0.5) * frame.viewport.zw;  // the pixel centre, as gl_FragCoord was
     uint viewMode = frame.options.y;
     vec4 position = texelFetch(gPosition, px, 0);
 
@@ -92,8 +96,8 @@ void main() {
         // With IBL the environment itself: prefiltered mip 0 is roughness 0.
         vec3 sky = frame.options.z != 0u ? textureLod(t_prefiltered, dir, 0.0).rgb * frame.ambient.w
                                          : proceduralSky(dir);
-        outColor = vec4(viewMode == VOLTEX_VIEW_FINAL ? sky : vec3(0.0), 1.0);
-        outShadow = 1.0;
+        imageStore(outHdr, px, vec4(viewMode == VOLTEX_VIEW_FINAL ? sky : vec3(0.0), 1.0));
+        imageStore(outShadowFactor, px, vec4(1.0));
         return;
     }
 
@@ -112,7 +116,7 @@ void main() {
     float shadowFactor = 1.0;
     uint source = frame.options.x;
     if (source == VOLTEX_SHADOW_SOURCE_RT) {
-        shadowFactor = texture(sampler2D(t_rt_shadow, s_rt_shadow), uv).r;
+        shadowFactor = textureLod(sampler2D(t_rt_shadow, s_rt_shadow), uv, 0.0).r;
     } else if (source == VOLTEX_SHADOW_SOURCE_PCF) {
         shadowFactor = dot(ng, L) > 0.0 ? pcfShadow(P, ng) : 0.0;
     }
@@ -180,6 +184,6 @@ void main() {
         case VOLTEX_VIEW_AO: color = vec3(ao); break;
         default: break;
     }
-    outColor = vec4(color, 1.0);
-    outShadow = shadowFactor;
+    imageStore(outHdr, px, vec4(color, 1.0));
+    imageStore(outShadowFactor, px, vec4(shadowFactor));
 }
