@@ -12,7 +12,7 @@ struct ShadowUniform {
 };
 VOLTEX_ASSERT_SIZE(ShadowUniform, 80);
 
-// Shadow map draw push constants: the instance's model matrix and its packed geometry.
+// Shadow map draw push constants: the instance's model matrix.
 struct ShadowDrawPushConstants {
     mat4 model;
 };

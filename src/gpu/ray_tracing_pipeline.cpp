@@ -8,10 +8,6 @@
 
 namespace voltex {
 
-namespace {
-VkDeviceSize alignUp(VkDeviceSize v, VkDeviceSize a) { return (v + a - 1) / a * a; }
-}  // namespace
-
 VisibilityRayPipeline::VisibilityRayPipeline(const GpuContext& ctx, VkPipelineLayout layout,
                                              std::string_view raygen, std::string_view miss,
                                              const char* name) {

@@ -86,6 +86,9 @@ private:
     std::vector<UniqueImageView> mipViews_;
 };
 
+// Rounds v up to a multiple of a (alignments of scratch buffers and binding tables).
+constexpr VkDeviceSize alignUp(VkDeviceSize v, VkDeviceSize a) { return (v + a - 1) / a * a; }
+
 bool isDepthFormat(VkFormat format);
 uint32_t formatBytesPerPixel(VkFormat format);
 

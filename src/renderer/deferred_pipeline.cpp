@@ -5,6 +5,7 @@
 #include <limits>
 
 #include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/packing.hpp>
 
 #include "gpu/vk_check.h"
 #include "renderer/ssgi_pass.h"
@@ -165,25 +166,6 @@ Image8 DeferredPipeline::readShadowFactor() const {
     return img;
 }
 
-namespace {
-float halfToFloat(uint16_t h) {
-    uint32_t sign = uint32_t(h >> 15) << 31, exp = (h >> 10) & 0x1f, man = h & 0x3ff;
-    uint32_t bits;
-    if (exp == 0) {
-        if (man == 0) bits = sign;
-        else {  // subnormal
-            exp = 127 - 15 + 1;
-            while (!(man & 0x400)) { man <<= 1; --exp; }
-            bits = sign | (exp << 23) | ((man & 0x3ff) << 13);
-        }
-    } else if (exp == 31) bits = sign | 0x7f800000 | (man << 13);
-    else bits = sign | ((exp + 127 - 15) << 23) | (man << 13);
-    float f;
-    memcpy(&f, &bits, 4);
-    return f;
-}
-}  // namespace
-
 ImageRgb32f DeferredPipeline::readPositions() const {
     std::vector<uint8_t> raw = readbackImage(ctx_, gbuffer_->position, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     ImageRgb32f img{settings_.width, settings_.height, {}};
@@ -209,7 +191,7 @@ ImageRgb32f DeferredPipeline::readNormals() const {
             continue;
         }
         // The shadow pass normalises what it reads; dump exactly that vector.
-        glm::vec3 n(halfToFloat(h[4 * i]), halfToFloat(h[4 * i + 1]), halfToFloat(h[4 * i + 2]));
+        glm::vec3 n(glm::unpackHalf1x16(h[4 * i]), glm::unpackHalf1x16(h[4 * i + 1]), glm::unpackHalf1x16(h[4 * i + 2]));
         img.pixels[i] = glm::normalize(n);
     }
     return img;
@@ -220,8 +202,8 @@ std::vector<glm::vec4> DeferredPipeline::readHdr() const {
     const uint16_t* h = reinterpret_cast<const uint16_t*>(raw.data());
     std::vector<glm::vec4> img(size_t(settings_.width) * settings_.height);
     for (size_t i = 0; i < img.size(); ++i)
-        img[i] = {halfToFloat(h[4 * i]), halfToFloat(h[4 * i + 1]), halfToFloat(h[4 * i + 2]),
-                  halfToFloat(h[4 * i + 3])};
+        img[i] = {glm::unpackHalf1x16(h[4 * i]), glm::unpackHalf1x16(h[4 * i + 1]), glm::unpackHalf1x16(h[4 * i + 2]),
+                  glm::unpackHalf1x16(h[4 * i + 3])};
     return img;
 }
 

@@ -7,10 +7,6 @@
 
 namespace voltex {
 
-namespace {
-VkDeviceSize alignUp(VkDeviceSize v, VkDeviceSize a) { return (v + a - 1) / a * a; }
-}  // namespace
-
 VkTransformMatrixKHR toVkTransform(const glm::mat4& m) {
     VkTransformMatrixKHR t;
     for (int r = 0; r < 3; ++r)
