@@ -26,7 +26,6 @@ layout(set = VOLTEX_SET_GBUFFER, binding = VOLTEX_BINDING_GBUFFER_NORMAL) unifor
 layout(set = VOLTEX_SET_GBUFFER, binding = VOLTEX_BINDING_GBUFFER_SHADING_NORMAL) uniform texture2D gShadingNormal;
 layout(set = VOLTEX_SET_GBUFFER, binding = VOLTEX_BINDING_GBUFFER_ALBEDO) uniform texture2D gAlbedo;
 layout(set = VOLTEX_SET_GBUFFER, binding = VOLTEX_BINDING_GBUFFER_MATERIAL) uniform texture2D gMaterial;
-layout(set = VOLTEX_SET_GBUFFER, binding = VOLTEX_BINDING_GBUFFER_DEPTH) uniform texture2D gDepth;
 
 layout(set = VOLTEX_SET_LIGHTING, binding = VOLTEX_BINDING_SHADOW_MAP) uniform texture2D t_shadow;
 layout(set = VOLTEX_SET_LIGHTING, binding = VOLTEX_BINDING_SHADOW_SAMPLER) uniform samplerShadow s_shadow;

@@ -28,7 +28,6 @@
 #define VOLTEX_BINDING_GBUFFER_SHADING_NORMAL 2
 #define VOLTEX_BINDING_GBUFFER_ALBEDO 3
 #define VOLTEX_BINDING_GBUFFER_MATERIAL 4
-#define VOLTEX_BINDING_GBUFFER_DEPTH 5
 
 // ---- Lighting pass set 2 ("group 2" of the spec): shadow + IBL + SSGI in 0-6, RT in 7-8.
 #define VOLTEX_SET_LIGHTING 2

@@ -66,17 +66,19 @@ ShadowRays generateShadowRays(const GpuContext& ctx, const DeferredPipeline& pip
     DescriptorWriter().buffer(VOLTEX_BINDING_RT_UNIFORM, uniform, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER).update(ctx.device(), sets[1]);
     DescriptorWriter().buffer(VOLTEX_BINDING_BARE_GEN_RAYS, dense, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER).update(ctx.device(), sets[2]);
 
-    ctx.submitAndWait([&](VkCommandBuffer cmd) {
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, gen);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 3, sets, 0, nullptr);
+    ctx.submitAndWait([&](CommandRecorder& rec) {
+        using namespace access;
+        rec.require({read(g.position, sampledRead(kCompute)), read(g.normal, sampledRead(kCompute)),
+                     write(dense, bufferWrite(kCompute))});
+        vkCmdBindPipeline(rec, VK_PIPELINE_BIND_POINT_COMPUTE, gen);
+        vkCmdBindDescriptorSets(rec, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 3, sets, 0, nullptr);
         const uint32_t t = VOLTEX_RT_SHADOW_WORKGROUP;
-        vkCmdDispatch(cmd, (w + t - 1) / t, (h + t - 1) / t, 1);
-        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                      VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+        vkCmdDispatch(rec, (w + t - 1) / t, (h + t - 1) / t, 1);
+        rec.require({read(dense, kHostRead)});
     });
 
     // Coverage and the traced rays, compacted in the order the pass's 8x8 workgroups run.
-    std::vector<uint8_t> position = readbackImage(ctx, g.position, ro);
+    std::vector<uint8_t> position = readbackImage(ctx, g.position);
     const float* pos = reinterpret_cast<const float*>(position.data());
     const auto* all = static_cast<const gpu::BareRay*>(dense.data());
     ShadowRays out;
@@ -98,9 +100,9 @@ ShadowRays generateShadowRays(const GpuContext& ctx, const DeferredPipeline& pip
     return out;
 }
 
-BareShadowKernel::BareShadowKernel(const GpuContext& ctx, RtShadowVariant variant, VkAccelerationStructureKHR tlas,
+BareShadowKernel::BareShadowKernel(const GpuContext& ctx, RtShadowVariant variant, const RtAccel& accel,
                                    const std::vector<gpu::BareRay>& rays)
-    : ctx_(ctx), variant_(variant), count_(uint32_t(rays.size())), timer_(ctx, 2) {
+    : ctx_(ctx), variant_(variant), accel_(accel), count_(uint32_t(rays.size())), timer_(ctx, 2) {
     const VkShaderStageFlags stage =
         variant == RtShadowVariant::RayQuery ? VK_SHADER_STAGE_COMPUTE_BIT : VK_SHADER_STAGE_RAYGEN_BIT_KHR;
     // Uploaded once here: nothing but the trace happens inside the timed region.
@@ -128,7 +130,7 @@ BareShadowKernel::BareShadowKernel(const GpuContext& ctx, RtShadowVariant varian
     pool_ = DescriptorPool(ctx, 1);
     set_ = pool_.allocate(setLayout_);
     DescriptorWriter()
-        .accelerationStructure(VOLTEX_BINDING_BARE_TLAS, tlas)
+        .accelerationStructure(VOLTEX_BINDING_BARE_TLAS, accel.tlas())
         .buffer(VOLTEX_BINDING_BARE_RAYS, rays_, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
         .buffer(VOLTEX_BINDING_BARE_HITS, hits_, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
         .update(ctx.device(), set_);
@@ -142,8 +144,13 @@ double BareShadowKernel::trace() {
     const VkPipelineBindPoint bind = rq ? VK_PIPELINE_BIND_POINT_COMPUTE : VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR;
     const VkShaderStageFlags stage = rq ? VK_SHADER_STAGE_COMPUTE_BIT : VK_SHADER_STAGE_RAYGEN_BIT_KHR;
     const VkPhysicalDeviceLimits& limits = ctx_.properties().limits;
-    ctx_.submitAndWait([&](VkCommandBuffer cmd) {
+    const VkPipelineStageFlags2 stage2 = rq ? access::kCompute : access::kRayTracing;
+    ctx_.submitAndWait([&](CommandRecorder& rec) {
+        VkCommandBuffer cmd = rec.cmd();
         timer_.begin(cmd);
+        // Outside the timed region, as the ray upload is.
+        rec.require({read(accel_.tlasBuffer(), access::accelRead(stage2)), read(rays_, access::bufferRead(stage2)),
+                     write(hits_, access::bufferWrite(stage2))});
         vkCmdBindPipeline(cmd, bind, rtPipeline_ ? rtPipeline_.pipeline() : pipeline_.get());
         vkCmdBindDescriptorSets(cmd, bind, layout_, 0, 1, &set_, 0, nullptr);
         vkCmdPushConstants(cmd, layout_, stage, 0, sizeof push, &push);
@@ -168,16 +175,12 @@ std::vector<uint32_t> BareShadowKernel::readHits() const {
     std::vector<uint32_t> hits(count_);
     if (count_ == 0) return hits;
     Buffer staging = readbackBuffer(ctx_, VkDeviceSize(count_) * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, "bare hits readback");
-    const VkPipelineStageFlags2 stage = variant_ == RtShadowVariant::RayQuery
-                                            ? VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT
-                                            : VK_PIPELINE_STAGE_2_RAY_TRACING_SHADER_BIT_KHR;
-    ctx_.submitAndWait([&](VkCommandBuffer cmd) {
-        memoryBarrier(cmd, stage, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
-                      VK_ACCESS_2_TRANSFER_READ_BIT);
+    ctx_.submitAndWait([&](CommandRecorder& rec) {
+        rec.require({read(hits_, {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT}),
+                     write(staging, {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT})});
         VkBufferCopy region{0, 0, VkDeviceSize(count_) * 4};
-        vkCmdCopyBuffer(cmd, hits_, staging, 1, &region);
-        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
-                      VK_ACCESS_2_HOST_READ_BIT);
+        vkCmdCopyBuffer(rec, hits_, staging, 1, &region);
+        rec.require({read(staging, access::kHostRead)});
     });
     memcpy(hits.data(), staging.data(), hits.size() * 4);
     return hits;

@@ -41,7 +41,7 @@ ShadowRays generateShadowRays(const GpuContext& ctx, const DeferredPipeline& pip
 
 class BareShadowKernel {
 public:
-    BareShadowKernel(const GpuContext& ctx, RtShadowVariant variant, VkAccelerationStructureKHR tlas,
+    BareShadowKernel(const GpuContext& ctx, RtShadowVariant variant, const RtAccel& accel,
                      const std::vector<gpu::BareRay>& rays);
     // Traces every ray once; GPU milliseconds of the dispatch.
     double trace();
@@ -52,6 +52,7 @@ private:
 
     const GpuContext& ctx_;
     RtShadowVariant variant_;
+    const RtAccel& accel_;
     uint32_t count_ = 0;
     Buffer rays_, hits_;
     UniqueDescriptorSetLayout setLayout_;

@@ -107,9 +107,10 @@ ConfigResult runConfig(const GpuContext& ctx, const Scene& scene, const std::str
     DeferredPipeline pipeline(ctx, scene, rs);
     c.setupMs = msSince(setup);
 
-    // Every frame is submitted and waited for; the GPU timestamps bracket each pass only, so
-    // the host's part (uniform writes, submission, the wait) never enters a measured number.
-    // At least one frame runs before measuring: the RT backends take their rays from it.
+    // Frames go through the continuous path the demo uses (frames in flight, no wait per
+    // frame); the GPU timestamps bracket each pass only, so the host's part never enters a
+    // measured number. At least one frame runs before measuring: the RT backends take their
+    // rays from it.
     for (uint32_t i = 0; i < std::max(o.warmup, c.rt ? 1u : 0u); ++i) pipeline.renderFrame();
 
     // The bare kernels trace the rays of that frame (the camera is static, so every frame's
@@ -125,8 +126,8 @@ ConfigResult runConfig(const GpuContext& ctx, const Scene& scene, const std::str
         c.rays = rays.rays.size();
         const RtShadowVariant variant =
             backend == ShadowBackend::RayQuery ? RtShadowVariant::RayQuery : RtShadowVariant::Pipeline;
-        dense = std::make_unique<BareShadowKernel>(ctx, variant, pipeline.rtAccel()->tlas(), rays.dense);
-        bare = std::make_unique<BareShadowKernel>(ctx, variant, pipeline.rtAccel()->tlas(), rays.rays);
+        dense = std::make_unique<BareShadowKernel>(ctx, variant, *pipeline.rtAccel(), rays.dense);
+        bare = std::make_unique<BareShadowKernel>(ctx, variant, *pipeline.rtAccel(), rays.rays);
         for (uint32_t i = 0; i < o.warmup; ++i) {
             dense->trace();
             bare->trace();
@@ -136,16 +137,19 @@ ConfigResult runConfig(const GpuContext& ctx, const Scene& scene, const std::str
     std::map<std::string, std::vector<double>> samples;
     std::vector<double> frame, denseMs, bareMs;
     for (uint32_t i = 0; i < o.frames; ++i) {
-        FrameTimings t = pipeline.renderFrame();
+        pipeline.submitFrame();
+        if (c.rt) {  // queued behind the frame, so they trace the same TLAS state
+            denseMs.push_back(dense->trace());
+            bareMs.push_back(bare->trace());
+        }
+    }
+    pipeline.finish();
+    for (const FrameTimings& t : pipeline.takeCompletedTimings()) {
         for (const auto& [pass, ms] : t.passes) {
             if (!samples.count(pass)) order.push_back(pass);
             samples[pass].push_back(ms);
         }
         frame.push_back(t.frameMs);
-        if (c.rt) {
-            denseMs.push_back(dense->trace());
-            bareMs.push_back(bare->trace());
-        }
     }
     for (const std::string& pass : order) c.passes.push_back({pass, summarize(samples[pass])});
     c.frame = summarize(frame);
@@ -167,8 +171,7 @@ ConfigResult runConfig(const GpuContext& ctx, const Scene& scene, const std::str
 
     // Cross-check: the bare kernel must reproduce the pass's mask ray for ray.
     std::vector<uint32_t> hits = bare->readHits();
-    std::vector<uint8_t> mask = readbackImage(ctx, pipeline.rtShadowResources()->shadow_texture,
-                                              VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    std::vector<uint8_t> mask = readbackImage(ctx, pipeline.rtShadowResources()->shadow_texture);
     for (size_t i = 0; i < hits.size(); ++i) {
         c.occluded += hits[i];
         const bool passLit = mask[rays.pixels[i]] >= 128;

@@ -12,11 +12,19 @@
 
 namespace voltex {
 
-RtDispatch vkx;
+InstanceOwner::~InstanceOwner() {
+    if (handle) vkDestroyInstance(handle, nullptr);
+}
 
-void destroyAccelerationStructure(VkDevice device, VkAccelerationStructureKHR as,
-                                  const VkAllocationCallbacks* allocator) {
-    vkx.destroyAccelerationStructure(device, as, allocator);
+MessengerOwner::~MessengerOwner() {
+    if (!handle) return;
+    auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+        vkGetInstanceProcAddr(instance, "vkDestroyDebugUtilsMessengerEXT"));
+    destroy(instance, handle, nullptr);
+}
+
+DeviceOwner::~DeviceOwner() {
+    if (handle) vkDestroyDevice(handle, nullptr);
 }
 
 namespace {
@@ -80,8 +88,10 @@ VKAPI_ATTR VkBool32 VKAPI_CALL GpuContext::debugCallback(
     VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT type,
     const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
     auto* self = static_cast<GpuContext*>(user);
-    // Count what the validation layer says about our API use; loader chatter is not ours.
-    if (!(type & VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT)) return VK_FALSE;
+    // Count what the validation layer says about our API use (synchronization hazards and
+    // performance warnings included); loader chatter is not ours.
+    if (!(type & (VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT)))
+        return VK_FALSE;
     if (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT) {
         self->counters_.errors++;
         fprintf(stderr, "[validation error] %s\n", data->pMessage);
@@ -124,6 +134,17 @@ GpuContext::GpuContext(const GpuContextOptions& options) : validation_(options.v
     }
     std::vector<const char*> instanceExtNames;
     if (debugUtils_) instanceExtNames.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+    // Synchronization validation is on wherever validation is: a missing or wrong barrier is
+    // the bug class the plain layer cannot see. VK_EXT_validation_features is the layer's own.
+    if (validation_) {
+        vkEnumerateInstanceExtensionProperties("VK_LAYER_KHRONOS_validation", &count, nullptr);
+        std::vector<VkExtensionProperties> layerExts(count);
+        vkEnumerateInstanceExtensionProperties("VK_LAYER_KHRONOS_validation", &count, layerExts.data());
+        if (!hasExtension(layerExts, VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME))
+            throw UserError("the installed validation layer lacks VK_EXT_validation_features "
+                            "(needed for synchronization validation)");
+        instanceExtNames.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
+    }
 
     uint32_t loaderVersion = VK_API_VERSION_1_0;
     vkEnumerateInstanceVersion(&loaderVersion);
@@ -144,6 +165,11 @@ GpuContext::GpuContext(const GpuContextOptions& options) : validation_(options.v
                                 VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
     messengerInfo.pfnUserCallback = &GpuContext::debugCallback;
     messengerInfo.pUserData = this;
+    const VkValidationFeatureEnableEXT enables[] = {VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT};
+    VkValidationFeaturesEXT validationFeatures{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
+    validationFeatures.enabledValidationFeatureCount = 1;
+    validationFeatures.pEnabledValidationFeatures = enables;
+    validationFeatures.pNext = &messengerInfo;
 
     VkInstanceCreateInfo ici{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
     ici.pApplicationInfo = &app;
@@ -151,22 +177,23 @@ GpuContext::GpuContext(const GpuContextOptions& options) : validation_(options.v
     ici.ppEnabledLayerNames = layers.data();
     ici.enabledExtensionCount = uint32_t(instanceExtNames.size());
     ici.ppEnabledExtensionNames = instanceExtNames.data();
-    if (validation_) ici.pNext = &messengerInfo;  // also catches vkCreateInstance itself
-    VkResult r = vkCreateInstance(&ici, nullptr, &instance_);
+    if (validation_) ici.pNext = &validationFeatures;  // the messenger also sees vkCreateInstance
+    VkResult r = vkCreateInstance(&ici, nullptr, &instance_.handle);
     if (r == VK_ERROR_INCOMPATIBLE_DRIVER)
         throw UserError("no Vulkan driver is installed (on Debian: mesa-vulkan-drivers)");
     VK_CHECK(r);
 
     if (validation_) {
         auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
-            vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
-        VK_CHECK(create(instance_, &messengerInfo, nullptr, &messenger_));
+            vkGetInstanceProcAddr(instance_.handle, "vkCreateDebugUtilsMessengerEXT"));
+        messenger_.instance = instance_.handle;
+        VK_CHECK(create(instance_.handle, &messengerInfo, nullptr, &messenger_.handle));
     }
 
     // ---- physical device
-    vkEnumeratePhysicalDevices(instance_, &count, nullptr);
+    vkEnumeratePhysicalDevices(instance_.handle, &count, nullptr);
     std::vector<VkPhysicalDevice> devices(count);
-    vkEnumeratePhysicalDevices(instance_, &count, devices.data());
+    vkEnumeratePhysicalDevices(instance_.handle, &count, devices.data());
     if (devices.empty()) throw UserError("no Vulkan device found");
 
     std::string names;
@@ -248,6 +275,8 @@ GpuContext::GpuContext(const GpuContextOptions& options) : validation_(options.v
         throw UserError(std::string(properties_.deviceName) +
                         " lacks dynamic rendering or synchronization2, which Voltex needs");
 
+    if (!v12.timelineSemaphore)
+        throw UserError(std::string(properties_.deviceName) + " lacks timeline semaphores, which Voltex needs");
     supported_.bufferDeviceAddress = v12.bufferDeviceAddress;
     supported_.accelerationStructure = hasAs && asF.accelerationStructure && v12.bufferDeviceAddress;
     supported_.rayQuery = supported_.accelerationStructure && hasRq && rqF.rayQuery;
@@ -289,6 +318,7 @@ GpuContext::GpuContext(const GpuContextOptions& options) : validation_(options.v
     e12.bufferDeviceAddress = features_.bufferDeviceAddress;
     e12.scalarBlockLayout = v12.scalarBlockLayout;
     e12.hostQueryReset = v12.hostQueryReset;
+    e12.timelineSemaphore = VK_TRUE;
     e12.pNext = &e13;
     void** tail = &e13.pNext;
     if (features_.accelerationStructure) {
@@ -328,56 +358,97 @@ GpuContext::GpuContext(const GpuContextOptions& options) : validation_(options.v
     dci.pQueueCreateInfos = &qci;
     dci.enabledExtensionCount = uint32_t(exts.size());
     dci.ppEnabledExtensionNames = exts.data();
-    VK_CHECK(vkCreateDevice(physical_, &dci, nullptr, &device_));
-    vkGetDeviceQueue(device_, queueFamily_, 0, &queue_);
+    VK_CHECK(vkCreateDevice(physical_, &dci, nullptr, &device_.handle));
+    VkDevice device = device_.handle;
+    vkGetDeviceQueue(device, queueFamily_, 0, &queue_);
 
     auto load = [&](auto& fn, const char* name) {
-        fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(
-            vkGetDeviceProcAddr(device_, name));
+        fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(vkGetDeviceProcAddr(device, name));
     };
-    vkx = {};
+    RtDispatch& rt = rt_;
     if (features_.accelerationStructure) {
-        load(vkx.createAccelerationStructure, "vkCreateAccelerationStructureKHR");
-        load(vkx.destroyAccelerationStructure, "vkDestroyAccelerationStructureKHR");
-        load(vkx.getAccelerationStructureBuildSizes, "vkGetAccelerationStructureBuildSizesKHR");
-        load(vkx.cmdBuildAccelerationStructures, "vkCmdBuildAccelerationStructuresKHR");
-        load(vkx.getAccelerationStructureDeviceAddress, "vkGetAccelerationStructureDeviceAddressKHR");
-        load(vkx.cmdWriteAccelerationStructuresProperties,
+        load(rt.createAccelerationStructure, "vkCreateAccelerationStructureKHR");
+        load(rt.destroyAccelerationStructure, "vkDestroyAccelerationStructureKHR");
+        load(rt.getAccelerationStructureBuildSizes, "vkGetAccelerationStructureBuildSizesKHR");
+        load(rt.cmdBuildAccelerationStructures, "vkCmdBuildAccelerationStructuresKHR");
+        load(rt.getAccelerationStructureDeviceAddress, "vkGetAccelerationStructureDeviceAddressKHR");
+        load(rt.cmdWriteAccelerationStructuresProperties,
              "vkCmdWriteAccelerationStructuresPropertiesKHR");
-        load(vkx.cmdCopyAccelerationStructure, "vkCmdCopyAccelerationStructureKHR");
+        load(rt.cmdCopyAccelerationStructure, "vkCmdCopyAccelerationStructureKHR");
     }
     if (features_.rayTracingPipeline) {
-        load(vkx.createRayTracingPipelines, "vkCreateRayTracingPipelinesKHR");
-        load(vkx.getRayTracingShaderGroupHandles, "vkGetRayTracingShaderGroupHandlesKHR");
-        load(vkx.cmdTraceRays, "vkCmdTraceRaysKHR");
+        load(rt.createRayTracingPipelines, "vkCreateRayTracingPipelinesKHR");
+        load(rt.getRayTracingShaderGroupHandles, "vkGetRayTracingShaderGroupHandlesKHR");
+        load(rt.cmdTraceRays, "vkCmdTraceRaysKHR");
     }
     if (debugUtils_) {
-        vkx.cmdBeginDebugLabel = reinterpret_cast<PFN_vkCmdBeginDebugUtilsLabelEXT>(
-            vkGetInstanceProcAddr(instance_, "vkCmdBeginDebugUtilsLabelEXT"));
-        vkx.cmdEndDebugLabel = reinterpret_cast<PFN_vkCmdEndDebugUtilsLabelEXT>(
-            vkGetInstanceProcAddr(instance_, "vkCmdEndDebugUtilsLabelEXT"));
-        vkx.setObjectName = reinterpret_cast<PFN_vkSetDebugUtilsObjectNameEXT>(
-            vkGetInstanceProcAddr(instance_, "vkSetDebugUtilsObjectNameEXT"));
+        rt.cmdBeginDebugLabel = reinterpret_cast<PFN_vkCmdBeginDebugUtilsLabelEXT>(
+            vkGetInstanceProcAddr(instance_.handle, "vkCmdBeginDebugUtilsLabelEXT"));
+        rt.cmdEndDebugLabel = reinterpret_cast<PFN_vkCmdEndDebugUtilsLabelEXT>(
+            vkGetInstanceProcAddr(instance_.handle, "vkCmdEndDebugUtilsLabelEXT"));
+        rt.setObjectName = reinterpret_cast<PFN_vkSetDebugUtilsObjectNameEXT>(
+            vkGetInstanceProcAddr(instance_.handle, "vkSetDebugUtilsObjectNameEXT"));
     }
 
     VkCommandPoolCreateInfo cpi{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     cpi.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
     cpi.queueFamilyIndex = queueFamily_;
-    VK_CHECK(vkCreateCommandPool(device_, &cpi, nullptr, &commandPool_));
+    VkCommandPool pool;
+    VK_CHECK(vkCreateCommandPool(device, &cpi, nullptr, &pool));
+    commandPool_ = UniqueCommandPool(device, pool);
+
+    VkSemaphoreTypeCreateInfo type{VK_STRUCTURE_TYPE_SEMAPHORE_TYPE_CREATE_INFO};
+    type.semaphoreType = VK_SEMAPHORE_TYPE_TIMELINE;
+    type.initialValue = 0;
+    VkSemaphoreCreateInfo sci{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+    sci.pNext = &type;
+    VkSemaphore timeline;
+    VK_CHECK(vkCreateSemaphore(device, &sci, nullptr, &timeline));
+    timeline_ = UniqueSemaphore(device, timeline);
+    setName(timeline, VK_OBJECT_TYPE_SEMAPHORE, "submission timeline");
 }
 
 GpuContext::~GpuContext() {
-    if (device_) {
-        vkDeviceWaitIdle(device_);
-        vkDestroyCommandPool(device_, commandPool_, nullptr);
-        vkDestroyDevice(device_, nullptr);
+    // Members destroy themselves in reverse order; first let the GPU finish and free what
+    // was waiting for it, while the device still exists.
+    if (device_.handle) vkDeviceWaitIdle(device_.handle);
+    garbage_.clear();
+}
+
+uint64_t GpuContext::submit(VkCommandBuffer cmd) const {
+    const uint64_t serial = lastSubmitted_ + 1;
+    VkCommandBufferSubmitInfo cb{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+    cb.commandBuffer = cmd;
+    VkSemaphoreSubmitInfo signal{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+    signal.semaphore = timeline_;
+    signal.value = serial;
+    signal.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    VkSubmitInfo2 si{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+    si.commandBufferInfoCount = 1;
+    si.pCommandBufferInfos = &cb;
+    si.signalSemaphoreInfoCount = 1;
+    si.pSignalSemaphoreInfos = &signal;
+    VK_CHECK(vkQueueSubmit2(queue_, 1, &si, VK_NULL_HANDLE));
+    lastSubmitted_ = serial;
+    collectGarbage();
+    return serial;
+}
+
+void GpuContext::wait(uint64_t serial) const {
+    if (serial > completed_) {
+        VkSemaphore sem = timeline_;
+        VkSemaphoreWaitInfo wi{VK_STRUCTURE_TYPE_SEMAPHORE_WAIT_INFO};
+        wi.semaphoreCount = 1;
+        wi.pSemaphores = &sem;
+        wi.pValues = &serial;
+        VK_CHECK(vkWaitSemaphores(device_.handle, &wi, UINT64_MAX));
     }
-    if (messenger_) {
-        auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
-            vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
-        destroy(instance_, messenger_, nullptr);
-    }
-    if (instance_) vkDestroyInstance(instance_, nullptr);
+    collectGarbage();
+}
+
+void GpuContext::collectGarbage() const {
+    VK_CHECK(vkGetSemaphoreCounterValue(device_.handle, timeline_, &completed_));
+    std::erase_if(garbage_, [&](const Garbage& g) { return g.serial <= completed_; });
 }
 
 std::string GpuContext::featureReport() const {
@@ -395,52 +466,59 @@ uint32_t GpuContext::findMemoryType(uint32_t typeBits, VkMemoryPropertyFlags fla
     vkGetPhysicalDeviceMemoryProperties(physical_, &mp);
     for (uint32_t i = 0; i < mp.memoryTypeCount; ++i)
         if ((typeBits & (1u << i)) && (mp.memoryTypes[i].propertyFlags & flags) == flags) return i;
-    throw VulkanError(VK_ERROR_OUT_OF_DEVICE_MEMORY, "no memory type with the requested properties");
+    std::string wanted;
+    if (flags & VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT) wanted += " device-local";
+    if (flags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT) wanted += " host-visible";
+    if (flags & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT) wanted += " host-coherent";
+    throw UserError(std::string(properties_.deviceName) + " has no" + wanted +
+                    " memory type for this resource (type bits 0x" + [&] {
+                        char hex[16];
+                        snprintf(hex, sizeof hex, "%x", typeBits);
+                        return std::string(hex);
+                    }() + ")");
 }
 
-void GpuContext::submitAndWait(const std::function<void(VkCommandBuffer)>& record) const {
+void GpuContext::submitAndWait(const std::function<void(CommandRecorder&)>& record) const {
     VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
     ai.commandPool = commandPool_;
     ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
     ai.commandBufferCount = 1;
     VkCommandBuffer cmd;
-    VK_CHECK(vkAllocateCommandBuffers(device_, &ai, &cmd));
+    VK_CHECK(vkAllocateCommandBuffers(device_.handle, &ai, &cmd));
+    // Freed however recording ends (a UserError thrown mid-record must not leak it).
+    struct Free {
+        VkDevice device;
+        VkCommandPool pool;
+        VkCommandBuffer cmd;
+        ~Free() { vkFreeCommandBuffers(device, pool, 1, &cmd); }
+    } freeOnExit{device_.handle, commandPool_, cmd};
     VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     VK_CHECK(vkBeginCommandBuffer(cmd, &bi));
-    record(cmd);
+    CommandRecorder rec(cmd);
+    record(rec);
     VK_CHECK(vkEndCommandBuffer(cmd));
-
-    VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-    VkFence fenceRaw;
-    VK_CHECK(vkCreateFence(device_, &fi, nullptr, &fenceRaw));
-    UniqueFence fence(device_, fenceRaw);
-    VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-    si.commandBufferCount = 1;
-    si.pCommandBuffers = &cmd;
-    VK_CHECK(vkQueueSubmit(queue_, 1, &si, fence));
-    VK_CHECK(vkWaitForFences(device_, 1, fence.ptr(), VK_TRUE, UINT64_MAX));
-    vkFreeCommandBuffers(device_, commandPool_, 1, &cmd);
+    wait(submit(cmd));
 }
 
 void GpuContext::setObjectName(uint64_t handle, VkObjectType type, const char* name) const {
-    if (!vkx.setObjectName) return;
+    if (!rt_.setObjectName) return;
     VkDebugUtilsObjectNameInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_OBJECT_NAME_INFO_EXT};
     info.objectType = type;
     info.objectHandle = handle;
     info.pObjectName = name;
-    vkx.setObjectName(device_, &info);
+    rt_.setObjectName(device_.handle, &info);
 }
 
 void GpuContext::beginLabel(VkCommandBuffer cmd, const char* name) const {
-    if (!vkx.cmdBeginDebugLabel) return;
+    if (!rt_.cmdBeginDebugLabel) return;
     VkDebugUtilsLabelEXT label{VK_STRUCTURE_TYPE_DEBUG_UTILS_LABEL_EXT};
     label.pLabelName = name;
-    vkx.cmdBeginDebugLabel(cmd, &label);
+    rt_.cmdBeginDebugLabel(cmd, &label);
 }
 
 void GpuContext::endLabel(VkCommandBuffer cmd) const {
-    if (vkx.cmdEndDebugLabel) vkx.cmdEndDebugLabel(cmd);
+    if (rt_.cmdEndDebugLabel) rt_.cmdEndDebugLabel(cmd);
 }
 
 }  // namespace voltex

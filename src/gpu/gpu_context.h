@@ -9,9 +9,12 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "gpu/handles.h"
+#include "gpu/resource_state.h"
 
 namespace voltex {
 
@@ -43,7 +46,8 @@ struct ValidationCounters {
     uint32_t total() const { return errors + warnings; }
 };
 
-// Extension entry points, loaded once the device exists (the loader does not export them).
+// Extension entry points of one device, loaded once it exists (the loader does not export
+// them). Each GpuContext has its own: pointers from vkGetDeviceProcAddr belong to that device.
 struct RtDispatch {
     PFN_vkCreateAccelerationStructureKHR createAccelerationStructure = nullptr;
     PFN_vkDestroyAccelerationStructureKHR destroyAccelerationStructure = nullptr;
@@ -60,7 +64,31 @@ struct RtDispatch {
     PFN_vkCmdEndDebugUtilsLabelEXT cmdEndDebugLabel = nullptr;
     PFN_vkSetDebugUtilsObjectNameEXT setObjectName = nullptr;
 };
-extern RtDispatch vkx;  // one device per process; see GpuContext
+
+// Owns a VkInstance / VkDevice / debug messenger so that a constructor that throws half-way
+// still destroys what it made.
+struct InstanceOwner {
+    VkInstance handle = VK_NULL_HANDLE;
+    InstanceOwner() = default;
+    InstanceOwner(const InstanceOwner&) = delete;
+    InstanceOwner& operator=(const InstanceOwner&) = delete;
+    ~InstanceOwner();
+};
+struct MessengerOwner {
+    VkInstance instance = VK_NULL_HANDLE;
+    VkDebugUtilsMessengerEXT handle = VK_NULL_HANDLE;
+    MessengerOwner() = default;
+    MessengerOwner(const MessengerOwner&) = delete;
+    MessengerOwner& operator=(const MessengerOwner&) = delete;
+    ~MessengerOwner();
+};
+struct DeviceOwner {
+    VkDevice handle = VK_NULL_HANDLE;
+    DeviceOwner() = default;
+    DeviceOwner(const DeviceOwner&) = delete;
+    DeviceOwner& operator=(const DeviceOwner&) = delete;
+    ~DeviceOwner();
+};
 
 class GpuContext {
 public:
@@ -69,9 +97,9 @@ public:
     GpuContext(const GpuContext&) = delete;
     GpuContext& operator=(const GpuContext&) = delete;
 
-    VkInstance instance() const { return instance_; }
+    VkInstance instance() const { return instance_.handle; }
     VkPhysicalDevice physicalDevice() const { return physical_; }
-    VkDevice device() const { return device_; }
+    VkDevice device() const { return device_.handle; }
     VkQueue queue() const { return queue_; }
     uint32_t queueFamily() const { return queueFamily_; }
 
@@ -90,11 +118,34 @@ public:
     std::string featureReport() const;
 
     const ValidationCounters& validationCounters() const { return counters_; }
+    const RtDispatch& rt() const { return rt_; }
 
+    // A memory type with all of `flags` among `typeBits`. Throws UserError naming the
+    // properties when the device has none (a capability gap, not an out-of-memory).
     uint32_t findMemoryType(uint32_t typeBits, VkMemoryPropertyFlags flags) const;
 
-    // Records with `record`, submits to the queue and waits. For loads, builds and readback.
-    void submitAndWait(const std::function<void(VkCommandBuffer)>& record) const;
+    // ---- submissions. Everything goes to one queue in recording order (the barrier model of
+    // resource_state.h relies on it). Each submission signals the next value of one timeline
+    // semaphore, its serial; waiting for a serial is the fence of that submission.
+    uint64_t submit(VkCommandBuffer cmd) const;
+    void wait(uint64_t serial) const;
+    void waitIdle() const { wait(lastSubmitted_); }
+    uint64_t lastSubmitted() const { return lastSubmitted_; }
+    // Records with `record`, submits and waits. For loads, builds and readbacks.
+    void submitAndWait(const std::function<void(CommandRecorder&)>& record) const;
+
+    // Deferred destruction: `object` (a Buffer, an Image, a descriptor pool...) may still be
+    // used by submitted work, so it is destroyed once every submission made so far has
+    // completed, not now.
+    template <typename T>
+    void retire(T&& object) const {
+        if (completed_ >= lastSubmitted_) {  // nothing in flight: destroyed right here
+            [[maybe_unused]] std::decay_t<T> destroyed(std::move(object));
+            return;
+        }
+        garbage_.push_back({lastSubmitted_, std::make_unique<Retired<std::decay_t<T>>>(std::move(object))});
+    }
+    size_t retiredCount() const { return garbage_.size(); }  // for tests
 
     template <typename T>
     void setName(T handle, VkObjectType type, const char* name) const {
@@ -104,18 +155,37 @@ public:
     void endLabel(VkCommandBuffer cmd) const;
 
 private:
+    struct RetiredBase {
+        virtual ~RetiredBase() = default;
+    };
+    template <typename T>
+    struct Retired : RetiredBase {
+        explicit Retired(T&& o) : object(std::move(o)) {}
+        T object;
+    };
+    struct Garbage {
+        uint64_t serial;
+        std::unique_ptr<RetiredBase> object;
+    };
+    void collectGarbage() const;
     void setObjectName(uint64_t handle, VkObjectType type, const char* name) const;
     static VKAPI_ATTR VkBool32 VKAPI_CALL debugCallback(
         VkDebugUtilsMessageSeverityFlagBitsEXT, VkDebugUtilsMessageTypeFlagsEXT,
         const VkDebugUtilsMessengerCallbackDataEXT*, void*);
 
-    VkInstance instance_ = VK_NULL_HANDLE;
-    VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+    // Declaration order is destruction order reversed: the device's children go first.
+    InstanceOwner instance_;
+    MessengerOwner messenger_;
+    DeviceOwner device_;
+    UniqueCommandPool commandPool_;
+    UniqueSemaphore timeline_;
+    mutable uint64_t lastSubmitted_ = 0;
+    mutable uint64_t completed_ = 0;
+    mutable std::vector<Garbage> garbage_;
     VkPhysicalDevice physical_ = VK_NULL_HANDLE;
-    VkDevice device_ = VK_NULL_HANDLE;
     VkQueue queue_ = VK_NULL_HANDLE;
     uint32_t queueFamily_ = 0;
-    VkCommandPool commandPool_ = VK_NULL_HANDLE;
+    RtDispatch rt_;
     bool validation_ = false;
     bool debugUtils_ = false;
     uint32_t masked_ = 0;

@@ -1,8 +1,8 @@
 // Move-only RAII for Vulkan handles owned by a VkDevice.
 //
 // Every vkDestroy*/vkFree* for device children has the shape (VkDevice, T, allocator), so a
-// single template covers them. Extension destroy functions (acceleration structures) are
-// loaded at device creation and wrapped in a plain function so they fit the same shape.
+// single template covers them. Acceleration structures, destroyed through an extension entry
+// point, get a handle type that carries it.
 #pragma once
 
 #include <utility>
@@ -44,9 +44,6 @@ private:
     T handle_ = VK_NULL_HANDLE;
 };
 
-void destroyAccelerationStructure(VkDevice, VkAccelerationStructureKHR,
-                                  const VkAllocationCallbacks*);
-
 using UniqueBuffer = DeviceHandle<VkBuffer, vkDestroyBuffer>;
 using UniqueImage = DeviceHandle<VkImage, vkDestroyImage>;
 using UniqueImageView = DeviceHandle<VkImageView, vkDestroyImageView>;
@@ -60,7 +57,40 @@ using UniqueDescriptorPool = DeviceHandle<VkDescriptorPool, vkDestroyDescriptorP
 using UniqueCommandPool = DeviceHandle<VkCommandPool, vkDestroyCommandPool>;
 using UniqueFence = DeviceHandle<VkFence, vkDestroyFence>;
 using UniqueQueryPool = DeviceHandle<VkQueryPool, vkDestroyQueryPool>;
-using UniqueAccelerationStructure =
-    DeviceHandle<VkAccelerationStructureKHR, destroyAccelerationStructure>;
+using UniqueSemaphore = DeviceHandle<VkSemaphore, vkDestroySemaphore>;
+
+// Acceleration structures are destroyed through an extension entry point of the device that
+// made them, so the handle carries that pointer (no process-wide dispatch table).
+class UniqueAccelerationStructure {
+public:
+    UniqueAccelerationStructure() = default;
+    UniqueAccelerationStructure(VkDevice device, VkAccelerationStructureKHR handle,
+                                PFN_vkDestroyAccelerationStructureKHR destroy)
+        : device_(device), handle_(handle), destroy_(destroy) {}
+    ~UniqueAccelerationStructure() { reset(); }
+    UniqueAccelerationStructure(UniqueAccelerationStructure&& o) noexcept
+        : device_(o.device_), handle_(std::exchange(o.handle_, VK_NULL_HANDLE)), destroy_(o.destroy_) {}
+    UniqueAccelerationStructure& operator=(UniqueAccelerationStructure&& o) noexcept {
+        if (this != &o) {
+            reset();
+            device_ = o.device_;
+            handle_ = std::exchange(o.handle_, VK_NULL_HANDLE);
+            destroy_ = o.destroy_;
+        }
+        return *this;
+    }
+    void reset() {
+        if (handle_ != VK_NULL_HANDLE) destroy_(device_, handle_, nullptr);
+        handle_ = VK_NULL_HANDLE;
+    }
+    VkAccelerationStructureKHR get() const { return handle_; }
+    operator VkAccelerationStructureKHR() const { return handle_; }
+    explicit operator bool() const { return handle_ != VK_NULL_HANDLE; }
+
+private:
+    VkDevice device_ = VK_NULL_HANDLE;
+    VkAccelerationStructureKHR handle_ = VK_NULL_HANDLE;
+    PFN_vkDestroyAccelerationStructureKHR destroy_ = nullptr;
+};
 
 }  // namespace voltex

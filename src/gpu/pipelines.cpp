@@ -28,6 +28,7 @@ DescriptorPool::DescriptorPool(const GpuContext& ctx, uint32_t maxSets) : device
         {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 16 * maxSets},
         {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 8 * maxSets},
         {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 8 * maxSets},
+        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, 4 * maxSets},
         {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 8 * maxSets},
     };
     if (ctx.features().accelerationStructure)
@@ -91,6 +92,7 @@ void DescriptorWriter::update(VkDevice device, VkDescriptorSet set) {
         switch (p.type) {
             case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER:
             case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER:
+            case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC:
                 w.pBufferInfo = &buffers_[p.info];
                 break;
             case VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR: {
@@ -180,7 +182,8 @@ UniquePipeline createGraphicsPipeline(const GpuContext& ctx, VkPipelineLayout la
     if (desc.meshVertexInput) {
         vi.vertexBindingDescriptionCount = 1;
         vi.pVertexBindingDescriptions = &vbinding;
-        vi.vertexAttributeDescriptionCount = 3;
+        // Only what the vertex shader reads (the shadow map's reads position alone).
+        vi.vertexAttributeDescriptionCount = desc.positionOnly ? 1 : 3;
         vi.pVertexAttributeDescriptions = attrs;
     }
     VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};

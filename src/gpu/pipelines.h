@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gpu/gpu_context.h"
+#include "gpu/resources.h"
 
 namespace voltex {
 
@@ -43,6 +44,10 @@ public:
     DescriptorWriter& buffer(uint32_t binding, VkBuffer buffer, VkDescriptorType type,
                              VkDeviceSize size = VK_WHOLE_SIZE);
     DescriptorWriter& accelerationStructure(uint32_t binding, VkAccelerationStructureKHR as);
+    // A per-frame uniform, as UNIFORM_BUFFER_DYNAMIC over one slice (bound with its offset).
+    DescriptorWriter& perFrame(uint32_t binding, const PerFrameUniform& uniform) {
+        return buffer(binding, uniform.buffer(), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, uniform.range());
+    }
     void update(VkDevice device, VkDescriptorSet set);
 
 private:
@@ -73,6 +78,7 @@ struct GraphicsPipelineDesc {
     std::vector<VkFormat> colorFormats;
     VkFormat depthFormat = VK_FORMAT_UNDEFINED;
     bool meshVertexInput = false;  // voltex::Vertex at binding 0; else no vertex input
+    bool positionOnly = false;     // with meshVertexInput: attribute 0 (position) alone
     VkCullModeFlags cullMode = VK_CULL_MODE_NONE;
     bool depthTest = false;
     bool depthWrite = false;

@@ -38,17 +38,18 @@ VisibilityRayPipeline::VisibilityRayPipeline(const GpuContext& ctx, VkPipelineLa
     ci.maxPipelineRayRecursionDepth = 1;
     ci.layout = layout;
     VkPipeline raw;
-    VK_CHECK(vkx.createRayTracingPipelines(ctx.device(), VK_NULL_HANDLE, VK_NULL_HANDLE, 1, &ci,
+    VK_CHECK(ctx.rt().createRayTracingPipelines(ctx.device(), VK_NULL_HANDLE, VK_NULL_HANDLE, 1, &ci,
                                            nullptr, &raw));
     pipeline_ = UniquePipeline(ctx.device(), raw);
     ctx.setName(raw, VK_OBJECT_TYPE_PIPELINE, name);
+    traceRays_ = ctx.rt().cmdTraceRays;
 
     const auto& p = ctx.rtPipelineProperties();
     const VkDeviceSize handleSize = p.shaderGroupHandleSize;
     const VkDeviceSize stride = alignUp(handleSize, p.shaderGroupHandleAlignment);
     const VkDeviceSize region = alignUp(stride, p.shaderGroupBaseAlignment);
     std::vector<uint8_t> handles(handleSize * 3);
-    VK_CHECK(vkx.getRayTracingShaderGroupHandles(ctx.device(), pipeline_, 0, 3, handles.size(),
+    VK_CHECK(ctx.rt().getRayTracingShaderGroupHandles(ctx.device(), pipeline_, 0, 3, handles.size(),
                                                  handles.data()));
     sbt_ = Buffer(ctx, region * 3 + p.shaderGroupBaseAlignment,
                   VK_BUFFER_USAGE_SHADER_BINDING_TABLE_BIT_KHR | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT,
@@ -64,7 +65,7 @@ VisibilityRayPipeline::VisibilityRayPipeline(const GpuContext& ctx, VkPipelineLa
 }
 
 void VisibilityRayPipeline::traceRays(VkCommandBuffer cmd, uint32_t width, uint32_t height) const {
-    vkx.cmdTraceRays(cmd, &raygen_, &miss_, &hit_, &callable_, width, height, 1);
+    traceRays_(cmd, &raygen_, &miss_, &hit_, &callable_, width, height, 1);
 }
 
 }  // namespace voltex

@@ -26,7 +26,8 @@ public:
 
 private:
     UniquePipeline pipeline_;
-    Buffer sbt_;
+    Buffer sbt_;  // host-written once: visible to every later submission without a barrier
+    PFN_vkCmdTraceRaysKHR traceRays_ = nullptr;
     VkStridedDeviceAddressRegionKHR raygen_{}, miss_{}, hit_{}, callable_{};
 };
 

@@ -54,6 +54,12 @@ Buffer::Buffer(const GpuContext& ctx, VkDeviceSize size, VkBufferUsageFlags usag
     }
 }
 
+PerFrameUniform::PerFrameUniform(const GpuContext& ctx, VkDeviceSize size, uint32_t frames, const char* name)
+    : size_(size), stride_(alignUp(size, ctx.properties().limits.minUniformBufferOffsetAlignment)) {
+    buffer_ = Buffer(ctx, stride_ * frames, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                     VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT, name);
+}
+
 Buffer createDeviceBuffer(const GpuContext& ctx, const void* data, VkDeviceSize size,
                           VkBufferUsageFlags usage, const char* name) {
     Buffer buffer(ctx, size, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
@@ -63,9 +69,10 @@ Buffer createDeviceBuffer(const GpuContext& ctx, const void* data, VkDeviceSize 
                    VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
                    "staging");
     memcpy(staging.data(), data, size);
-    ctx.submitAndWait([&](VkCommandBuffer cmd) {
+    ctx.submitAndWait([&](CommandRecorder& rec) {
+        rec.require({write(buffer, {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT})});
         VkBufferCopy region{0, 0, size};
-        vkCmdCopyBuffer(cmd, staging, buffer, 1, &region);
+        vkCmdCopyBuffer(rec, staging, buffer, 1, &region);
     });
     return buffer;
 }
@@ -146,77 +153,35 @@ Image::Image(const GpuContext& ctx, const ImageDesc& desc) : desc_(desc) {
         for (uint32_t m = 0; m < desc.mipLevels; ++m) mipViews_.push_back(makeView(m, 1));
 }
 
-void transitionImage(VkCommandBuffer cmd, const Image& image, VkImageLayout from, VkImageLayout to,
-                     VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
-                     VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess) {
-    VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-    b.srcStageMask = srcStage;
-    b.srcAccessMask = srcAccess;
-    b.dstStageMask = dstStage;
-    b.dstAccessMask = dstAccess;
-    b.oldLayout = from;
-    b.newLayout = to;
-    b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    b.image = image;
-    b.subresourceRange = {image.aspect(), 0, VK_REMAINING_MIP_LEVELS, 0, VK_REMAINING_ARRAY_LAYERS};
-    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    dep.imageMemoryBarrierCount = 1;
-    dep.pImageMemoryBarriers = &b;
-    vkCmdPipelineBarrier2(cmd, &dep);
-}
-
-void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
-                   VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess) {
-    VkMemoryBarrier2 b{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-    b.srcStageMask = srcStage;
-    b.srcAccessMask = srcAccess;
-    b.dstStageMask = dstStage;
-    b.dstAccessMask = dstAccess;
-    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    dep.memoryBarrierCount = 1;
-    dep.pMemoryBarriers = &b;
-    vkCmdPipelineBarrier2(cmd, &dep);
-}
-
 void uploadImage(const GpuContext& ctx, const Image& image, const void* pixels, size_t bytes) {
     Buffer staging(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                    VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
                    "image staging");
     memcpy(staging.data(), pixels, bytes);
-    ctx.submitAndWait([&](VkCommandBuffer cmd) {
-        transitionImage(cmd, image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                        VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_COPY_BIT,
-                        VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    ctx.submitAndWait([&](CommandRecorder& rec) {
+        rec.require({write(image, access::kTransferWrite, true)});
         VkBufferImageCopy region{};
         region.imageSubresource = {image.aspect(), 0, 0, 1};
         region.imageExtent = {image.width(), image.height(), 1};
-        vkCmdCopyBufferToImage(cmd, staging, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
-        transitionImage(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                        VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
-                        VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                        VK_ACCESS_2_SHADER_READ_BIT);
+        vkCmdCopyBufferToImage(rec, staging, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+        // Its consumers are not known here: leave it readable by any shader.
+        rec.require({read(image, access::kAnyShaderSampledRead)});
     });
 }
 
-std::vector<uint8_t> readbackImage(const GpuContext& ctx, const Image& image, VkImageLayout layout) {
+std::vector<uint8_t> readbackImage(const GpuContext& ctx, const Image& image) {
     size_t bytes = size_t(image.width()) * image.height() * formatBytesPerPixel(image.format());
     Buffer staging(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                    VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
                    "readback");
-    ctx.submitAndWait([&](VkCommandBuffer cmd) {
-        transitionImage(cmd, image, layout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                        VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
-                        VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+    ctx.submitAndWait([&](CommandRecorder& rec) {
+        rec.require({read(image, access::kTransferRead),
+                     write(staging, {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT})});
         VkBufferImageCopy region{};
         region.imageSubresource = {image.aspect(), 0, 0, 1};
         region.imageExtent = {image.width(), image.height(), 1};
-        vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging, 1, &region);
-        transitionImage(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, layout,
-                        VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-                        VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
-        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                      VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+        vkCmdCopyImageToBuffer(rec, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging, 1, &region);
+        rec.require({read(staging, access::kHostRead)});
     });
     std::vector<uint8_t> out(bytes);
     memcpy(out.data(), staging.data(), bytes);

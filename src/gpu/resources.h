@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <cstring>
 #include <span>
+#include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include "gpu/gpu_context.h"
@@ -32,12 +34,43 @@ public:
         memcpy(static_cast<char*>(mapped_) + offset, &value, sizeof(T));
     }
 
+    // What the GPU last did with it (resource_state.h); mutable: tracking, not contents.
+    ResourceState& state() const { return state_; }
+
 private:
+    mutable ResourceState state_;
     UniqueBuffer buffer_;
     UniqueMemory memory_;
     VkDeviceSize size_ = 0;
     VkDeviceAddress address_ = 0;
     void* mapped_ = nullptr;
+};
+
+// Frames the CPU may record ahead of the GPU (FrameRing): frame N+1 is recorded while frame
+// N runs. Two is the usual latency/throughput balance.
+inline constexpr uint32_t kFramesInFlight = 2;
+
+// A host-visible uniform buffer with one slice per frame in flight, bound as
+// UNIFORM_BUFFER_DYNAMIC: the host writes frame f's slice while the GPU may still be reading
+// the other frame's. Slices are minUniformBufferOffsetAlignment apart.
+class PerFrameUniform {
+public:
+    PerFrameUniform() = default;
+    PerFrameUniform(const GpuContext& ctx, VkDeviceSize size, uint32_t frames, const char* name);
+
+    template <typename T>
+    void write(uint32_t frame, const T& value) {
+        static_assert(std::is_trivially_copyable_v<T>);
+        if (sizeof(T) > size_) throw std::logic_error("PerFrameUniform: value larger than its slice");
+        buffer_.write(value, stride_ * frame);
+    }
+    uint32_t offset(uint32_t frame) const { return uint32_t(stride_ * frame); }
+    VkDeviceSize range() const { return size_; }
+    const Buffer& buffer() const { return buffer_; }
+
+private:
+    Buffer buffer_;
+    VkDeviceSize size_ = 0, stride_ = 0;
 };
 
 // Device-local buffer filled through a staging copy.
@@ -77,8 +110,10 @@ public:
     const ImageDesc& desc() const { return desc_; }
     VkImageAspectFlags aspect() const;
     explicit operator bool() const { return bool(image_); }
+    ResourceState& state() const { return state_; }  // layout and last use (resource_state.h)
 
 private:
+    mutable ResourceState state_;
     ImageDesc desc_;
     UniqueImage image_;
     UniqueMemory memory_;
@@ -92,21 +127,11 @@ constexpr VkDeviceSize alignUp(VkDeviceSize v, VkDeviceSize a) { return (v + a -
 bool isDepthFormat(VkFormat format);
 uint32_t formatBytesPerPixel(VkFormat format);
 
-// Layout transition for every mip and layer, with synchronization2 stage/access masks.
-void transitionImage(VkCommandBuffer cmd, const Image& image, VkImageLayout from, VkImageLayout to,
-                     VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
-                     VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess);
-
-// A global memory barrier (buffers, acceleration structures).
-void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
-                   VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess);
-
-// Uploads tightly packed pixels into mip 0 / layer 0 and leaves the image in
-// SHADER_READ_ONLY_OPTIMAL.
+// Uploads tightly packed pixels into mip 0 / layer 0, ready to be sampled from any shader.
 void uploadImage(const GpuContext& ctx, const Image& image, const void* pixels, size_t bytes);
 
-// Copies mip 0 / layer 0 (colour or depth aspect) back to the host, tightly packed. The image
-// must be in `layout`; it is returned to that layout.
-std::vector<uint8_t> readbackImage(const GpuContext& ctx, const Image& image, VkImageLayout layout);
+// Copies mip 0 / layer 0 (colour or depth aspect) back to the host, tightly packed, after
+// whatever was submitted before (the image's tracked state says what to wait for).
+std::vector<uint8_t> readbackImage(const GpuContext& ctx, const Image& image);
 
 }  // namespace voltex

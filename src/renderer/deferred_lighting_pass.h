@@ -1,10 +1,10 @@
 // DeferredLightingPass (pass 4): PBR lighting from the G-buffer, a compute pass (8x8).
 //
-// Inputs : frame uniform (set 0); G-buffer (set 1); set 2 = the spec's "group 2":
-//          0 shadow map, 1 comparison sampler, 2 ShadowUniform, 3 irradiance,
+// Inputs : per-frame FrameUniform (set 0); G-buffer (set 1); set 2 = the spec's "group 2":
+//          0 shadow map, 1 comparison sampler, 2 per-frame ShadowUniform, 3 irradiance,
 //          4 prefiltered radiance, 5 BRDF LUT, 6 SSGI, 7 RT shadow mask, 8 its sampler.
 // Outputs: HDR colour RGBA16F, and the shadow factor it applied as R8 (the dump's
-//          shadow.png), written as storage images (set 3), left in SHADER_READ_ONLY_OPTIMAL.
+//          shadow.png), written whole as storage images (set 3).
 // The shadow source (RT mask, PCF or none) is a uniform, not a pipeline variant: every
 // binding stays valid in every mode, so the same pass serves every backend.
 #pragma once
@@ -18,30 +18,34 @@ namespace voltex {
 class DeferredLightingPass {
 public:
     struct Inputs {
-        const Buffer* frameUniform;
+        const PerFrameUniform* frameUniform;
         const GBuffer* gbuffer;
-        VkImageView shadowMap;
+        const Image* shadowMap;
         VkSampler shadowSampler;
-        const Buffer* shadowUniform;
-        VkImageView irradiance, prefiltered, brdfLut;
+        const PerFrameUniform* shadowUniform;
+        const Image *irradiance, *prefiltered, *brdfLut;
         VkSampler iblSampler;
-        VkImageView ssgi;
+        const Image* ssgi;
         VkSampler ssgiSampler;
-        VkImageView rtShadow;
+        const Image* rtShadow;
     };
 
     DeferredLightingPass(const GpuContext& ctx, uint32_t width, uint32_t height);
-    void setInputs(const Inputs& inputs);  // writes the descriptor sets; call after resizes
-    void record(VkCommandBuffer cmd) const;
+    // Recreates the outputs (the old ones are retired); call setInputs() after.
+    void resize(uint32_t width, uint32_t height);
+    // Writes fresh descriptor sets (the previous ones are retired with their pool).
+    void setInputs(const Inputs& inputs);
+    void record(CommandRecorder& rec) const;
 
     const Image& hdr() const { return hdr_; }
     const Image& shadowFactor() const { return shadowFactor_; }
 
 private:
     const GpuContext& ctx_;
-    uint32_t width_, height_;
+    uint32_t width_ = 0, height_ = 0;
     Image hdr_;
     Image shadowFactor_;
+    Inputs in_{};
     UniqueSampler rtSampler_;
     UniqueDescriptorSetLayout frameLayout_, gbufferLayout_, lightingLayout_, outputLayout_;
     UniquePipelineLayout layout_;

@@ -31,61 +31,96 @@ Image makeConstantImage(const GpuContext& ctx, VkFormat format, const void* texe
 
 DeferredPipeline::DeferredPipeline(const GpuContext& ctx, const Scene& scene,
                                    const RenderSettings& settings)
-    : ctx_(ctx), settings_(settings), camera_(scene.camera), light_(scene.light), timer_(ctx, 16) {
+    : ctx_(ctx), settings_(settings), camera_(scene.camera), light_(scene.light), frames_(ctx, 16) {
     const uint32_t w = settings.width, h = settings.height;
     scene_ = std::make_unique<GpuScene>(ctx, scene);
-    frameUniform_ = Buffer(ctx, sizeof(gpu::FrameUniform), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                           VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
-                           "frame uniform");
-    gbuffer_ = std::make_unique<GBuffer>(ctx, w, h);
+    frameUniform_ = PerFrameUniform(ctx, sizeof(gpu::FrameUniform), kFramesInFlight, "frame uniform");
     gbufferPass_ = std::make_unique<GBufferPass>(ctx, *scene_, frameUniform_);
     shadowMapPass_ = std::make_unique<ShadowMapPass>(ctx, *scene_, settings.shadowMapResolution);
     ibl_ = std::make_unique<Ibl>(ctx, settings.ibl);
-    if (settings.ssgi) {
-        ssgiPass_ = std::make_unique<SsgiPass>(ctx, w, h);
-        ssgiPass_->setInputs(*gbuffer_, frameUniform_);
-    }
+    if (settings.ssgi) ssgiPass_ = std::make_unique<SsgiPass>(ctx, w, h);
     if (settings.backend != ShadowBackend::Pcf) {
         accel_ = std::make_unique<RtAccel>(ctx, *scene_);
         rtResources_ = std::make_unique<RtShadowResources>(ctx, w, h);
         rtPass_ = std::make_unique<RtShadowPass>(
             ctx, settings.backend == ShadowBackend::RayQuery ? RtShadowVariant::RayQuery
                                                              : RtShadowVariant::Pipeline);
-        rtPass_->setInputs(*gbuffer_, *accel_, *rtResources_);
     }
     const uint16_t neutral[4] = {0, 0, 0, 0x3C00};  // half floats (0, 0, 0, 1)
     neutralSsgi_ = makeConstantImage(ctx, VK_FORMAT_R16G16B16A16_SFLOAT, neutral, sizeof neutral, "ssgi neutral");
     const uint8_t lit = 255;
     litMask_ = makeConstantImage(ctx, VK_FORMAT_R8_UNORM, &lit, 1, "lit mask");
     clampSampler_ = createSampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
-
-    // The shadow map is bound in every mode; give it a defined layout even if never drawn.
-    ctx.submitAndWait([&](VkCommandBuffer cmd) {
-        transitionImage(cmd, shadowMapPass_->shadowMap(), VK_IMAGE_LAYOUT_UNDEFINED,
-                        VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
-                        VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_READ_BIT);
-    });
-
     lightingPass_ = std::make_unique<DeferredLightingPass>(ctx, w, h);
+    tonemapPass_ = std::make_unique<TonemapPass>(ctx, w, h);
+    createSizeDependent();
+}
+
+DeferredPipeline::~DeferredPipeline() {
+    // The passes below must outlive the frames still running on the GPU.
+    frames_.waitIdle();
+}
+
+DeferredPipeline::History::History(const GpuContext& ctx, uint32_t w, uint32_t h) {
+    const VkImageUsageFlags usage =
+        VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    shadowFactor = Image(ctx, {VK_FORMAT_R8_UNORM, w, h, 1, 1, false, usage, "history shadow factor"});
+    position = Image(ctx, {VK_FORMAT_R32G32B32A32_SFLOAT, w, h, 1, 1, false, usage, "history position"});
+    normal = Image(ctx, {VK_FORMAT_R16G16B16A16_SFLOAT, w, h, 1, 1, false, usage, "history normal"});
+}
+
+void DeferredPipeline::createSizeDependent() {
+    const uint32_t w = settings_.width, h = settings_.height;
+    ctx_.retire(std::move(gbuffer_));
+    gbuffer_ = std::make_unique<GBuffer>(ctx_, w, h);
+    if (settings_.history) {
+        ctx_.retire(std::move(history_));
+        history_ = std::make_unique<History>(ctx_, w, h);
+    }
+    historyValid_ = false;
+    bindPasses();
+}
+
+void DeferredPipeline::bindPasses() {
+    if (ssgiPass_) ssgiPass_->setInputs(*gbuffer_, frameUniform_);
+    if (rtPass_) rtPass_->setInputs(*gbuffer_, *accel_, *rtResources_);
     DeferredLightingPass::Inputs in{};
     in.frameUniform = &frameUniform_;
     in.gbuffer = gbuffer_.get();
-    in.shadowMap = shadowMapPass_->shadowMap().view();
+    in.shadowMap = &shadowMapPass_->shadowMap();
     in.shadowSampler = shadowMapPass_->comparisonSampler();
     in.shadowUniform = &shadowMapPass_->uniformBuffer();
-    in.irradiance = ibl_->irradiance();
-    in.prefiltered = ibl_->prefiltered();
-    in.brdfLut = ibl_->brdfLut();
+    in.irradiance = &ibl_->irradianceImage();
+    in.prefiltered = &ibl_->prefilteredImage();
+    in.brdfLut = &ibl_->brdfLutImage();
     in.iblSampler = ibl_->sampler();
-    in.ssgi = ssgiPass_ ? ssgiPass_->output() : neutralSsgi_.view();
+    in.ssgi = ssgiPass_ ? &ssgiPass_->outputImage() : &neutralSsgi_;
     in.ssgiSampler = ssgiPass_ ? ssgiPass_->sampler() : clampSampler_.get();
-    in.rtShadow = rtResources_ ? rtResources_->shadow_view() : litMask_.view();
+    in.rtShadow = rtResources_ ? &rtResources_->shadow_texture : &litMask_;
     lightingPass_->setInputs(in);
-    tonemapPass_ = std::make_unique<TonemapPass>(ctx, w, h);
-    tonemapPass_->setInputs(lightingPass_->hdr().view(), frameUniform_);
+    tonemapPass_->setInputs(lightingPass_->hdr(), frameUniform_);
 }
 
-DeferredPipeline::~DeferredPipeline() = default;
+void DeferredPipeline::resize(uint32_t width, uint32_t height) {
+    if (width == 0 || height == 0) throw UserError("cannot render a frame of size 0", 2);
+    if (width == settings_.width && height == settings_.height) return;
+    settings_.width = width;
+    settings_.height = height;
+    if (ssgiPass_) ssgiPass_->resize(width, height);
+    if (rtResources_) rtResources_->resize(ctx_, width, height);
+    lightingPass_->resize(width, height);
+    tonemapPass_->resize(width, height);
+    createSizeDependent();
+}
+
+void DeferredPipeline::update(const SceneUpdate& change) {
+    if (change.camera) camera_ = *change.camera;
+    if (change.light) light_ = *change.light;
+    for (const auto& [instance, transform] : change.instanceTransforms) {
+        scene_->setInstanceTransform(instance, transform);
+        tlasDirty_ = true;
+    }
+}
 
 glm::mat4 DeferredPipeline::viewProjection() const {
     const Bounds b = scene_->bounds();
@@ -99,7 +134,7 @@ glm::mat4 DeferredPipeline::viewProjection() const {
     return proj * glm::lookAt(camera_.eye, camera_.target, camera_.up);
 }
 
-void DeferredPipeline::updateFrameUniform() {
+void DeferredPipeline::writeFrameUniform(uint32_t frame) {
     const Bounds b = scene_->bounds();
     const float radius = std::max(b.radius(), 1e-6f);
     gpu::FrameUniform u{};
@@ -115,59 +150,102 @@ void DeferredPipeline::updateFrameUniform() {
     u.viewport = {float(settings_.width), float(settings_.height), 1.0f / settings_.width,
                   1.0f / settings_.height};
     u.sceneScale = {radius, 0, 0, 0};
-    frameUniform_.write(u);
+    frameUniform_.write(frame, u);
+}
+
+namespace {
+void copyWholeImage(CommandRecorder& rec, const Image& from, const Image& to) {
+    rec.require({read(from, access::kTransferRead), write(to, access::kTransferWrite, true)});
+    VkImageCopy region{};
+    region.srcSubresource = {from.aspect(), 0, 0, 1};
+    region.dstSubresource = {to.aspect(), 0, 0, 1};
+    region.extent = {from.width(), from.height(), 1};
+    vkCmdCopyImage(rec, from, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, to, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
+                   &region);
+}
+}  // namespace
+
+void DeferredPipeline::submitFrame() {
+    CommandRecorder rec = frames_.begin();
+    const uint32_t frame = rec.frame();
+    writeFrameUniform(frame);
+    shadowMapPass_->setLight(frame, light_.direction);  // lighting reads it in every mode
+    GpuTimer& timer = frames_.timer();
+    timer.begin(rec);
+    auto pass = [&](const char* name, auto&& record) {
+        timer.scope(rec, name);
+        record();
+        timer.end(rec);
+    };
+
+    if (history_ && historyValid_)
+        pass("history", [&] {  // before this frame overwrites what the last one left
+            copyWholeImage(rec, lightingPass_->shadowFactor(), history_->shadowFactor);
+            copyWholeImage(rec, gbuffer_->position, history_->position);
+            copyWholeImage(rec, gbuffer_->normal, history_->normal);
+        });
+    if (accel_ && tlasDirty_) {
+        pass("tlas_build", [&] { accel_->recordTlasBuild(rec); });
+        tlasDirty_ = false;
+    }
+    pass("gbuffer", [&] { gbufferPass_->record(rec, *gbuffer_); });
+    if (settings_.backend == ShadowBackend::Pcf) pass("shadow_map", [&] { shadowMapPass_->record(rec); });
+    if (ssgiPass_) pass("ssgi", [&] { ssgiPass_->record(rec); });
+    if (rtPass_) pass("rt_shadow", [&] { rtPass_->record(rec, *rtResources_, light_.direction); });
+    pass("lighting", [&] { lightingPass_->record(rec); });
+    pass("tonemap", [&] { tonemapPass_->record(rec); });
+    frames_.submit();
+    historyValid_ = history_ != nullptr;
+}
+
+FrameTimings DeferredPipeline::toTimings(std::vector<std::pair<std::string, double>> passes) {
+    FrameTimings t;
+    t.passes = std::move(passes);
+    for (const auto& p : t.passes) t.frameMs += p.second;
+    return t;
+}
+
+std::vector<FrameTimings> DeferredPipeline::takeCompletedTimings() {
+    for (auto& passes : frames_.takeCompletedTimings()) completed_.push_back(toTimings(std::move(passes)));
+    if (!completed_.empty()) lastTimings_ = completed_.back();
+    return std::exchange(completed_, {});
+}
+
+FrameTimings DeferredPipeline::finish() {
+    frames_.waitIdle();
+    for (auto& passes : frames_.takeCompletedTimings()) completed_.push_back(toTimings(std::move(passes)));
+    if (!completed_.empty()) lastTimings_ = completed_.back();
+    return lastTimings_;
 }
 
 FrameTimings DeferredPipeline::renderFrame() {
-    updateFrameUniform();
-    shadowMapPass_->setLight(light_.direction);
-    ctx_.submitAndWait([&](VkCommandBuffer cmd) {
-        timer_.begin(cmd);
-        timer_.scope(cmd, "gbuffer");
-        gbufferPass_->record(cmd, *gbuffer_);
-        timer_.end(cmd);
-        if (settings_.backend == ShadowBackend::Pcf) {
-            timer_.scope(cmd, "shadow_map");
-            shadowMapPass_->record(cmd);
-            timer_.end(cmd);
-        }
-        if (ssgiPass_) {
-            timer_.scope(cmd, "ssgi");
-            ssgiPass_->record(cmd);
-            timer_.end(cmd);
-        }
-        if (rtPass_) {
-            timer_.scope(cmd, "rt_shadow");
-            rtPass_->record(cmd, *rtResources_, light_.direction);
-            timer_.end(cmd);
-        }
-        timer_.scope(cmd, "lighting");
-        lightingPass_->record(cmd);
-        timer_.end(cmd);
-        timer_.scope(cmd, "tonemap");
-        tonemapPass_->record(cmd);
-        timer_.end(cmd);
-    });
-    FrameTimings t;
-    t.passes = timer_.results();
-    for (const auto& p : t.passes) t.frameMs += p.second;
+    submitFrame();
+    FrameTimings t = finish();
+    completed_.clear();
     return t;
 }
 
 Image8 DeferredPipeline::readFinal() const {
     Image8 img{settings_.width, settings_.height, 4, {}};
-    img.pixels = readbackImage(ctx_, tonemapPass_->output(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+    img.pixels = readbackImage(ctx_, tonemapPass_->output());
     return img;
 }
 
 Image8 DeferredPipeline::readShadowFactor() const {
     Image8 img{settings_.width, settings_.height, 1, {}};
-    img.pixels = readbackImage(ctx_, lightingPass_->shadowFactor(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    img.pixels = readbackImage(ctx_, lightingPass_->shadowFactor());
+    return img;
+}
+
+Image8 DeferredPipeline::readPreviousShadowFactor() const {
+    if (!history_) throw std::logic_error("readPreviousShadowFactor: RenderSettings::history is off");
+    Image8 img{settings_.width, settings_.height, 1, {}};
+    img.pixels = readbackImage(ctx_, history_->shadowFactor);
     return img;
 }
 
 ImageRgb32f DeferredPipeline::readPositions() const {
-    std::vector<uint8_t> raw = readbackImage(ctx_, gbuffer_->position, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    std::vector<uint8_t> raw = readbackImage(ctx_, gbuffer_->position);
     ImageRgb32f img{settings_.width, settings_.height, {}};
     const float* f = reinterpret_cast<const float*>(raw.data());
     const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -178,8 +256,8 @@ ImageRgb32f DeferredPipeline::readPositions() const {
 }
 
 ImageRgb32f DeferredPipeline::readNormals() const {
-    std::vector<uint8_t> raw = readbackImage(ctx_, gbuffer_->normal, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
-    std::vector<uint8_t> pos = readbackImage(ctx_, gbuffer_->position, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    std::vector<uint8_t> raw = readbackImage(ctx_, gbuffer_->normal);
+    std::vector<uint8_t> pos = readbackImage(ctx_, gbuffer_->position);
     const uint16_t* h = reinterpret_cast<const uint16_t*>(raw.data());
     const float* p = reinterpret_cast<const float*>(pos.data());
     ImageRgb32f img{settings_.width, settings_.height, {}};
@@ -198,7 +276,7 @@ ImageRgb32f DeferredPipeline::readNormals() const {
 }
 
 std::vector<glm::vec4> DeferredPipeline::readHdr() const {
-    std::vector<uint8_t> raw = readbackImage(ctx_, lightingPass_->hdr(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    std::vector<uint8_t> raw = readbackImage(ctx_, lightingPass_->hdr());
     const uint16_t* h = reinterpret_cast<const uint16_t*>(raw.data());
     std::vector<glm::vec4> img(size_t(settings_.width) * settings_.height);
     for (size_t i = 0; i < img.size(); ++i)

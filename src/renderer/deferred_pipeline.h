@@ -1,11 +1,21 @@
 // DeferredPipeline: owns the passes and the frame, and wires their inputs and outputs.
 //
-//   G-buffer ─┬─ shadow map (pcf only) ─┐
-//             ├─ SSGI (if on) ──────────┤
-//             └─ RT shadow (rt only) ───┴─ deferred lighting ─ tonemap ─ readback
+//   [TLAS rebuild if instances moved] ─ G-buffer ─┬─ shadow map (pcf only) ─┐
+//                                                 ├─ SSGI (if on) ──────────┤
+//                                                 └─ RT shadow (rt only) ───┴─ lighting ─ tonemap
+//                                                                     [history copies if kept]
 //
-// Headless: renderFrame() records one command buffer, submits and waits; GPU timestamps
-// per pass come back with it. No render graph: the order above is the whole schedule.
+// Continuous rendering: submitFrame() records one frame into the FrameRing's next command
+// buffer and submits it without waiting for it; the CPU waits only when it reuses the slot
+// of the frame two back. Each pass declares what it reads and writes (resource_state.h) and
+// the barriers between passes -- and between frames -- are derived from that, so the order
+// above is the whole schedule and no pass writes a barrier for its consumer.
+//
+// Resources: per-frame (uniform slices, TLAS instance slices, command buffers, timestamps),
+// transient per frame (G-buffer, mask, HDR: rewritten whole each frame) and persistent (the
+// optional history: last frame's shadow factor and G-buffer position/normal, for temporal
+// filters). Whatever a resize() or a TLAS change replaces is retired to the context, which
+// destroys it when the frames that may use it have completed.
 #pragma once
 
 #include <memory>
@@ -14,7 +24,7 @@
 #include <utility>
 #include <vector>
 
-#include "gpu/gpu_timer.h"
+#include "gpu/frame_ring.h"
 #include "renderer/deferred_lighting_pass.h"
 #include "renderer/gbuffer_pass.h"
 #include "renderer/gpu_scene.h"
@@ -38,6 +48,8 @@ struct RenderSettings {
     IblOptions ibl;
     bool ssgi = false;
     uint32_t shadowMapResolution = 2048;
+    // Keep last frame's shadow factor, position and normal (temporal filters read them).
+    bool history = false;
 };
 
 struct FrameTimings {
@@ -46,26 +58,47 @@ struct FrameTimings {
     double get(const std::string& name) const;           // 0 if the pass did not run
 };
 
+// What changes between frames, applied by DeferredPipeline::update() before the next one.
+struct SceneUpdate {
+    std::optional<Camera> camera;
+    std::optional<DirectionalLight> light;
+    std::vector<std::pair<uint32_t, glm::mat4>> instanceTransforms;  // instance index, object -> world
+};
+
 class DeferredPipeline {
 public:
     DeferredPipeline(const GpuContext& ctx, const Scene& scene, const RenderSettings& settings);
     ~DeferredPipeline();
 
-    void setCamera(const Camera& camera) { camera_ = camera; }
-    void setLight(const DirectionalLight& light) { light_ = light; }
+    // Camera, light and instance transforms for the frames that follow. Moving an instance
+    // rebuilds the TLAS in the next frame (RT backends) and refits the scene bounds.
+    void update(const SceneUpdate& change);
+    // Recreates every size-dependent image and descriptor set; frames in flight keep theirs.
+    void resize(uint32_t width, uint32_t height);
+
+    // Records and submits one frame; returns without waiting for it.
+    void submitFrame();
+    // Waits for every frame in flight; the timings of the last one.
+    FrameTimings finish();
+    // submitFrame() + finish(): one frame, rendered and timed.
+    FrameTimings renderFrame();
+    // Timings of every frame that completed since the last call, oldest first.
+    std::vector<FrameTimings> takeCompletedTimings();
+    uint64_t framesSubmitted() const { return frames_.framesSubmitted(); }
+
     const Camera& camera() const { return camera_; }
     const DirectionalLight& light() const { return light_; }
-
-    FrameTimings renderFrame();
     // World -> Vulkan clip space for the current camera (y down), as the G-buffer uses it.
     glm::mat4 viewProjection() const;
 
-    // Readbacks of the last frame (top row first).
+    // Readbacks of the last submitted frame (they wait for it; top row first).
     Image8 readFinal() const;
     Image8 readShadowFactor() const;   // what lighting applied, 255 lit
     ImageRgb32f readPositions() const; // NaN where background
     ImageRgb32f readNormals() const;   // geometric normals the shadow pass used; NaN background
     std::vector<glm::vec4> readHdr() const;  // lighting's linear HDR RGBA (before tonemap)
+    // The frame before the last one's shadow factor (RenderSettings::history).
+    Image8 readPreviousShadowFactor() const;
 
     const RtAccelStats* accelStats() const { return accel_ ? &accel_->stats() : nullptr; }
     // The last frame's resources, for voltex_bench's bare shadow-ray kernel (it traces the RT
@@ -78,14 +111,24 @@ public:
     const Ibl& ibl() const { return *ibl_; }
 
 private:
-    void updateFrameUniform();
+    struct History {
+        History(const GpuContext& ctx, uint32_t width, uint32_t height);
+        Image shadowFactor, position, normal;  // copies of the frame before
+    };
+    void createSizeDependent();  // G-buffer, RT mask, history, and every pass's bindings
+    void bindPasses();
+    void writeFrameUniform(uint32_t frame);
+    static FrameTimings toTimings(std::vector<std::pair<std::string, double>> passes);
 
     const GpuContext& ctx_;
     RenderSettings settings_;
     Camera camera_;
     DirectionalLight light_;
+    bool tlasDirty_ = false;
+    bool historyValid_ = false;  // the history images hold a frame of the current size
     std::unique_ptr<GpuScene> scene_;
-    Buffer frameUniform_;
+    FrameRing frames_;
+    PerFrameUniform frameUniform_;
     std::unique_ptr<GBuffer> gbuffer_;
     std::unique_ptr<GBufferPass> gbufferPass_;
     std::unique_ptr<ShadowMapPass> shadowMapPass_;
@@ -96,10 +139,12 @@ private:
     std::unique_ptr<RtShadowPass> rtPass_;
     std::unique_ptr<DeferredLightingPass> lightingPass_;
     std::unique_ptr<TonemapPass> tonemapPass_;
+    std::unique_ptr<History> history_;
     Image neutralSsgi_;   // rgb 0, a 1 (no indirect, no occlusion) when SSGI is off
     Image litMask_;       // 1x1 R8 = 1, bound at binding 7 when RT is not the source
     UniqueSampler clampSampler_;
-    GpuTimer timer_;
+    FrameTimings lastTimings_;
+    std::vector<FrameTimings> completed_;
 };
 
 }  // namespace voltex

@@ -28,12 +28,12 @@ GBuffer::GBuffer(const GpuContext& ctx, uint32_t w, uint32_t h)
                       VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                   "gbuffer depth"}) {}
 
-GBufferPass::GBufferPass(const GpuContext& ctx, const GpuScene& scene, const Buffer& frameUniform)
-    : ctx_(ctx), scene_(scene) {
+GBufferPass::GBufferPass(const GpuContext& ctx, const GpuScene& scene, const PerFrameUniform& frameUniform)
+    : ctx_(ctx), scene_(scene), frameUniform_(frameUniform) {
     const VkShaderStageFlags vf = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
     frameLayout_ = createSetLayout(
         ctx,
-        {{VOLTEX_BINDING_FRAME_UNIFORM, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, vf},
+        {{VOLTEX_BINDING_FRAME_UNIFORM, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, vf},
          {VOLTEX_BINDING_SCENE_VERTICES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
          {VOLTEX_BINDING_SCENE_INDICES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}},
         "gbuffer frame");
@@ -60,7 +60,7 @@ GBufferPass::GBufferPass(const GpuContext& ctx, const GpuScene& scene, const Buf
     pool_ = DescriptorPool(ctx, uint32_t(materialCount + 1));
     frameSet_ = pool_.allocate(frameLayout_);
     DescriptorWriter()
-        .buffer(VOLTEX_BINDING_FRAME_UNIFORM, frameUniform, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER)
+        .perFrame(VOLTEX_BINDING_FRAME_UNIFORM, frameUniform)
         .buffer(VOLTEX_BINDING_SCENE_VERTICES, scene.vertexBuffer(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
         .buffer(VOLTEX_BINDING_SCENE_INDICES, scene.indexBuffer(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
         .update(ctx.device(), frameSet_);
@@ -75,18 +75,20 @@ GBufferPass::GBufferPass(const GpuContext& ctx, const GpuScene& scene, const Buf
     }
 }
 
-void GBufferPass::record(VkCommandBuffer cmd, const GBuffer& g) const {
+void GBufferPass::record(CommandRecorder& rec, const GBuffer& g) const {
     const Image* targets[VOLTEX_GBUFFER_COUNT] = {&g.position, &g.normal, &g.shadingNormal,
                                                   &g.albedo, &g.material};
-    for (const Image* t : targets)
-        transitionImage(cmd, *t, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                        VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
-                        VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                        VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-    transitionImage(cmd, g.depth, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                    VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
-                    VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                    VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+    // Every target is cleared and redrawn: last frame's contents are not needed.
+    std::vector<ResourceUse> uses;
+    for (const Image* t : targets) uses.push_back(write(*t, access::kColorAttachmentWrite, true));
+    uses.push_back(write(g.depth, access::kDepthAttachmentWrite, true));
+    uses.push_back(read(scene_.vertexBuffer(), {VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT | access::kFragment,
+                                               VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT}));
+    uses.push_back(read(scene_.indexBuffer(), {VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT | access::kFragment,
+                                              VK_ACCESS_2_INDEX_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT}));
+    for (const Image* texture : scene_.textures()) uses.push_back(read(*texture, access::sampledRead(access::kFragment)));
+    rec.require(uses);
+    VkCommandBuffer cmd = rec.cmd();
 
     VkRenderingAttachmentInfo colors[VOLTEX_GBUFFER_COUNT];
     for (int i = 0; i < VOLTEX_GBUFFER_COUNT; ++i) {
@@ -112,8 +114,9 @@ void GBufferPass::record(VkCommandBuffer cmd, const GBuffer& g) const {
 
     setViewportAndScissor(cmd, g.width, g.height);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
+    const uint32_t frameOffset = frameUniform_.offset(rec.frame());
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, VOLTEX_SET_FRAME, 1,
-                            &frameSet_, 0, nullptr);
+                            &frameSet_, 1, &frameOffset);
     VkDeviceSize offset = 0;
     VkBuffer vb = scene_.vertexBuffer();
     vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
@@ -135,18 +138,6 @@ void GBufferPass::record(VkCommandBuffer cmd, const GBuffer& g) const {
         vkCmdDrawIndexed(cmd, r.indexCount, 1, r.firstIndex, int32_t(r.vertexOffset), 0);
     }
     vkCmdEndRendering(cmd);
-
-    for (const Image* t : targets)
-        transitionImage(cmd, *t, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                        VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                        VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                        VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                        VK_ACCESS_2_SHADER_READ_BIT);
-    transitionImage(cmd, g.depth, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                    VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                    VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                    VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                    VK_ACCESS_2_SHADER_READ_BIT);
 }
 
 }  // namespace voltex

@@ -1,7 +1,8 @@
 // GBufferPass (pass 1): rasterises every instance into the G-buffer.
 //
-// Inputs : GpuScene (packed geometry, materials), the frame uniform buffer (viewProj, camera).
-// Outputs: GBuffer, left in SHADER_READ_ONLY_OPTIMAL:
+// Inputs : GpuScene (packed geometry, materials, base-colour textures), the per-frame
+//          FrameUniform (viewProj, camera).
+// Outputs: GBuffer, every target written whole each frame (previous contents discarded):
 //   position       RGBA32F  world xyz, w = 1 where a surface was drawn (the coverage bit)
 //   normal         RGBA16F  geometric (face) normal, camera-facing, for shadow rays
 //   shadingNormal  RGBA16F  interpolated vertex normal, for lighting
@@ -24,12 +25,13 @@ struct GBuffer {
 
 class GBufferPass {
 public:
-    GBufferPass(const GpuContext& ctx, const GpuScene& scene, const Buffer& frameUniform);
-    void record(VkCommandBuffer cmd, const GBuffer& gbuffer) const;
+    GBufferPass(const GpuContext& ctx, const GpuScene& scene, const PerFrameUniform& frameUniform);
+    void record(CommandRecorder& rec, const GBuffer& gbuffer) const;
 
 private:
     const GpuContext& ctx_;
     const GpuScene& scene_;
+    const PerFrameUniform& frameUniform_;
     UniqueDescriptorSetLayout frameLayout_;
     UniqueDescriptorSetLayout materialLayout_;
     UniquePipelineLayout layout_;

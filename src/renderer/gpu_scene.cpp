@@ -57,6 +57,20 @@ GpuScene::GpuScene(const GpuContext& ctx, const Scene& scene) : scene_(scene) {
     triangles_ = scene.triangleCount();
 }
 
+std::vector<const Image*> GpuScene::textures() const {
+    std::vector<const Image*> out{&white_};
+    for (const Image& t : textures_) out.push_back(&t);
+    return out;
+}
+
+void GpuScene::setInstanceTransform(uint32_t instance, const glm::mat4& transform) {
+    if (instance >= scene_.instances.size())
+        throw std::out_of_range("GpuScene::setInstanceTransform: no instance " + std::to_string(instance));
+    scene_.instances[instance].transform = transform;
+    bounds_ = scene_.bounds();
+    if (bounds_.empty()) bounds_.grow(glm::vec3(0.0f));
+}
+
 VkImageView GpuScene::baseColorView(uint32_t material) const {
     if (material < scene_.materials.size()) {
         int32_t t = scene_.materials[material].baseColorTexture;

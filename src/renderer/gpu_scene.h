@@ -31,12 +31,18 @@ public:
     const std::vector<GpuMeshRange>& meshes() const { return meshes_; }
     // Base colour texture view per material (a 1x1 white one where none is set).
     VkImageView baseColorView(uint32_t material) const;
+    // Every texture a material can bind (the white one included), for declaring their use.
+    std::vector<const Image*> textures() const;
     VkSampler textureSampler() const { return sampler_; }
     Bounds bounds() const { return bounds_; }
     size_t triangleCount() const { return triangles_; }
 
+    // Moves an instance (between frames; DeferredPipeline::update). The bounds are
+    // recomputed exactly, as at load, so the shadow-map fit and depth range follow.
+    void setInstanceTransform(uint32_t instance, const glm::mat4& transform);
+
 private:
-    Scene scene_;  // CPU copy: instances, materials, camera and light are read per frame
+    Scene scene_;  // CPU copy: instances and materials are read per frame
     Buffer vertices_;
     Buffer indices_;
     std::vector<GpuMeshRange> meshes_;

@@ -117,17 +117,13 @@ HalfImage loadEquirectExr(const std::string& path, uint32_t maxDimension) {
 Image makeConstantCube(const GpuContext& ctx, const char* name) {
     Image image(ctx, {VK_FORMAT_R16G16B16A16_SFLOAT, 1, 1, 1, 6, true,
                       VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, name});
-    ctx.submitAndWait([&](VkCommandBuffer cmd) {
-        transitionImage(cmd, image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                        VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                        VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    ctx.submitAndWait([&](CommandRecorder& rec) {
+        rec.require({write(image, {VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL}, true)});
         VkClearColorValue black{};
         VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 6};
-        vkCmdClearColorImage(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &black, 1, &range);
-        transitionImage(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                        VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                        VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                        VK_ACCESS_2_SHADER_READ_BIT);
+        vkCmdClearColorImage(rec, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &black, 1, &range);
+        rec.require({read(image, access::kAnyShaderSampledRead)});
     });
     return image;
 }
@@ -156,12 +152,6 @@ Kernel makeKernel(const GpuContext& ctx, const char* shader, VkDescriptorType so
 }
 
 uint32_t groups(uint32_t n) { return (n + VOLTEX_IBL_WORKGROUP - 1) / VOLTEX_IBL_WORKGROUP; }
-
-void computeToComputeBarrier(VkCommandBuffer cmd) {
-    memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                  VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
-}
 
 }  // namespace
 
@@ -264,48 +254,39 @@ void Ibl::precompute(const GpuContext& ctx, const IblOptions& options) {
         vkCmdPushConstants(cmd, k.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
         vkCmdDispatch(cmd, groups(size), groups(size), faces);
     };
-    auto toGeneral = [](VkCommandBuffer cmd, const Image& image) {
-        transitionImage(cmd, image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
-                        VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                        VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
-    };
-    auto toReadOnly = [](VkCommandBuffer cmd, const Image& image) {
-        transitionImage(cmd, image, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                        VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
-    };
-
+    using namespace access;
     GpuTimer timer(ctx, 4);
-    ctx.submitAndWait([&](VkCommandBuffer cmd) {
+    ctx.submitAndWait([&](CommandRecorder& rec) {
+        VkCommandBuffer cmd = rec.cmd();
         timer.begin(cmd);
 
         timer.scope(cmd, "ibl_environment");
-        toGeneral(cmd, environment);
+        rec.require({read(equirect, sampledRead(kCompute)), write(environment, storageWrite(kCompute), true)});
         gpu::IblPushConstants pc{};
         pc.color = glm::vec4(source.color, 1.0f);
         pc.config = {source.kind, VOLTEX_IBL_ENVIRONMENT_SIZE, 0, 0};
         dispatch(cmd, envKernel, envSet, pc, VOLTEX_IBL_ENVIRONMENT_SIZE, 6);
         for (uint32_t m = 1; m < VOLTEX_IBL_ENVIRONMENT_MIPS; ++m) {
-            computeToComputeBarrier(cmd);
+            // Mip m from mip m-1 of the same image: tracked as a whole, so each downsample
+            // waits for the one before.
+            rec.require({write(environment, storageReadWrite(kCompute))});
             pc = {};
             pc.config = {0, VOLTEX_IBL_ENVIRONMENT_SIZE >> m, VOLTEX_IBL_ENVIRONMENT_SIZE >> (m - 1), 0};
             dispatch(cmd, downKernel, downSets[m - 1], pc, VOLTEX_IBL_ENVIRONMENT_SIZE >> m, 6);
         }
-        toReadOnly(cmd, environment);
         timer.end(cmd);
 
         timer.scope(cmd, "ibl_irradiance");
-        toGeneral(cmd, irradiance_);
+        rec.require({read(environment, sampledRead(kCompute)), write(irradiance_, storageWrite(kCompute), true)});
         pc = {};
         pc.params.x = float(VOLTEX_IBL_IRRADIANCE_SOURCE_MIP);
         pc.config = {0, VOLTEX_IBL_IRRADIANCE_SIZE, VOLTEX_IBL_ENVIRONMENT_SIZE >> VOLTEX_IBL_IRRADIANCE_SOURCE_MIP, 0};
         dispatch(cmd, irrKernel, irrSet, pc, VOLTEX_IBL_IRRADIANCE_SIZE, 6);
-        toReadOnly(cmd, irradiance_);
         timer.end(cmd);
 
         timer.scope(cmd, "ibl_prefilter");
-        toGeneral(cmd, prefiltered_);
+        // Each mip is its own texels: one declaration covers the seven dispatches.
+        rec.require({read(environment, sampledRead(kCompute)), write(prefiltered_, storageWrite(kCompute), true)});
         const float envTexelSolidAngle =
             4.0f * 3.14159265f / (6.0f * VOLTEX_IBL_ENVIRONMENT_SIZE * VOLTEX_IBL_ENVIRONMENT_SIZE);
         for (uint32_t m = 0; m < VOLTEX_IBL_PREFILTERED_MIPS; ++m) {
@@ -315,27 +296,23 @@ void Ibl::precompute(const GpuContext& ctx, const IblOptions& options) {
             pc.config = {m <= 2 ? 32u : 64u, VOLTEX_IBL_PREFILTERED_SIZE >> m, 0, 0};
             dispatch(cmd, preKernel, preSets[m], pc, VOLTEX_IBL_PREFILTERED_SIZE >> m, 6);
         }
-        toReadOnly(cmd, prefiltered_);
         timer.end(cmd);
 
         timer.scope(cmd, "ibl_brdf_lut");
+        rec.require({write(lutBuffer, bufferWrite(kCompute))});
         pc = {};
         pc.config = {VOLTEX_IBL_BRDF_LUT_SAMPLES, VOLTEX_IBL_BRDF_LUT_SIZE, 0, 0};
         dispatch(cmd, lutKernel, lutSet, pc, VOLTEX_IBL_BRDF_LUT_SIZE, 1);
-        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                      VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
-        transitionImage(cmd, brdfLut_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                        VK_PIPELINE_STAGE_2_NONE, 0, VK_PIPELINE_STAGE_2_COPY_BIT,
-                        VK_ACCESS_2_TRANSFER_WRITE_BIT);
+        rec.require({read(lutBuffer, {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT}),
+                     write(brdfLut_, kTransferWrite, true)});
         VkBufferImageCopy region{};
         region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         region.imageExtent = {VOLTEX_IBL_BRDF_LUT_SIZE, VOLTEX_IBL_BRDF_LUT_SIZE, 1};
         vkCmdCopyBufferToImage(cmd, lutBuffer, brdfLut_, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
-        transitionImage(cmd, brdfLut_, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                        VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
-                        VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                        VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
         timer.end(cmd);
+        // The results' consumers (lighting, tests) are not known here.
+        rec.require({read(irradiance_, kAnyShaderSampledRead), read(prefiltered_, kAnyShaderSampledRead),
+                     read(brdfLut_, kAnyShaderSampledRead)});
     });
     timings_ = timer.results();
     precomputeMs_ = 0.0;

@@ -26,28 +26,87 @@ RtAccel::AccelerationStructure RtAccel::create(VkAccelerationStructureTypeKHR ty
     ci.size = size;
     ci.type = type;
     VkAccelerationStructureKHR raw;
-    VK_CHECK(vkx.createAccelerationStructure(ctx_.device(), &ci, nullptr, &raw));
-    as.handle = UniqueAccelerationStructure(ctx_.device(), raw);
+    VK_CHECK(ctx_.rt().createAccelerationStructure(ctx_.device(), &ci, nullptr, &raw));
+    as.handle = UniqueAccelerationStructure(ctx_.device(), raw, ctx_.rt().destroyAccelerationStructure);
     ctx_.setName(raw, VK_OBJECT_TYPE_ACCELERATION_STRUCTURE_KHR, name);
     VkAccelerationStructureDeviceAddressInfoKHR ai{
         VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_DEVICE_ADDRESS_INFO_KHR};
     ai.accelerationStructure = raw;
-    as.address = vkx.getAccelerationStructureDeviceAddress(ctx_.device(), &ai);
+    as.address = ctx_.rt().getAccelerationStructureDeviceAddress(ctx_.device(), &ai);
     return as;
 }
 
-RtAccel::RtAccel(const GpuContext& ctx, const GpuScene& scene) : ctx_(ctx) {
+namespace {
+VkAccelerationStructureGeometryKHR instanceGeometry(VkDeviceAddress instances) {
+    VkAccelerationStructureGeometryKHR g{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
+    g.geometryType = VK_GEOMETRY_TYPE_INSTANCES_KHR;
+    g.geometry.instances = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_INSTANCES_DATA_KHR};
+    g.geometry.instances.data.deviceAddress = instances;
+    return g;
+}
+
+VkAccelerationStructureBuildGeometryInfoKHR tlasBuildInfo(const VkAccelerationStructureGeometryKHR* geometry) {
+    VkAccelerationStructureBuildGeometryInfoKHR b{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_GEOMETRY_INFO_KHR};
+    b.type = VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR;
+    b.flags = VK_BUILD_ACCELERATION_STRUCTURE_PREFER_FAST_TRACE_BIT_KHR;
+    b.mode = VK_BUILD_ACCELERATION_STRUCTURE_MODE_BUILD_KHR;
+    b.geometryCount = 1;
+    b.pGeometries = geometry;
+    return b;
+}
+}  // namespace
+
+RtAccel::RtAccel(const GpuContext& ctx, const GpuScene& scene) : ctx_(ctx), scene_(scene) {
     if (!ctx.features().accelerationStructure)
         throw UserError(ctx.deviceName() + " has no acceleration structures; RT shadows are unavailable");
-    VkDevice dev = ctx.device();
-    const VkDeviceSize scratchAlign = ctx.accelProperties().minAccelerationStructureScratchOffsetAlignment;
     const std::vector<GpuMeshRange>& meshes = scene.meshes();
+    const Scene& s = scene.scene();
+    for (uint32_t i = 0; i < s.instances.size(); ++i)
+        if (meshes[s.instances[i].mesh].indexCount != 0) instanceOf_.push_back(i);
+    stats_.instanceCount = uint32_t(instanceOf_.size());
+    const VkDeviceSize sliceBytes = std::max<size_t>(instanceOf_.size(), 1) * sizeof(VkAccelerationStructureInstanceKHR);
+    instances_ = Buffer(ctx, sliceBytes * kFramesInFlight,
+                        VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR |
+                            VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT,
+                        VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
+                        "tlas instances");
+    buildBlases();
 
-    // ---- BLAS per mesh: sizes first, then one scratch buffer reused with a barrier between builds.
+    // ---- TLAS over the compacted BLASes.
+    VkAccelerationStructureGeometryKHR geometry = instanceGeometry(instances_.address());
+    VkAccelerationStructureBuildGeometryInfoKHR build = tlasBuildInfo(&geometry);
+    uint32_t count = uint32_t(instanceOf_.size());
+    VkAccelerationStructureBuildSizesInfoKHR sizes{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_SIZES_INFO_KHR};
+    ctx.rt().getAccelerationStructureBuildSizes(ctx.device(), VK_ACCELERATION_STRUCTURE_BUILD_TYPE_DEVICE_KHR,
+                                                &build, &count, &sizes);
+    if (sizes.buildScratchSize > stats_.scratchBytes) {
+        ctx.retire(std::move(scratch_));
+        const VkDeviceSize align = ctx.accelProperties().minAccelerationStructureScratchOffsetAlignment;
+        scratch_ = Buffer(ctx, sizes.buildScratchSize + align,
+                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT,
+                          VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "accel scratch");
+        scratchAddress_ = alignUp(scratch_.address(), align);
+        stats_.scratchBytes = sizes.buildScratchSize;
+    }
+    tlas_ = create(VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR, sizes.accelerationStructureSize, "tlas");
+    stats_.tlasBytes = sizes.accelerationStructureSize;
+    GpuTimer timer(ctx, 2);
+    ctx.submitAndWait([&](CommandRecorder& rec) {
+        timer.begin(rec);
+        timer.scope(rec, "tlas build");
+        recordTlas(rec, 0);
+        timer.end(rec);
+    });
+    stats_.tlasBuildMs = timer.results()[0].second;
+}
+
+void RtAccel::buildBlases() {
+    VkDevice dev = ctx_.device();
+    const std::vector<GpuMeshRange>& meshes = scene_.meshes();
+    // ---- BLAS per mesh: sizes first, then one scratch buffer reused between builds.
     std::vector<VkAccelerationStructureGeometryKHR> geometries(meshes.size());
     std::vector<VkAccelerationStructureBuildGeometryInfoKHR> builds(meshes.size());
     std::vector<VkAccelerationStructureBuildRangeInfoKHR> ranges(meshes.size());
-    std::vector<VkDeviceSize> sizes(meshes.size());
     VkDeviceSize scratchSize = 0;
     for (size_t i = 0; i < meshes.size(); ++i) {
         const GpuMeshRange& m = meshes[i];
@@ -58,11 +117,11 @@ RtAccel::RtAccel(const GpuContext& ctx, const GpuScene& scene) : ctx_(ctx) {
         auto& tri = g.geometry.triangles;
         tri = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_TRIANGLES_DATA_KHR};
         tri.vertexFormat = VK_FORMAT_R32G32B32_SFLOAT;
-        tri.vertexData.deviceAddress = scene.vertexBuffer().address() + VkDeviceSize(m.vertexOffset) * sizeof(Vertex);
+        tri.vertexData.deviceAddress = scene_.vertexBuffer().address() + VkDeviceSize(m.vertexOffset) * sizeof(Vertex);
         tri.vertexStride = sizeof(Vertex);
         tri.maxVertex = std::max(m.vertexCount, 1u) - 1;
         tri.indexType = VK_INDEX_TYPE_UINT32;
-        tri.indexData.deviceAddress = scene.indexBuffer().address() + VkDeviceSize(m.firstIndex) * 4;
+        tri.indexData.deviceAddress = scene_.indexBuffer().address() + VkDeviceSize(m.firstIndex) * 4;
         ranges[i] = {m.indexCount / 3, 0, 0, 0};
 
         VkAccelerationStructureBuildGeometryInfoKHR& b = builds[i];
@@ -74,61 +133,20 @@ RtAccel::RtAccel(const GpuContext& ctx, const GpuScene& scene) : ctx_(ctx) {
         b.geometryCount = 1;
         b.pGeometries = &g;
         VkAccelerationStructureBuildSizesInfoKHR si{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_SIZES_INFO_KHR};
-        vkx.getAccelerationStructureBuildSizes(dev, VK_ACCELERATION_STRUCTURE_BUILD_TYPE_DEVICE_KHR, &b,
-                                               &ranges[i].primitiveCount, &si);
-        sizes[i] = si.accelerationStructureSize;
+        ctx_.rt().getAccelerationStructureBuildSizes(dev, VK_ACCELERATION_STRUCTURE_BUILD_TYPE_DEVICE_KHR, &b,
+                                                     &ranges[i].primitiveCount, &si);
         scratchSize = std::max(scratchSize, si.buildScratchSize);
-        blasList_.push_back(create(VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR, sizes[i], "blas"));
+        blasList_.push_back(create(VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR, si.accelerationStructureSize, "blas"));
         b.dstAccelerationStructure = blasList_.back().handle;
-        stats_.blasBytes += sizes[i];
+        stats_.blasBytes += si.accelerationStructureSize;
     }
     stats_.blasCount = uint32_t(meshes.size());
-
-    // TLAS sizes, so one scratch buffer serves both levels.
-    const Scene& s = scene.scene();
-    std::vector<VkAccelerationStructureInstanceKHR> instances;
-    for (size_t i = 0; i < s.instances.size(); ++i) {
-        const Instance& inst = s.instances[i];
-        if (meshes[inst.mesh].indexCount == 0) continue;
-        VkAccelerationStructureInstanceKHR vi{};
-        vi.transform = toVkTransform(inst.transform);
-        vi.instanceCustomIndex = uint32_t(i) & 0xFFFFFF;
-        vi.mask = 0xFF;
-        vi.instanceShaderBindingTableRecordOffset = 0;
-        // Shadows must not depend on winding: glTF and OBJ content is often single-sided.
-        vi.flags = VK_GEOMETRY_INSTANCE_TRIANGLE_FACING_CULL_DISABLE_BIT_KHR;
-        // accelerationStructureReference is filled in once the BLASes are compacted.
-        instances.push_back(vi);
-    }
-    stats_.instanceCount = uint32_t(instances.size());
-    instances_ = Buffer(ctx, std::max<size_t>(instances.size(), 1) * sizeof(VkAccelerationStructureInstanceKHR),
-                        VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR |
-                            VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT,
-                        VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
-                        "tlas instances");
-
-    VkAccelerationStructureGeometryKHR tlasGeometry{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
-    tlasGeometry.geometryType = VK_GEOMETRY_TYPE_INSTANCES_KHR;
-    tlasGeometry.geometry.instances = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_INSTANCES_DATA_KHR};
-    tlasGeometry.geometry.instances.data.deviceAddress = instances_.address();
-    VkAccelerationStructureBuildGeometryInfoKHR tlasBuild{
-        VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_GEOMETRY_INFO_KHR};
-    tlasBuild.type = VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR;
-    tlasBuild.flags = VK_BUILD_ACCELERATION_STRUCTURE_PREFER_FAST_TRACE_BIT_KHR;
-    tlasBuild.mode = VK_BUILD_ACCELERATION_STRUCTURE_MODE_BUILD_KHR;
-    tlasBuild.geometryCount = 1;
-    tlasBuild.pGeometries = &tlasGeometry;
-    uint32_t instanceCount = uint32_t(instances.size());
-    VkAccelerationStructureBuildSizesInfoKHR tlasSizes{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_SIZES_INFO_KHR};
-    vkx.getAccelerationStructureBuildSizes(dev, VK_ACCELERATION_STRUCTURE_BUILD_TYPE_DEVICE_KHR, &tlasBuild,
-                                           &instanceCount, &tlasSizes);
-    scratchSize = std::max(scratchSize, tlasSizes.buildScratchSize);
+    const VkDeviceSize align = ctx_.accelProperties().minAccelerationStructureScratchOffsetAlignment;
+    scratch_ = Buffer(ctx_, scratchSize + align,
+                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT,
+                      VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "accel scratch");
+    scratchAddress_ = alignUp(scratch_.address(), align);
     stats_.scratchBytes = scratchSize;
-
-    Buffer scratch(ctx, scratchSize + scratchAlign,
-                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT,
-                   VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "accel scratch");
-    VkDeviceAddress scratchAddress = alignUp(scratch.address(), scratchAlign);
 
     VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     qi.queryType = VK_QUERY_TYPE_ACCELERATION_STRUCTURE_COMPACTED_SIZE_KHR;
@@ -136,30 +154,33 @@ RtAccel::RtAccel(const GpuContext& ctx, const GpuScene& scene) : ctx_(ctx) {
     VkQueryPool rawPool;
     VK_CHECK(vkCreateQueryPool(dev, &qi, nullptr, &rawPool));
     UniqueQueryPool compactPool(dev, rawPool);
-
-    const VkAccessFlags2 asRW = VK_ACCESS_2_ACCELERATION_STRUCTURE_WRITE_BIT_KHR |
-                                VK_ACCESS_2_ACCELERATION_STRUCTURE_READ_BIT_KHR;
-    const VkPipelineStageFlags2 asStage = VK_PIPELINE_STAGE_2_ACCELERATION_STRUCTURE_BUILD_BIT_KHR;
     std::vector<VkAccelerationStructureKHR> handles;
     for (auto& b : blasList_) handles.push_back(b.handle);
 
-    GpuTimer buildTimer(ctx, 4);
-    ctx.submitAndWait([&](VkCommandBuffer cmd) {
-        buildTimer.begin(cmd);
-        vkCmdResetQueryPool(cmd, compactPool, 0, qi.queryCount);
-        buildTimer.scope(cmd, "blas build");
+    using namespace access;
+    GpuTimer buildTimer(ctx_, 4);
+    ctx_.submitAndWait([&](CommandRecorder& rec) {
+        buildTimer.begin(rec);
+        vkCmdResetQueryPool(rec, compactPool, 0, qi.queryCount);
+        buildTimer.scope(rec, "blas build");
         for (size_t i = 0; i < builds.size(); ++i) {
-            builds[i].scratchData.deviceAddress = scratchAddress;
+            // The scratch buffer is shared by every build: each one declares it (read-write),
+            // so the next waits for the previous.
+            rec.require({read(scene_.vertexBuffer(), kAccelBuildInput), read(scene_.indexBuffer(), kAccelBuildInput),
+                         write(scratch_, kAccelBuildScratch), write(blasList_[i].storage, kAccelBuildWrite)});
+            builds[i].scratchData.deviceAddress = scratchAddress_;
             const VkAccelerationStructureBuildRangeInfoKHR* range = &ranges[i];
-            vkx.cmdBuildAccelerationStructures(cmd, 1, &builds[i], &range);
-            // The scratch buffer is reused by the next build.
-            memoryBarrier(cmd, asStage, asRW, asStage, asRW);
+            ctx_.rt().cmdBuildAccelerationStructures(rec, 1, &builds[i], &range);
         }
-        buildTimer.end(cmd);
-        if (!handles.empty())
-            vkx.cmdWriteAccelerationStructuresProperties(
-                cmd, uint32_t(handles.size()), handles.data(),
+        buildTimer.end(rec);
+        if (!handles.empty()) {
+            std::vector<ResourceUse> uses;
+            for (const auto& b : blasList_) uses.push_back(read(b.storage, kAccelBuildRead));
+            rec.require(uses);
+            ctx_.rt().cmdWriteAccelerationStructuresProperties(
+                rec, uint32_t(handles.size()), handles.data(),
                 VK_QUERY_TYPE_ACCELERATION_STRUCTURE_COMPACTED_SIZE_KHR, compactPool, 0);
+        }
     });
     stats_.blasBuildMs = buildTimer.results()[0].second;
 
@@ -175,46 +196,70 @@ RtAccel::RtAccel(const GpuContext& ctx, const GpuScene& scene) : ctx_(ctx) {
         compactList.push_back(create(VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR, compacted[i], "blas compacted"));
         stats_.blasCompactedBytes += compacted[i];
     }
-    GpuTimer compactTimer(ctx, 2);
-    ctx.submitAndWait([&](VkCommandBuffer cmd) {
-        compactTimer.begin(cmd);
-        compactTimer.scope(cmd, "blas compact");
+    GpuTimer compactTimer(ctx_, 2);
+    ctx_.submitAndWait([&](CommandRecorder& rec) {
+        compactTimer.begin(rec);
+        compactTimer.scope(rec, "blas compact");
+        std::vector<ResourceUse> uses;
+        for (size_t i = 0; i < handles.size(); ++i) {
+            uses.push_back(read(blasList_[i].storage, kAccelBuildRead));  // copies run in the build stage
+            uses.push_back(write(compactList[i].storage, kAccelBuildWrite));
+        }
+        rec.require(uses);
         for (size_t i = 0; i < handles.size(); ++i) {
             VkCopyAccelerationStructureInfoKHR copy{VK_STRUCTURE_TYPE_COPY_ACCELERATION_STRUCTURE_INFO_KHR};
             copy.src = handles[i];
             copy.dst = compactList[i].handle;
             copy.mode = VK_COPY_ACCELERATION_STRUCTURE_MODE_COMPACT_KHR;
-            vkx.cmdCopyAccelerationStructure(cmd, &copy);
+            ctx_.rt().cmdCopyAccelerationStructure(rec, &copy);
         }
-        compactTimer.end(cmd);
+        compactTimer.end(rec);
     });
     stats_.blasCompactMs = compactTimer.results()[0].second;
-    blasList_ = std::move(compactList);  // the uncompacted BLASes are freed here
+    blasList_ = std::move(compactList);  // the uncompacted BLASes are freed here (the copy finished)
+}
 
-    // ---- TLAS over the compacted BLASes: point the instances at their new addresses.
-    for (size_t i = 0, k = 0; i < s.instances.size(); ++i)
-        if (meshes[s.instances[i].mesh].indexCount != 0)
-            instances[k++].accelerationStructureReference = blasList_[s.instances[i].mesh].address;
-    if (!instances.empty())
-        memcpy(instances_.data(), instances.data(), instances.size() * sizeof(instances[0]));
-    tlas_ = create(VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR, tlasSizes.accelerationStructureSize, "tlas");
-    stats_.tlasBytes = tlasSizes.accelerationStructureSize;
-    tlasBuild.dstAccelerationStructure = tlas_.handle;
-    tlasBuild.scratchData.deviceAddress = scratchAddress;
-    VkAccelerationStructureBuildRangeInfoKHR tlasRange{instanceCount, 0, 0, 0};
-    const VkAccelerationStructureBuildRangeInfoKHR* tlasRangePtr = &tlasRange;
-    GpuTimer tlasTimer(ctx, 2);
-    ctx.submitAndWait([&](VkCommandBuffer cmd) {
-        tlasTimer.begin(cmd);
-        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_HOST_BIT | asStage, VK_ACCESS_2_HOST_WRITE_BIT | asRW,
-                      asStage, asRW);
-        tlasTimer.scope(cmd, "tlas build");
-        vkx.cmdBuildAccelerationStructures(cmd, 1, &tlasBuild, &tlasRangePtr);
-        tlasTimer.end(cmd);
-        memoryBarrier(cmd, asStage, VK_ACCESS_2_ACCELERATION_STRUCTURE_WRITE_BIT_KHR,
-                      VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_ACCELERATION_STRUCTURE_READ_BIT_KHR);
-    });
-    stats_.tlasBuildMs = tlasTimer.results()[0].second;
+void RtAccel::writeInstances(uint32_t frame) {
+    const Scene& s = scene_.scene();
+    auto* out = static_cast<VkAccelerationStructureInstanceKHR*>(instances_.data()) + frame * instanceOf_.size();
+    for (size_t k = 0; k < instanceOf_.size(); ++k) {
+        const Instance& inst = s.instances[instanceOf_[k]];
+        VkAccelerationStructureInstanceKHR vi{};
+        vi.transform = toVkTransform(inst.transform);
+        vi.instanceCustomIndex = instanceOf_[k] & 0xFFFFFF;
+        vi.mask = 0xFF;
+        vi.instanceShaderBindingTableRecordOffset = 0;
+        // Shadows must not depend on winding: glTF and OBJ content is often single-sided.
+        vi.flags = VK_GEOMETRY_INSTANCE_TRIANGLE_FACING_CULL_DISABLE_BIT_KHR;
+        vi.accelerationStructureReference = blasList_[inst.mesh].address;
+        out[k] = vi;
+    }
+}
+
+void RtAccel::recordTlas(CommandRecorder& rec, uint32_t frame) {
+    // The host writes this frame's slice now; the other slice may be in use by the frame in
+    // flight. Host writes before the submission need no barrier.
+    writeInstances(frame);
+    const VkDeviceAddress slice =
+        instances_.address() + VkDeviceSize(frame) * instanceOf_.size() * sizeof(VkAccelerationStructureInstanceKHR);
+    VkAccelerationStructureGeometryKHR geometry = instanceGeometry(slice);
+    VkAccelerationStructureBuildGeometryInfoKHR build = tlasBuildInfo(&geometry);
+    build.dstAccelerationStructure = tlas_.handle;
+    build.scratchData.deviceAddress = scratchAddress_;
+    VkAccelerationStructureBuildRangeInfoKHR range{uint32_t(instanceOf_.size()), 0, 0, 0};
+    const VkAccelerationStructureBuildRangeInfoKHR* rangePtr = &range;
+
+    using namespace access;
+    std::vector<ResourceUse> uses{read(instances_, kAccelBuildInput), write(scratch_, kAccelBuildScratch),
+                                  write(tlas_.storage, kAccelBuildWrite)};
+    for (const auto& b : blasList_) uses.push_back(read(b.storage, kAccelBuildRead));
+    rec.require(uses);
+    ctx_.rt().cmdBuildAccelerationStructures(rec, 1, &build, &rangePtr);
+}
+
+void RtAccel::recordTlasBuild(CommandRecorder& rec) {
+    recordTlas(rec, rec.frame());
+    ++stats_.tlasRebuilds;
 }
 
 }  // namespace voltex

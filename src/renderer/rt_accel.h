@@ -2,8 +2,13 @@
 //
 // One BLAS per mesh (opaque triangles, PREFER_FAST_TRACE, built on the GPU from the packed,
 // spatially sorted scene buffers, then compacted) and one TLAS with an instance per scene
-// instance (3x4 row-major transform, mask 0xFF, custom index = instance id). Static geometry
-// only, as the spec: built once at load, never refit.
+// instance (3x4 row-major transform, mask 0xFF, custom index = instance id).
+//
+// Meshes are rigid: BLASes are built once at load. Instances may move between frames
+// (DeferredPipeline::update): recordTlasBuild() then rebuilds the TLAS inside the frame's
+// command buffer from that frame's slice of a host-visible instance buffer, with a scratch
+// buffer kept from load. The barriers around it (after the previous frame's trace, before
+// this frame's) come from the declared uses, like every other pass.
 #pragma once
 
 #include <vector>
@@ -20,7 +25,8 @@ struct RtAccelStats {
     VkDeviceSize blasCompactedBytes = 0;  // after
     VkDeviceSize tlasBytes = 0;
     VkDeviceSize scratchBytes = 0;        // largest scratch buffer used
-    double blasBuildMs = 0, blasCompactMs = 0, tlasBuildMs = 0;  // GPU timestamps
+    double blasBuildMs = 0, blasCompactMs = 0, tlasBuildMs = 0;  // GPU timestamps, at load
+    uint32_t tlasRebuilds = 0;            // per-frame rebuilds since load
 };
 
 class RtAccel {
@@ -28,7 +34,12 @@ public:
     RtAccel(const GpuContext& ctx, const GpuScene& scene);
 
     VkAccelerationStructureKHR tlas() const { return tlas_.handle; }
+    // The TLAS's storage: what its readers declare (access::accelRead) and its build writes.
+    const Buffer& tlasBuffer() const { return tlas_.storage; }
     const RtAccelStats& stats() const { return stats_; }
+
+    // Rebuilds the TLAS from the scene's current instance transforms, in `rec`'s frame.
+    void recordTlasBuild(CommandRecorder& rec);
 
 private:
     struct AccelerationStructure {
@@ -38,11 +49,19 @@ private:
     };
     AccelerationStructure create(VkAccelerationStructureTypeKHR type, VkDeviceSize size,
                                  const char* name) const;
+    void buildBlases();
+    // Writes the instance records of frame slot `frame` from the scene's transforms.
+    void writeInstances(uint32_t frame);
+    void recordTlas(CommandRecorder& rec, uint32_t frame);
 
     const GpuContext& ctx_;
+    const GpuScene& scene_;
     std::vector<AccelerationStructure> blasList_;  // indexed like GpuScene::meshes()
+    std::vector<uint32_t> instanceOf_;             // TLAS instance -> scene instance
     AccelerationStructure tlas_;
-    Buffer instances_;
+    Buffer instances_;  // kFramesInFlight slices of instanceOf_.size() records
+    Buffer scratch_;
+    VkDeviceAddress scratchAddress_ = 0;
     RtAccelStats stats_;
 };
 

@@ -17,13 +17,13 @@ void RtShadowResources::resize(const GpuContext& ctx, uint32_t w, uint32_t h) {
         throw UserError(ctx.deviceName() + " cannot write R8_UNORM storage images, which the RT shadow mask needs");
     width = w;
     height = h;
+    ctx.retire(std::move(shadow_texture));
     shadow_texture = Image(ctx, {VK_FORMAT_R8_UNORM, w, h, 1, 1, false,
                                  VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
                                      VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                                  "rt shadow mask"});
-    uniform_buffer = Buffer(ctx, sizeof(gpu::RtShadowUniform), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                            VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
-                            "rt shadow uniform");
+    if (!uniform_buffer.buffer())
+        uniform_buffer = PerFrameUniform(ctx, sizeof(gpu::RtShadowUniform), kFramesInFlight, "rt shadow uniform");
 }
 
 RtShadowPass::RtShadowPass(const GpuContext& ctx, RtShadowVariant variant)
@@ -44,7 +44,7 @@ RtShadowPass::RtShadowPass(const GpuContext& ctx, RtShadowVariant variant)
     dataLayout_ = createSetLayout(ctx,
                                   {{VOLTEX_BINDING_RT_TLAS, VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, stage_},
                                    {VOLTEX_BINDING_RT_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, stage_},
-                                   {VOLTEX_BINDING_RT_UNIFORM, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, stage_}},
+                                   {VOLTEX_BINDING_RT_UNIFORM, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, stage_}},
                                   "rt shadow data");
     layout_ = createPipelineLayout(ctx, {gbufferLayout_, dataLayout_});
     if (variant == RtShadowVariant::RayQuery)
@@ -52,12 +52,15 @@ RtShadowPass::RtShadowPass(const GpuContext& ctx, RtShadowVariant variant)
     else
         rtPipeline_ = VisibilityRayPipeline(ctx, layout_, "rt_shadow.rgen", "rt_shadow.rmiss",
                                             "rt shadow pipeline");
-    pool_ = DescriptorPool(ctx, 2);
-    sets_[0] = pool_.allocate(gbufferLayout_);
-    sets_[1] = pool_.allocate(dataLayout_);
 }
 
 void RtShadowPass::setInputs(const GBuffer& g, const RtAccel& accel, const RtShadowResources& r) {
+    gbuffer_ = &g;
+    accel_ = &accel;
+    ctx_.retire(std::move(pool_));
+    pool_ = DescriptorPool(ctx_, 2);
+    sets_[0] = pool_.allocate(gbufferLayout_);
+    sets_[1] = pool_.allocate(dataLayout_);
     const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
     DescriptorWriter()
         .image(VOLTEX_BINDING_RT_POSITION, g.position.view(), ro)
@@ -66,33 +69,31 @@ void RtShadowPass::setInputs(const GBuffer& g, const RtAccel& accel, const RtSha
     DescriptorWriter()
         .accelerationStructure(VOLTEX_BINDING_RT_TLAS, accel.tlas())
         .image(VOLTEX_BINDING_RT_OUTPUT, r.shadow_view(), VK_IMAGE_LAYOUT_GENERAL, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)
-        .buffer(VOLTEX_BINDING_RT_UNIFORM, r.uniform_buffer, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER)
+        .perFrame(VOLTEX_BINDING_RT_UNIFORM, r.uniform_buffer)
         .update(ctx_.device(), sets_[1]);
 }
 
-void RtShadowPass::record(VkCommandBuffer cmd, RtShadowResources& r, const glm::vec3& lightDirection) const {
+void RtShadowPass::record(CommandRecorder& rec, RtShadowResources& r, const glm::vec3& lightDirection) const {
     gpu::RtShadowUniform u{};
     u.light_direction = glm::normalize(lightDirection);
     u.width = r.width;
     u.height = r.height;
-    r.uniform_buffer.write(u);
+    r.uniform_buffer.write(rec.frame(), u);
 
-    const VkPipelineStageFlags2 stage = variant_ == RtShadowVariant::RayQuery
-                                            ? VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT
-                                            : VK_PIPELINE_STAGE_2_RAY_TRACING_SHADER_BIT_KHR;
-    transitionImage(cmd, r.shadow_texture, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
-                    VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0, stage, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-    vkCmdBindPipeline(cmd, bindPoint_, rtPipeline_ ? rtPipeline_.pipeline() : pipeline_.get());
-    vkCmdBindDescriptorSets(cmd, bindPoint_, layout_, 0, 2, sets_, 0, nullptr);
+    using namespace access;
+    const VkPipelineStageFlags2 stage = variant_ == RtShadowVariant::RayQuery ? kCompute : kRayTracing;
+    rec.require({read(gbuffer_->position, sampledRead(stage)), read(gbuffer_->normal, sampledRead(stage)),
+                 read(accel_->tlasBuffer(), accelRead(stage)),
+                 write(r.shadow_texture, storageWrite(stage), true)});
+    const uint32_t offset = r.uniform_buffer.offset(rec.frame());
+    vkCmdBindPipeline(rec, bindPoint_, rtPipeline_ ? rtPipeline_.pipeline() : pipeline_.get());
+    vkCmdBindDescriptorSets(rec, bindPoint_, layout_, 0, 2, sets_, 1, &offset);
     if (variant_ == RtShadowVariant::RayQuery) {
         const uint32_t g = VOLTEX_RT_SHADOW_WORKGROUP;
-        vkCmdDispatch(cmd, (r.width + g - 1) / g, (r.height + g - 1) / g, 1);
+        vkCmdDispatch(rec, (r.width + g - 1) / g, (r.height + g - 1) / g, 1);
     } else {
-        rtPipeline_.traceRays(cmd, r.width, r.height);
+        rtPipeline_.traceRays(rec, r.width, r.height);
     }
-    transitionImage(cmd, r.shadow_texture, VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                    stage, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                    VK_ACCESS_2_SHADER_READ_BIT);
 }
 
 }  // namespace voltex

@@ -2,8 +2,8 @@
 // the sun, written as an R8 mask (1 = lit, 0 = occluded) that the lighting pass samples.
 //
 // Inputs : G-buffer position and geometric normal (group 0), TLAS (group 1 binding 0),
-//          RtShadowUniform (group 1 binding 2).
-// Outputs: RtShadowResources::shadow_texture, R8_UNORM, left in SHADER_READ_ONLY_OPTIMAL.
+//          RtShadowUniform (group 1 binding 2, one slice per frame in flight).
+// Outputs: RtShadowResources::shadow_texture, R8_UNORM, written whole every frame.
 // Two variants trace the same rays with the same shared GLSL (rt_shadow_common.glsl):
 //   RayQuery  compute shader, 8x8 workgroups (VK_KHR_ray_query)
 //   Pipeline  raygen + miss with a shader binding table (VK_KHR_ray_tracing_pipeline only,
@@ -19,14 +19,14 @@
 namespace voltex {
 
 // The spec's RtShadowResources: the mask texture, its view, the uniform buffer and the size.
-// Recreated by resize().
+// resize() recreates the mask (the old one is retired: a frame in flight may still read it).
 struct RtShadowResources {
     RtShadowResources(const GpuContext& ctx, uint32_t width, uint32_t height);
     void resize(const GpuContext& ctx, uint32_t width, uint32_t height);
     VkImageView shadow_view() const { return shadow_texture.view(); }
 
-    Image shadow_texture;   // R8_UNORM, STORAGE | SAMPLED
-    Buffer uniform_buffer;  // RtShadowUniform, host-visible
+    Image shadow_texture;            // R8_UNORM, STORAGE | SAMPLED
+    PerFrameUniform uniform_buffer;  // RtShadowUniform, a host-visible slice per frame in flight
     uint32_t width = 0;
     uint32_t height = 0;
 };
@@ -38,10 +38,11 @@ public:
     RtShadowPass(const GpuContext& ctx, RtShadowVariant variant);
 
     RtShadowVariant variant() const { return variant_; }
-    // Binds the G-buffer, TLAS and resources; call again after a resize.
+    // Writes fresh descriptor sets for the G-buffer, TLAS and resources (the previous ones are
+    // retired with their pool); call again after a resize.
     void setInputs(const GBuffer& gbuffer, const RtAccel& accel, const RtShadowResources& resources);
-    // Writes the uniform for this light and records the trace.
-    void record(VkCommandBuffer cmd, RtShadowResources& resources, const glm::vec3& lightDirection) const;
+    // Writes this frame's uniform slice for this light and records the trace.
+    void record(CommandRecorder& rec, RtShadowResources& resources, const glm::vec3& lightDirection) const;
 
 private:
     const GpuContext& ctx_;
@@ -54,6 +55,8 @@ private:
     VisibilityRayPipeline rtPipeline_;  // Pipeline: raygen + miss and the binding table
     DescriptorPool pool_;
     VkDescriptorSet sets_[2] = {};
+    const GBuffer* gbuffer_ = nullptr;
+    const RtAccel* accel_ = nullptr;
 };
 
 }  // namespace voltex

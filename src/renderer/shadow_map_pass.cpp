@@ -11,31 +11,29 @@ ShadowMapPass::ShadowMapPass(const GpuContext& ctx, const GpuScene& scene, uint3
     map_ = Image(ctx, {VK_FORMAT_D32_SFLOAT, resolution, resolution, 1, 1, false,
                        VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
                        "shadow map"});
-    uniform_ = Buffer(ctx, sizeof(gpu::ShadowUniform), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                      VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
-                      "shadow uniform");
+    uniform_ = PerFrameUniform(ctx, sizeof(gpu::ShadowUniform), kFramesInFlight, "shadow uniform");
     // Outside the map counts as lit (border white + compare LESS_OR_EQUAL -> 1).
     sampler_ = createSampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER, true);
 
     setLayout_ = createSetLayout(
-        ctx, {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_VERTEX_BIT}}, "shadow map");
+        ctx, {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, VK_SHADER_STAGE_VERTEX_BIT}}, "shadow map");
     layout_ = createPipelineLayout(ctx, {setLayout_}, sizeof(gpu::ShadowDrawPushConstants),
                                    VK_SHADER_STAGE_VERTEX_BIT);
     GraphicsPipelineDesc desc;
     desc.vertexShader = "shadow_map.vert";
     desc.depthFormat = VK_FORMAT_D32_SFLOAT;
     desc.meshVertexInput = true;
+    desc.positionOnly = true;
     desc.depthTest = true;
     desc.depthWrite = true;
     desc.depthBias = true;
     pipeline_ = createGraphicsPipeline(ctx, layout_, desc);
     pool_ = DescriptorPool(ctx, 1);
     set_ = pool_.allocate(setLayout_);
-    DescriptorWriter().buffer(0, uniform_, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER).update(ctx.device(), set_);
-    setLight({0, -1, 0});
+    DescriptorWriter().perFrame(0, uniform_).update(ctx.device(), set_);
 }
 
-void ShadowMapPass::setLight(const glm::vec3& lightDirection) {
+void ShadowMapPass::setLight(uint32_t frame, const glm::vec3& lightDirection) {
     Bounds b = scene_.bounds();
     glm::vec3 c = b.center();
     float r = std::max(b.radius(), 1e-4f);
@@ -50,14 +48,15 @@ void ShadowMapPass::setLight(const glm::vec3& lightDirection) {
     u.params = {1.0f / float(resolution_), 2.0f,  // 5x5 PCF
                 1.5f * texelWorld,                // normal offset: 1.5 texels in world units
                 texelWorld / (3.0f * r)};         // constant bias: one texel of depth
-    uniform_.write(u);
+    uniform_.write(frame, u);
 }
 
-void ShadowMapPass::record(VkCommandBuffer cmd) const {
-    transitionImage(cmd, map_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                    VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0,
-                    VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                    VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+void ShadowMapPass::record(CommandRecorder& rec) const {
+    rec.require({write(map_, access::kDepthAttachmentWrite, true),
+                 read(scene_.vertexBuffer(), {VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT,
+                                              VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT}),
+                 read(scene_.indexBuffer(), {VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT, VK_ACCESS_2_INDEX_READ_BIT})});
+    VkCommandBuffer cmd = rec.cmd();
     VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     depth.imageView = map_.view();
     depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
@@ -74,7 +73,8 @@ void ShadowMapPass::record(VkCommandBuffer cmd) const {
     // the larger bias they need and faces toward the sun keep contact shadows.
     vkCmdSetDepthBias(cmd, 0.0f, 0.0f, 1.5f);
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, 1, &set_, 0, nullptr);
+    const uint32_t uniformOffset = uniform_.offset(rec.frame());
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, 1, &set_, 1, &uniformOffset);
     VkDeviceSize offset = 0;
     VkBuffer vb = scene_.vertexBuffer();
     vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
@@ -86,10 +86,6 @@ void ShadowMapPass::record(VkCommandBuffer cmd) const {
         vkCmdDrawIndexed(cmd, r.indexCount, 1, r.firstIndex, int32_t(r.vertexOffset), 0);
     }
     vkCmdEndRendering(cmd);
-    transitionImage(cmd, map_, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                    VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                    VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                    VK_ACCESS_2_SHADER_READ_BIT);
 }
 
 }  // namespace voltex

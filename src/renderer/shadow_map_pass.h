@@ -1,8 +1,8 @@
 // ShadowMapPass (pass 1b): depth of every instance seen from the sun, for PCF.
 //
 // Inputs : GpuScene, light direction.
-// Outputs: shadow map D32F (resolution², default 2048), left in SHADER_READ_ONLY_OPTIMAL, and
-//          the ShadowUniform buffer (light view-projection fitted to the scene's bounding
+// Outputs: shadow map D32F (resolution², default 2048), redrawn whole each frame, and the
+//          per-frame ShadowUniform (light view-projection fitted to the scene's bounding
 //          sphere, PCF and bias parameters) that the lighting pass reads.
 // The orthographic frustum is fitted to the whole scene's bounds: simple and stable, at the
 // price of resolution on big scenes (that is the PCF path's known weakness RT fixes).
@@ -18,12 +18,13 @@ class ShadowMapPass {
 public:
     ShadowMapPass(const GpuContext& ctx, const GpuScene& scene, uint32_t resolution = 2048);
 
-    // Updates the uniform for this light; call before record().
-    void setLight(const glm::vec3& lightDirection);
-    void record(VkCommandBuffer cmd) const;
+    // Writes frame `frame`'s uniform slice for this light (every frame: lighting reads it in
+    // every mode); record() draws the map with it.
+    void setLight(uint32_t frame, const glm::vec3& lightDirection);
+    void record(CommandRecorder& rec) const;
 
     const Image& shadowMap() const { return map_; }
-    const Buffer& uniformBuffer() const { return uniform_; }
+    const PerFrameUniform& uniformBuffer() const { return uniform_; }
     VkSampler comparisonSampler() const { return sampler_; }
     uint32_t resolution() const { return resolution_; }
 
@@ -32,7 +33,7 @@ private:
     const GpuScene& scene_;
     uint32_t resolution_;
     Image map_;
-    Buffer uniform_;
+    PerFrameUniform uniform_;
     UniqueSampler sampler_;
     UniqueDescriptorSetLayout setLayout_;
     UniquePipelineLayout layout_;

@@ -2,8 +2,8 @@
 //
 // Inputs : G-buffer position (w = coverage), geometric normal, shading normal, albedo,
 //          material (metallic); the frame uniform (camera, sun, sceneScale.x = scene radius).
-// Outputs: output(), RGBA16F at full resolution, left in SHADER_READ_ONLY_OPTIMAL, sampled
-//          by the lighting pass at set 2 binding 6:
+// Outputs: output(), RGBA16F at full resolution, sampled by the lighting pass at set 2
+//          binding 6:
 //            rgb  indirect diffuse irradiance / pi (cosine-weighted mean incoming radiance
 //                 from on-screen surfaces; lighting multiplies it by the diffuse albedo)
 //            a    ambient occlusion, 1 = open, 0 = fully occluded
@@ -41,8 +41,12 @@ class SsgiPass {
 public:
     SsgiPass(const GpuContext& ctx, uint32_t width, uint32_t height, const SsgiSettings& settings = {});
     ~SsgiPass();
-    void setInputs(const GBuffer& gbuffer, const Buffer& frameUniform);
-    void record(VkCommandBuffer cmd) const;
+    // Recreates the size-dependent images (the old ones are retired: a frame in flight may
+    // still use them); call setInputs() after.
+    void resize(uint32_t width, uint32_t height);
+    // Writes fresh descriptor sets (the previous ones are retired with their pool).
+    void setInputs(const GBuffer& gbuffer, const PerFrameUniform& frameUniform);
+    void record(CommandRecorder& rec) const;
     VkImageView output() const { return output_.view(); }
     VkSampler sampler() const { return sampler_; }
     const Image& outputImage() const { return output_; }
@@ -50,8 +54,10 @@ public:
 private:
     const GpuContext& ctx_;
     SsgiSettings settings_;
-    uint32_t width_, height_, traceWidth_, traceHeight_;
+    uint32_t width_ = 0, height_ = 0, traceWidth_ = 0, traceHeight_ = 0;
     Image position_, normal_, radiance_, pingPong_[2], output_;
+    const GBuffer* gbuffer_ = nullptr;
+    const PerFrameUniform* frameUniform_ = nullptr;
     UniqueSampler sampler_;
     UniqueDescriptorSetLayout setLayout_;
     UniquePipelineLayout layout_;

@@ -26,25 +26,20 @@ constexpr double kPi = 3.14159265358979323846;
 
 // ---- Helpers.
 
-// Reads one face and mip of an RGBA16F cube (SHADER_READ_ONLY_OPTIMAL), top row first.
+// Reads one face and mip of an RGBA16F cube, top row first.
 std::vector<glm::vec4> readCubeFace(const GpuContext& ctx, const Image& image, uint32_t face, uint32_t mip) {
     const uint32_t size = std::max(image.width() >> mip, 1u);
     const VkDeviceSize bytes = VkDeviceSize(size) * size * 8;
     Buffer staging(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                    VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT, "test cube readback");
-    ctx.submitAndWait([&](VkCommandBuffer cmd) {
-        transitionImage(cmd, image, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                        VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
-                        VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+    ctx.submitAndWait([&](CommandRecorder& rec) {
+        rec.require({read(image, access::kTransferRead),
+                     write(staging, {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT})});
         VkBufferImageCopy region{};
         region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, mip, face, 1};
         region.imageExtent = {size, size, 1};
-        vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging, 1, &region);
-        transitionImage(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                        VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
-                        VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_READ_BIT);
-        memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
-                      VK_ACCESS_2_HOST_READ_BIT);
+        vkCmdCopyImageToBuffer(rec, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging, 1, &region);
+        rec.require({read(staging, access::kHostRead)});
     });
     const uint16_t* h = static_cast<const uint16_t*>(staging.data());
     std::vector<glm::vec4> out(size_t(size) * size);
@@ -269,7 +264,7 @@ glm::dvec2 splitSumReference(double NdotV, double roughness) {
 TEST(Ibl, BrdfLutMatchesCpuSplitSumIntegration) {
     auto ctx = test::makeContext();
     Ibl ibl(*ctx, {true, "constant:1,1,1"});
-    std::vector<uint8_t> raw = readbackImage(*ctx, ibl.brdfLutImage(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    std::vector<uint8_t> raw = readbackImage(*ctx, ibl.brdfLutImage());
     const uint16_t* h = reinterpret_cast<const uint16_t*>(raw.data());
     const uint32_t n = VOLTEX_IBL_BRDF_LUT_SIZE;
     ASSERT_EQ(raw.size(), size_t(n) * n * 4);

@@ -3,6 +3,7 @@
 
 #include "gpu_test_support.h"
 #include "shaders/shared/frame.h"
+#include "shaders/shared/rt_shadow.h"
 
 namespace voltex {
 namespace {
@@ -99,7 +100,8 @@ TEST(RtShadowResources, CreatesR8MaskAndUniformAndResizes) {
     EXPECT_EQ(r.width, 64u);
     EXPECT_EQ(r.height, 32u);
     EXPECT_NE(r.shadow_view(), VK_NULL_HANDLE);
-    EXPECT_GE(r.uniform_buffer.size(), 32u);
+    EXPECT_EQ(r.uniform_buffer.range(), sizeof(gpu::RtShadowUniform));  // one slice per frame in flight
+    EXPECT_GE(r.uniform_buffer.buffer().size(), kFramesInFlight * r.uniform_buffer.range());
     r.resize(*ctx, 100, 50);
     EXPECT_EQ(r.shadow_texture.width(), 100u);
     EXPECT_EQ(r.height, 50u);
