@@ -8,19 +8,17 @@
 // given on the command line. Prints one line:
 //   agreement 99.97% (compared 812345 of 921600 px, 12345 edge-excluded, lit 60%, ...)
 // Exit status: 0 agreement >= min, 1 below (or nothing to compare), 2 bad arguments or input.
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
 #include <string>
-#include <string_view>
 #include <vector>
 
+#include "common/cli_parse.h"
 #include "reference/embree_reference.h"
 #include "scene/scene.h"
 
@@ -52,80 +50,34 @@ struct Options {
     int edgeRadius = 2;
     std::optional<std::filesystem::path> diff;
     bool verbose = false;
+    bool help = false;
 };
 
-double parseNumber(std::string_view text, const std::string& option) {
-    double value = 0.0;
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) {
-        throw UsageError(option + " expects a number, not '" + std::string(text) + "'.");
-    }
-    return value;
-}
-
-glm::dvec3 parseVec3(std::string_view text, const std::string& option) {
-    glm::dvec3 v;
-    for (int i = 0; i < 3; ++i) {
-        const size_t comma = text.find(',');
-        if ((i < 2) != (comma != std::string_view::npos)) {
-            throw UsageError(option + " expects three comma-separated numbers x,y,z.");
-        }
-        v[i] = parseNumber(text.substr(0, comma), option);
-        text = i < 2 ? text.substr(comma + 1) : std::string_view();
-    }
-    return v;
-}
-
-Options parseArguments(int argc, char** argv) {
+// The shared parsers (common/cli_parse.h) throw UserError; main() reports every error the same
+// way, so their exit code 2 is this tool's too.
+Options parseArguments(const std::vector<std::string>& args) {
+    using namespace voltex::cli;
     Options o;
-    bool haveDir = false;
-    for (int i = 1; i < argc; ++i) {
-        std::string arg = argv[i];
-        std::optional<std::string> inlineValue;
-        if (const size_t eq = arg.find('='); arg.rfind("--", 0) == 0 && eq != std::string::npos) {
-            inlineValue = arg.substr(eq + 1);
-            arg.resize(eq);
-        }
-        auto value = [&]() -> std::string {
-            if (inlineValue) return *inlineValue;
-            if (i + 1 >= argc) throw UsageError(arg + " needs a value.");
-            return argv[++i];
-        };
-        if (arg == "--help" || arg == "-h") {
-            std::fputs(kUsage, stdout);
-            std::exit(kExitPass);
-        } else if (arg == "--dump-dir") {
-            o.dumpDir = value();
-            haveDir = true;
-        } else if (arg == "--scene") {
-            o.scene = value();
-        } else if (arg == "--scale") {
-            o.scale = parseNumber(value(), arg);
-            if (!(*o.scale > 0.0)) throw UsageError("--scale must be positive.");
-        } else if (arg == "--translate") {
-            o.translate = parseVec3(value(), arg);
-        } else if (arg == "--light") {
-            o.light = parseVec3(value(), arg);
-        } else if (arg == "--min-agreement") {
-            o.minAgreement = parseNumber(value(), arg);
-            if (o.minAgreement < 0.0 || o.minAgreement > 1.0) {
-                throw UsageError("--min-agreement must be a fraction between 0 and 1.");
-            }
-        } else if (arg == "--edge-radius") {
-            const double r = parseNumber(value(), arg);
-            if (r < 0.0 || r > 64.0 || r != std::floor(r)) {
-                throw UsageError("--edge-radius must be a whole number from 0 to 64.");
-            }
-            o.edgeRadius = int(r);
-        } else if (arg == "--diff") {
-            o.diff = value();
-        } else if (arg == "--verbose" || arg == "-v") {
-            o.verbose = true;
-        } else {
-            throw UsageError("unknown argument '" + arg + "' (see --help).");
-        }
-    }
-    if (!haveDir) throw UsageError("--dump-dir DIR is required (see --help).");
+    CommandLine cl;
+    cl.flag("--help,-h", [&] { o.help = true; });
+    cl.option("--dump-dir", [&](const std::string& v) { o.dumpDir = parsePath("--dump-dir", v); });
+    cl.option("--scene", [&](const std::string& v) { o.scene = parsePath("--scene", v); });
+    cl.option("--scale", [&](const std::string& v) {
+        o.scale = parseDouble("--scale", v);
+        if (!(*o.scale > 0.0)) throw UsageError("--scale must be positive, not '" + v + "'.");
+    });
+    cl.option("--translate", [&](const std::string& v) { o.translate = parseDVec3("--translate", v); });
+    cl.option("--light", [&](const std::string& v) { o.light = parseDVec3("--light", v); });
+    cl.option("--min-agreement", [&](const std::string& v) {
+        o.minAgreement = parseDouble("--min-agreement", v);
+        if (o.minAgreement < 0.0 || o.minAgreement > 1.0)
+            throw UsageError("--min-agreement must be a fraction between 0 and 1, not '" + v + "'.");
+    });
+    cl.option("--edge-radius", [&](const std::string& v) { o.edgeRadius = int(parseUint("--edge-radius", v, 0, 64)); });
+    cl.option("--diff", [&](const std::string& v) { o.diff = parsePath("--diff", v); });
+    cl.flag("--verbose,-v", [&] { o.verbose = true; });
+    cl.parse(args);
+    if (o.dumpDir.empty() && !o.help) throw UsageError("--dump-dir DIR is required (see --help).");
     return o;
 }
 
@@ -213,7 +165,12 @@ int run(const Options& o) {
 
 int main(int argc, char** argv) {
     try {
-        return run(parseArguments(argc, argv));
+        const Options options = parseArguments({argv + 1, argv + argc});
+        if (options.help) {
+            std::fputs(kUsage, stdout);
+            return kExitPass;
+        }
+        return run(options);
     } catch (const std::exception& e) {
         // Usage errors and loader, image and Embree errors are all one sentence that names
         // the argument or file and the reason.

@@ -1,8 +1,6 @@
 #include "app/cli.h"
 
-#include <cmath>
-#include <sstream>
-
+#include "common/cli_parse.h"
 #include "gpu/gpu_context.h"
 #include "gpu/vk_check.h"
 #include "shaders/shared/frame.h"
@@ -10,63 +8,14 @@
 namespace voltex {
 
 namespace {
+
 [[noreturn]] void bad(const std::string& msg) { throw UserError(msg, 2); }
 
-std::vector<float> parseFloats(const std::string& flag, const std::string& text, size_t n) {
-    std::vector<float> out;
-    std::stringstream ss(text);
-    std::string item;
-    while (std::getline(ss, item, ',')) out.push_back(parseFloat(flag, item));
-    if (out.size() != n)
-        bad(flag + " expects " + std::to_string(n) + " comma-separated numbers, got '" + text + "'");
-    return out;
-}
+// Indexed by VOLTEX_VIEW_*.
+constexpr std::string_view kViewModes[] = {"final", "albedo", "normal", "position", "depth", "shadow", "ssgi", "ao"};
+static_assert(std::size(kViewModes) == VOLTEX_VIEW_AO + 1);
+
 }  // namespace
-
-float parseFloat(const std::string& flag, const std::string& text) {
-    size_t used = 0;
-    float v = 0;
-    try {
-        v = std::stof(text, &used);
-    } catch (...) {
-        used = 0;
-    }
-    if (used == 0 || used != text.size() || !std::isfinite(v))
-        bad(flag + " expects a number, got '" + text + "'");
-    return v;
-}
-
-uint32_t parseUint(const std::string& flag, const std::string& text, uint32_t min, uint32_t max) {
-    size_t used = 0;
-    unsigned long v = 0;
-    try {
-        if (!text.empty() && text[0] != '-') v = std::stoul(text, &used);
-    } catch (...) {
-        used = 0;
-    }
-    if (used == 0 || used != text.size() || v < min || v > max)
-        bad(flag + " expects an integer from " + std::to_string(min) + " to " + std::to_string(max) +
-            ", got '" + text + "'");
-    return uint32_t(v);
-}
-
-glm::vec3 parseVec3(const std::string& flag, const std::string& text) {
-    std::vector<float> f = parseFloats(flag, text, 3);
-    return {f[0], f[1], f[2]};
-}
-
-bool parseOnOff(const std::string& flag, const std::string& text) {
-    if (text == "on") return true;
-    if (text == "off") return false;
-    bad(flag + " expects on or off, got '" + text + "'");
-}
-
-uint32_t parseViewMode(const std::string& t) {
-    const char* names[] = {"final", "albedo", "normal", "position", "depth", "shadow", "ssgi", "ao"};
-    for (uint32_t i = 0; i < 8; ++i)
-        if (t == names[i]) return i;
-    bad("--view must be final, albedo, normal, position, depth, shadow, ssgi or ao, not '" + t + "'");
-}
 
 std::string demoUsage() {
     return R"(usage: deferred_demo [options]
@@ -84,6 +33,7 @@ Renders a scene with the Voltex deferred renderer and writes a PNG (headless).
   --env PATH|sky|constant:R,G,B  HDR environment (EXR) for IBL     [sky]
   --view MODE                 final | albedo | normal | position | depth | shadow | ssgi | ao
   --shadow-map-size N         PCF shadow map resolution           [2048]
+  --frames N                  render N frames (1 to 100000), write the last   [1]
   --dump-dir DIR              also write position.pfm, normal.pfm, shadow.png, final.png, info.json
   --gpu SUBSTRING             pick the Vulkan device whose name contains SUBSTRING
   --mask-features LIST        pretend the device lacks: rayquery,pipeline,accel
@@ -94,43 +44,43 @@ Renders a scene with the Voltex deferred renderer and writes a PNG (headless).
 }
 
 DemoOptions parseDemoArgs(const std::vector<std::string>& args) {
+    using namespace cli;
     DemoOptions o;
-    for (size_t i = 0; i < args.size(); ++i) {
-        const std::string& a = args[i];
-        auto value = [&]() -> const std::string& {
-            if (i + 1 >= args.size()) bad(a + " needs a value");
-            return args[++i];
-        };
-        if (a == "--help" || a == "-h") o.help = true;
-        else if (a == "--scene") o.scene = value();
-        else if (a == "--width") o.width = parseUint(a, value(), 1, 16384);
-        else if (a == "--height") o.height = parseUint(a, value(), 1, 16384);
-        else if (a == "--out") o.out = value();
-        else if (a == "--shadows") o.shadows = parseShadowMode(value());
-        else if (a == "--light-dir") {
-            glm::vec3 d = parseVec3(a, value());
-            if (glm::length(d) < 1e-6f) bad("--light-dir must not be the zero vector");
-            o.lightDir = glm::normalize(d);
-        } else if (a == "--camera") {
-            std::vector<float> f = parseFloats(a, value(), 6);
-            glm::vec3 eye{f[0], f[1], f[2]}, target{f[3], f[4], f[5]};
-            if (glm::length(eye - target) < 1e-9f) bad("--camera eye and target must differ");
-            o.camera = std::make_pair(eye, target);
-        } else if (a == "--gpu") o.gpu = value();
-        else if (a == "--validation") o.validation = true;
-        else if (a == "--mask-features") o.maskedFeatures = parseFeatureMask(value());
-        else if (a == "--dump-dir") o.dumpDir = value();
-        else if (a == "--scale") {
-            o.scale = parseFloat(a, value());
-            if (o.scale <= 0.0f) bad("--scale must be positive");
-        } else if (a == "--translate") o.translate = parseVec3(a, value());
-        else if (a == "--ibl") o.ibl = parseOnOff(a, value());
-        else if (a == "--ssgi") o.ssgi = parseOnOff(a, value());
-        else if (a == "--env") o.env = value();
-        else if (a == "--view") o.viewMode = parseViewMode(value());
-        else if (a == "--shadow-map-size") o.shadowMapSize = parseUint(a, value(), 64, 16384);
-        else bad("unknown option '" + a + "' (see --help)");
-    }
+    CommandLine cl;
+    cl.flag("--help,-h", [&] { o.help = true; });
+    cl.option("--scene", [&](const std::string& v) { o.scene = parsePath("--scene", v); });
+    cl.option("--width", [&](const std::string& v) { o.width = parseUint("--width", v, 1, 16384); });
+    cl.option("--height", [&](const std::string& v) { o.height = parseUint("--height", v, 1, 16384); });
+    cl.option("--out", [&](const std::string& v) { o.out = parsePath("--out", v); });
+    cl.option("--shadows", [&](const std::string& v) { o.shadows = parseShadowMode(v); });
+    cl.option("--light-dir", [&](const std::string& v) {
+        const glm::vec3 d = parseVec3("--light-dir", v);
+        if (glm::length(d) < 1e-6f) bad("--light-dir must not be the zero vector");
+        o.lightDir = glm::normalize(d);
+    });
+    cl.option("--camera", [&](const std::string& v) {
+        const std::vector<float> f = parseFloats("--camera", v, 6);
+        const glm::vec3 eye{f[0], f[1], f[2]}, target{f[3], f[4], f[5]};
+        if (glm::length(eye - target) < 1e-9f) bad("--camera eye and target must differ");
+        o.camera = std::make_pair(eye, target);
+    });
+    cl.option("--gpu", [&](const std::string& v) { o.gpu = v; });
+    cl.flag("--validation", [&] { o.validation = true; });
+    cl.option("--mask-features", [&](const std::string& v) { o.maskedFeatures = parseFeatureMask(v); });
+    cl.option("--dump-dir", [&](const std::string& v) { o.dumpDir = parsePath("--dump-dir", v); });
+    cl.option("--scale", [&](const std::string& v) {
+        o.scale = parseFloat("--scale", v);
+        if (o.scale <= 0.0f) bad("--scale must be positive, not '" + v + "'");
+    });
+    cl.option("--translate", [&](const std::string& v) { o.translate = parseVec3("--translate", v); });
+    cl.option("--ibl", [&](const std::string& v) { o.ibl = parseOnOff("--ibl", v); });
+    cl.option("--ssgi", [&](const std::string& v) { o.ssgi = parseOnOff("--ssgi", v); });
+    cl.option("--env", [&](const std::string& v) { o.env = parsePath("--env", v); });
+    cl.option("--view", [&](const std::string& v) { o.viewMode = uint32_t(parseChoice("--view", v, kViewModes)); });
+    cl.option("--shadow-map-size",
+              [&](const std::string& v) { o.shadowMapSize = parseUint("--shadow-map-size", v, 64, 16384); });
+    cl.option("--frames", [&](const std::string& v) { o.frames = parseUint("--frames", v, 1, 100000); });
+    cl.parse(args);
     return o;
 }
 

@@ -30,18 +30,13 @@ struct DemoOptions {
     std::string env = "sky";
     uint32_t viewMode = 0;
     uint32_t shadowMapSize = 2048;
+    uint32_t frames = 1;  // render this many frames, write the last
     bool help = false;
 };
 
-// Throws UserError with exit code 2 and one sentence for an unknown flag or a bad value.
+// Throws UserError with exit code 2 and one sentence for an unknown flag or a bad value
+// (common/cli_parse.h says what a bad value is).
 DemoOptions parseDemoArgs(const std::vector<std::string>& args);
 std::string demoUsage();
-
-// Parsing helpers shared with voltex_bench.
-glm::vec3 parseVec3(const std::string& flag, const std::string& text);
-uint32_t parseUint(const std::string& flag, const std::string& text, uint32_t min, uint32_t max);
-float parseFloat(const std::string& flag, const std::string& text);
-bool parseOnOff(const std::string& flag, const std::string& text);
-uint32_t parseViewMode(const std::string& text);
 
 }  // namespace voltex

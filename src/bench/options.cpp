@@ -1,8 +1,9 @@
 #include "bench/options.h"
 
-#include <sstream>
+#include <array>
+#include <optional>
 
-#include "app/cli.h"
+#include "common/cli_parse.h"
 #include "gpu/gpu_context.h"
 #include "gpu/vk_check.h"
 
@@ -10,18 +11,9 @@ namespace voltex::bench {
 
 namespace {
 
-[[noreturn]] void bad(const std::string& msg) { throw UserError(msg, 2); }
+using namespace cli;
 
-std::vector<std::string> splitList(const std::string& flag, const std::string& text) {
-    std::vector<std::string> items;
-    std::stringstream ss(text);
-    for (std::string item; std::getline(ss, item, ',');) {
-        if (item.empty()) bad(flag + " has an empty item in '" + text + "'");
-        items.push_back(item);
-    }
-    if (items.empty()) bad(flag + " needs at least one item");
-    return items;
-}
+[[noreturn]] void bad(const std::string& msg) { throw UserError(msg, 2); }
 
 struct Preset {
     const char* name;
@@ -38,30 +30,33 @@ constexpr Preset kPresets[] = {
     {"full", "default,tri10k,tri100k,tri1m,tri10m", "1280x720,1920x1080,3840x2160", 10, 100},
 };
 
-void applyScenes(BenchOptions& o, const std::string& text) {
-    o.scenes.clear();
-    for (const std::string& item : splitList("--scenes", text)) o.scenes.push_back(parseWorkload(item));
+std::vector<WorkloadSpec> parseScenes(const std::string& text) {
+    std::vector<WorkloadSpec> scenes;
+    for (const std::string& item : splitList("--scenes", text)) scenes.push_back(parseWorkload(item));
+    return scenes;
 }
 
-void applyResolutions(BenchOptions& o, const std::string& text) {
-    o.resolutions.clear();
+std::vector<Resolution> parseResolutions(const std::string& text) {
+    std::vector<Resolution> resolutions;
     for (const std::string& item : splitList("--resolutions", text))
-        o.resolutions.push_back(parseResolution("--resolutions", item));
+        resolutions.push_back(parseResolution("--resolutions", item));
+    return resolutions;
 }
 
 void applyBackends(BenchOptions& o, const std::string& text) {
+    constexpr std::string_view kNames[] = {"auto", "all", "rayquery", "pipeline", "pcf"};
+    constexpr ShadowBackend kListed[] = {ShadowBackend::RayQuery, ShadowBackend::Pipeline, ShadowBackend::Pcf};
+    const std::vector<std::string> items = splitList("--backends", text);
     o.backends.clear();
-    if (text == "auto" || text == "all") {
-        o.backendSelection = text == "auto" ? BackendSelection::Auto : BackendSelection::All;
-        return;
-    }
     o.backendSelection = BackendSelection::List;
-    for (const std::string& item : splitList("--backends", text)) {
-        ShadowBackend b;
-        if (item == "rayquery") b = ShadowBackend::RayQuery;
-        else if (item == "pipeline") b = ShadowBackend::Pipeline;
-        else if (item == "pcf") b = ShadowBackend::Pcf;
-        else bad("--backends must be auto, all or a list of rayquery, pipeline, pcf, not '" + item + "'");
+    for (const std::string& item : items) {
+        const size_t choice = parseChoice("--backends", item, kNames);
+        if (choice < 2) {
+            if (items.size() > 1) bad("--backends takes " + item + " alone, not in a list: '" + text + "'");
+            o.backendSelection = choice == 0 ? BackendSelection::Auto : BackendSelection::All;
+            return;
+        }
+        const ShadowBackend b = kListed[choice - 2];
         for (ShadowBackend seen : o.backends)
             if (seen == b) bad("--backends names " + item + " twice");
         o.backends.push_back(b);
@@ -84,56 +79,44 @@ BenchOptions parseBenchArgs(const std::vector<std::string>& args) {
     BenchOptions o;
     for (const std::string& a : args) o.commandLine += (o.commandLine.empty() ? "" : " ") + a;
 
-    // Pass 1 finds the preset so that explicit flags override it wherever they stand.
-    std::string preset;
-    for (size_t i = 0; i < args.size(); ++i)
-        if (args[i] == "--preset") {
-            if (i + 1 >= args.size()) bad("--preset needs a value (ci, lavapipe or full)");
-            preset = args[i + 1];
-        }
-    std::string scenes = "default", resolutions = "1280x720";
-    if (!preset.empty()) {
-        const Preset* p = nullptr;
-        for (const Preset& candidate : kPresets)
-            if (preset == candidate.name) p = &candidate;
-        if (!p) bad("--preset must be ci, lavapipe or full, not '" + preset + "'");
-        o.preset = preset;
-        scenes = p->scenes;
-        resolutions = p->resolutions;
-        o.warmup = p->warmup;
-        o.frames = p->frames;
-    }
-    applyScenes(o, scenes);
-    applyResolutions(o, resolutions);
+    // A preset fills in what the flags below leave unset, wherever on the line it stands, so
+    // those are kept apart until the whole line is read.
+    const Preset* preset = nullptr;
+    std::optional<std::vector<WorkloadSpec>> scenes;
+    std::optional<std::vector<Resolution>> resolutions;
+    std::optional<uint32_t> warmup, frames;
+    CommandLine cl;
+    cl.flag("--help,-h", [&] { o.help = true; });
+    cl.option("--preset", [&](const std::string& v) {
+        std::array<std::string_view, std::size(kPresets)> names;
+        for (size_t i = 0; i < names.size(); ++i) names[i] = kPresets[i].name;
+        preset = &kPresets[parseChoice("--preset", v, names)];
+    });
+    cl.option("--scenes", [&](const std::string& v) { scenes = parseScenes(v); });
+    cl.option("--resolutions", [&](const std::string& v) { resolutions = parseResolutions(v); });
+    cl.option("--backends", [&](const std::string& v) { applyBackends(o, v); });
+    cl.option("--warmup", [&](const std::string& v) { warmup = parseUint("--warmup", v, 0, 100000); });
+    cl.option("--frames", [&](const std::string& v) { frames = parseUint("--frames", v, 1, 100000); });
+    cl.option("--ssgi", [&](const std::string& v) { o.ssgi = parseOnOff("--ssgi", v); });
+    cl.flag("--no-embree", [&] { o.embree = false; });
+    cl.flag("--validation", [&] { o.validation = true; });
+    cl.option("--gpu", [&](const std::string& v) { o.gpu = v; });
+    cl.option("--mask-features", [&](const std::string& v) { o.maskedFeatures = parseFeatureMask(v); });
+    cl.option("--model", [&](const std::string& v) { o.modelPath = parsePath("--model", v); });
+    cl.option("--json", [&](const std::string& v) { o.jsonPath = parsePath("--json", v); });
+    cl.option("--plot", [&](const std::string& v) {
+        if (v.size() < 5 || !v.ends_with(".png")) bad("--plot expects a .png file name, got '" + v + "'");
+        o.plotPath = v;
+    });
+    cl.option("--images", [&](const std::string& v) { o.imagesDir = parsePath("--images", v); });
+    cl.option("--from-json", [&](const std::string& v) { o.fromJson = parsePath("--from-json", v); });
+    cl.parse(args);
 
-    for (size_t i = 0; i < args.size(); ++i) {
-        const std::string& a = args[i];
-        auto value = [&]() -> const std::string& {
-            if (i + 1 >= args.size()) bad(a + " needs a value");
-            return args[++i];
-        };
-        if (a == "--help" || a == "-h") o.help = true;
-        else if (a == "--preset") value();  // handled above
-        else if (a == "--scenes") applyScenes(o, value());
-        else if (a == "--resolutions") applyResolutions(o, value());
-        else if (a == "--backends") applyBackends(o, value());
-        else if (a == "--warmup") o.warmup = parseUint(a, value(), 0, 100000);
-        else if (a == "--frames") o.frames = parseUint(a, value(), 1, 100000);
-        else if (a == "--ssgi") o.ssgi = parseOnOff(a, value());
-        else if (a == "--no-embree") o.embree = false;
-        else if (a == "--validation") o.validation = true;
-        else if (a == "--gpu") o.gpu = value();
-        else if (a == "--mask-features") o.maskedFeatures = parseFeatureMask(value());
-        else if (a == "--model") o.modelPath = value();
-        else if (a == "--json") o.jsonPath = value();
-        else if (a == "--plot") o.plotPath = value();
-        else if (a == "--images") o.imagesDir = value();
-        else if (a == "--from-json") o.fromJson = value();
-        else bad("unknown option '" + a + "' (see --help)");
-    }
-    if (!o.plotPath.empty() && o.plotPath.size() < 5) bad("--plot expects a .png file name, got '" + o.plotPath + "'");
-    if (!o.plotPath.empty() && o.plotPath.compare(o.plotPath.size() - 4, 4, ".png") != 0)
-        bad("--plot expects a .png file name, got '" + o.plotPath + "'");
+    if (preset) o.preset = preset->name;
+    o.scenes = scenes ? *scenes : parseScenes(preset ? preset->scenes : "default");
+    o.resolutions = resolutions ? *resolutions : parseResolutions(preset ? preset->resolutions : "1280x720");
+    o.warmup = warmup.value_or(preset ? preset->warmup : o.warmup);
+    o.frames = frames.value_or(preset ? preset->frames : o.frames);
     return o;
 }
 

@@ -13,6 +13,9 @@
 #include <set>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
+#include "common/json_read.h"
 #include "gpu/vk_check.h"
 
 namespace voltex::bench {
@@ -346,143 +349,42 @@ void writeJson(const BenchReport& r, const std::string& path) {
 }
 
 // ---------------------------------------------------------------------------------------
-// JSON in: a small recursive-descent parser, enough for our own files.
+// JSON in. Lenient about content (a missing or mistyped field reads as its default, as "null"
+// does for the non-finite numbers the writer emits), strict about syntax (common/json_read.h).
 // ---------------------------------------------------------------------------------------
 
 namespace {
 
-struct Json {
-    enum Type { Null, Bool, Number, String, Array, Object } type = Null;
-    double number = 0;
-    bool boolean = false;
-    std::string string;
-    std::vector<Json> array;
-    std::vector<std::pair<std::string, Json>> object;
+using Json = nlohmann::ordered_json;
 
-    const Json* find(const std::string& key) const {
-        for (const auto& [k, v] : object)
-            if (k == key) return &v;
-        return nullptr;
-    }
-};
-
-class JsonParser {
-public:
-    JsonParser(const std::string& text, const std::string& source) : t_(text), source_(source) {}
-    Json parseDocument() {
-        Json v = value();
-        ws();
-        if (i_ != t_.size()) fail("trailing characters");
-        return v;
-    }
-
-private:
-    [[noreturn]] void fail(const std::string& why) const {
-        throw UserError(source_ + ": not a voltex_bench JSON file (" + why + " at byte " + std::to_string(i_) + ")");
-    }
-    void ws() {
-        while (i_ < t_.size() && (t_[i_] == ' ' || t_[i_] == '\n' || t_[i_] == '\r' || t_[i_] == '\t')) ++i_;
-    }
-    bool eat(char c) {
-        ws();
-        if (i_ < t_.size() && t_[i_] == c) {
-            ++i_;
-            return true;
-        }
-        return false;
-    }
-    void expect(char c) {
-        if (!eat(c)) fail(std::string("expected '") + c + "'");
-    }
-    Json value() {
-        ws();
-        if (i_ >= t_.size()) fail("unexpected end");
-        Json v;
-        const char c = t_[i_];
-        if (c == '{') {
-            ++i_;
-            v.type = Json::Object;
-            if (eat('}')) return v;
-            do {
-                ws();
-                std::string key = str();
-                expect(':');
-                v.object.emplace_back(std::move(key), value());
-            } while (eat(','));
-            expect('}');
-        } else if (c == '[') {
-            ++i_;
-            v.type = Json::Array;
-            if (eat(']')) return v;
-            do v.array.push_back(value());
-            while (eat(','));
-            expect(']');
-        } else if (c == '"') {
-            v.type = Json::String;
-            v.string = str();
-        } else if (t_.compare(i_, 4, "true") == 0 || t_.compare(i_, 5, "false") == 0) {
-            v.type = Json::Bool;
-            v.boolean = t_[i_] == 't';
-            i_ += v.boolean ? 4 : 5;
-        } else if (t_.compare(i_, 4, "null") == 0) {
-            i_ += 4;
-        } else {
-            const char* start = t_.c_str() + i_;
-            char* end = nullptr;
-            v.number = std::strtod(start, &end);
-            if (end == start) fail("unexpected character");
-            v.type = Json::Number;
-            i_ += size_t(end - start);
-        }
-        return v;
-    }
-    std::string str() {
-        if (i_ >= t_.size() || t_[i_] != '"') fail("expected a string");
-        ++i_;
-        std::string out;
-        while (i_ < t_.size() && t_[i_] != '"') {
-            char c = t_[i_++];
-            if (c == '\\') {
-                if (i_ >= t_.size()) fail("unterminated escape");
-                char e = t_[i_++];
-                if (e == 'u') {
-                    if (i_ + 4 > t_.size()) fail("short \\u escape");
-                    unsigned code = unsigned(std::strtoul(t_.substr(i_, 4).c_str(), nullptr, 16));
-                    i_ += 4;
-                    out += code < 0x80 ? char(code) : '?';  // we only ever write control characters
-                    continue;
-                }
-                c = e == 'n' ? '\n' : e == 't' ? '\t' : e == 'r' ? '\r' : e == 'b' ? '\b' : e == 'f' ? '\f' : e;
-            }
-            out += c;
-        }
-        if (i_ >= t_.size()) fail("unterminated string");
-        ++i_;
-        return out;
-    }
-
-    const std::string& t_;
-    std::string source_;
-    size_t i_ = 0;
-};
-
-double getNum(const Json& o, const char* key) {
-    const Json* v = o.find(key);
-    return v && v->type == Json::Number ? v->number : 0.0;
+const Json* member(const Json& o, const char* key) {
+    if (!o.is_object()) return nullptr;
+    const auto it = o.find(key);
+    return it == o.end() ? nullptr : &*it;
+}
+double getNum(const Json& o, const char* key, double fallback = 0.0) {
+    const Json* v = member(o, key);
+    return v && v->is_number() ? v->get<double>() : fallback;
 }
 std::string getStr(const Json& o, const char* key) {
-    const Json* v = o.find(key);
-    return v && v->type == Json::String ? v->string : std::string();
+    const Json* v = member(o, key);
+    return v && v->is_string() ? v->get<std::string>() : std::string();
 }
 Stat getStat(const Json* o) {
     Stat s;
-    if (!o || o->type != Json::Object) return s;
+    if (!o) return s;
     s.median = getNum(*o, "median_ms");
     s.p95 = getNum(*o, "p95_ms");
     s.min = getNum(*o, "min_ms");
     s.max = getNum(*o, "max_ms");
     s.samples = uint32_t(getNum(*o, "samples"));
     return s;
+}
+// The elements of an array member; none where it is absent or not an array.
+const Json& elements(const Json& o, const char* key) {
+    static const Json kNone = Json::array();
+    const Json* v = member(o, key);
+    return v && v->is_array() ? *v : kNone;
 }
 
 }  // namespace
@@ -493,8 +395,13 @@ BenchReport readJson(const std::string& path) {
     std::stringstream ss;
     ss << f.rdbuf();
     const std::string text = ss.str();
-    Json doc = JsonParser(text, path).parseDocument();
-    if (doc.type != Json::Object || getStr(doc, "schema") != "voltex_bench/1")
+    Json doc;
+    try {
+        doc = parseJsonDocument(text, path);
+    } catch (const std::runtime_error& e) {
+        throw UserError(e.what());
+    }
+    if (getStr(doc, "schema") != "voltex_bench/1")
         throw UserError(path + ": not a voltex_bench JSON file (schema voltex_bench/1 expected)", 2);
     BenchReport r;
     r.device = getStr(doc, "device");
@@ -503,60 +410,57 @@ BenchReport readJson(const std::string& path) {
     r.command = getStr(doc, "command");
     r.warmup = uint32_t(getNum(doc, "warmup"));
     r.frames = uint32_t(getNum(doc, "frames"));
-    const Json* validation = doc.find("validation");
-    r.validation = validation && validation->type == Json::Bool && validation->boolean;
+    const Json* validation = member(doc, "validation");
+    r.validation = validation && validation->is_boolean() && validation->get<bool>();
     r.embreeNote = getStr(doc, "embree_note");
-    const Json* before = doc.find("load_before");
-    r.loadBefore = before && before->type == Json::Number ? before->number : -1;
-    r.loadAfter = doc.find("load_after") ? getNum(doc, "load_after") : -1;
-    if (const Json* configs = doc.find("configs"))
-        for (const Json& j : configs->array) {
-            ConfigResult c;
-            c.scene = getStr(j, "scene");
-            c.triangles = uint64_t(getNum(j, "triangles"));
-            c.instances = uint32_t(getNum(j, "instances"));
-            c.width = uint32_t(getNum(j, "width"));
-            c.height = uint32_t(getNum(j, "height"));
-            c.backend = getStr(j, "backend");
-            c.setupMs = getNum(j, "setup_ms");
-            if (const Json* passes = j.find("passes"))
-                for (const auto& [name, s] : passes->object) c.passes.push_back({name, getStat(&s)});
-            c.frame = getStat(j.find("frame"));
-            if (const Json* rt = j.find("rt")) {
-                c.rt = true;
-                c.coveredPixels = uint64_t(getNum(*rt, "covered_pixels"));
-                c.rays = uint64_t(getNum(*rt, "rays"));
-                c.occluded = uint64_t(getNum(*rt, "occluded"));
-                c.bareMs = getStat(rt->find("bare"));
-                c.bareDenseMs = getStat(rt->find("bare_dense"));
-                c.bareMismatches = uint64_t(getNum(*rt, "bare_mismatches"));
-                if (const Json* a = rt->find("accel")) {
-                    c.accel.blasCount = uint32_t(getNum(*a, "blas_count"));
-                    c.accel.instanceCount = uint32_t(getNum(*a, "instances"));
-                    c.accel.blasBytes = uint64_t(getNum(*a, "blas_bytes"));
-                    c.accel.blasCompactedBytes = uint64_t(getNum(*a, "blas_compacted_bytes"));
-                    c.accel.tlasBytes = uint64_t(getNum(*a, "tlas_bytes"));
-                    c.accel.scratchBytes = uint64_t(getNum(*a, "scratch_bytes"));
-                    c.accel.blasBuildMs = getNum(*a, "blas_build_ms");
-                    c.accel.blasCompactMs = getNum(*a, "blas_compact_ms");
-                    c.accel.tlasBuildMs = getNum(*a, "tlas_build_ms");
-                }
+    r.loadBefore = getNum(doc, "load_before", -1);
+    r.loadAfter = getNum(doc, "load_after", -1);
+    for (const Json& j : elements(doc, "configs")) {
+        ConfigResult c;
+        c.scene = getStr(j, "scene");
+        c.triangles = uint64_t(getNum(j, "triangles"));
+        c.instances = uint32_t(getNum(j, "instances"));
+        c.width = uint32_t(getNum(j, "width"));
+        c.height = uint32_t(getNum(j, "height"));
+        c.backend = getStr(j, "backend");
+        c.setupMs = getNum(j, "setup_ms");
+        if (const Json* passes = member(j, "passes"); passes && passes->is_object())
+            for (const auto& [name, s] : passes->items()) c.passes.push_back({name, getStat(&s)});
+        c.frame = getStat(member(j, "frame"));
+        if (const Json* rt = member(j, "rt")) {
+            c.rt = true;
+            c.coveredPixels = uint64_t(getNum(*rt, "covered_pixels"));
+            c.rays = uint64_t(getNum(*rt, "rays"));
+            c.occluded = uint64_t(getNum(*rt, "occluded"));
+            c.bareMs = getStat(member(*rt, "bare"));
+            c.bareDenseMs = getStat(member(*rt, "bare_dense"));
+            c.bareMismatches = uint64_t(getNum(*rt, "bare_mismatches"));
+            if (const Json* a = member(*rt, "accel")) {
+                c.accel.blasCount = uint32_t(getNum(*a, "blas_count"));
+                c.accel.instanceCount = uint32_t(getNum(*a, "instances"));
+                c.accel.blasBytes = uint64_t(getNum(*a, "blas_bytes"));
+                c.accel.blasCompactedBytes = uint64_t(getNum(*a, "blas_compacted_bytes"));
+                c.accel.tlasBytes = uint64_t(getNum(*a, "tlas_bytes"));
+                c.accel.scratchBytes = uint64_t(getNum(*a, "scratch_bytes"));
+                c.accel.blasBuildMs = getNum(*a, "blas_build_ms");
+                c.accel.blasCompactMs = getNum(*a, "blas_compact_ms");
+                c.accel.tlasBuildMs = getNum(*a, "tlas_build_ms");
             }
-            r.configs.push_back(std::move(c));
         }
-    if (const Json* embree = doc.find("embree"))
-        for (const Json& j : embree->array) {
-            EmbreeResult e;
-            e.scene = getStr(j, "scene");
-            e.width = uint32_t(getNum(j, "width"));
-            e.height = uint32_t(getNum(j, "height"));
-            e.rays = uint64_t(getNum(j, "rays"));
-            e.threads = uint32_t(getNum(j, "threads"));
-            e.buildMs = getNum(j, "build_ms");
-            e.traceMs = getStat(j.find("trace"));
-            e.agreement = getNum(j, "agreement");
-            r.embree.push_back(std::move(e));
-        }
+        r.configs.push_back(std::move(c));
+    }
+    for (const Json& j : elements(doc, "embree")) {
+        EmbreeResult e;
+        e.scene = getStr(j, "scene");
+        e.width = uint32_t(getNum(j, "width"));
+        e.height = uint32_t(getNum(j, "height"));
+        e.rays = uint64_t(getNum(j, "rays"));
+        e.threads = uint32_t(getNum(j, "threads"));
+        e.buildMs = getNum(j, "build_ms");
+        e.traceMs = getStat(member(j, "trace"));
+        e.agreement = getNum(j, "agreement");
+        r.embree.push_back(std::move(e));
+    }
     return r;
 }
 

@@ -10,9 +10,11 @@
 #include <stdexcept>
 #include <thread>
 #include <utility>
-#include <variant>
 
 #include <embree3/rtcore.h>
+#include <nlohmann/json.hpp>
+
+#include "common/json_read.h"
 
 namespace voltex::reference {
 
@@ -314,257 +316,31 @@ DumpData readDump(const std::filesystem::path& dir) {
 }
 
 // -----------------------------------------------------------------------------------------
-// A small JSON reader: the full grammar (so any valid info.json parses), no extensions.
+// info.json
 // -----------------------------------------------------------------------------------------
 
 namespace {
 
-struct JsonValue;
-using JsonArray = std::vector<JsonValue>;
-using JsonObject = std::vector<std::pair<std::string, JsonValue>>;
-
-struct JsonValue {
-    std::variant<std::nullptr_t, bool, double, std::string, JsonArray, JsonObject> v;
-
-    const JsonValue* find(const std::string& key) const {
-        if (const auto* obj = std::get_if<JsonObject>(&v)) {
-            // Last duplicate wins, as in most JSON readers.
-            const JsonValue* found = nullptr;
-            for (const auto& [k, value] : *obj) {
-                if (k == key) found = &value;
-            }
-            return found;
-        }
-        return nullptr;
-    }
-};
-
-class JsonParser {
-public:
-    JsonParser(const std::string& text, const std::string& source)
-        : text_(text), source_(source) {}
-
-    JsonValue parseDocument() {
-        JsonValue value = parseValue(0);
-        skipSpace();
-        if (pos_ != text_.size()) fail("unexpected text after the JSON value");
-        return value;
-    }
-
-private:
-    const std::string& text_;
-    const std::string& source_;
-    size_t pos_ = 0;
-
-    [[noreturn]] void fail(const std::string& why) const {
-        // Report a line number: info.json is small and edited by hand at times.
-        const size_t line = 1 + std::count(text_.begin(), text_.begin() + long(pos_), '\n');
-        throw std::runtime_error(source_ + ": " + why + " at line " + std::to_string(line) +
-                                 ".");
-    }
-
-    void skipSpace() {
-        while (pos_ < text_.size() &&
-               (text_[pos_] == ' ' || text_[pos_] == '\t' || text_[pos_] == '\n' ||
-                text_[pos_] == '\r')) {
-            ++pos_;
-        }
-    }
-
-    bool consume(const char* literal) {
-        const size_t n = std::char_traits<char>::length(literal);
-        if (text_.compare(pos_, n, literal) == 0) {
-            pos_ += n;
-            return true;
-        }
-        return false;
-    }
-
-    JsonValue parseValue(int depth) {
-        if (depth > 256) fail("JSON nested too deeply");
-        skipSpace();
-        if (pos_ >= text_.size()) fail("unexpected end of JSON");
-        const char c = text_[pos_];
-        if (c == '{') return parseObject(depth);
-        if (c == '[') return parseArray(depth);
-        if (c == '"') return JsonValue{parseString()};
-        if (consume("true")) return JsonValue{true};
-        if (consume("false")) return JsonValue{false};
-        if (consume("null")) return JsonValue{nullptr};
-        if (c == '-' || (c >= '0' && c <= '9')) return JsonValue{parseNumber()};
-        fail(std::string("unexpected character '") + c + "'");
-    }
-
-    JsonValue parseObject(int depth) {
-        ++pos_;  // '{'
-        JsonObject object;
-        skipSpace();
-        if (pos_ < text_.size() && text_[pos_] == '}') {
-            ++pos_;
-            return JsonValue{std::move(object)};
-        }
-        for (;;) {
-            skipSpace();
-            if (pos_ >= text_.size() || text_[pos_] != '"') fail("expected a quoted key");
-            std::string key = parseString();
-            skipSpace();
-            if (pos_ >= text_.size() || text_[pos_] != ':') fail("expected ':'");
-            ++pos_;
-            object.emplace_back(std::move(key), parseValue(depth + 1));
-            skipSpace();
-            if (pos_ < text_.size() && text_[pos_] == ',') {
-                ++pos_;
-                continue;
-            }
-            if (pos_ < text_.size() && text_[pos_] == '}') {
-                ++pos_;
-                return JsonValue{std::move(object)};
-            }
-            fail("expected ',' or '}'");
-        }
-    }
-
-    JsonValue parseArray(int depth) {
-        ++pos_;  // '['
-        JsonArray array;
-        skipSpace();
-        if (pos_ < text_.size() && text_[pos_] == ']') {
-            ++pos_;
-            return JsonValue{std::move(array)};
-        }
-        for (;;) {
-            array.push_back(parseValue(depth + 1));
-            skipSpace();
-            if (pos_ < text_.size() && text_[pos_] == ',') {
-                ++pos_;
-                continue;
-            }
-            if (pos_ < text_.size() && text_[pos_] == ']') {
-                ++pos_;
-                return JsonValue{std::move(array)};
-            }
-            fail("expected ',' or ']'");
-        }
-    }
-
-    static void appendUtf8(std::string& out, uint32_t cp) {
-        if (cp < 0x80) {
-            out += char(cp);
-        } else if (cp < 0x800) {
-            out += char(0xC0 | (cp >> 6));
-            out += char(0x80 | (cp & 0x3F));
-        } else if (cp < 0x10000) {
-            out += char(0xE0 | (cp >> 12));
-            out += char(0x80 | ((cp >> 6) & 0x3F));
-            out += char(0x80 | (cp & 0x3F));
-        } else {
-            out += char(0xF0 | (cp >> 18));
-            out += char(0x80 | ((cp >> 12) & 0x3F));
-            out += char(0x80 | ((cp >> 6) & 0x3F));
-            out += char(0x80 | (cp & 0x3F));
-        }
-    }
-
-    uint32_t parseHex4() {
-        if (pos_ + 4 > text_.size()) fail("truncated \\u escape");
-        uint32_t value = 0;
-        for (int i = 0; i < 4; ++i) {
-            const char h = text_[pos_++];
-            value <<= 4;
-            if (h >= '0' && h <= '9') value |= uint32_t(h - '0');
-            else if (h >= 'a' && h <= 'f') value |= uint32_t(h - 'a' + 10);
-            else if (h >= 'A' && h <= 'F') value |= uint32_t(h - 'A' + 10);
-            else fail("bad \\u escape");
-        }
-        return value;
-    }
-
-    std::string parseString() {
-        ++pos_;  // opening quote
-        std::string out;
-        for (;;) {
-            if (pos_ >= text_.size()) fail("unterminated string");
-            const char c = text_[pos_++];
-            if (c == '"') return out;
-            if (static_cast<unsigned char>(c) < 0x20) fail("control character in a string");
-            if (c != '\\') {
-                out += c;
-                continue;
-            }
-            if (pos_ >= text_.size()) fail("unterminated string");
-            const char e = text_[pos_++];
-            switch (e) {
-            case '"': out += '"'; break;
-            case '\\': out += '\\'; break;
-            case '/': out += '/'; break;
-            case 'b': out += '\b'; break;
-            case 'f': out += '\f'; break;
-            case 'n': out += '\n'; break;
-            case 'r': out += '\r'; break;
-            case 't': out += '\t'; break;
-            case 'u': {
-                uint32_t cp = parseHex4();
-                if (cp >= 0xD800 && cp < 0xDC00 && consume("\\u")) {
-                    const uint32_t low = parseHex4();
-                    if (low < 0xDC00 || low >= 0xE000) fail("bad surrogate pair");
-                    cp = 0x10000 + ((cp - 0xD800) << 10) + (low - 0xDC00);
-                }
-                appendUtf8(out, cp);
-                break;
-            }
-            default: fail(std::string("bad escape '\\") + e + "'");
-            }
-        }
-    }
-
-    double parseNumber() {
-        const size_t start = pos_;
-        if (text_[pos_] == '-') ++pos_;
-        auto digits = [&] {
-            const size_t from = pos_;
-            while (pos_ < text_.size() && text_[pos_] >= '0' && text_[pos_] <= '9') ++pos_;
-            return pos_ > from;
-        };
-        if (!digits()) fail("bad number");
-        if (pos_ < text_.size() && text_[pos_] == '.') {
-            ++pos_;
-            if (!digits()) fail("bad number");
-        }
-        if (pos_ < text_.size() && (text_[pos_] == 'e' || text_[pos_] == 'E')) {
-            ++pos_;
-            if (pos_ < text_.size() && (text_[pos_] == '+' || text_[pos_] == '-')) ++pos_;
-            if (!digits()) fail("bad number");
-        }
-        // strtod in the "C" locale semantics via istringstream's classic locale.
-        std::istringstream in(text_.substr(start, pos_ - start));
-        in.imbue(std::locale::classic());
-        double value = 0.0;
-        in >> value;
-        if (in.fail()) fail("number out of range");
-        return value;
-    }
-};
-
-template <class T>
-const T* jsonAs(const JsonValue* value) {
-    return value ? std::get_if<T>(&value->v) : nullptr;
-}
+using Json = nlohmann::ordered_json;
 
 [[noreturn]] void badField(const std::string& source, const char* key, const char* expected) {
     throw std::runtime_error(source + ": \"" + key + "\" is not " + expected + ".");
 }
 
-std::optional<glm::dvec3> readVec3(const JsonValue& root, const char* key,
-                                   const std::string& source) {
-    const JsonValue* field = root.find(key);
-    if (!field || std::holds_alternative<std::nullptr_t>(field->v)) return std::nullopt;
-    const auto* array = jsonAs<JsonArray>(field);
-    if (!array || array->size() != 3) badField(source, key, "an array of 3 numbers");
+// The field, or nullptr where it is absent or null.
+const Json* field(const Json& root, const char* key) {
+    const auto it = root.find(key);
+    return it == root.end() || it->is_null() ? nullptr : &*it;
+}
+
+std::optional<glm::dvec3> readVec3(const Json& root, const char* key, const std::string& source) {
+    const Json* f = field(root, key);
+    if (!f) return std::nullopt;
+    if (!f->is_array() || f->size() != 3) badField(source, key, "an array of 3 numbers");
     glm::dvec3 out;
     for (int i = 0; i < 3; ++i) {
-        const double* n = jsonAs<double>(&(*array)[size_t(i)]);
-        if (!n) badField(source, key, "an array of 3 numbers");
-        out[i] = *n;
+        if (!(*f)[size_t(i)].is_number()) badField(source, key, "an array of 3 numbers");
+        out[i] = (*f)[size_t(i)].get<double>();
     }
     return out;
 }
@@ -572,29 +348,22 @@ std::optional<glm::dvec3> readVec3(const JsonValue& root, const char* key,
 }  // namespace
 
 DumpInfo parseDumpInfo(const std::string& jsonText, const std::string& source) {
-    const JsonValue root = JsonParser(jsonText, source).parseDocument();
-    if (!std::holds_alternative<JsonObject>(root.v)) {
-        throw std::runtime_error(source + ": the top level is not a JSON object.");
-    }
+    const Json root = parseJsonDocument(jsonText, source);
+    if (!root.is_object()) throw std::runtime_error(source + ": the top level is not a JSON object.");
     DumpInfo info;
-    if (auto light = readVec3(root, "light_direction", source)) {
-        info.lightDirection = glm::vec3(*light);
-    }
+    if (auto light = readVec3(root, "light_direction", source)) info.lightDirection = glm::vec3(*light);
     info.translate = readVec3(root, "translate", source);
     auto readString = [&](const char* key) -> std::optional<std::string> {
-        const JsonValue* field = root.find(key);
-        if (!field || std::holds_alternative<std::nullptr_t>(field->v)) return std::nullopt;
-        const auto* s = jsonAs<std::string>(field);
-        if (!s) badField(source, key, "a string");
-        return *s;
+        const Json* f = field(root, key);
+        if (!f) return std::nullopt;
+        if (!f->is_string()) badField(source, key, "a string");
+        return f->get<std::string>();
     };
     info.backend = readString("backend");
     info.scene = readString("scene");
-    if (const JsonValue* field = root.find("scale");
-        field && !std::holds_alternative<std::nullptr_t>(field->v)) {
-        const double* n = jsonAs<double>(field);
-        if (!n) badField(source, "scale", "a number");
-        info.scale = *n;
+    if (const Json* f = field(root, "scale")) {
+        if (!f->is_number()) badField(source, "scale", "a number");
+        info.scale = f->get<double>();
     }
     return info;
 }
