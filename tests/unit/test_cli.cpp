@@ -20,6 +20,8 @@ TEST(DemoCli, Defaults) {
     EXPECT_FALSE(o.validation);
     EXPECT_TRUE(o.ibl);
     EXPECT_TRUE(o.ssgi);
+    EXPECT_EQ(o.frames, 1u);
+    EXPECT_FALSE(o.help);
 }
 
 TEST(DemoCli, ParsesEveryFlag) {
@@ -28,7 +30,7 @@ TEST(DemoCli, ParsesEveryFlag) {
                                    "1,2,3,4,5,6", "--gpu", "nvidia", "--validation", "--mask-features",
                                    "rayquery", "--dump-dir", "d", "--scale", "0.01", "--translate",
                                    "20000,0,0", "--ibl", "off", "--ssgi", "off", "--env", "e.exr", "--view",
-                                   "shadow", "--shadow-map-size", "1024"});
+                                   "shadow", "--shadow-map-size", "1024", "--frames", "100000"});
     EXPECT_EQ(o.scene, "a.glb");
     EXPECT_EQ(o.width, 64u);
     EXPECT_EQ(o.height, 48u);
@@ -48,6 +50,15 @@ TEST(DemoCli, ParsesEveryFlag) {
     EXPECT_EQ(o.env, "e.exr");
     EXPECT_EQ(o.viewMode, uint32_t(VOLTEX_VIEW_SHADOW));
     EXPECT_EQ(o.shadowMapSize, 1024u);
+    EXPECT_EQ(o.frames, 100000u);
+}
+
+TEST(DemoCli, LaterFlagsOverrideEarlierOnesAndEqualsWorks) {
+    DemoOptions o = parseDemoArgs({"--width", "64", "--width=32", "--light-dir=-1,0,0", "-h"});
+    EXPECT_EQ(o.width, 32u);
+    EXPECT_EQ(o.lightDir, glm::vec3(-1.0f, 0.0f, 0.0f));
+    EXPECT_TRUE(o.help);
+    EXPECT_NE(demoUsage().find("--frames N"), std::string::npos);
 }
 
 TEST(DemoCli, BadValuesAreUsageErrors) {
@@ -56,7 +67,11 @@ TEST(DemoCli, BadValuesAreUsageErrors) {
         {"--height", "0"},   {"--shadows", "rtx"}, {"--light-dir", "a,b,c"},
         {"--light-dir", "0,0,0"}, {"--camera", "1,2,3"}, {"--camera", "1,1,1,1,1,1"},
         {"--scale", "0"},    {"--scale", "nan"},   {"--ibl", "yes"},    {"--view", "x"},
-        {"--mask-features", "warp"}, {"--shadow-map-size", "5"}};
+        {"--mask-features", "warp"}, {"--shadow-map-size", "5"}, {"--frames", "0"},
+        {"--frames", "100001"}, {"--width", "+64"}, {"--width", " 64"}, {"--width", "64px"},
+        {"--light-dir", "1,2,3,"}, {"--translate", "1,,3"}, {"--scale", "inf"}, {"--scale", "1e999"},
+        {"--scale", "-1"}, {"--scene", ""}, {"--out", ""}, {"--dump-dir", ""}, {"--validation=yes"},
+        {"stray"}};
     for (const auto& args : bad) {
         try {
             parseDemoArgs(args);
@@ -66,6 +81,23 @@ TEST(DemoCli, BadValuesAreUsageErrors) {
             EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "one line";
         }
     }
+}
+
+TEST(DemoCli, MessagesNameTheFlagAndTheValue) {
+    auto message = [](const std::vector<std::string>& args) {
+        try {
+            parseDemoArgs(args);
+        } catch (const UserError& e) {
+            return std::string(e.what());
+        }
+        return std::string("accepted");
+    };
+    EXPECT_EQ(message({"--scene", ""}), "--scene: empty path");
+    EXPECT_EQ(message({"--width", "+64"}), "--width expects an integer from 1 to 16384, got '+64'");
+    EXPECT_EQ(message({"--light-dir", "1,2,3,"}), "--light-dir expects 3 comma-separated numbers, got '1,2,3,'");
+    EXPECT_EQ(message({"--frames", "0"}), "--frames expects an integer from 1 to 100000, got '0'");
+    EXPECT_EQ(message({"--nope"}), "unknown option '--nope' (see --help)");
+    EXPECT_EQ(message({"--width"}), "--width needs a value");
 }
 
 TEST(FeatureMask, ParsesLists) {
