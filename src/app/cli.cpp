@@ -33,7 +33,7 @@ Renders a scene with the Voltex deferred renderer and writes a PNG (headless).
   --env PATH|sky|constant:R,G,B  HDR environment (EXR) for IBL     [sky]
   --view MODE                 final | albedo | normal | position | depth | shadow | ssgi | ao
   --shadow-map-size N         PCF shadow map resolution           [2048]
-  --frames N                  render N frames (1 to 100000), write the last   [1]
+  --frames N                  render N frames, write the last     [1]
   --dump-dir DIR              also write position.pfm, normal.pfm, shadow.png, final.png, info.json
   --gpu SUBSTRING             pick the Vulkan device whose name contains SUBSTRING
   --mask-features LIST        pretend the device lacks: rayquery,pipeline,accel
