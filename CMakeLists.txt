@@ -44,4 +44,6 @@ add_subdirectory(apps)
 
 if(BUILD_TESTING)
   add_subdirectory(tests)
+  add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}/src
+                                 -P ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake)
 endif()

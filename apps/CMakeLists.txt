@@ -1,4 +1,4 @@
 add_executable(deferred_demo deferred_demo/main.cpp)
-target_link_libraries(deferred_demo PRIVATE voltex)
+target_link_libraries(deferred_demo PRIVATE voltex_app)
 add_subdirectory(voltex_reference)
 add_subdirectory(voltex_bench)

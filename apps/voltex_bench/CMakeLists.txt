@@ -4,16 +4,16 @@
 set(bench_dir ${PROJECT_SOURCE_DIR}/src/bench)
 
 # Shared by both programs: the workloads (both must build bit-identical scenes) and the files
-# they exchange. No Vulkan library here, only its headers (UserError, the GPU ray struct).
+# they exchange. No Vulkan here (the GPU ray struct is a shared C++/GLSL header).
 add_library(voltex_bench_common STATIC ${bench_dir}/workloads.cpp ${bench_dir}/embree_tool.cpp)
-target_link_libraries(voltex_bench_common PUBLIC voltex_scene Vulkan::Headers)
+target_link_libraries(voltex_bench_common PUBLIC voltex_scene)
 
 add_library(voltex_bench_lib STATIC
   ${bench_dir}/bench.cpp ${bench_dir}/options.cpp ${bench_dir}/bare_kernel.cpp
   ${bench_dir}/report.cpp)
-target_link_libraries(voltex_bench_lib PUBLIC voltex voltex_bench_common)
+target_link_libraries(voltex_bench_lib PUBLIC voltex_app voltex_bench_common)
 # Same flags as voltex, so its precompiled header (Vulkan, glm, the standard headers) serves.
-target_precompile_headers(voltex_bench_lib REUSE_FROM voltex)
+target_precompile_headers(voltex_bench_lib REUSE_FROM voltex_gpu)
 
 add_executable(voltex_bench main.cpp)
 target_link_libraries(voltex_bench PRIVATE voltex_bench_lib)

@@ -7,7 +7,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <meshoptimizer.h>
 
-#include "gpu/vk_check.h"
+#include "common/errors.h"
 
 namespace voltex::bench {
 

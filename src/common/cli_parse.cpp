@@ -6,7 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "gpu/vk_check.h"
+#include "common/errors.h"
 
 namespace voltex::cli {
 

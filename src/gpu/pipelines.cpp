@@ -2,7 +2,6 @@
 
 #include "gpu/shaders.h"
 #include "gpu/vk_check.h"
-#include "scene/scene.h"
 
 namespace voltex {
 
@@ -172,19 +171,13 @@ UniquePipeline createGraphicsPipeline(const GpuContext& ctx, VkPipelineLayout la
         stages.push_back(stage);
     }
 
-    VkVertexInputBindingDescription vbinding{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
-    VkVertexInputAttributeDescription attrs[] = {
-        {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
-        {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
-        {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)},
-    };
+    VkVertexInputBindingDescription vbinding{0, desc.vertexStride, VK_VERTEX_INPUT_RATE_VERTEX};
     VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-    if (desc.meshVertexInput) {
+    if (!desc.vertexAttributes.empty()) {
         vi.vertexBindingDescriptionCount = 1;
         vi.pVertexBindingDescriptions = &vbinding;
-        // Only what the vertex shader reads (the shadow map's reads position alone).
-        vi.vertexAttributeDescriptionCount = desc.positionOnly ? 1 : 3;
-        vi.pVertexAttributeDescriptions = attrs;
+        vi.vertexAttributeDescriptionCount = uint32_t(desc.vertexAttributes.size());
+        vi.pVertexAttributeDescriptions = desc.vertexAttributes.data();
     }
     VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
     ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;

@@ -77,8 +77,10 @@ struct GraphicsPipelineDesc {
     std::string fragmentShader;  // empty: depth-only
     std::vector<VkFormat> colorFormats;
     VkFormat depthFormat = VK_FORMAT_UNDEFINED;
-    bool meshVertexInput = false;  // voltex::Vertex at binding 0; else no vertex input
-    bool positionOnly = false;     // with meshVertexInput: attribute 0 (position) alone
+    // One interleaved vertex buffer at binding 0 (the renderer's sceneVertexInput()); none = no
+    // vertex input. Only attributes the vertex shader reads (the validation layer warns).
+    uint32_t vertexStride = 0;
+    std::vector<VkVertexInputAttributeDescription> vertexAttributes;
     VkCullModeFlags cullMode = VK_CULL_MODE_NONE;
     bool depthTest = false;
     bool depthWrite = false;

@@ -50,7 +50,7 @@ GBufferPass::GBufferPass(const GpuContext& ctx, const GpuScene& scene, const Per
     desc.fragmentShader = "gbuffer.frag";
     desc.colorFormats.assign(std::begin(kFormats), std::end(kFormats));
     desc.depthFormat = VK_FORMAT_D32_SFLOAT;
-    desc.meshVertexInput = true;
+    setSceneVertexInput(desc);
     desc.cullMode = VK_CULL_MODE_NONE;  // glTF content is often single-sided: draw both faces
     desc.depthTest = true;
     desc.depthWrite = true;

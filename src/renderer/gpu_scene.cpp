@@ -6,6 +6,14 @@
 
 namespace voltex {
 
+void setSceneVertexInput(GraphicsPipelineDesc& desc, bool positionOnly) {
+    desc.vertexStride = sizeof(Vertex);
+    desc.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)}};
+    if (positionOnly) return;
+    desc.vertexAttributes.push_back({1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)});
+    desc.vertexAttributes.push_back({2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)});
+}
+
 GpuScene::GpuScene(const GpuContext& ctx, const Scene& scene) : scene_(scene) {
     std::vector<Vertex> vertices;
     std::vector<uint32_t> indices;

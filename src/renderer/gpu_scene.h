@@ -8,6 +8,7 @@
 
 #include <vector>
 
+#include "gpu/pipelines.h"
 #include "gpu/resources.h"
 #include "scene/scene.h"
 
@@ -20,6 +21,10 @@ struct GpuMeshRange {
     uint32_t vertexCount = 0;
     uint32_t material = 0;
 };
+
+// The scene's Vertex as vertex input: position (location 0), then normal and uv (1, 2)
+// unless `positionOnly` (depth-only passes).
+void setSceneVertexInput(GraphicsPipelineDesc& desc, bool positionOnly = false);
 
 class GpuScene {
 public:

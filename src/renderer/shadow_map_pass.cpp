@@ -22,8 +22,7 @@ ShadowMapPass::ShadowMapPass(const GpuContext& ctx, const GpuScene& scene, uint3
     GraphicsPipelineDesc desc;
     desc.vertexShader = "shadow_map.vert";
     desc.depthFormat = VK_FORMAT_D32_SFLOAT;
-    desc.meshVertexInput = true;
-    desc.positionOnly = true;
+    setSceneVertexInput(desc, true);
     desc.depthTest = true;
     desc.depthWrite = true;
     desc.depthBias = true;

@@ -1,7 +1,7 @@
 # voltex_gpu_tests: everything that needs a Vulkan device (lavapipe in CI), validation on.
 file(GLOB gpu_sources CONFIGURE_DEPENDS *.cpp)
 add_executable(voltex_gpu_tests ${gpu_sources})
-target_link_libraries(voltex_gpu_tests PRIVATE voltex voltex_reference GTest::gtest_main)
+target_link_libraries(voltex_gpu_tests PRIVATE voltex_app voltex_reference GTest::gtest_main)
 target_compile_definitions(voltex_gpu_tests PRIVATE
   VOLTEX_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
   VOLTEX_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden"
