@@ -1,5 +1,9 @@
 #include "app/demo.h"
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -38,8 +42,35 @@ DemoFrame renderDemoFrame(const GpuContext& ctx, const DemoOptions& o) {
     rs.ssgi = o.ssgi;
     rs.shadowMapResolution = o.shadowMapSize;
     f.pipeline = std::make_unique<DeferredPipeline>(ctx, f.scene, rs);
-    f.timings = f.pipeline->renderFrame();
+
+    std::vector<double> frameMs;
+    auto collect = [&](std::vector<FrameTimings> done) {
+        for (FrameTimings& t : done) {
+            frameMs.push_back(t.frameMs);
+            f.timings = std::move(t);
+        }
+    };
+    const auto start = std::chrono::steady_clock::now();
+    for (uint32_t i = 0; i < o.frames; ++i) {
+        f.pipeline->submitFrame();
+        collect(f.pipeline->takeCompletedTimings());
+        if (i + 1 == 10 && o.frames >= 20) f.residentMiBAtFrame10 = residentMiB();
+    }
+    f.pipeline->finish();
+    collect(f.pipeline->takeCompletedTimings());
+    f.wallMsPerFrame = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / o.frames;
+    if (o.frames >= 20) f.residentMiBAtEnd = residentMiB();
+    f.frames = o.frames;
+    std::sort(frameMs.begin(), frameMs.end());
+    if (!frameMs.empty()) f.medianFrameMs = frameMs[frameMs.size() / 2];
     return f;
+}
+
+double residentMiB() {
+    std::ifstream statm("/proc/self/statm");
+    size_t pages = 0, resident = 0;
+    if (!(statm >> pages >> resident)) return 0.0;
+    return double(resident) * double(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
 
 namespace {
@@ -98,7 +129,9 @@ void writeDump(const std::filesystem::path& dir, const DemoFrame& f, const GpuCo
     js << "  \"gpu_ms\": {";
     for (size_t i = 0; i < f.timings.passes.size(); ++i)
         js << (i ? ", " : "") << quoted(f.timings.passes[i].first) << ": " << f.timings.passes[i].second;
-    js << (f.timings.passes.empty() ? "" : ", ") << "\"frame\": " << f.timings.frameMs << "}\n";
+    js << (f.timings.passes.empty() ? "" : ", ") << "\"frame\": " << f.timings.frameMs << "},\n";
+    js << "  \"frames\": " << f.frames << ",\n";
+    js << "  \"median_frame_ms\": " << f.medianFrameMs << "\n";
     js << "}\n";
     if (!js) throw UserError((dir / "info.json").string() + ": cannot write");
 }
@@ -156,6 +189,12 @@ int demoMain(const std::vector<std::string>& args, std::ostream& out, std::ostre
         out << std::fixed << std::setprecision(3) << "gpu ms:";
         for (const auto& [name, ms] : f.timings.passes) out << " " << name << "=" << ms;
         out << " frame=" << f.timings.frameMs << "\n";
+        if (f.frames > 1)
+            out << "frames: " << f.frames << ", median " << f.medianFrameMs << " ms GPU, "
+                << f.wallMsPerFrame << " ms wall per frame\n";
+        if (f.residentMiBAtEnd > 0)
+            out << std::setprecision(1) << "memory: resident " << f.residentMiBAtFrame10 << " MiB after frame 10, "
+                << f.residentMiBAtEnd << " MiB after frame " << f.frames << "\n";
         if (!o.dumpDir.empty()) out << "dump: " << o.dumpDir << "\n";
         return validationExitCode(ctx, err);
     });

@@ -20,10 +20,19 @@ struct DemoFrame {
     Scene scene;
     BackendChoice choice;
     std::unique_ptr<DeferredPipeline> pipeline;
-    FrameTimings timings;
+    FrameTimings timings;          // the last frame's
+    uint32_t frames = 0;           // rendered, continuously (--frames)
+    double medianFrameMs = 0;      // GPU, over every frame
+    double wallMsPerFrame = 0;     // host wall clock from the first submission to the last frame's end
+    // Resident memory (MiB) after frame 10 and after the last (0 when fewer than 20 frames).
+    double residentMiBAtFrame10 = 0, residentMiBAtEnd = 0;
 };
 
+// Renders options.frames frames through the continuous path (frames in flight).
 DemoFrame renderDemoFrame(const GpuContext& ctx, const DemoOptions& options);
+
+// The process's resident set size in MiB (Linux /proc/self/statm; 0 where unavailable).
+double residentMiB();
 
 // The dump contract: position.pfm, normal.pfm, shadow.png, final.png, info.json.
 void writeDump(const std::filesystem::path& dir, const DemoFrame& frame, const GpuContext& ctx,
