@@ -14,7 +14,6 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -23,6 +22,8 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "scene/file_io.h"
+#include "scene/gltf_precheck.h"
 #include "scene/image_io.h"
 #include "scene/mesh_util.h"
 #include "scene/scene.h"
@@ -33,23 +34,38 @@ namespace {
 static_assert(std::endian::native == std::endian::little,
               "glTF buffers are little-endian and are read with memcpy");
 
-// Bounds on what a file may claim before we allocate or recurse; far above real assets.
+// Bounds on what a file may claim before we allocate or expand; far above real assets. The
+// scene-wide ones (triangles, vertices, instances, texture bytes) are in LoadLimits.
 constexpr size_t kMaxAccessorElements = size_t(1) << 31;
-constexpr size_t kMaxNodeVisits = 10'000'000;
-constexpr int kMaxNodeDepth = 4096;
+// Nodes visited while expanding the hierarchy, instances or not: a DAG of 40 empty nodes that
+// each list the next twice would otherwise be walked 2^40 times.
+constexpr uint64_t kMaxNodeVisits = 10'000'000;
 
-// Required extensions whose data we cannot read; anything else required is ignorable for a
-// visibility renderer (materials, texture transforms) or handled (quantised attributes).
-// EXT_mesh_gpu_instancing is listed because, when required, the file has no per-node fallback.
-const char* const kUnsupportedExtensions[] = {
-    "KHR_draco_mesh_compression",
-    "EXT_meshopt_compression",
-    "KHR_meshopt_compression",
-    "KHR_texture_basisu",
-    "EXT_texture_webp",
-    "EXT_texture_avif",
-    "EXT_mesh_gpu_instancing",
-};
+// tinygltf's file access, limited to regular files of at most kMaxSceneFileBytes: a buffer or
+// image URI may name /dev/zero or a FIFO as easily as a .bin.
+bool fileExists(const std::string& path, void*) {
+    std::error_code ec;
+    return std::filesystem::exists(path, ec);
+}
+
+std::string expandPath(const std::string& path, void*) { return path; }  // no "~" expansion
+
+bool readFileForTinygltf(std::vector<unsigned char>* out, std::string* err,
+                         const std::string& path, void*) {
+    FileContents file = readRegularFile(path, kMaxSceneFileBytes);
+    if (!file.ok()) {
+        if (err) *err += "'" + path + "' " + file.problem + "\n";
+        return false;
+    }
+    *out = std::move(file.bytes);
+    return true;
+}
+
+bool refuseWrite(std::string* err, const std::string&, const std::vector<unsigned char>&,
+                 void*) {
+    if (err) *err += "writing is not supported\n";
+    return false;
+}
 
 // Encoded bytes of images that tinygltf read from a URI, by image index.
 struct CapturedImages {
@@ -159,15 +175,15 @@ float mapLightIntensity(double intensity) {
 
 class GltfLoader {
 public:
-    explicit GltfLoader(const std::filesystem::path& path) : path_(path) {}
+    GltfLoader(const std::filesystem::path& path, const LoadLimits& limits)
+        : path_(path), limits_(limits) {}
 
     Scene load() {
         parse();
-        checkRequiredExtensions();
         convertMaterials();
         traverseScene();
-        if (scene_.triangleCount() == 0) throw error("contains no triangles");
         if (scene_.materials.empty()) scene_.materials.push_back(Material{});
+        checkLoadedScene(path_, scene_, limits_);
         fitCameraToBounds(scene_);
         return std::move(scene_);
     }
@@ -180,33 +196,38 @@ private:
     }
 
     void parse() {
-        std::error_code ec;
-        if (!std::filesystem::exists(path_, ec)) throw error("file not found");
+        const std::vector<uint8_t> bytes = readRegularFileOrThrow(path_, kMaxSceneFileBytes);
+        if (bytes.empty()) throw error("is empty");
         // Pick the parser by content, not extension: a .gltf that is really binary is common.
-        char magic[4] = {};
-        {
-            std::ifstream in(path_, std::ios::binary);
-            if (!in) throw error("cannot open file for reading");
-            in.read(magic, 4);
-        }
-        bool binary = std::memcmp(magic, "glTF", 4) == 0;
+        const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+        // Everything tinygltf does not check about the JSON, checked before it converts it.
+        const std::string_view json = gltfJsonText(path_, bytes, binary);
+        checkJsonDepth(path_, json);
+        checkGltfJson(path_, json);
 
         tinygltf::TinyGLTF ctx;
         ctx.SetImageLoader(&captureImage, &images_);
+        tinygltf::FsCallbacks fs;
+        fs.FileExists = &fileExists;
+        fs.ExpandFilePath = &expandPath;
+        fs.ReadWholeFile = &readFileForTinygltf;
+        fs.WriteWholeFile = &refuseWrite;
+        fs.user_data = nullptr;
+        ctx.SetFsCallbacks(fs);
+        const std::string baseDir = path_.parent_path().string();
         std::string err, warnings;
         bool ok = false;
         try {
-            ok = binary ? ctx.LoadBinaryFromFile(&model_, &err, &warnings, path_.string())
-                        : ctx.LoadASCIIFromFile(&model_, &err, &warnings, path_.string());
+            // Both sizes fit: readRegularFile caps the file at 2 GiB.
+            ok = binary ? ctx.LoadBinaryFromMemory(&model_, &err, &warnings, bytes.data(),
+                                                   unsigned(bytes.size()), baseDir)
+                        : ctx.LoadASCIIFromString(&model_, &err, &warnings,
+                                                  reinterpret_cast<const char*>(bytes.data()),
+                                                  unsigned(bytes.size()), baseDir);
         } catch (const std::exception& e) {
             throw error(std::string("cannot parse glTF (") + e.what() + ")");
         }
         if (!ok) {
-            // tinygltf trips over compressed data (e.g. accessors without a buffer view) before
-            // we see the model, so name the unsupported extension if the JSON requires one.
-            if (std::string ext = unsupportedRequiredExtension(binary); !ext.empty()) {
-                throw error("requires " + ext + ", which Voltex does not support");
-            }
             std::string reason = firstLine(err);
             if (reason.empty()) reason = firstLine(warnings);
             if (reason.empty()) reason = "tinygltf could not load the file";
@@ -220,42 +241,6 @@ private:
             start = end + 1;
         }
         scene_.name = path_.stem().string();
-    }
-
-    // Reads only the JSON (the first chunk of a .glb) and returns the first unsupported
-    // extension in extensionsRequired, or "" when there is none or the JSON is unreadable.
-    std::string unsupportedRequiredExtension(bool binary) const {
-        std::ifstream in(path_, std::ios::binary);
-        std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-        if (binary) {
-            // 12-byte header, then chunk 0: uint32 length, uint32 type "JSON", payload.
-            uint32_t length = 0;
-            if (bytes.size() < 20 || bytes.compare(16, 4, "JSON") != 0) return {};
-            std::memcpy(&length, bytes.data() + 12, 4);
-            if (length > bytes.size() - 20) return {};
-            bytes = bytes.substr(20, length);
-        }
-        nlohmann::json json = nlohmann::json::parse(bytes, nullptr, /*allow_exceptions=*/false);
-        if (!json.is_object()) return {};
-        auto required = json.find("extensionsRequired");
-        if (required == json.end() || !required->is_array()) return {};
-        for (const auto& ext : *required) {
-            if (!ext.is_string()) continue;
-            for (const char* unsupported : kUnsupportedExtensions) {
-                if (ext.get<std::string>() == unsupported) return unsupported;
-            }
-        }
-        return {};
-    }
-
-    void checkRequiredExtensions() {
-        for (const std::string& ext : model_.extensionsRequired) {
-            for (const char* unsupported : kUnsupportedExtensions) {
-                if (ext == unsupported) {
-                    throw error("requires " + ext + ", which Voltex does not support");
-                }
-            }
-        }
     }
 
     // ---- accessors -------------------------------------------------------------------------
@@ -294,6 +279,21 @@ private:
 
     // Decodes accessor `index` into count * components values of T, honouring byteStride and
     // sparse substitution. `convert(bytes, componentType, normalized)` reads one component.
+    // The element count of accessor `index`, checked against `maxElements` (what the caller
+    // can accept: the vertex budget, the position count) before anything is allocated.
+    size_t accessorCount(int index, size_t maxElements, const std::string& user,
+                         const std::string& limit) const {
+        if (index < 0 || size_t(index) >= model_.accessors.size()) {
+            throw error(user + " refers to missing accessor " + std::to_string(index));
+        }
+        const size_t count = model_.accessors[size_t(index)].count;
+        if (count > maxElements) {
+            throw error("accessor " + std::to_string(index) + " (" + user + ") has " +
+                        std::to_string(count) + " elements, above " + limit);
+        }
+        return count;
+    }
+
     template <typename T, typename Convert>
     std::vector<T> readAccessor(int index, int components, const std::string& user,
                                 bool indexComponents, Convert convert) const {
@@ -318,24 +318,23 @@ private:
             throw error(name + " has an implausible element count " + std::to_string(acc.count));
         }
         const size_t elementSize = size_t(componentSize) * size_t(components);
-        std::vector<T> out(acc.count * size_t(components), T{});
 
-        // Without a buffer view the accessor is all zeros (plus its sparse values).
+        // Every view is checked against its buffer before `out` is allocated: the count is
+        // the file's claim, and only a view that holds it makes the allocation legitimate.
+        const uint8_t* base = nullptr;
+        size_t stride = elementSize;
         if (acc.bufferView >= 0) {
-            size_t stride = bufferView(acc.bufferView, name).byteStride;
+            stride = bufferView(acc.bufferView, name).byteStride;
             if (stride == 0) stride = elementSize;
-            const uint8_t* base =
-                viewData(acc.bufferView, acc.byteOffset, stride, acc.count, elementSize, name);
-            for (size_t i = 0; i < acc.count; ++i) {
-                const uint8_t* element = base + i * stride;
-                for (int c = 0; c < components; ++c) {
-                    out[i * size_t(components) + size_t(c)] =
-                        convert(element + size_t(c) * size_t(componentSize), acc.componentType,
-                                acc.normalized);
-                }
+            if (stride < elementSize) {
+                throw error(name + " has byteStride " + std::to_string(stride) +
+                            ", less than its " + std::to_string(elementSize) + "-byte elements");
             }
+            base = viewData(acc.bufferView, acc.byteOffset, stride, acc.count, elementSize, name);
         }
-
+        const uint8_t* sparseIndices = nullptr;
+        const uint8_t* sparseValues = nullptr;
+        size_t sparseCount = 0, sparseIndexSize = 0;
         if (acc.sparse.isSparse) {
             const auto& sparse = acc.sparse;
             if (sparse.count < 0 || size_t(sparse.count) > acc.count ||
@@ -346,27 +345,41 @@ private:
                 throw error(name + " has sparse indices of unsupported component type " +
                             std::to_string(sparse.indices.componentType));
             }
-            size_t n = size_t(sparse.count);
-            size_t indexSize =
+            sparseCount = size_t(sparse.count);
+            sparseIndexSize =
                 size_t(tinygltf::GetComponentSizeInBytes(uint32_t(sparse.indices.componentType)));
-            const uint8_t* indices =
-                viewData(sparse.indices.bufferView, size_t(sparse.indices.byteOffset), indexSize, n,
-                         indexSize, name + " sparse indices");
-            const uint8_t* values =
-                viewData(sparse.values.bufferView, size_t(sparse.values.byteOffset), elementSize, n,
-                         elementSize, name + " sparse values");
-            for (size_t k = 0; k < n; ++k) {
-                uint32_t target =
-                    readComponentAsIndex(indices + k * indexSize, sparse.indices.componentType);
-                if (target >= acc.count) {
-                    throw error(name + " has sparse index " + std::to_string(target) +
-                                " out of range (" + std::to_string(acc.count) + " elements)");
-                }
+            sparseIndices = viewData(sparse.indices.bufferView, size_t(sparse.indices.byteOffset),
+                                     sparseIndexSize, sparseCount, sparseIndexSize,
+                                     name + " sparse indices");
+            sparseValues = viewData(sparse.values.bufferView, size_t(sparse.values.byteOffset),
+                                    elementSize, sparseCount, elementSize, name + " sparse values");
+        }
+
+        // Without a buffer view the accessor is all zeros (plus its sparse values); its count
+        // was bounded by the caller's budget.
+        std::vector<T> out(acc.count * size_t(components), T{});
+        if (base) {
+            for (size_t i = 0; i < acc.count; ++i) {
+                const uint8_t* element = base + i * stride;
                 for (int c = 0; c < components; ++c) {
-                    out[size_t(target) * size_t(components) + size_t(c)] =
-                        convert(values + k * elementSize + size_t(c) * size_t(componentSize),
-                                acc.componentType, acc.normalized);
+                    out[i * size_t(components) + size_t(c)] =
+                        convert(element + size_t(c) * size_t(componentSize), acc.componentType,
+                                acc.normalized);
                 }
+            }
+        }
+
+        for (size_t k = 0; k < sparseCount; ++k) {
+            uint32_t target = readComponentAsIndex(sparseIndices + k * sparseIndexSize,
+                                                   acc.sparse.indices.componentType);
+            if (target >= acc.count) {
+                throw error(name + " has sparse index " + std::to_string(target) +
+                            " out of range (" + std::to_string(acc.count) + " elements)");
+            }
+            for (int c = 0; c < components; ++c) {
+                out[size_t(target) * size_t(components) + size_t(c)] =
+                    convert(sparseValues + k * elementSize + size_t(c) * size_t(componentSize),
+                            acc.componentType, acc.normalized);
             }
         }
         return out;
@@ -449,13 +462,10 @@ private:
                  " is drawn untextured");
         } else {
             try {
-                Image8 decoded = decodeImageRgba8(bytes, size);
-                Texture tex;
-                tex.width = decoded.width;
-                tex.height = decoded.height;
-                tex.rgba = std::move(decoded.pixels);
-                result = int32_t(scene_.textures.size());
-                scene_.textures.push_back(std::move(tex));
+                result = addTexture(scene_, textureBytes_, bytes, size, limits_,
+                                    [&](const std::string& why) { return error(imageName + " " + why); });
+            } catch (const SceneError&) {
+                throw;  // over the scene's texture budget: the scene is too large, not the image
             } catch (const std::runtime_error& e) {
                 warn(imageName + ": " + e.what() + "; " + user + " is drawn untextured");
             }
@@ -512,9 +522,14 @@ private:
         mesh.name = gmesh.name.empty() ? label : gmesh.name;
         if (gmesh.primitives.size() > 1) mesh.name += "#" + std::to_string(primIndex);
 
+        const uint64_t vertexBudget = limits_.maxVertices - std::min(limits_.maxVertices, vertices_);
+        accessorCount(position->second, size_t(std::min<uint64_t>(vertexBudget, UINT32_MAX)),
+                      label + " POSITION",
+                      "the limit of " + std::to_string(limits_.maxVertices) +
+                          " vertices in a scene (with the meshes before it)");
         std::vector<float> positions = readFloats(position->second, 3, label + " POSITION");
         const size_t vertexCount = positions.size() / 3;
-        if (vertexCount > size_t(UINT32_MAX)) throw error(label + " has too many vertices");
+        vertices_ += vertexCount;
         mesh.vertices.resize(vertexCount,
                              Vertex{glm::vec3(0.0f), glm::vec3(0.0f), glm::vec2(0.0f)});
         for (size_t i = 0; i < vertexCount; ++i) {
@@ -522,7 +537,9 @@ private:
         }
 
         bool hasNormals = false;
+        const std::string perVertex = "its " + std::to_string(vertexCount) + " positions";
         if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) {
+            accessorCount(it->second, vertexCount, label + " NORMAL", perVertex);
             std::vector<float> normals = readFloats(it->second, 3, label + " NORMAL");
             requireCount(normals.size() / 3, vertexCount, label, "NORMAL");
             for (size_t i = 0; i < vertexCount; ++i) {
@@ -531,6 +548,7 @@ private:
             hasNormals = true;
         }
         if (auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end()) {
+            accessorCount(it->second, vertexCount, label + " TEXCOORD_0", perVertex);
             std::vector<float> uvs = readFloats(it->second, 2, label + " TEXCOORD_0");
             requireCount(uvs.size() / 2, vertexCount, label, "TEXCOORD_0");
             for (size_t i = 0; i < vertexCount; ++i) {
@@ -540,6 +558,12 @@ private:
 
         std::vector<uint32_t> order;
         if (prim.indices >= 0) {
+            // Strips and fans make one triangle per index, lists one per three.
+            const uint64_t maxIndices = limits_.maxTriangles * 3 + 2;
+            accessorCount(prim.indices, size_t(std::min<uint64_t>(maxIndices, kMaxAccessorElements)),
+                          label + " indices",
+                          "what the limit of " + std::to_string(limits_.maxTriangles) +
+                              " triangles can use");
             order = readIndices(prim.indices, label + " indices");
         } else {
             order.resize(vertexCount);
@@ -623,44 +647,137 @@ private:
         return m;
     }
 
-    void traverseScene() {
+    std::vector<int> rootNodes() const {
         std::vector<int> roots;
         if (!model_.scenes.empty()) {
             size_t s =
                 (model_.defaultScene >= 0 && size_t(model_.defaultScene) < model_.scenes.size())
                     ? size_t(model_.defaultScene)
                     : 0;
-            roots = model_.scenes[s].nodes;
-        } else {
-            // No scene: every node that is nobody's child is a root.
-            std::vector<bool> isChild(model_.nodes.size(), false);
-            for (const tinygltf::Node& node : model_.nodes) {
-                for (int child : node.children) {
-                    if (child >= 0 && size_t(child) < isChild.size()) isChild[size_t(child)] = true;
-                }
-            }
-            for (size_t i = 0; i < model_.nodes.size(); ++i) {
-                if (!isChild[i]) roots.push_back(int(i));
+            return model_.scenes[s].nodes;
+        }
+        // No scene: every node that is nobody's child is a root.
+        std::vector<bool> isChild(model_.nodes.size(), false);
+        for (const tinygltf::Node& node : model_.nodes) {
+            for (int child : node.children) {
+                if (child >= 0 && size_t(child) < isChild.size()) isChild[size_t(child)] = true;
             }
         }
-        std::vector<char> onPath(model_.nodes.size(), 0);
-        for (int root : roots) visitNode(root, glm::mat4(1.0f), onPath, 0);
+        for (size_t i = 0; i < model_.nodes.size(); ++i) {
+            if (!isChild[i]) roots.push_back(int(i));
+        }
+        return roots;
     }
 
-    void visitNode(int index, const glm::mat4& parent, std::vector<char>& onPath, int depth) {
+    void checkNodeIndex(int index) const {
         if (index < 0 || size_t(index) >= model_.nodes.size()) {
             throw error("the node hierarchy refers to missing node " + std::to_string(index));
         }
-        if (onPath[size_t(index)]) {
-            throw error("node " + std::to_string(index) +
-                        " is its own ancestor (the node hierarchy has a cycle)");
+    }
+
+    // Before anything is expanded: checks every reference, finds cycles, and counts what the
+    // expansion would make. glTF allows a node to be the child of one parent only, but files
+    // break that, and a node listed twice by each of 23 nodes in a chain expands to 2^23
+    // instances; the counts are per node (memoised, saturating), so a DAG costs its size here.
+    void countHierarchy(const std::vector<int>& roots) const {
+        struct Count {
+            uint64_t instances = 0, visits = 0;
+        };
+        static constexpr uint64_t kSaturated = uint64_t(1) << 62;
+        auto add = [](uint64_t a, uint64_t b) { return std::min(a + b, kSaturated); };
+        enum : char { kNew, kOnPath, kDone };
+        std::vector<char> state(model_.nodes.size(), kNew);
+        std::vector<Count> count(model_.nodes.size());
+        // Iterative post-order walk: (node, next child to look at).
+        std::vector<std::pair<int, size_t>> stack;
+        Count total;
+        for (int root : roots) {
+            checkNodeIndex(root);
+            if (state[size_t(root)] == kNew) {
+                state[size_t(root)] = kOnPath;
+                stack.push_back({root, 0});
+            }
+            while (!stack.empty()) {
+                auto& [index, next] = stack.back();
+                const tinygltf::Node& node = model_.nodes[size_t(index)];
+                if (next < node.children.size()) {
+                    const int child = node.children[next++];
+                    checkNodeIndex(child);
+                    if (state[size_t(child)] == kOnPath) {
+                        throw error("node " + std::to_string(child) +
+                                    " is its own ancestor (the node hierarchy has a cycle)");
+                    }
+                    if (state[size_t(child)] == kNew) {
+                        state[size_t(child)] = kOnPath;
+                        stack.push_back({child, 0});
+                    }
+                    continue;
+                }
+                Count c;
+                c.visits = 1;
+                if (node.mesh >= 0 && size_t(node.mesh) < model_.meshes.size()) {
+                    c.instances = model_.meshes[size_t(node.mesh)].primitives.size();
+                }
+                for (int child : node.children) {
+                    c.instances = add(c.instances, count[size_t(child)].instances);
+                    c.visits = add(c.visits, count[size_t(child)].visits);
+                }
+                count[size_t(index)] = c;
+                state[size_t(index)] = kDone;
+                stack.pop_back();
+            }
+            total.instances = add(total.instances, count[size_t(root)].instances);
+            total.visits = add(total.visits, count[size_t(root)].visits);
         }
-        if (++nodeVisits_ > kMaxNodeVisits || depth > kMaxNodeDepth) {
-            throw error("the node hierarchy is too large or too deep");
+        if (total.instances > limits_.maxInstances) {
+            throw error("the node hierarchy expands to " + countText(total.instances, kSaturated) +
+                        " mesh instances, above the limit of " +
+                        std::to_string(limits_.maxInstances));
         }
+        if (total.visits > kMaxNodeVisits) {
+            throw error("the node hierarchy expands to " + countText(total.visits, kSaturated) +
+                        " nodes, above the limit of " + std::to_string(kMaxNodeVisits));
+        }
+    }
+
+    static std::string countText(uint64_t count, uint64_t saturated) {
+        return count >= saturated ? "more than 2^62" : std::to_string(count);
+    }
+
+    // Expands the hierarchy depth first with an explicit stack (a chain of 100,000 nodes is
+    // valid glTF and must not need 100,000 stack frames). countHierarchy has bounded the work.
+    void traverseScene() {
+        const std::vector<int> roots = rootNodes();
+        countHierarchy(roots);
+        struct Pending {
+            int index;
+            glm::mat4 parent;
+        };
+        std::vector<Pending> stack;
+        for (auto root = roots.rbegin(); root != roots.rend(); ++root) {
+            stack.push_back({*root, glm::mat4(1.0f)});
+        }
+        while (!stack.empty()) {
+            const Pending top = stack.back();
+            stack.pop_back();
+            const glm::mat4 world = visitNode(top.index, top.parent);
+            const std::vector<int>& children = model_.nodes[size_t(top.index)].children;
+            // Reversed so that children are visited in file order, as a recursive walk would.
+            for (auto child = children.rbegin(); child != children.rend(); ++child) {
+                stack.push_back({*child, world});
+            }
+        }
+    }
+
+    // Adds the node's instances, camera and light; returns its world transform.
+    glm::mat4 visitNode(int index, const glm::mat4& parent) {
         const tinygltf::Node& node = model_.nodes[size_t(index)];
         const glm::mat4 world = parent * localTransform(node, index);
         const std::string name = "node " + std::to_string(index);
+        if (!isFiniteMatrix(world)) {
+            throw error(name + "'s world transform overflows (the product of its ancestors' "
+                        "transforms is not finite)");
+        }
 
         if (node.mesh >= 0) {
             if (size_t(node.mesh) >= model_.meshes.size()) {
@@ -674,10 +791,7 @@ private:
         }
         if (node.camera >= 0 && !scene_.hasCamera) takeCamera(node, world, name);
         if (!scene_.hasLight) takeLight(node, world, name);
-
-        onPath[size_t(index)] = 1;
-        for (int child : node.children) visitNode(child, world, onPath, depth + 1);
-        onPath[size_t(index)] = 0;
+        return world;
     }
 
     void takeCamera(const tinygltf::Node& node, const glm::mat4& world, const std::string& name) {
@@ -686,15 +800,27 @@ private:
         }
         const tinygltf::Camera& cam = model_.cameras[size_t(node.camera)];
         if (cam.type != "perspective") return;  // orthographic cameras are not supported
+        const std::string camName = "camera " + std::to_string(node.camera);
         glm::vec3 forward = glm::mat3(world) * glm::vec3(0.0f, 0.0f, -1.0f);
         glm::vec3 up = glm::mat3(world) * glm::vec3(0.0f, 1.0f, 0.0f);
-        if (!(glm::length(forward) > 0.0f) || !(glm::length(up) > 0.0f)) return;
+        // A zero scale on the way to the camera leaves it no direction to look in.
+        if (!(glm::length(forward) > 0.0f) || !(glm::length(up) > 0.0f) ||
+            !(glm::length(glm::cross(forward, up)) > 0.0f)) {
+            warn(name + " places " + camName + " with a zero-scale transform, so it has no "
+                 "view direction; a camera is fitted to the scene instead");
+            return;
+        }
         Camera& out = scene_.camera;
         out.eye = glm::vec3(world[3]);
         out.target = out.eye + glm::normalize(forward);
         out.up = glm::normalize(up);
         double yfov = cam.perspective.yfov;
-        if (std::isfinite(yfov) && yfov > 0.0 && yfov < glm::pi<double>()) out.yfov = float(yfov);
+        if (std::isfinite(yfov) && yfov > 0.0 && yfov < glm::pi<double>()) {
+            out.yfov = float(yfov);
+        } else {
+            warn(camName + " has yfov " + std::to_string(yfov) + ", outside (0, pi); using " +
+                 std::to_string(std::lround(glm::degrees(out.yfov))) + " degrees");
+        }
         scene_.hasCamera = true;
     }
 
@@ -710,7 +836,11 @@ private:
         const tinygltf::Light& light = model_.lights[size_t(index)];
         if (light.type != "directional") return;  // point and spot lights are not supported
         glm::vec3 dir = glm::mat3(world) * glm::vec3(0.0f, 0.0f, -1.0f);
-        if (!(glm::length(dir) > 0.0f)) return;
+        if (!(glm::length(dir) > 0.0f)) {
+            warn(name + " places light " + std::to_string(index) + " with a zero-scale "
+                 "transform, so it has no direction; the default light is used");
+            return;
+        }
         scene_.light.direction = glm::normalize(dir);
         if (light.color.size() == 3) {
             glm::vec3 color(float(light.color[0]), float(light.color[1]), float(light.color[2]));
@@ -723,17 +853,21 @@ private:
     }
 
     std::filesystem::path path_;
+    LoadLimits limits_;
     tinygltf::Model model_;
     CapturedImages images_;
     Scene scene_;
     std::map<std::pair<int, int>, int> meshOfPrimitive_;
     std::map<int, int32_t> textureOfImage_;
     int defaultMaterial_ = -1;
-    size_t nodeVisits_ = 0;
+    uint64_t vertices_ = 0;      // over the meshes converted so far
+    uint64_t textureBytes_ = 0;  // decoded, over the textures so far
 };
 
 }  // namespace
 
-Scene loadGltf(const std::filesystem::path& path) { return GltfLoader(path).load(); }
+Scene loadGltf(const std::filesystem::path& path, const LoadLimits& limits) {
+    return GltfLoader(path, limits).load();
+}
 
 }  // namespace voltex

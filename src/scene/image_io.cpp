@@ -3,11 +3,13 @@
 // built without its own copy of stb_image.
 #include "scene/image_io.h"
 
+#include <algorithm>
 #include <bit>
 #include <cctype>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -23,6 +25,8 @@
 #include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
 
+#include "scene/file_io.h"
+
 namespace voltex {
 namespace {
 
@@ -35,15 +39,28 @@ std::runtime_error imageError(const std::filesystem::path& path, const std::stri
 constexpr uint64_t kMaxPixels = uint64_t(1) << 28;
 
 std::vector<uint8_t> readWholeFile(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        throw imageError(path, std::filesystem::exists(path) ? "cannot open file for reading"
-                                                             : "file not found");
+    FileContents file = readRegularFile(path, kMaxImageFileBytes);
+    if (!file.ok()) throw imageError(path, file.problem);
+    return std::move(file.bytes);
+}
+
+// stbi_failure_reason() is NULL when stb gives no reason (e.g. some paletted PNGs); the
+// message must still be a sentence.
+std::string stbReason() {
+    const char* reason = stbi_failure_reason();
+    return std::string("cannot decode image (") +
+           (reason && *reason ? reason : "the decoder gave no reason") + ")";
+}
+
+// The header's size, checked before stb allocates the pixels: "W x H exceeds the LIMIT-texel
+// limit per side" rather than whatever the allocation would do.
+void checkDimensions(int w, int h, uint32_t maxDimension, const char* what,
+                     const std::function<std::runtime_error(const std::string&)>& fail) {
+    if (w <= 0 || h <= 0) throw fail(std::string(what) + " has an empty size");
+    if (uint32_t(w) > maxDimension || uint32_t(h) > maxDimension) {
+        throw fail(std::string(what) + " is " + std::to_string(w) + "x" + std::to_string(h) +
+                   ", above the limit of " + std::to_string(maxDimension) + " texels per side");
     }
-    std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
-                               std::istreambuf_iterator<char>());
-    if (in.bad()) throw imageError(path, "read error");
-    return bytes;
 }
 
 uint32_t byteSwap32(uint32_t v) {
@@ -100,14 +117,14 @@ Image8 readPng(const std::filesystem::path& path) {
     }
     int w = 0, h = 0, c = 0;
     if (!stbi_info_from_memory(bytes.data(), int(bytes.size()), &w, &h, &c)) {
-        throw imageError(path, std::string("cannot decode image (") + stbi_failure_reason() + ")");
+        throw imageError(path, stbReason());
     }
+    checkDimensions(w, h, kMaxImageDimension, "the image",
+                    [&](const std::string& reason) { return imageError(path, reason); });
     // Gray+alpha is widened to RGBA so callers only ever see 1, 3 or 4 channels.
     int want = c == 2 ? 4 : c;
     stbi_uc* data = stbi_load_from_memory(bytes.data(), int(bytes.size()), &w, &h, &c, want);
-    if (!data) {
-        throw imageError(path, std::string("cannot decode image (") + stbi_failure_reason() + ")");
-    }
+    if (!data) throw imageError(path, stbReason());
     Image8 image;
     image.width = uint32_t(w);
     image.height = uint32_t(h);
@@ -184,7 +201,9 @@ ImageRgb32f readPfm(const std::filesystem::path& path) {
     }
     ++pos;
     if (uint64_t(image.width) * image.height > kMaxPixels) {
-        throw imageError(path, "image too large");
+        throw imageError(path, "PFM header claims " + std::to_string(image.width) + "x" +
+                                   std::to_string(image.height) + " pixels, above the limit of " +
+                                   std::to_string(kMaxPixels) + " pixels");
     }
     size_t floats = size_t(image.width) * image.height * channels;
     if (bytes.size() - pos < floats * 4) {
@@ -213,17 +232,24 @@ ImageRgb32f readPfm(const std::filesystem::path& path) {
     return image;
 }
 
-Image8 decodeImageRgba8(const uint8_t* data, size_t size) {
+ImageInfo probeImage(const uint8_t* data, size_t size) {
     if (!data || size == 0) throw std::runtime_error("cannot decode image (no data)");
     if (size > size_t(std::numeric_limits<int>::max())) {
         throw std::runtime_error("cannot decode image (larger than 2 GiB)");
     }
     int w = 0, h = 0, c = 0;
+    if (!stbi_info_from_memory(data, int(size), &w, &h, &c)) throw std::runtime_error(stbReason());
+    if (w <= 0 || h <= 0) throw std::runtime_error("cannot decode image (empty size)");
+    return ImageInfo{uint32_t(w), uint32_t(h)};
+}
+
+Image8 decodeImageRgba8(const uint8_t* data, size_t size, uint32_t maxDimension) {
+    ImageInfo info = probeImage(data, size);
+    checkDimensions(int(info.width), int(info.height), std::min(maxDimension, kMaxImageDimension),
+                    "the image", [](const std::string& reason) { return std::runtime_error(reason); });
+    int w = 0, h = 0, c = 0;
     stbi_uc* pixels = stbi_load_from_memory(data, int(size), &w, &h, &c, 4);
-    if (!pixels) {
-        throw std::runtime_error(std::string("cannot decode image (") + stbi_failure_reason() +
-                                 ")");
-    }
+    if (!pixels) throw std::runtime_error(stbReason());
     Image8 image;
     image.width = uint32_t(w);
     image.height = uint32_t(h);

@@ -23,13 +23,29 @@ struct ImageRgb32f {
     std::vector<glm::vec3> pixels;  // top row first
 };
 
-// All throw std::runtime_error("PATH: reason") on failure.
+// The largest image side the loaders accept (16384 texels, which every Vulkan 1.3 device with
+// a discrete GPU supports for 2D images). The device's own maxImageDimension2D may be lower;
+// the renderer compares Scene::maxTextureDimension() against it.
+constexpr uint32_t kMaxImageDimension = 16384;
+
+// All throw std::runtime_error("PATH: reason") on failure. Only regular files are read (a
+// device, FIFO or directory is refused by name) and at most kMaxImageFileBytes of them.
 void writePng(const std::filesystem::path& path, const Image8& image);
 Image8 readPng(const std::filesystem::path& path);
 void writePfm(const std::filesystem::path& path, const ImageRgb32f& image);
 ImageRgb32f readPfm(const std::filesystem::path& path);
 
-// Decodes PNG/JPEG bytes (glTF textures) to RGBA8. Throws std::runtime_error on failure.
-Image8 decodeImageRgba8(const uint8_t* data, size_t size);
+struct ImageInfo {
+    uint32_t width = 0, height = 0;
+};
+
+// Reads only the header of encoded PNG/JPEG/TGA/BMP bytes, so a caller can check the size
+// against its budget before anything is decoded. Throws std::runtime_error on failure.
+ImageInfo probeImage(const uint8_t* data, size_t size);
+
+// Decodes PNG/JPEG/TGA/BMP bytes (glTF and OBJ textures) to RGBA8, refusing images with a side
+// above maxDimension before decoding. Throws std::runtime_error (one sentence) on failure.
+Image8 decodeImageRgba8(const uint8_t* data, size_t size,
+                        uint32_t maxDimension = kMaxImageDimension);
 
 }  // namespace voltex

@@ -4,19 +4,24 @@
 // warning and silently drops polygons that use them. A scene that renders wrongly without a
 // word is worse than an error, so a light pre-scan checks every number and face index first,
 // and the parsed indices are checked again before use.
+//
+// Polygons are triangulated here (by ear clipping, correct for concave faces) rather than by
+// tinyobjloader, whose triangulation is quadratic in the face size and not reliable for
+// concave faces; its face record holds at most 255 corners, so larger faces are refused by the
+// pre-scan.
 #define TINYOBJLOADER_IMPLEMENTATION
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <sstream>
 #include <string_view>
 #include <unordered_map>
 
+#include "scene/file_io.h"
 #include "scene/image_io.h"
 #include "scene/mesh_util.h"
 #include "scene/scene.h"
@@ -25,6 +30,9 @@ namespace voltex {
 namespace {
 
 namespace fs = std::filesystem;
+
+// tinyobjloader stores a face's corner count in an unsigned char.
+constexpr size_t kMaxFaceVertices = 255;
 
 bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
@@ -120,6 +128,12 @@ private:
     void checkFace(size_t lineNo, const std::vector<std::string_view>& t,
                    const size_t soFar[3]) const {
         static const char* const kinds[3] = {"vertex", "texture coordinate", "normal"};
+        if (t.size() - 1 > kMaxFaceVertices) {
+            throw sceneError(path_, "line " + std::to_string(lineNo) + ": face has " +
+                                        std::to_string(t.size() - 1) +
+                                        " vertices, above the limit of " +
+                                        std::to_string(kMaxFaceVertices) + " per face");
+        }
         for (size_t i = 1; i < t.size(); ++i) {
             // "v", "v/vt", "v//vn" or "v/vt/vn"; empty parts are absent, except the vertex.
             std::string_view rest = t[i];
@@ -155,11 +169,12 @@ public:
                     std::map<std::string, int>* materialMap, std::string* warn,
                     std::string* err) override {
         fs::path file = fs::path(name).is_absolute() ? fs::path(name) : folder_ / name;
-        std::ifstream in(file);
-        if (!in) {
-            if (warn) *warn += "material library '" + name + "' not found\n";
+        FileContents mtl = readRegularFile(file, kMaxMaterialFileBytes);
+        if (!mtl.ok()) {
+            if (warn) *warn += "material library '" + file.string() + "': " + mtl.problem + "\n";
             return false;
         }
+        std::istringstream in(std::string(mtl.bytes.begin(), mtl.bytes.end()));
         tinyobj::LoadMtl(materialMap, materials, &in, warn, err);
         return true;
     }
@@ -192,16 +207,18 @@ struct MeshBuilder {
 
 class ObjLoader {
 public:
-    explicit ObjLoader(const fs::path& path) : path_(path) {}
+    ObjLoader(const fs::path& path, const LoadLimits& limits) : path_(path), limits_(limits) {}
 
     Scene load() {
-        std::string text = readText();
+        std::vector<uint8_t> bytes = readRegularFileOrThrow(path_, kMaxSceneFileBytes);
+        std::string text(bytes.begin(), bytes.end());
+        bytes = {};
         ObjPrescan(path_, text).run();
         parse(text);
         convertMaterials();
         buildMeshes();
-        if (scene_.triangleCount() == 0) throw error("contains no triangles");
         if (scene_.materials.empty()) scene_.materials.push_back(Material{});
+        checkLoadedScene(path_, scene_, limits_);
         scene_.name = path_.stem().string();
         fitCameraToBounds(scene_);
         return std::move(scene_);
@@ -214,22 +231,12 @@ private:
         std::cerr << "warning: " << path_.string() << ": " << message << "\n";
     }
 
-    std::string readText() const {
-        std::error_code ec;
-        if (!fs::exists(path_, ec)) throw error("file not found");
-        std::ifstream in(path_, std::ios::binary);
-        if (!in) throw error("cannot open file for reading");
-        std::ostringstream ss;
-        ss << in.rdbuf();
-        return ss.str();
-    }
-
     void parse(const std::string& text) {
         std::istringstream stream(text);
         MtlReader mtl(path_.parent_path());
         std::string warnings, err;
         bool ok = tinyobj::LoadObj(&attrib_, &shapes_, &materials_, &warnings, &err, &stream, &mtl,
-                                   /*triangulate=*/true, /*default_vcols_fallback=*/false);
+                                   /*triangulate=*/false, /*default_vcols_fallback=*/false);
         if (!ok) {
             std::string reason = err.substr(0, err.find('\n'));
             throw error(reason.empty() ? "tinyobjloader could not parse the file" : reason);
@@ -267,20 +274,18 @@ private:
         auto known = textureOfFile_.find(file.string());
         if (known != textureOfFile_.end()) return known->second;
         int32_t result = -1;
-        std::ifstream in(file, std::ios::binary);
-        if (!in) {
-            warn("texture '" + name + "' not found; its material is drawn untextured");
+        FileContents image = readRegularFile(file, kMaxImageFileBytes);
+        if (!image.ok()) {
+            warn("texture '" + file.string() + "': " + image.problem +
+                 "; its material is drawn untextured");
         } else {
-            std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
-                                       std::istreambuf_iterator<char>());
             try {
-                Image8 image = decodeImageRgba8(bytes.data(), bytes.size());
-                Texture tex;
-                tex.width = image.width;
-                tex.height = image.height;
-                tex.rgba = std::move(image.pixels);
-                result = int32_t(scene_.textures.size());
-                scene_.textures.push_back(std::move(tex));
+                result = addTexture(scene_, textureBytes_, image.bytes.data(), image.bytes.size(),
+                                    limits_, [&](const std::string& why) {
+                                        return error("texture '" + file.string() + "' " + why);
+                                    });
+            } catch (const SceneError&) {
+                throw;  // over the scene's texture budget
             } catch (const std::runtime_error& e) {
                 warn("texture '" + name + "': " + e.what() + "; its material is drawn untextured");
             }
@@ -368,6 +373,8 @@ private:
             std::vector<MeshBuilder> builders;
             std::map<uint32_t, size_t> builderOfMaterial;
             size_t offset = 0;
+            std::vector<uint32_t> polygon;  // output vertices of the face, reused
+            std::vector<glm::vec3> corners;
             const auto& faces = shape.mesh.num_face_vertices;
             for (size_t f = 0; f < faces.size(); ++f) {
                 const size_t count = faces[f];
@@ -383,14 +390,14 @@ private:
                     builders.back().mesh.material = material;
                 }
                 MeshBuilder& b = builders[it->second];
-                std::vector<uint32_t> polygon;
+                polygon.clear();
+                corners.clear();
                 for (size_t k = 0; k < count; ++k) {
                     polygon.push_back(addVertex(b, shape.mesh.indices[offset + k], shapeName));
+                    corners.push_back(b.mesh.vertices[polygon.back()].position);
                 }
-                // tinyobjloader already triangulated; a fan covers anything it left as is.
-                for (size_t k = 1; k + 1 < polygon.size(); ++k) {
-                    b.mesh.indices.insert(b.mesh.indices.end(),
-                                          {polygon[0], polygon[k], polygon[k + 1]});
+                for (uint32_t corner : triangulatePolygon(corners)) {
+                    b.mesh.indices.push_back(polygon[corner]);
                 }
                 offset += count;
             }
@@ -417,10 +424,14 @@ private:
     Scene scene_;
     std::map<std::string, int32_t> textureOfFile_;
     int defaultMaterial_ = -1;
+    LoadLimits limits_;
+    uint64_t textureBytes_ = 0;  // decoded, over the textures so far
 };
 
 }  // namespace
 
-Scene loadObj(const std::filesystem::path& path) { return ObjLoader(path).load(); }
+Scene loadObj(const std::filesystem::path& path, const LoadLimits& limits) {
+    return ObjLoader(path, limits).load();
+}
 
 }  // namespace voltex

@@ -68,7 +68,14 @@ size_t Scene::triangleCount() const {
     return count;
 }
 
-Scene loadSceneFile(const std::filesystem::path& path) {
+uint32_t Scene::maxTextureDimension() const {
+    uint32_t longest = 0;
+    for (const Texture& t : textures) longest = std::max({longest, t.width, t.height});
+    return longest;
+}
+
+Scene loadSceneFile(const std::filesystem::path& path, const LoadLimits& limits) {
+    if (path.empty()) throw SceneError("no scene file given (the scene path is empty)");
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw sceneError(path, "file not found");
     if (std::filesystem::is_directory(path, ec)) {
@@ -77,16 +84,16 @@ Scene loadSceneFile(const std::filesystem::path& path) {
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return char(std::tolower(c)); });
-    if (ext == ".gltf" || ext == ".glb") return loadGltf(path);
-    if (ext == ".obj") return loadObj(path);
+    if (ext == ".gltf" || ext == ".glb") return loadGltf(path, limits);
+    if (ext == ".obj") return loadObj(path, limits);
     throw sceneError(path, "unknown scene file extension '" + path.extension().string() +
                                "' (expected .gltf, .glb or .obj)");
 }
 
-Scene loadScene(const std::string& spec) {
+Scene loadScene(const std::string& spec, const LoadLimits& limits) {
     static const std::string prefix = "builtin:";
     if (spec.rfind(prefix, 0) == 0) return makeBuiltinScene(spec.substr(prefix.size()));
-    return loadSceneFile(spec);
+    return loadSceneFile(spec, limits);
 }
 
 void transformScene(Scene& scene, float scale, const glm::vec3& translate) {

@@ -96,12 +96,30 @@ struct Scene {
     // World-space bounds of all instanced geometry.
     Bounds bounds() const;
     size_t triangleCount() const;  // over instances
+    // The longest side of any texture (0 when there is none). Loaders cap it at
+    // kMaxImageDimension (image_io.h); the renderer must compare it against the device's
+    // VkPhysicalDeviceLimits::maxImageDimension2D, which the CPU side cannot know.
+    uint32_t maxTextureDimension() const;
+};
+
+// What a scene file may make the loaders build. A file states its sizes in headers and counts
+// long before the data that backs them, so every count is checked against these before it is
+// allocated or expanded; a refusal is a SceneError naming the file and the limit. The defaults
+// are far above real assets yet keep the CPU copy of a scene within a few GiB.
+struct LoadLimits {
+    uint64_t maxTriangles = uint64_t(1) << 28;     // over all instances (what is drawn)
+    uint64_t maxVertices = uint64_t(1) << 26;      // over all meshes (32 bytes each: 2 GiB)
+    uint64_t maxInstances = uint64_t(1) << 20;     // after the node hierarchy is expanded
+    uint64_t maxTextureBytes = uint64_t(2) << 30;  // decoded RGBA8 over all textures
+    uint32_t maxTextureDimension = 16384;          // texels per side (kMaxImageDimension)
 };
 
 // Loads .gltf, .glb or .obj by extension. Throws SceneError with one clear sentence.
-Scene loadSceneFile(const std::filesystem::path& path);
-Scene loadGltf(const std::filesystem::path& path);
-Scene loadObj(const std::filesystem::path& path);
+// Warnings (the file is usable but not as written) go to std::cerr as
+// "warning: PATH: message", one line each.
+Scene loadSceneFile(const std::filesystem::path& path, const LoadLimits& limits = {});
+Scene loadGltf(const std::filesystem::path& path, const LoadLimits& limits = {});
+Scene loadObj(const std::filesystem::path& path, const LoadLimits& limits = {});
 
 // Built-in scenes generated in code (no files). Names: "default", "instances", "terrain",
 // "thin", "origin". Throws SceneError for an unknown name.
@@ -109,7 +127,7 @@ Scene makeBuiltinScene(const std::string& name);
 std::vector<std::string> builtinSceneNames();
 
 // "builtin:NAME" or a file path.
-Scene loadScene(const std::string& spec);
+Scene loadScene(const std::string& spec, const LoadLimits& limits = {});
 
 // Applies world = T * world to every instance, the camera and nothing else (light direction
 // is unchanged because a uniform scale plus translation keeps directions).

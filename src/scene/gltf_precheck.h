@@ -1,0 +1,37 @@
+// Checks on the raw bytes of a .gltf / .glb, before tinygltf converts them into a model.
+//
+// tinygltf converts JSON recursively (a file nesting arrays a million deep overflows the
+// stack), reads a GLB of any container version, and stores every index as an int with -1 for
+// "absent", so a negative or 2^40 index in the file is lost or wraps before the loader can see
+// it. These checks run on the JSON itself and throw SceneError("PATH: reason"). Internal to
+// voltex_scene (and its tests and fuzzers).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string_view>
+#include <vector>
+
+namespace voltex {
+
+// Nesting depth accepted in a glTF's JSON: real files nest about 10 levels; tinygltf's
+// recursive conversion would overflow an 8 MiB stack somewhere above 100,000.
+constexpr int kMaxGltfJsonDepth = 512;
+
+// For a GLB: checks the 12-byte header (magic, container version 2, length) and the JSON
+// chunk header, and returns the JSON chunk. For a .gltf returns all of `bytes`.
+std::string_view gltfJsonText(const std::filesystem::path& path, const std::vector<uint8_t>& bytes,
+                              bool binary);
+
+// Throws when arrays/objects nest deeper than maxDepth. Brackets inside strings do not count.
+// A linear scan with no allocation: it runs before any JSON parser.
+void checkJsonDepth(const std::filesystem::path& path, std::string_view json,
+                    int maxDepth = kMaxGltfJsonDepth);
+
+// Parses the (depth-checked) JSON and applies the glTF 2.0 rules tinygltf does not: asset.version
+// is 2.x, every extensionsRequired entry is one Voltex reads or may ignore, and every index or
+// byte size is a non-negative integer that fits in 32 bits (indices) or 53 bits (sizes).
+// Malformed JSON is left for tinygltf to report.
+void checkGltfJson(const std::filesystem::path& path, std::string_view json);
+
+}  // namespace voltex
