@@ -1,0 +1,301 @@
+// The checks that keep hostile files from crashing, hanging or exhausting memory (issue 13):
+// file types and sizes, glTF JSON pre-checks, limits on what a file may make the loaders
+// build, polygon triangulation, and the scene-wide geometry checks. The corpus in
+// tests/data/bad runs the same paths end to end through voltex_loadcheck.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <fstream>
+#include <string>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "scene/file_io.h"
+#include "scene/gltf_precheck.h"
+#include "scene/image_io.h"
+#include "scene/mesh_util.h"
+#include "scene/scene.h"
+
+namespace voltex {
+namespace {
+
+namespace fs = std::filesystem;
+
+class Scratch {
+public:
+    Scratch() {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        path_ = fs::temp_directory_path() /
+                ("voltex_hostile_" + std::string(info->name()) + "_" + std::to_string(getpid()));
+        fs::create_directories(path_);
+    }
+    ~Scratch() { fs::remove_all(path_); }
+    fs::path write(const std::string& name, const std::string& text) const {
+        std::ofstream(path_ / name, std::ios::binary) << text;
+        return path_ / name;
+    }
+    const fs::path& path() const { return path_; }
+
+private:
+    fs::path path_;
+};
+
+std::string errorOf(const std::function<void()>& body) {
+    try {
+        body();
+    } catch (const std::exception& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
+// One triangle with an inline buffer, then `extraJson` spliced into the top-level object.
+std::string triangleGltf(const std::string& extraJson = "", const std::string& nodes = "",
+                         const std::string& sceneNodes = "[0]") {
+    // base64 of 9 floats (0,0,0 1,0,0 0,1,0)
+    const std::string buffer = "AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA";
+    return std::string(R"({"asset":{"version":"2.0"},)") +
+           R"("buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,)" + buffer +
+           R"("}],"bufferViews":[{"buffer":0,"byteLength":36}],)" +
+           R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"}],)" +
+           R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)" +
+           R"("nodes":)" + (nodes.empty() ? R"([{"mesh":0}])" : nodes) + R"(,"scenes":[{"nodes":)" +
+           sceneNodes + "}]" + extraJson + "}";
+}
+
+// ---- only regular files, with size caps ----------------------------------------------------
+
+TEST(RegularFiles, DevicesFifosDirectoriesAndLinksAreNamed) {
+    Scratch tmp;
+    EXPECT_EQ(readRegularFile("/dev/zero", 100).problem, "is a character device, not a regular file");
+    EXPECT_EQ(readRegularFile(tmp.path(), 100).problem, "is a directory, not a file");
+    fs::path fifo = tmp.path() / "pipe";
+    ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+    EXPECT_EQ(readRegularFile(fifo, 100).problem, "is a FIFO (named pipe), not a regular file");
+    fs::create_symlink("/dev/urandom", tmp.path() / "link.obj");
+    EXPECT_EQ(readRegularFile(tmp.path() / "link.obj", 100).problem,
+              "is a character device, not a regular file");
+    EXPECT_EQ(readRegularFile(tmp.path() / "missing", 100).problem, "file not found");
+    EXPECT_EQ(readRegularFile("", 100).problem, "no file name given");
+    // The same through the loaders: one SceneError naming the path.
+    EXPECT_EQ(errorOf([&] { loadSceneFile(tmp.path() / "link.obj"); }),
+              (tmp.path() / "link.obj").string() + ": is a character device, not a regular file");
+    EXPECT_EQ(errorOf([&] { loadScene(""); }), "no scene file given (the scene path is empty)");
+    EXPECT_NE(errorOf([&] { readPfm(fifo); }).find("is a FIFO"), std::string::npos);
+}
+
+TEST(RegularFiles, SizeIsCheckedBeforeReading) {
+    Scratch tmp;
+    fs::path small = tmp.write("small.bin", "12345");
+    FileContents ok = readRegularFile(small, 5);
+    EXPECT_TRUE(ok.ok());
+    EXPECT_EQ(ok.bytes.size(), 5u);
+    EXPECT_EQ(readRegularFile(small, 4).problem,
+              "is 5 bytes, above the 4 bytes limit for this kind of file");
+    // A sparse 3 GiB file costs no disk; reading it would cost 3 GiB of memory.
+    fs::path huge = tmp.path() / "huge.gltf";
+    std::ofstream(huge).put('{');
+    fs::resize_file(huge, uint64_t(3) << 30);
+    EXPECT_NE(errorOf([&] { loadSceneFile(huge); }).find("above the 2 GiB limit"),
+              std::string::npos);
+}
+
+TEST(RegularFiles, ObjMaterialAndTextureProblemsAreWarningsNamingTheFile) {
+    Scratch tmp;
+    tmp.write("m.mtl", "newmtl m\nmap_Kd /dev/zero\n");
+    fs::path obj = tmp.write("a.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n");
+    testing::internal::CaptureStderr();
+    Scene scene = loadSceneFile(obj);
+    std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_NE(err.find("texture '/dev/zero': is a character device"), std::string::npos) << err;
+    EXPECT_TRUE(scene.textures.empty());
+}
+
+// ---- glTF JSON pre-checks ------------------------------------------------------------------
+
+TEST(GltfPrecheck, JsonDepthIsBoundedAndStringsDoNotCount) {
+    const fs::path p = "x.gltf";
+    EXPECT_NO_THROW(checkJsonDepth(p, std::string(512, '[') + std::string(512, ']')));
+    EXPECT_EQ(errorOf([&] { checkJsonDepth(p, std::string(513, '[')); }),
+              "x.gltf: nests JSON arrays and objects deeper than 512 levels");
+    EXPECT_NO_THROW(checkJsonDepth(p, "\"" + std::string(100000, '{') + "\""));
+    // An escaped quote does not end the string.
+    EXPECT_NO_THROW(checkJsonDepth(p, "\"\\\"" + std::string(1000, '[') + "\""));
+    EXPECT_THROW(checkJsonDepth(p, "\"\\\\\"" + std::string(1000, '[')), SceneError);
+}
+
+TEST(GltfPrecheck, VersionsExtensionsAndIndices) {
+    const fs::path p = "x.gltf";
+    auto check = [&](const std::string& json) { return errorOf([&] { checkGltfJson(p, json); }); };
+    EXPECT_EQ(check(triangleGltf()), "(no error)");
+    EXPECT_EQ(check(R"({"asset":{"version":"1.0"}})"),
+              "x.gltf: is glTF 1.0, which is not supported (Voltex reads glTF 2.0 only)");
+    EXPECT_EQ(check(R"({"asset":{"version":"3.0"}})"),
+              "x.gltf: has asset.version \"3.0\", but Voltex reads glTF 2.x only");
+    EXPECT_EQ(check(triangleGltf(R"(,"extensionsRequired":["EXT_mystery"])")),
+              "x.gltf: requires extension EXT_mystery, which Voltex does not support");
+    EXPECT_EQ(check(triangleGltf(R"(,"extensionsRequired":["KHR_texture_transform"])")),
+              "(no error)");
+    EXPECT_EQ(check(triangleGltf("", R"([{"mesh":-1}])")),
+              "x.gltf: nodes[0].mesh is -1, but an index must not be negative");
+    EXPECT_EQ(check(triangleGltf("", "", "[1099511627776]")),
+              "x.gltf: scenes[0].nodes[0] is 1099511627776, above the largest index Voltex reads "
+              "(2147483647)");
+    EXPECT_EQ(check(triangleGltf(R"(,"extras":{"count":-1})")), "(no error)");
+}
+
+TEST(GltfPrecheck, GlbContainerVersionMustBeTwo) {
+    std::string json = triangleGltf();
+    json.resize((json.size() + 3) / 4 * 4, ' ');
+    auto glb = [&](uint32_t version) {
+        std::vector<uint8_t> bytes(20);
+        uint32_t header[5] = {0x46546C67, version, uint32_t(20 + json.size()),
+                              uint32_t(json.size()), 0x4E4F534A};
+        std::memcpy(bytes.data(), header, 20);
+        bytes.insert(bytes.end(), json.begin(), json.end());
+        return bytes;
+    };
+    EXPECT_EQ(gltfJsonText("a.glb", glb(2), true), json);
+    EXPECT_EQ(errorOf([&] { gltfJsonText("a.glb", glb(1), true); }),
+              "a.glb: is a GLB container of version 1, but Voltex reads version 2 only (glTF 2.0)");
+}
+
+// ---- limits on what a file may make the loaders build --------------------------------------
+
+TEST(LoadLimits, HierarchyIsCountedBeforeItIsExpanded) {
+    Scratch tmp;
+    // 30 nodes that each list the next twice: 2^30 instances if expanded.
+    std::string nodes = "[";
+    for (int i = 0; i < 30; ++i) nodes += "{\"children\":[" + std::to_string(i + 1) + "," + std::to_string(i + 1) + "]},";
+    nodes += "{\"mesh\":0}]";
+    fs::path dag = tmp.write("dag.gltf", triangleGltf("", nodes));
+    auto start = std::chrono::steady_clock::now();
+    EXPECT_EQ(errorOf([&] { loadSceneFile(dag); }),
+              dag.string() + ": the node hierarchy expands to 1073741824 mesh instances, above the "
+                             "limit of 1048576");
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+    LoadLimits limits;
+    limits.maxInstances = 1;
+    fs::path two = tmp.write("two.gltf", triangleGltf("", R"([{"mesh":0},{"mesh":0}])", "[0,1]"));
+    EXPECT_NE(errorOf([&] { loadSceneFile(two, limits); }).find("above the limit of 1"),
+              std::string::npos);
+}
+
+TEST(LoadLimits, LongNodeChainsAreWalkedWithoutRecursion) {
+    Scratch tmp;
+    const int depth = 50000;  // the recursive walk refused anything past 4096
+    std::string nodes = "[";
+    for (int i = 0; i < depth; ++i) nodes += "{\"children\":[" + std::to_string(i + 1) + "]},";
+    nodes += "{\"mesh\":0,\"translation\":[1,2,3]}]";
+    Scene scene = loadSceneFile(tmp.write("chain.gltf", triangleGltf("", nodes)));
+    ASSERT_EQ(scene.instances.size(), 1u);
+    EXPECT_EQ(scene.instances[0].transform[3], glm::vec4(1, 2, 3, 1));
+}
+
+TEST(LoadLimits, TrianglesVerticesAndTextureBytes) {
+    Scratch tmp;
+    fs::path gltf = tmp.write("t.gltf", triangleGltf());
+    LoadLimits limits;
+    limits.maxVertices = 2;
+    EXPECT_NE(errorOf([&] { loadSceneFile(gltf, limits); }).find("above the limit of 2 vertices"),
+              std::string::npos);
+    limits = {};
+    limits.maxTriangles = 0;
+    EXPECT_NE(errorOf([&] { loadSceneFile(gltf, limits); }).find("above the limit of 0"),
+              std::string::npos);
+
+    Image8 png{4, 2, 3, std::vector<uint8_t>(24, 200)};
+    writePng(tmp.path() / "t.png", png);
+    tmp.write("t.mtl", "newmtl m\nmap_Kd t.png\n");
+    fs::path obj = tmp.write("t.obj", "mtllib t.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n");
+    EXPECT_EQ(loadSceneFile(obj).maxTextureDimension(), 4u);
+    limits = {};
+    limits.maxTextureBytes = 16;  // the texture decodes to 32
+    EXPECT_NE(errorOf([&] { loadSceneFile(obj, limits); })
+                  .find("texture '" + (tmp.path() / "t.png").string() + "' decodes to 32 bytes"),
+              std::string::npos);
+    limits = {};
+    limits.maxTextureDimension = 3;  // over the side limit: a warning, drawn untextured
+    testing::internal::CaptureStderr();
+    EXPECT_EQ(loadSceneFile(obj, limits).textures.size(), 0u);
+    EXPECT_NE(testing::internal::GetCapturedStderr().find("4x2, above the limit of 3 texels"),
+              std::string::npos);
+}
+
+// ---- geometry checks -----------------------------------------------------------------------
+
+TEST(GeometryChecks, DegenerateOverflowingAndZeroFov) {
+    Scratch tmp;
+    fs::path flat = tmp.write("flat.obj", "v 0 0 0\nv 1 1 1\nv 2 2 2\nf 1 2 3\n");
+    EXPECT_EQ(errorOf([&] { loadSceneFile(flat); }),
+              flat.string() + ": all 1 triangles are degenerate (zero area), so nothing is visible");
+    fs::path far = tmp.write("far.gltf", triangleGltf("", R"([{"mesh":0,"scale":[1e20,1,1]}])"));
+    EXPECT_NE(errorOf([&] { loadSceneFile(far); }).find("above the limit of 1e18"),
+              std::string::npos);
+    fs::path inf = tmp.write("inf.gltf", triangleGltf("", R"([{"scale":[1e38,1,1],"children":[1]},{"mesh":0,"scale":[1e38,1,1]}])"));
+    EXPECT_NE(errorOf([&] { loadSceneFile(inf); }).find("node 1's world transform overflows"),
+              std::string::npos);
+    fs::path cam = tmp.write("cam.gltf", triangleGltf(
+        R"(,"cameras":[{"type":"perspective","perspective":{"yfov":0,"znear":0.1}}])",
+        R"([{"mesh":0},{"camera":0,"translation":[0,0,5]}])", "[0,1]"));
+    testing::internal::CaptureStderr();
+    Scene scene = loadSceneFile(cam);
+    EXPECT_NE(testing::internal::GetCapturedStderr().find("camera 0 has yfov 0"), std::string::npos);
+    EXPECT_TRUE(scene.hasCamera);
+    EXPECT_NEAR(scene.camera.yfov, glm::radians(50.0f), 1e-6f);
+}
+
+// ---- polygon triangulation -----------------------------------------------------------------
+
+float signedArea(const std::vector<glm::vec3>& p, const std::vector<uint32_t>& tris) {
+    float area = 0.0f;
+    for (size_t t = 0; t < tris.size(); t += 3) {
+        glm::vec3 n = glm::cross(p[tris[t + 1]] - p[tris[t]], p[tris[t + 2]] - p[tris[t]]);
+        area += 0.5f * n.z;
+    }
+    return area;
+}
+
+TEST(Triangulate, ConcavePolygonsKeepTheirAreaAndWinding) {
+    // A U shape (area 9 - 2 = 7), counter-clockwise: a fan from corner 0 would cover the notch.
+    std::vector<glm::vec3> u = {{0, 0, 0}, {3, 0, 0}, {3, 3, 0}, {2, 3, 0},
+                                {2, 1, 0}, {1, 1, 0}, {1, 3, 0}, {0, 3, 0}};
+    std::vector<uint32_t> tris = triangulatePolygon(u);
+    ASSERT_EQ(tris.size(), 3u * 6);
+    EXPECT_NEAR(signedArea(u, tris), 7.0f, 1e-5f);
+    for (size_t t = 0; t < tris.size(); t += 3) {
+        glm::vec3 n = glm::cross(u[tris[t + 1]] - u[tris[t]], u[tris[t + 2]] - u[tris[t]]);
+        EXPECT_GT(n.z, 0.0f) << "triangle " << t / 3 << " is flipped or empty";
+    }
+    // Clockwise: the same area with the opposite sign, every triangle clockwise too.
+    std::vector<glm::vec3> cw(u.rbegin(), u.rend());
+    EXPECT_NEAR(signedArea(cw, triangulatePolygon(cw)), -7.0f, 1e-5f);
+    // A 254-corner star in the XZ plane.
+    std::vector<glm::vec3> star;
+    for (int i = 0; i < 254; ++i) {
+        float r = i % 2 ? 0.3f : 1.0f, a = 6.2831853f * float(i) / 254.0f;
+        star.push_back({r * std::cos(a), 0.0f, r * std::sin(a)});
+    }
+    EXPECT_EQ(triangulatePolygon(star).size(), 3u * 252);
+    // Not simple: still n - 2 triangles, no hang.
+    std::vector<glm::vec3> bowtie = {{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}};
+    EXPECT_EQ(triangulatePolygon(bowtie).size(), 6u);
+}
+
+TEST(Triangulate, HugeObjFacesAreRefusedQuickly) {
+    Scratch tmp;
+    std::string face = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf";
+    for (int i = 0; i < 100000; ++i) face += " " + std::to_string(i % 3 + 1);
+    fs::path obj = tmp.write("big.obj", face + "\n");
+    auto start = std::chrono::steady_clock::now();
+    EXPECT_EQ(errorOf([&] { loadSceneFile(obj); }),
+              obj.string() + ": line 4: face has 100000 vertices, above the limit of 255 per face");
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(1));
+}
+
+}  // namespace
+}  // namespace voltex
