@@ -19,30 +19,12 @@
 #include "scene/image_io.h"
 #include "scene/mesh_util.h"
 #include "scene/scene.h"
+#include "temp_dir.h"
 
 namespace voltex {
 namespace {
 
 namespace fs = std::filesystem;
-
-class Scratch {
-public:
-    Scratch() {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path_ = fs::temp_directory_path() /
-                ("voltex_hostile_" + std::string(info->name()) + "_" + std::to_string(getpid()));
-        fs::create_directories(path_);
-    }
-    ~Scratch() { fs::remove_all(path_); }
-    fs::path write(const std::string& name, const std::string& text) const {
-        std::ofstream(path_ / name, std::ios::binary) << text;
-        return path_ / name;
-    }
-    const fs::path& path() const { return path_; }
-
-private:
-    fs::path path_;
-};
 
 std::string errorOf(const std::function<void()>& body) {
     try {
@@ -70,7 +52,7 @@ std::string triangleGltf(const std::string& extraJson = "", const std::string& n
 // ---- only regular files, with size caps ----------------------------------------------------
 
 TEST(RegularFiles, DevicesFifosDirectoriesAndLinksAreNamed) {
-    Scratch tmp;
+    TempDir tmp;
     EXPECT_EQ(readRegularFile("/dev/zero", 100).problem, "is a character device, not a regular file");
     EXPECT_EQ(readRegularFile(tmp.path(), 100).problem, "is a directory, not a file");
     fs::path fifo = tmp.path() / "pipe";
@@ -89,7 +71,7 @@ TEST(RegularFiles, DevicesFifosDirectoriesAndLinksAreNamed) {
 }
 
 TEST(RegularFiles, SizeIsCheckedBeforeReading) {
-    Scratch tmp;
+    TempDir tmp;
     fs::path small = tmp.write("small.bin", "12345");
     FileContents ok = readRegularFile(small, 5);
     EXPECT_TRUE(ok.ok());
@@ -105,7 +87,7 @@ TEST(RegularFiles, SizeIsCheckedBeforeReading) {
 }
 
 TEST(RegularFiles, ObjMaterialAndTextureProblemsAreWarningsNamingTheFile) {
-    Scratch tmp;
+    TempDir tmp;
     tmp.write("m.mtl", "newmtl m\nmap_Kd /dev/zero\n");
     fs::path obj = tmp.write("a.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n");
     testing::internal::CaptureStderr();
@@ -167,7 +149,7 @@ TEST(GltfPrecheck, GlbContainerVersionMustBeTwo) {
 // ---- limits on what a file may make the loaders build --------------------------------------
 
 TEST(LoadLimits, HierarchyIsCountedBeforeItIsExpanded) {
-    Scratch tmp;
+    TempDir tmp;
     // 30 nodes that each list the next twice: 2^30 instances if expanded.
     std::string nodes = "[";
     for (int i = 0; i < 30; ++i) nodes += "{\"children\":[" + std::to_string(i + 1) + "," + std::to_string(i + 1) + "]},";
@@ -186,7 +168,7 @@ TEST(LoadLimits, HierarchyIsCountedBeforeItIsExpanded) {
 }
 
 TEST(LoadLimits, LongNodeChainsAreWalkedWithoutRecursion) {
-    Scratch tmp;
+    TempDir tmp;
     const int depth = 50000;  // the recursive walk refused anything past 4096
     std::string nodes = "[";
     for (int i = 0; i < depth; ++i) nodes += "{\"children\":[" + std::to_string(i + 1) + "]},";
@@ -197,7 +179,7 @@ TEST(LoadLimits, LongNodeChainsAreWalkedWithoutRecursion) {
 }
 
 TEST(LoadLimits, TrianglesVerticesAndTextureBytes) {
-    Scratch tmp;
+    TempDir tmp;
     fs::path gltf = tmp.write("t.gltf", triangleGltf());
     LoadLimits limits;
     limits.maxVertices = 2;
@@ -229,7 +211,7 @@ TEST(LoadLimits, TrianglesVerticesAndTextureBytes) {
 // ---- geometry checks -----------------------------------------------------------------------
 
 TEST(GeometryChecks, DegenerateOverflowingAndZeroFov) {
-    Scratch tmp;
+    TempDir tmp;
     fs::path flat = tmp.write("flat.obj", "v 0 0 0\nv 1 1 1\nv 2 2 2\nf 1 2 3\n");
     EXPECT_EQ(errorOf([&] { loadSceneFile(flat); }),
               flat.string() + ": all 1 triangles are degenerate (zero area), so nothing is visible");
@@ -287,7 +269,7 @@ TEST(Triangulate, ConcavePolygonsKeepTheirAreaAndWinding) {
 }
 
 TEST(Triangulate, HugeObjFacesAreRefusedQuickly) {
-    Scratch tmp;
+    TempDir tmp;
     std::string face = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf";
     for (int i = 0; i < 100000; ++i) face += " " + std::to_string(i % 3 + 1);
     fs::path obj = tmp.write("big.obj", face + "\n");

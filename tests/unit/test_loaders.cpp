@@ -14,6 +14,7 @@
 
 #include "scene/image_io.h"
 #include "scene/scene.h"
+#include "temp_dir.h"
 
 namespace voltex {
 namespace {
@@ -82,26 +83,6 @@ void expectMat4Near(const glm::mat4& a, const glm::mat4& b) {
         for (int r = 0; r < 4; ++r) EXPECT_NEAR(a[c][r], b[c][r], 1e-5f) << c << "," << r;
     }
 }
-
-// A scratch folder per test, removed afterwards.
-class TempDir {
-public:
-    TempDir() {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path_ = fs::temp_directory_path() /
-                ("voltex_loaders_" + std::string(info->name()) + "_" + std::to_string(getpid()));
-        fs::create_directories(path_);
-    }
-    ~TempDir() { fs::remove_all(path_); }
-    const fs::path& path() const { return path_; }
-    fs::path write(const std::string& name, const std::string& text) const {
-        std::ofstream(path_ / name, std::ios::binary) << text;
-        return path_ / name;
-    }
-
-private:
-    fs::path path_;
-};
 
 // ---- real assets -------------------------------------------------------------------------
 
