@@ -45,3 +45,9 @@ add_subdirectory(apps)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
+
+# libFuzzer harnesses: only in a clang build configured by scripts/fuzz.
+option(VOLTEX_FUZZ "Build the libFuzzer harnesses in fuzz/ (needs clang)" OFF)
+if(VOLTEX_FUZZ)
+  add_subdirectory(fuzz)
+endif()

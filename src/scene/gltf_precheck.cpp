@@ -186,6 +186,10 @@ std::string_view gltfJsonText(const std::filesystem::path& path, const std::vect
                                    ", but Voltex reads version 2 only (glTF 2.0)");
     }
     const uint32_t length = readU32(bytes, 8);
+    if (length < 20) {  // found by fuzz_gltf: length - 20 below must not wrap
+        throw sceneError(path, "GLB header says " + std::to_string(length) +
+                                   " bytes, less than the 20-byte header itself");
+    }
     if (length > bytes.size()) {
         throw sceneError(path, "GLB header says " + std::to_string(length) +
                                    " bytes, but the file has " + std::to_string(bytes.size()));

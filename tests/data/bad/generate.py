@@ -383,6 +383,7 @@ def main():
         raw("glb_version_%d.glb" % version, glb(g, blob, version=version), 1,
             "is a GLB container of version %d, but Voltex reads version 2 only" % version)
     raw("glb_length_past_file.glb", glb(g, blob, length=2**31), 1, "GLB header says 2147483648 bytes")
+    raw("glb_length_5.glb", glb(g, blob, length=5), 1, "GLB header says 5 bytes, less than the 20-byte header")
     raw("glb_json_past_file.glb", glb(g, blob, json_len=2**31), 1, "runs past the end of the file")
     raw("glb_json_len_ffff.glb", glb(g, blob, json_len=0xFFFFFFFF), 1, "runs past the end of the file")
     raw("glb_first_chunk_bin.glb", glb(g, blob, json_type=b"BIN\0"), 1, "first chunk is not JSON")
