@@ -47,3 +47,9 @@ if(BUILD_TESTING)
   add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}/src
                                  -P ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake)
 endif()
+
+# libFuzzer harnesses: only in a clang build configured by scripts/fuzz.
+option(VOLTEX_FUZZ "Build the libFuzzer harnesses in fuzz/ (needs clang)" OFF)
+if(VOLTEX_FUZZ)
+  add_subdirectory(fuzz)
+endif()
