@@ -1,5 +1,5 @@
 // Helpers shared by the IBL precompute shaders: cube-face addressing, texel solid angles and
-// GGX importance sampling. GGX uses alpha = roughness^2, as deferred_lighting.frag does.
+// GGX importance sampling. GGX uses alpha = roughness^2, as deferred_lighting.comp does.
 #ifndef VOLTEX_IBL_COMMON_GLSL
 #define VOLTEX_IBL_COMMON_GLSL
 
