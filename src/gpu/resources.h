@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <span>
 #include <stdexcept>
 #include <type_traits>
@@ -18,6 +19,15 @@ namespace voltex {
 class Buffer {
 public:
     Buffer() = default;
+    Buffer(Buffer&&) noexcept = default;
+    // Replacing a live buffer destroys the old one in member order (object, then memory).
+    Buffer& operator=(Buffer&& other) noexcept {
+        if (this != &other) {
+            std::destroy_at(this);
+            std::construct_at(this, std::move(other));
+        }
+        return *this;
+    }
     // Host-visible buffers are persistently mapped (data()).
     Buffer(const GpuContext& ctx, VkDeviceSize size, VkBufferUsageFlags usage,
            VkMemoryPropertyFlags memory, const char* name);
@@ -39,8 +49,10 @@ public:
 
 private:
     mutable ResourceState state_;
-    UniqueBuffer buffer_;
+    // Memory first: members are destroyed in reverse, so the buffer goes before the memory
+    // bound to it (freeing bound memory first is what the best-practices layer reports).
     UniqueMemory memory_;
+    UniqueBuffer buffer_;
     VkDeviceSize size_ = 0;
     VkDeviceAddress address_ = 0;
     void* mapped_ = nullptr;
@@ -96,6 +108,15 @@ struct ImageDesc {
 class Image {
 public:
     Image() = default;
+    Image(Image&&) noexcept = default;
+    // Replacing a live image destroys the old one in member order (object, then memory).
+    Image& operator=(Image&& other) noexcept {
+        if (this != &other) {
+            std::destroy_at(this);
+            std::construct_at(this, std::move(other));
+        }
+        return *this;
+    }
     Image(const GpuContext& ctx, const ImageDesc& desc);
 
     VkImage get() const { return image_; }
@@ -115,8 +136,8 @@ public:
 private:
     mutable ResourceState state_;
     ImageDesc desc_;
+    UniqueMemory memory_;  // destroyed last: views, then the image, then its memory
     UniqueImage image_;
-    UniqueMemory memory_;
     UniqueImageView view_;
     std::vector<UniqueImageView> mipViews_;
 };
