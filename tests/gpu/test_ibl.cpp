@@ -5,6 +5,7 @@
 //   - the irradiance cube of an analytic environment (constant + clamped-cosine lobe, read
 //     from an EXR through the real loader) against its closed form;
 //   - bad environment files are one-sentence UserErrors.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -378,8 +379,13 @@ TEST(Ibl, BadEnvironmentFilesAreUserErrorsNamingTheFile) {
     expectUserError(*ctx, "constant:1,x,1", 2, "constant:1,x,1");
 
     // The loader accepts what it should.
+    // The file is radiance 1 everywhere, so its irradiance (E / pi) is 1 in every texel.
     Ibl ok(*ctx, {true, good.string()});
-    EXPECT_TRUE(ok.enabled());
+    double worst = 0.0;
+    for (uint32_t face = 0; face < 6; ++face)
+        for (const glm::vec4& v : readCubeFace(*ctx, ok.irradianceImage(), face, 0))
+            worst = std::max(worst, double(glm::length(glm::vec3(v) - 1.0f)));
+    EXPECT_LT(worst, 5e-3) << "irradiance of " << good;
     EXPECT_VALIDATION_CLEAN(*ctx);
 }
 

@@ -1,5 +1,7 @@
 // Each pass writes what it should, on the default scene, with validation on.
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "gpu_test_support.h"
 #include "shaders/shared/frame.h"
@@ -45,7 +47,22 @@ TEST_P(DefaultScenePasses, ShadowedGroundIsDarkerThanLitGround) {
 
     // Background: NaN position, and the corner pixel is sky.
     EXPECT_TRUE(std::isnan(pos.pixels[0].x));
-    for (const auto& [name, ms] : f.timings.passes) EXPECT_GE(ms, 0.0) << name;
+    // The timings name exactly the passes this backend ran, in recording order, and the
+    // frame total is their sum.
+    std::vector<std::string> expected = {"gbuffer"};
+    if (f.choice.backend == ShadowBackend::Pcf) expected.push_back("shadow_map");
+    if (o.ssgi) expected.push_back("ssgi");
+    if (f.choice.backend != ShadowBackend::Pcf) expected.push_back("rt_shadow");
+    expected.push_back("lighting");
+    expected.push_back("tonemap");
+    std::vector<std::string> names;
+    double sum = 0.0;
+    for (const auto& [name, ms] : f.timings.passes) {
+        names.push_back(name);
+        sum += ms;
+    }
+    EXPECT_EQ(names, expected);
+    EXPECT_DOUBLE_EQ(f.timings.frameMs, sum);
     EXPECT_GT(f.timings.frameMs, 0.0);
     EXPECT_VALIDATION_CLEAN(*ctx);
 }

@@ -8,6 +8,7 @@
 // origin and rotated, and the classification must not change.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -535,7 +536,8 @@ TEST(CompareMasks, TracedTopDownViewAgreesWithItselfAndHasBothClasses) {
     EXPECT_GT(a.refLit, 10000u);
     EXPECT_GT(a.refOccluded, 300u);
     EXPECT_GT(a.edgeExcluded, 0u);
-    EXPECT_EQ(a.background + a.edgeExcluded + a.compared, a.total);
+    // Background is exactly the pixels the view puts off the ground (NaN position).
+    EXPECT_EQ(a.background, size_t(std::count(v.expected.begin(), v.expected.end(), Expect::Background)));
 }
 
 TEST(DiffImage, ColoursEachCase) {
