@@ -97,10 +97,8 @@ public:
     GpuContext(const GpuContext&) = delete;
     GpuContext& operator=(const GpuContext&) = delete;
 
-    VkInstance instance() const { return instance_.handle; }
     VkPhysicalDevice physicalDevice() const { return physical_; }
     VkDevice device() const { return device_.handle; }
-    VkQueue queue() const { return queue_; }
     uint32_t queueFamily() const { return queueFamily_; }
 
     const GpuFeatures& features() const { return features_; }
@@ -130,7 +128,6 @@ public:
     uint64_t submit(VkCommandBuffer cmd) const;
     void wait(uint64_t serial) const;
     void waitIdle() const { wait(lastSubmitted_); }
-    uint64_t lastSubmitted() const { return lastSubmitted_; }
     // Records with `record`, submits and waits. For loads, builds and readbacks.
     void submitAndWait(const std::function<void(CommandRecorder&)>& record) const;
 

@@ -37,7 +37,6 @@ public:
     T get() const { return handle_; }
     operator T() const { return handle_; }
     explicit operator bool() const { return handle_ != VK_NULL_HANDLE; }
-    const T* ptr() const { return &handle_; }
 
 private:
     VkDevice device_ = VK_NULL_HANDLE;

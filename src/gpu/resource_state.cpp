@@ -115,7 +115,6 @@ void CommandRecorder::require(std::span<const ResourceUse> uses) {
     dep.bufferMemoryBarrierCount = uint32_t(buffers_.size());
     dep.pBufferMemoryBarriers = buffers_.data();
     vkCmdPipelineBarrier2(cmd_, &dep);
-    ++barriers_;
 }
 
 }  // namespace voltex

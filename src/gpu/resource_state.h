@@ -149,12 +149,10 @@ public:
     void require(std::span<const ResourceUse> uses);
     void require(std::initializer_list<ResourceUse> uses) { require(std::span(uses.begin(), uses.size())); }
 
-    uint32_t barrierCount() const { return barriers_; }  // vkCmdPipelineBarrier2 calls so far
 
 private:
     VkCommandBuffer cmd_;
     uint32_t frame_;
-    uint32_t barriers_ = 0;
     std::vector<VkImageMemoryBarrier2> images_;
     std::vector<VkBufferMemoryBarrier2> buffers_;
 };

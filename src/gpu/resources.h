@@ -128,7 +128,6 @@ public:
     uint32_t width() const { return desc_.width; }
     uint32_t height() const { return desc_.height; }
     VkExtent2D extent() const { return {desc_.width, desc_.height}; }
-    const ImageDesc& desc() const { return desc_; }
     VkImageAspectFlags aspect() const;
     explicit operator bool() const { return bool(image_); }
     ResourceState& state() const { return state_; }  // layout and last use (resource_state.h)

@@ -39,12 +39,9 @@ public:
     Ibl(const GpuContext& ctx, const IblOptions& options);
 
     bool enabled() const { return enabled_; }
-    VkImageView irradiance() const { return irradiance_.view(); }
-    VkImageView prefiltered() const { return prefiltered_.view(); }
-    VkImageView brdfLut() const { return brdfLut_.view(); }
     VkSampler sampler() const { return sampler_; }
 
-    // The images themselves, for readback in tests.
+    // The results: the lighting pass binds and declares them; tests read them back.
     const Image& irradianceImage() const { return irradiance_; }
     const Image& prefilteredImage() const { return prefiltered_; }
     const Image& brdfLutImage() const { return brdfLut_; }

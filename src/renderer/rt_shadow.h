@@ -37,7 +37,6 @@ class RtShadowPass {
 public:
     RtShadowPass(const GpuContext& ctx, RtShadowVariant variant);
 
-    RtShadowVariant variant() const { return variant_; }
     // Writes fresh descriptor sets for the G-buffer, TLAS and resources (the previous ones are
     // retired with their pool); call again after a resize.
     void setInputs(const GBuffer& gbuffer, const RtAccel& accel, const RtShadowResources& resources);

@@ -26,7 +26,6 @@ public:
     const Image& shadowMap() const { return map_; }
     const PerFrameUniform& uniformBuffer() const { return uniform_; }
     VkSampler comparisonSampler() const { return sampler_; }
-    uint32_t resolution() const { return resolution_; }
 
 private:
     const GpuContext& ctx_;
