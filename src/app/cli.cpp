@@ -1,5 +1,7 @@
 #include "app/cli.h"
 
+#include <limits>
+
 #include "common/cli_parse.h"
 #include "gpu/gpu_context.h"
 #include "gpu/vk_check.h"
@@ -34,6 +36,7 @@ Renders a scene with the Voltex deferred renderer and writes a PNG (headless).
   --view MODE                 final | albedo | normal | position | depth | shadow | ssgi | ao
   --shadow-map-size N         PCF shadow map resolution           [2048]
   --frames N                  render N frames, write the last     [1]
+  --max-triangles N           refuse scenes that draw more triangles [268435456]
   --dump-dir DIR              also write position.pfm, normal.pfm, shadow.png, final.png, info.json
   --gpu SUBSTRING             pick the Vulkan device whose name contains SUBSTRING
   --mask-features LIST        pretend the device lacks: rayquery,pipeline,accel
@@ -80,6 +83,9 @@ DemoOptions parseDemoArgs(const std::vector<std::string>& args) {
     cl.option("--shadow-map-size",
               [&](const std::string& v) { o.shadowMapSize = parseUint("--shadow-map-size", v, 64, 16384); });
     cl.option("--frames", [&](const std::string& v) { o.frames = parseUint("--frames", v, 1, 100000); });
+    cl.option("--max-triangles", [&](const std::string& v) {
+        o.maxTriangles = parseUint("--max-triangles", v, 1, std::numeric_limits<uint32_t>::max());
+    });
     cl.parse(args);
     return o;
 }

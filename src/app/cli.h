@@ -8,6 +8,7 @@
 #include <glm/glm.hpp>
 
 #include "renderer/shadow_backend.h"
+#include "scene/scene.h"
 
 namespace voltex {
 
@@ -31,6 +32,7 @@ struct DemoOptions {
     uint32_t viewMode = 0;
     uint32_t shadowMapSize = 2048;
     uint32_t frames = 1;  // render this many frames, write the last
+    uint64_t maxTriangles = LoadLimits{}.maxTriangles;  // drawn triangles a scene may have
     bool help = false;
 };
 

@@ -15,7 +15,9 @@
 namespace voltex {
 
 Scene prepareScene(const DemoOptions& o) {
-    Scene scene = loadScene(o.scene);
+    LoadLimits limits;
+    limits.maxTriangles = o.maxTriangles;
+    Scene scene = loadScene(o.scene, limits);
     if (scene.instances.empty() || scene.triangleCount() == 0)
         throw SceneError(o.scene + ": the scene contains no triangles");
     if (!scene.hasCamera) fitCameraToBounds(scene);

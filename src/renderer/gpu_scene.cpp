@@ -3,6 +3,7 @@
 #include <meshoptimizer.h>
 
 #include "gpu/pipelines.h"
+#include "gpu/vk_check.h"
 
 namespace voltex {
 
@@ -15,6 +16,12 @@ void setSceneVertexInput(GraphicsPipelineDesc& desc, bool positionOnly) {
 }
 
 GpuScene::GpuScene(const GpuContext& ctx, const Scene& scene) : scene_(scene) {
+    // The loader caps textures at a size any desktop GPU has; this device may have less.
+    const uint32_t maxDim = ctx.properties().limits.maxImageDimension2D;
+    if (scene.maxTextureDimension() > maxDim)
+        throw UserError(scene.name + ": a texture is " + std::to_string(scene.maxTextureDimension()) +
+                        " texels wide or high, above " + ctx.deviceName() + "'s limit of " +
+                        std::to_string(maxDim));
     std::vector<Vertex> vertices;
     std::vector<uint32_t> indices;
     for (const Mesh& mesh : scene.meshes) {

@@ -133,6 +133,28 @@ TEST(DemoCli, BadInputGivesOneLineAndExitCode) {
     }
 }
 
+TEST(DemoCli, FramesRenderContinuouslyAndReportTheMedian) {
+    std::filesystem::path dir = test::outputDir("cli_frames");
+    DemoRun r = runDemo({"--width", "64", "--height", "48", "--frames", "24", "--out", (dir / "f.png").string(),
+                         "--dump-dir", dir.string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    EXPECT_NE(r.out.find("frames: 24, median "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("after frame 24"), std::string::npos) << r.out;
+    std::ifstream info(dir / "info.json");
+    std::stringstream json;
+    json << info.rdbuf();
+    EXPECT_NE(json.str().find("\"frames\": 24"), std::string::npos);
+}
+
+TEST(DemoCli, MaxTrianglesRefusesALargerSceneInOneLine) {
+    DemoRun r = runDemo({"--scene", "/usr/share/glmark2/models/bunny.obj", "--max-triangles", "1000", "--out",
+                         (test::outputDir("cli_limit") / "x.png").string()});
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(lines(r.err), 1u) << r.err;
+    EXPECT_NE(r.err.find("above the limit of 1000"), std::string::npos) << r.err;
+}
+
 TEST(DemoCli, HelpExitsZero) {
     DemoRun r = runDemo({"--help"});
     EXPECT_EQ(r.code, 0);

@@ -67,7 +67,7 @@ TEST(DemoCli, BadValuesAreUsageErrors) {
         {"--height", "0"},   {"--shadows", "rtx"}, {"--light-dir", "a,b,c"},
         {"--light-dir", "0,0,0"}, {"--camera", "1,2,3"}, {"--camera", "1,1,1,1,1,1"},
         {"--scale", "0"},    {"--scale", "nan"},   {"--ibl", "yes"},    {"--view", "x"},
-        {"--mask-features", "warp"}, {"--shadow-map-size", "5"}, {"--frames", "0"},
+        {"--mask-features", "warp"}, {"--shadow-map-size", "5"}, {"--frames", "0"}, {"--max-triangles", "0"}, {"--max-triangles", "+5"},
         {"--frames", "100001"}, {"--width", "+64"}, {"--width", " 64"}, {"--width", "64px"},
         {"--light-dir", "1,2,3,"}, {"--translate", "1,,3"}, {"--scale", "inf"}, {"--scale", "1e999"},
         {"--scale", "-1"}, {"--scene", ""}, {"--out", ""}, {"--dump-dir", ""}, {"--validation=yes"},
