@@ -16,6 +16,7 @@
 #include <cstring>
 #include <iostream>
 #include <map>
+#include <set>
 #include <optional>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -556,6 +557,8 @@ private:
             }
         }
 
+        readDeformation(gmesh, prim, label, vertexCount, perVertex, mesh.deformation);
+
         std::vector<uint32_t> order;
         if (prim.indices >= 0) {
             // Strips and fans make one triangle per index, lists one per three.
@@ -582,6 +585,60 @@ private:
         if (!hasNormals) generateSmoothNormals(mesh);
         validateMesh(path_, mesh);
         return mesh;
+    }
+
+    // JOINTS_0 / WEIGHTS_0 (skinning) and morph targets (POSITION / NORMAL deltas).
+    void readDeformation(const tinygltf::Mesh& gmesh, const tinygltf::Primitive& prim, const std::string& label,
+                         size_t vertexCount, const std::string& perVertex, MeshDeformation& d) const {
+        auto joints = prim.attributes.find("JOINTS_0");
+        auto weights = prim.attributes.find("WEIGHTS_0");
+        if (joints != prim.attributes.end() && weights != prim.attributes.end()) {
+            accessorCount(joints->second, vertexCount, label + " JOINTS_0", perVertex);
+            accessorCount(weights->second, vertexCount, label + " WEIGHTS_0", perVertex);
+            std::vector<uint32_t> j = readAccessor<uint32_t>(joints->second, 4, label + " JOINTS_0", true,
+                                                             [](const uint8_t* p, int type, bool) {
+                                                                 return readComponentAsIndex(p, type);
+                                                             });
+            std::vector<float> w = readFloats(weights->second, 4, label + " WEIGHTS_0");
+            requireCount(j.size() / 4, vertexCount, label, "JOINTS_0");
+            requireCount(w.size() / 4, vertexCount, label, "WEIGHTS_0");
+            d.joints.resize(vertexCount);
+            d.weights.resize(vertexCount);
+            for (size_t v = 0; v < vertexCount; ++v) {
+                glm::vec4 wv = glm::max(glm::make_vec4(&w[v * 4]), glm::vec4(0.0f));
+                const float sum = wv.x + wv.y + wv.z + wv.w;
+                // Weights must sum to 1 (glTF 3.7.3.3); renormalise what quantisation left off.
+                d.weights[v] = sum > 0.0f ? wv / sum : glm::vec4(1, 0, 0, 0);
+                for (int k = 0; k < 4; ++k) {
+                    if (j[v * 4 + size_t(k)] > 0xFFFF) throw error(label + " JOINTS_0 has an index above 65535");
+                    d.joints[v][k] = uint16_t(j[v * 4 + size_t(k)]);
+                }
+            }
+        }
+        for (size_t t = 0; t < prim.targets.size(); ++t) {
+            const std::string target = label + " morph target " + std::to_string(t);
+            std::vector<glm::vec3> positions(vertexCount, glm::vec3(0.0f)), normals;
+            if (auto it = prim.targets[t].find("POSITION"); it != prim.targets[t].end()) {
+                accessorCount(it->second, vertexCount, target + " POSITION", perVertex);
+                std::vector<float> v = readFloats(it->second, 3, target + " POSITION");
+                requireCount(v.size() / 3, vertexCount, target, "POSITION");
+                for (size_t i = 0; i < vertexCount; ++i) positions[i] = glm::make_vec3(&v[i * 3]);
+            }
+            if (auto it = prim.targets[t].find("NORMAL"); it != prim.targets[t].end()) {
+                accessorCount(it->second, vertexCount, target + " NORMAL", perVertex);
+                std::vector<float> v = readFloats(it->second, 3, target + " NORMAL");
+                requireCount(v.size() / 3, vertexCount, target, "NORMAL");
+                normals.resize(vertexCount);
+                for (size_t i = 0; i < vertexCount; ++i) normals[i] = glm::make_vec3(&v[i * 3]);
+            }
+            d.targetPositions.push_back(std::move(positions));
+            d.targetNormals.push_back(std::move(normals));
+        }
+        if (!prim.targets.empty()) {
+            d.defaultWeights.assign(prim.targets.size(), 0.0f);
+            for (size_t t = 0; t < prim.targets.size() && t < gmesh.weights.size(); ++t)
+                d.defaultWeights[t] = float(gmesh.weights[t]);
+        }
     }
 
     void requireCount(size_t count, size_t vertexCount, const std::string& label,
@@ -752,25 +809,163 @@ private:
         struct Pending {
             int index;
             glm::mat4 parent;
+            int32_t parentVisit;
         };
         std::vector<Pending> stack;
         for (auto root = roots.rbegin(); root != roots.rend(); ++root) {
-            stack.push_back({*root, glm::mat4(1.0f)});
+            stack.push_back({*root, glm::mat4(1.0f), -1});
         }
         while (!stack.empty()) {
             const Pending top = stack.back();
             stack.pop_back();
-            const glm::mat4 world = visitNode(top.index, top.parent);
+            const int32_t visit = recordNode(top.index, top.parentVisit);
+            const glm::mat4 world = visitNode(top.index, top.parent, visit);
             const std::vector<int>& children = model_.nodes[size_t(top.index)].children;
             // Reversed so that children are visited in file order, as a recursive walk would.
             for (auto child = children.rbegin(); child != children.rend(); ++child) {
-                stack.push_back({*child, world});
+                stack.push_back({*child, world, visit});
             }
+        }
+        if (animated()) {
+            convertSkins();
+            convertAnimations();
         }
     }
 
+    // Animated files keep their hierarchy (Scene::nodes, one entry per place a node appears).
+    bool animated() const { return !model_.animations.empty() || !model_.skins.empty(); }
+
+    int32_t recordNode(int index, int32_t parentVisit) {
+        if (!animated()) return -1;
+        const tinygltf::Node& n = model_.nodes[size_t(index)];
+        Node node;
+        node.parent = parentVisit;
+        node.source = uint32_t(index);
+        if (n.matrix.size() == 16) {
+            node.matrix = localTransform(n, index);
+        } else {
+            if (n.translation.size() == 3)
+                node.translation = glm::vec3(float(n.translation[0]), float(n.translation[1]), float(n.translation[2]));
+            if (n.rotation.size() == 4) {
+                glm::quat q(float(n.rotation[3]), float(n.rotation[0]), float(n.rotation[1]), float(n.rotation[2]));
+                const float len = glm::length(q);
+                if (len > 0.0f && std::isfinite(len)) node.rotation = q / len;
+            }
+            if (n.scale.size() == 3) node.scale = glm::vec3(float(n.scale[0]), float(n.scale[1]), float(n.scale[2]));
+        }
+        if (firstVisit_.size() < model_.nodes.size()) firstVisit_.assign(model_.nodes.size(), -1);
+        if (firstVisit_[size_t(index)] < 0) firstVisit_[size_t(index)] = int32_t(scene_.nodes.size());
+        scene_.nodes.push_back(node);
+        return int32_t(scene_.nodes.size() - 1);
+    }
+
+    void convertSkins() {
+        for (size_t s = 0; s < model_.skins.size(); ++s) {
+            const tinygltf::Skin& gskin = model_.skins[s];
+            const std::string label = "skin " + std::to_string(s);
+            Skin skin;
+            for (int joint : gskin.joints) {
+                checkNodeIndex(joint);
+                if (firstVisit_[size_t(joint)] < 0)
+                    throw error(label + " names joint node " + std::to_string(joint) + ", which no scene node reaches");
+                skin.joints.push_back(uint32_t(firstVisit_[size_t(joint)]));
+            }
+            skin.inverseBind.assign(skin.joints.size(), glm::mat4(1.0f));
+            if (gskin.inverseBindMatrices >= 0) {
+                accessorCount(gskin.inverseBindMatrices, skin.joints.size(), label + " inverseBindMatrices",
+                              "its " + std::to_string(skin.joints.size()) + " joints");
+                std::vector<float> m = readFloats(gskin.inverseBindMatrices, 16, label + " inverseBindMatrices");
+                requireCount(m.size() / 16, skin.joints.size(), label, "inverse bind matrix");
+                for (size_t j = 0; j < skin.joints.size(); ++j) skin.inverseBind[j] = glm::make_mat4(&m[j * 16]);
+            }
+            scene_.skins.push_back(std::move(skin));
+        }
+        for (const Instance& inst : scene_.instances) {
+            if (inst.skin < 0) continue;
+            const MeshDeformation& d = scene_.meshes[inst.mesh].deformation;
+            const size_t joints = scene_.skins[size_t(inst.skin)].joints.size();
+            for (const glm::u16vec4& j : d.joints)
+                for (int k = 0; k < 4; ++k)
+                    if (j[k] >= joints)
+                        throw error(scene_.meshes[inst.mesh].name + " uses joint " + std::to_string(j[k]) +
+                                    " of skin " + std::to_string(inst.skin) + ", which has " +
+                                    std::to_string(joints));
+        }
+    }
+
+    void convertAnimations() {
+        for (size_t a = 0; a < model_.animations.size(); ++a) {
+            const tinygltf::Animation& ganim = model_.animations[a];
+            const std::string label = "animation " + std::to_string(a);
+            Animation anim;
+            anim.name = ganim.name;
+            for (size_t c = 0; c < ganim.channels.size(); ++c) {
+                const tinygltf::AnimationChannel& gch = ganim.channels[c];
+                const std::string chLabel = label + " channel " + std::to_string(c);
+                AnimationChannel ch;
+                if (gch.target_path == "translation") ch.path = AnimationPath::Translation;
+                else if (gch.target_path == "rotation") ch.path = AnimationPath::Rotation;
+                else if (gch.target_path == "scale") ch.path = AnimationPath::Scale;
+                else if (gch.target_path == "weights") ch.path = AnimationPath::Weights;
+                else {
+                    warn(chLabel + " animates '" + gch.target_path + "', which Voltex ignores");
+                    continue;
+                }
+                if (gch.target_node < 0) continue;  // glTF: no node = animates an extension's target
+                checkNodeIndex(gch.target_node);
+                if (gch.sampler < 0 || size_t(gch.sampler) >= ganim.samplers.size())
+                    throw error(chLabel + " refers to missing sampler " + std::to_string(gch.sampler));
+                ch.sourceNode = uint32_t(gch.target_node);
+                ch.sampler = uint32_t(anim.samplers.size());
+                anim.samplers.push_back(convertSampler(ganim.samplers[size_t(gch.sampler)], ch, chLabel));
+                anim.duration = std::max(anim.duration, anim.samplers.back().times.back());
+                anim.channels.push_back(ch);
+            }
+            scene_.animations.push_back(std::move(anim));
+        }
+    }
+
+    AnimationSampler convertSampler(const tinygltf::AnimationSampler& gs, const AnimationChannel& ch,
+                                    const std::string& label) const {
+        AnimationSampler s;
+        if (gs.interpolation == "STEP") s.interpolation = Interpolation::Step;
+        else if (gs.interpolation == "CUBICSPLINE") s.interpolation = Interpolation::CubicSpline;
+        else if (gs.interpolation.empty() || gs.interpolation == "LINEAR") s.interpolation = Interpolation::Linear;
+        else throw error(label + " has unknown interpolation '" + gs.interpolation + "'");
+        accessorCount(gs.input, kMaxAccessorElements, label + " input", "the accessor limit");
+        s.times = readFloats(gs.input, 1, label + " input");
+        if (s.times.empty()) throw error(label + " has no keyframes");
+        for (size_t i = 0; i < s.times.size(); ++i)
+            if (!std::isfinite(s.times[i]) || (i > 0 && !(s.times[i] > s.times[i - 1])))
+                throw error(label + " has keyframe times that are not finite and strictly increasing");
+        const size_t perKey = s.interpolation == Interpolation::CubicSpline ? 3 : 1;
+        const int outIndex = gs.output;
+        if (outIndex < 0 || size_t(outIndex) >= model_.accessors.size())
+            throw error(label + " refers to missing accessor " + std::to_string(outIndex));
+        const tinygltf::Accessor& out = model_.accessors[size_t(outIndex)];
+        if (ch.path == AnimationPath::Weights) {
+            const size_t values = out.count;
+            if (values % (s.times.size() * perKey) != 0)
+                throw error(label + " has " + std::to_string(values) + " weights for " +
+                            std::to_string(s.times.size()) + " keys");
+            s.components = uint32_t(values / (s.times.size() * perKey));
+            accessorCount(outIndex, s.times.size() * perKey * s.components, label + " output", "its keys");
+            s.values = readFloats(outIndex, 1, label + " output");
+        } else {
+            s.components = ch.path == AnimationPath::Rotation ? 4 : 3;
+            accessorCount(outIndex, s.times.size() * perKey, label + " output", "its keys");
+            s.values = readFloats(outIndex, int(s.components), label + " output");
+            if (s.values.size() != s.times.size() * perKey * s.components)
+                throw error(label + " has " + std::to_string(s.values.size() / s.components) + " values for " +
+                            std::to_string(s.times.size()) + " keys");
+        }
+        for (float v : s.values)
+            if (!std::isfinite(v)) throw error(label + " has a non-finite keyframe value");
+        return s;
+    }
+
     // Adds the node's instances, camera and light; returns its world transform.
-    glm::mat4 visitNode(int index, const glm::mat4& parent) {
+    glm::mat4 visitNode(int index, const glm::mat4& parent, int32_t visit) {
         const tinygltf::Node& node = model_.nodes[size_t(index)];
         const glm::mat4 world = parent * localTransform(node, index);
         const std::string name = "node " + std::to_string(index);
@@ -786,11 +981,29 @@ private:
             const size_t primitives = model_.meshes[size_t(node.mesh)].primitives.size();
             for (size_t p = 0; p < primitives; ++p) {
                 int mesh = meshFor(node.mesh, int(p));
-                if (mesh >= 0) scene_.instances.push_back(Instance{uint32_t(mesh), world});
+                if (mesh < 0) continue;
+                Instance inst{uint32_t(mesh), world, visit, -1};
+                const MeshDeformation& d = scene_.meshes[size_t(mesh)].deformation;
+                if (visit >= 0 && node.skin >= 0 && d.skinned()) {
+                    if (size_t(node.skin) >= model_.skins.size())
+                        throw error(name + " refers to missing skin " + std::to_string(node.skin));
+                    inst.skin = node.skin;
+                    inst.transform = glm::mat4(1.0f);  // glTF: a skinned mesh ignores its node's transform
+                }
+                // Each deforming instance gets its own mesh: the GPU deforms meshes, not instances.
+                if (visit >= 0 && d.deforms() && !deformingUsed_.insert(uint32_t(mesh)).second) {
+                    inst.mesh = uint32_t(scene_.meshes.size());
+                    scene_.meshes.push_back(scene_.meshes[size_t(mesh)]);
+                    deformingUsed_.insert(inst.mesh);
+                }
+                scene_.instances.push_back(inst);
             }
         }
         if (node.camera >= 0 && !scene_.hasCamera) takeCamera(node, world, name);
-        if (!scene_.hasLight) takeLight(node, world, name);
+        if (!scene_.hasLight) {
+            takeLight(node, world, name);
+            if (scene_.hasLight) scene_.lightNode = visit;
+        }
         return world;
     }
 
@@ -860,6 +1073,8 @@ private:
     std::map<std::pair<int, int>, int> meshOfPrimitive_;
     std::map<int, int32_t> textureOfImage_;
     int defaultMaterial_ = -1;
+    std::vector<int32_t> firstVisit_;     // file node -> its first Scene::nodes entry
+    std::set<uint32_t> deformingUsed_;    // deforming meshes already instanced
     uint64_t vertices_ = 0;      // over the meshes converted so far
     uint64_t textureBytes_ = 0;  // decoded, over the textures so far
 };

@@ -14,6 +14,8 @@
 #include <vector>
 
 #include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_precision.hpp>
 
 namespace voltex {
 
@@ -31,11 +33,25 @@ struct Vertex {
 };
 static_assert(sizeof(Vertex) == 32, "Vertex is uploaded as-is to the GPU");
 
+// How a mesh deforms (glTF skins and morph targets). Empty = rigid.
+struct MeshDeformation {
+    std::vector<glm::u16vec4> joints;  // per vertex: indices into the instance's Skin::joints
+    std::vector<glm::vec4> weights;    // per vertex, summing to 1
+    // Morph targets: per target, per vertex deltas (normals may be absent: empty).
+    std::vector<std::vector<glm::vec3>> targetPositions;
+    std::vector<std::vector<glm::vec3>> targetNormals;
+    std::vector<float> defaultWeights;  // the mesh's "weights", one per target
+    bool skinned() const { return !joints.empty(); }
+    bool morphed() const { return !targetPositions.empty(); }
+    bool deforms() const { return skinned() || morphed(); }
+};
+
 struct Mesh {
     std::string name;
     std::vector<Vertex> vertices;
     std::vector<uint32_t> indices;  // triangle list, counter-clockwise front faces
     uint32_t material = 0;          // index into Scene::materials
+    MeshDeformation deformation;
 };
 
 struct Texture {
@@ -54,6 +70,49 @@ struct Material {
 struct Instance {
     uint32_t mesh = 0;               // index into Scene::meshes
     glm::mat4 transform{1.0f};       // object -> world
+    int32_t node = -1;               // index into Scene::nodes (animated scenes), -1 = fixed
+    int32_t skin = -1;               // index into Scene::skins: vertices are skinned to world space
+};
+
+// The node hierarchy, kept where a file animates (glTF). Parents come before their children,
+// so one pass in order computes every world transform. A node the file lists under two parents
+// appears once per place (the hierarchy is expanded like the instances).
+struct Node {
+    int32_t parent = -1;     // index into Scene::nodes
+    uint32_t source = 0;     // the file's node index (what animation channels and skins name)
+    glm::vec3 translation{0.0f};
+    glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
+    glm::vec3 scale{1.0f};
+    std::optional<glm::mat4> matrix;  // a node given as a matrix (not animatable in glTF)
+    glm::mat4 local() const;
+};
+
+struct Skin {
+    std::vector<uint32_t> joints;         // indices into Scene::nodes
+    std::vector<glm::mat4> inverseBind;   // one per joint
+};
+
+enum class AnimationPath { Translation, Rotation, Scale, Weights };
+enum class Interpolation { Linear, Step, CubicSpline };
+
+struct AnimationSampler {
+    std::vector<float> times;   // seconds, strictly increasing
+    std::vector<float> values;  // per key: components floats (x3 with CUBICSPLINE tangents)
+    uint32_t components = 0;    // 3 (T, S), 4 (R), or the target count (weights)
+    Interpolation interpolation = Interpolation::Linear;
+};
+
+struct AnimationChannel {
+    uint32_t sourceNode = 0;  // the file's node index (every Scene::Node with that source)
+    AnimationPath path = AnimationPath::Translation;
+    uint32_t sampler = 0;
+};
+
+struct Animation {
+    std::string name;
+    std::vector<AnimationSampler> samplers;
+    std::vector<AnimationChannel> channels;
+    float duration = 0.0f;  // the last key time
 };
 
 struct Camera {
@@ -92,6 +151,11 @@ struct Scene {
     DirectionalLight light;
     bool hasCamera = false;  // the file provided a camera (else one is fitted to the bounds)
     bool hasLight = false;   // the file provided a directional light
+    // Animation (empty for static scenes): see scene/animation.h.
+    std::vector<Node> nodes;
+    std::vector<Skin> skins;
+    std::vector<Animation> animations;
+    int32_t lightNode = -1;   // node the directional light hangs on (its -Z is the direction)
 
     // World-space bounds of all instanced geometry.
     Bounds bounds() const;

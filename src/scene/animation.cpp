@@ -1,0 +1,212 @@
+#include "scene/animation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace voltex {
+
+glm::mat4 Node::local() const {
+    if (matrix) return *matrix;
+    return glm::translate(glm::mat4(1.0f), translation) * glm::mat4_cast(rotation) * glm::scale(glm::mat4(1.0f), scale);
+}
+
+int findAnimation(const Scene& scene, const std::string& spec) {
+    if (spec.empty()) return scene.animations.empty() ? -1 : 0;
+    for (size_t i = 0; i < scene.animations.size(); ++i)
+        if (scene.animations[i].name == spec) return int(i);
+    const bool digits = std::all_of(spec.begin(), spec.end(), [](char c) { return c >= '0' && c <= '9'; });
+    if (digits && spec.size() < 9 && size_t(std::stoul(spec)) < scene.animations.size()) return int(std::stoul(spec));
+    std::string names;
+    for (size_t i = 0; i < scene.animations.size(); ++i)
+        names += (i ? ", " : "") + std::to_string(i) + (scene.animations[i].name.empty() ? "" : " '" + scene.animations[i].name + "'");
+    throw SceneError(scene.name + ": no animation '" + spec + "' (" +
+                     (names.empty() ? std::string("the scene has none") : "it has " + names) + ")");
+}
+
+namespace {
+
+// The sampler's value at t, `components` floats. Glossary of glTF 2.0 §3.11 (appendix C):
+// CUBICSPLINE keys hold (in-tangent, value, out-tangent), tangents scaled by the key interval.
+std::vector<float> sample(const AnimationSampler& s, float t) {
+    const uint32_t n = s.components;
+    const size_t keys = s.times.size();
+    const bool cubic = s.interpolation == Interpolation::CubicSpline;
+    auto value = [&](size_t key) { return &s.values[(cubic ? key * 3 + 1 : key) * n]; };
+    std::vector<float> out(n);
+    if (keys == 0) return out;
+    if (t <= s.times.front() || keys == 1) {
+        std::copy(value(0), value(0) + n, out.begin());
+        return out;
+    }
+    if (t >= s.times.back()) {
+        std::copy(value(keys - 1), value(keys - 1) + n, out.begin());
+        return out;
+    }
+    const size_t k = size_t(std::upper_bound(s.times.begin(), s.times.end(), t) - s.times.begin()) - 1;
+    const float t0 = s.times[k], t1 = s.times[k + 1], dt = t1 - t0;
+    const float u = dt > 0.0f ? (t - t0) / dt : 0.0f;
+    if (s.interpolation == Interpolation::Step) {
+        std::copy(value(k), value(k) + n, out.begin());
+    } else if (!cubic) {
+        for (uint32_t c = 0; c < n; ++c) out[c] = value(k)[c] * (1.0f - u) + value(k + 1)[c] * u;
+    } else {
+        const float* p0 = value(k);
+        const float* m0 = &s.values[(k * 3 + 2) * n];      // out-tangent of key k
+        const float* p1 = value(k + 1);
+        const float* m1 = &s.values[((k + 1) * 3) * n];    // in-tangent of key k+1
+        const float u2 = u * u, u3 = u2 * u;
+        const float h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2, h11 = u3 - u2;
+        for (uint32_t c = 0; c < n; ++c) out[c] = h00 * p0[c] + h10 * dt * m0[c] + h01 * p1[c] + h11 * dt * m1[c];
+    }
+    return out;
+}
+
+glm::quat slerpKeys(const AnimationSampler& s, float t) {
+    // Rotations interpolate spherically (LINEAR) or by the spline then renormalise.
+    if (s.interpolation != Interpolation::Linear || s.times.size() < 2 || t <= s.times.front() ||
+        t >= s.times.back()) {
+        std::vector<float> v = sample(s, t);
+        glm::quat q(v[3], v[0], v[1], v[2]);
+        float len = glm::length(q);
+        return len > 0.0f ? q / len : glm::quat(1, 0, 0, 0);
+    }
+    const size_t k = size_t(std::upper_bound(s.times.begin(), s.times.end(), t) - s.times.begin()) - 1;
+    const float u = (t - s.times[k]) / (s.times[k + 1] - s.times[k]);
+    const float* a = &s.values[k * 4];
+    const float* b = &s.values[(k + 1) * 4];
+    glm::quat qa(a[3], a[0], a[1], a[2]), qb(b[3], b[0], b[1], b[2]);
+    return glm::normalize(glm::slerp(glm::normalize(qa), glm::normalize(qb), u));
+}
+
+}  // namespace
+
+Pose evaluatePose(const Scene& scene, int animation, float time) {
+    Pose pose;
+    pose.time = time;
+    std::vector<Node> nodes = scene.nodes;
+    std::vector<std::vector<float>> meshWeights(scene.meshes.size());
+    for (size_t m = 0; m < scene.meshes.size(); ++m) meshWeights[m] = scene.meshes[m].deformation.defaultWeights;
+    std::vector<std::vector<float>> nodeWeights(scene.nodes.size());
+
+    if (animation >= 0 && size_t(animation) < scene.animations.size()) {
+        const Animation& a = scene.animations[size_t(animation)];
+        for (const AnimationChannel& ch : a.channels) {
+            const AnimationSampler& s = a.samplers[ch.sampler];
+            for (size_t i = 0; i < nodes.size(); ++i) {
+                if (nodes[i].source != ch.sourceNode) continue;
+                Node& n = nodes[i];
+                switch (ch.path) {
+                    case AnimationPath::Translation: {
+                        std::vector<float> v = sample(s, time);
+                        n.translation = {v[0], v[1], v[2]};
+                        break;
+                    }
+                    case AnimationPath::Scale: {
+                        std::vector<float> v = sample(s, time);
+                        n.scale = {v[0], v[1], v[2]};
+                        break;
+                    }
+                    case AnimationPath::Rotation: n.rotation = slerpKeys(s, time); break;
+                    case AnimationPath::Weights: nodeWeights[i] = sample(s, time); break;
+                }
+            }
+        }
+    }
+
+    pose.world.resize(nodes.size());
+    for (size_t i = 0; i < nodes.size(); ++i) {
+        const glm::mat4 local = nodes[i].local();
+        pose.world[i] = nodes[i].parent >= 0 ? pose.world[size_t(nodes[i].parent)] * local : local;
+    }
+    pose.instanceTransforms.resize(scene.instances.size());
+    pose.morphWeights.resize(scene.meshes.size());
+    for (size_t i = 0; i < scene.instances.size(); ++i) {
+        const Instance& inst = scene.instances[i];
+        pose.instanceTransforms[i] = inst.node >= 0 ? pose.world[size_t(inst.node)] : inst.transform;
+        // A skinned mesh is placed by its joints alone (glTF: the node's transform is ignored).
+        if (inst.skin >= 0) pose.instanceTransforms[i] = glm::mat4(1.0f);
+        if (scene.meshes[inst.mesh].deformation.morphed()) {
+            std::vector<float> w = meshWeights[inst.mesh];
+            if (inst.node >= 0 && !nodeWeights[size_t(inst.node)].empty()) w = nodeWeights[size_t(inst.node)];
+            w.resize(scene.meshes[inst.mesh].deformation.targetPositions.size(), 0.0f);
+            pose.morphWeights[inst.mesh] = std::move(w);
+        }
+    }
+    pose.jointMatrices.resize(scene.skins.size());
+    for (size_t s = 0; s < scene.skins.size(); ++s) {
+        const Skin& skin = scene.skins[s];
+        for (size_t j = 0; j < skin.joints.size(); ++j)
+            pose.jointMatrices[s].push_back(pose.world[skin.joints[j]] * skin.inverseBind[j]);
+    }
+    pose.light = scene.light;
+    if (scene.lightNode >= 0) {
+        glm::vec3 d = glm::mat3(pose.world[size_t(scene.lightNode)]) * glm::vec3(0, 0, -1);
+        if (glm::length(d) > 0.0f) pose.light.direction = glm::normalize(d);
+    }
+    return pose;
+}
+
+void deformVertices(const Scene& scene, const Pose& pose, uint32_t instance, std::vector<Vertex>& out) {
+    const Instance& inst = scene.instances[instance];
+    const Mesh& mesh = scene.meshes[inst.mesh];
+    const MeshDeformation& d = mesh.deformation;
+    out = mesh.vertices;
+    const std::vector<float>& w = pose.morphWeights[inst.mesh];
+    for (size_t t = 0; t < d.targetPositions.size() && t < w.size(); ++t) {
+        if (w[t] == 0.0f) continue;
+        for (size_t v = 0; v < out.size(); ++v) {
+            out[v].position += w[t] * d.targetPositions[t][v];
+            if (!d.targetNormals.empty() && !d.targetNormals[t].empty()) out[v].normal += w[t] * d.targetNormals[t][v];
+        }
+    }
+    if (inst.skin < 0 || !d.skinned()) return;
+    const std::vector<glm::mat4>& joints = pose.jointMatrices[size_t(inst.skin)];
+    for (size_t v = 0; v < out.size(); ++v) {
+        glm::mat4 m(0.0f);
+        for (int k = 0; k < 4; ++k)
+            if (d.weights[v][k] != 0.0f) m += d.weights[v][k] * joints[d.joints[v][k]];
+        out[v].position = glm::vec3(m * glm::vec4(out[v].position, 1.0f));
+        out[v].normal = glm::mat3(m) * out[v].normal;
+    }
+}
+
+Scene posedScene(const Scene& scene, const Pose& pose) {
+    Scene out = scene;
+    out.nodes.clear();
+    out.skins.clear();
+    out.animations.clear();
+    out.lightNode = -1;
+    out.light = pose.light;
+    for (size_t i = 0; i < out.instances.size(); ++i) {
+        Instance& inst = out.instances[i];
+        inst.transform = pose.instanceTransforms[i];
+        if (scene.meshes[inst.mesh].deformation.deforms()) {
+            Mesh posed = scene.meshes[inst.mesh];
+            deformVertices(scene, pose, uint32_t(i), posed.vertices);
+            posed.deformation = {};
+            inst.mesh = uint32_t(out.meshes.size());
+            out.meshes.push_back(std::move(posed));
+        }
+        inst.node = -1;
+        inst.skin = -1;
+    }
+    return out;
+}
+
+Bounds animationBounds(const Scene& scene, int animation, int samples) {
+    Bounds b = posedScene(scene, evaluatePose(scene, -1, 0.0f)).bounds();
+    if (animation < 0 || size_t(animation) >= scene.animations.size()) return b;
+    const float duration = scene.animations[size_t(animation)].duration;
+    for (int i = 0; i < samples; ++i) {
+        const Bounds p = posedScene(scene, evaluatePose(scene, animation, duration * float(i) / float(samples - 1))).bounds();
+        if (!p.empty()) {
+            b.grow(p.min);
+            b.grow(p.max);
+        }
+    }
+    return b;
+}
+
+}  // namespace voltex
