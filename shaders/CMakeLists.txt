@@ -1,6 +1,6 @@
 voltex_add_shaders(TARGET voltex_shaders SOURCES
   gbuffer.vert gbuffer.frag shadow_map.vert
-  deferred_lighting.comp tonemap.comp
+  deferred_lighting.comp tonemap.comp skinning.comp
   rt_shadow.comp rt_shadow.rgen rt_shadow.rmiss
   ibl_environment.comp ibl_downsample.comp ibl_irradiance.comp ibl_prefilter.comp ibl_brdf_lut.comp
   ssgi_prepare.comp ssgi_trace.comp ssgi_denoise.comp ssgi_upsample.comp

@@ -20,6 +20,7 @@
 
 #include "common/cli_parse.h"
 #include "reference/embree_reference.h"
+#include "scene/animation.h"
 #include "scene/scene.h"
 
 namespace {
@@ -127,6 +128,8 @@ int run(const Options& o) {
     // The same float transform the renderer applied (transformScene takes float arguments).
     voltex::Scene scene = voltex::loadScene(*spec);
     voltex::transformScene(scene, float(scale), glm::vec3(translate));
+    // An animated scene is traced as it was at the dump's time (the renderer's pose, on the CPU).
+    scene = voltex::sceneAtTime(scene, info.animation.value_or(""), float(info.time.value_or(0.0)));
     const auto t1 = Clock::now();
     const ref::EmbreeScene embree(scene);
     const auto t2 = Clock::now();

@@ -37,6 +37,10 @@ Renders a scene with the Voltex deferred renderer and writes a PNG (headless).
   --shadow-map-size N         PCF shadow map resolution           [2048]
   --frames N                  render N frames, write the last     [1]
   --max-triangles N           refuse scenes that draw more triangles [268435456]
+  --time T --animation NAME|INDEX  animated glTF: seconds into which animation [0, the first]
+  --fps F                     frames per second of animation time [30]
+  --out-dir DIR               write every frame as DIR/frame_00000.png ...
+  --video FILE.mp4            encode the --out-dir frames with ffmpeg (where installed)
   --dump-dir DIR              also write position.pfm, normal.pfm, shadow.png, final.png, info.json
   --gpu SUBSTRING             pick the Vulkan device whose name contains SUBSTRING
   --mask-features LIST        pretend the device lacks: rayquery,pipeline,accel
@@ -86,7 +90,19 @@ DemoOptions parseDemoArgs(const std::vector<std::string>& args) {
     cl.option("--max-triangles", [&](const std::string& v) {
         o.maxTriangles = parseUint("--max-triangles", v, 1, std::numeric_limits<uint32_t>::max());
     });
+    cl.option("--time", [&](const std::string& v) {
+        o.time = parseFloat("--time", v);
+        if (o.time < 0.0f) bad("--time must not be negative, not '" + v + "'");
+    });
+    cl.option("--animation", [&](const std::string& v) { o.animation = parsePath("--animation", v); });
+    cl.option("--fps", [&](const std::string& v) {
+        o.fps = parseFloat("--fps", v);
+        if (!(o.fps > 0.0f) || o.fps > 1000.0f) bad("--fps must be in (0, 1000], not '" + v + "'");
+    });
+    cl.option("--out-dir", [&](const std::string& v) { o.outDir = parsePath("--out-dir", v); });
+    cl.option("--video", [&](const std::string& v) { o.video = parsePath("--video", v); });
     cl.parse(args);
+    if (!o.video.empty() && o.outDir.empty()) bad("--video needs --out-dir (the frames it encodes)");
     return o;
 }
 

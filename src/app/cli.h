@@ -23,7 +23,7 @@ struct DemoOptions {
     std::string gpu;
     bool validation = false;
     uint32_t maskedFeatures = 0;
-    std::string dumpDir;
+    std::string dumpDir;  // with %05d (or %0Nd) in it: one dump per frame, numbered
     float scale = 1.0f;
     glm::vec3 translate{0.0f};
     bool ibl = true;   // the demo shows the whole engine by default
@@ -33,6 +33,11 @@ struct DemoOptions {
     uint32_t shadowMapSize = 2048;
     uint32_t frames = 1;  // render this many frames, write the last
     uint64_t maxTriangles = LoadLimits{}.maxTriangles;  // drawn triangles a scene may have
+    float time = 0.0f;        // animated scenes: seconds into the animation of the first frame
+    std::string animation;    // its name or index; empty = the first
+    float fps = 30.0f;        // animation time between frames
+    std::string outDir;       // every frame as frame_%05d.png
+    std::string video;        // ffmpeg-encoded --out-dir frames
     bool help = false;
 };
 

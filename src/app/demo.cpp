@@ -3,13 +3,17 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
 
 #include "gpu/vk_check.h"
+#include "scene/animation.h"
 #include "scene/image_io.h"
 
 namespace voltex {
@@ -30,10 +34,36 @@ Scene prepareScene(const DemoOptions& o) {
     return scene;
 }
 
+namespace {
+// "%05d"-style frame numbering in a path: the path with `frame` in it, or "" if it has none.
+std::string numbered(const std::string& pattern, uint32_t frame) {
+    const size_t at = pattern.find('%');
+    if (at == std::string::npos) return "";
+    char buf[32];
+    size_t end = at + 1;
+    while (end < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[end]))) ++end;
+    if (end >= pattern.size() || pattern[end] != 'd') throw UserError(pattern + ": only %d and %0Nd are understood", 2);
+    snprintf(buf, sizeof buf, pattern.substr(at, end + 1 - at).c_str(), frame);
+    return pattern.substr(0, at) + buf + pattern.substr(end + 1);
+}
+
+void encodeVideo(const DemoOptions& o) {
+    const std::string input = (std::filesystem::path(o.outDir) / "frame_%05d.png").string();
+    const std::string cmd = "ffmpeg -y -loglevel error -framerate " + std::to_string(o.fps) + " -i '" + input +
+                            "' -c:v libx264 -pix_fmt yuv420p '" + o.video + "'";
+    if (std::system(cmd.c_str()) != 0) throw UserError(o.video + ": ffmpeg could not encode the frames");
+}
+}  // namespace
+
 DemoFrame renderDemoFrame(const GpuContext& ctx, const DemoOptions& o) {
     DemoFrame f;
     f.scene = prepareScene(o);
     f.choice = chooseShadowBackend(o.shadows, ctx);
+    const bool animated = !f.scene.nodes.empty();
+    if (!o.animation.empty() && f.scene.animations.empty())
+        throw UserError(o.scene + ": --animation: the scene has no animations", 2);
+    if (!o.video.empty() && std::system("command -v ffmpeg >/dev/null 2>&1") != 0)
+        throw UserError("--video needs ffmpeg, which is not installed (Debian: apt-get install ffmpeg)");
     RenderSettings rs;
     rs.width = o.width;
     rs.height = o.height;
@@ -43,6 +73,11 @@ DemoFrame renderDemoFrame(const GpuContext& ctx, const DemoOptions& o) {
     rs.ibl.environment = o.env;
     rs.ssgi = o.ssgi;
     rs.shadowMapResolution = o.shadowMapSize;
+    if (animated) {
+        f.animation = findAnimation(f.scene, o.animation);
+        rs.animation = f.animation;
+    }
+    rs.time = f.time = o.time;
     f.pipeline = std::make_unique<DeferredPipeline>(ctx, f.scene, rs);
 
     std::vector<double> frameMs;
@@ -52,12 +87,35 @@ DemoFrame renderDemoFrame(const GpuContext& ctx, const DemoOptions& o) {
             f.timings = std::move(t);
         }
     };
+    if (!o.outDir.empty()) {
+        std::error_code ec;
+        std::filesystem::create_directories(o.outDir, ec);
+        if (ec) throw UserError(o.outDir + ": cannot create the frame directory (" + ec.message() + ")");
+    }
+    const bool perFrameDump = !numbered(o.dumpDir, 0).empty();
+    const bool progress = o.frames > 1 && isatty(STDERR_FILENO);
     const auto start = std::chrono::steady_clock::now();
     for (uint32_t i = 0; i < o.frames; ++i) {
+        f.time = o.time + float(i) / o.fps;
+        if (animated && i > 0) {  // frame 0's pose is the pipeline's first
+            SceneUpdate u;
+            u.pose = evaluatePose(f.scene, f.animation, f.time);
+            f.pipeline->update(u);
+        }
         f.pipeline->submitFrame();
         collect(f.pipeline->takeCompletedTimings());
+        if (!o.outDir.empty() || perFrameDump) {  // each waits for its frame (readback)
+            if (!o.outDir.empty()) {
+                char name[32];
+                snprintf(name, sizeof name, "frame_%05u.png", i);
+                writePng(std::filesystem::path(o.outDir) / name, f.pipeline->readFinal());
+            }
+            if (perFrameDump) writeDump(numbered(o.dumpDir, i), f, ctx, o);
+        }
         if (i + 1 == 10 && o.frames >= 20) f.residentMiBAtFrame10 = residentMiB();
+        if (progress) fprintf(stderr, "\rframe %u/%u", i + 1, o.frames);
     }
+    if (progress) fprintf(stderr, "\n");
     f.pipeline->finish();
     collect(f.pipeline->takeCompletedTimings());
     f.wallMsPerFrame = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / o.frames;
@@ -65,6 +123,7 @@ DemoFrame renderDemoFrame(const GpuContext& ctx, const DemoOptions& o) {
     f.frames = o.frames;
     std::sort(frameMs.begin(), frameMs.end());
     if (!frameMs.empty()) f.medianFrameMs = frameMs[frameMs.size() / 2];
+    if (!o.video.empty()) encodeVideo(o);
     return f;
 }
 
@@ -133,6 +192,10 @@ void writeDump(const std::filesystem::path& dir, const DemoFrame& f, const GpuCo
         js << (i ? ", " : "") << quoted(f.timings.passes[i].first) << ": " << f.timings.passes[i].second;
     js << (f.timings.passes.empty() ? "" : ", ") << "\"frame\": " << f.timings.frameMs << "},\n";
     js << "  \"frames\": " << f.frames << ",\n";
+    if (f.animation >= 0 || !f.scene.nodes.empty()) {
+        js << "  \"time\": " << f.time << ",\n";
+        js << "  \"animation\": " << quoted(std::to_string(std::max(f.animation, 0))) << ",\n";
+    }
     js << "  \"median_frame_ms\": " << f.medianFrameMs << "\n";
     js << "}\n";
     if (!js) throw UserError((dir / "info.json").string() + ": cannot write");
@@ -174,7 +237,8 @@ int demoMain(const std::vector<std::string>& args, std::ostream& out, std::ostre
         std::filesystem::path outPath(o.out);
         if (outPath.has_parent_path()) std::filesystem::create_directories(outPath.parent_path());
         writePng(outPath, f.pipeline->readFinal());
-        if (!o.dumpDir.empty()) writeDump(o.dumpDir, f, ctx, o);
+        const bool perFrameDump = o.dumpDir.find('%') != std::string::npos;  // written per frame
+        if (!o.dumpDir.empty() && !perFrameDump) writeDump(o.dumpDir, f, ctx, o);
 
         out << "wrote " << outPath.string() << " (" << o.width << "x" << o.height << ")\n";
         out << "gpu: " << ctx.deviceName() << " [" << ctx.driverInfo() << "]\n";

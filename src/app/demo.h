@@ -21,6 +21,8 @@ struct DemoFrame {
     BackendChoice choice;
     std::unique_ptr<DeferredPipeline> pipeline;
     FrameTimings timings;          // the last frame's
+    int animation = -1;            // the animation played (animated scenes)
+    float time = 0.0f;             // animation time of the last frame
     uint32_t frames = 0;           // rendered, continuously (--frames)
     double medianFrameMs = 0;      // GPU, over every frame
     double wallMsPerFrame = 0;     // host wall clock from the first submission to the last frame's end

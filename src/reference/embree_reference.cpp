@@ -361,6 +361,11 @@ DumpInfo parseDumpInfo(const std::string& jsonText, const std::string& source) {
     };
     info.backend = readString("backend");
     info.scene = readString("scene");
+    info.animation = readString("animation");
+    if (const Json* f = field(root, "time")) {
+        if (!f->is_number()) badField(source, "time", "a number");
+        info.time = f->get<double>();
+    }
     if (const Json* f = field(root, "scale")) {
         if (!f->is_number()) badField(source, "scale", "a number");
         info.scale = f->get<double>();

@@ -89,6 +89,8 @@ struct DumpInfo {
     std::optional<std::string> scene;         // "scene": the scene spec string
     std::optional<double> scale;              // "scale"
     std::optional<glm::dvec3> translate;      // "translate": [x, y, z]
+    std::optional<double> time;               // "time": seconds into the animation (animated scenes)
+    std::optional<std::string> animation;     // "animation": its name or index
 };
 
 // Parses a JSON text (the whole grammar; only the fields above are kept). Throws

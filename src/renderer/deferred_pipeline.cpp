@@ -34,6 +34,11 @@ DeferredPipeline::DeferredPipeline(const GpuContext& ctx, const Scene& scene,
     : ctx_(ctx), settings_(settings), camera_(scene.camera), light_(scene.light), frames_(ctx, 16) {
     const uint32_t w = settings.width, h = settings.height;
     scene_ = std::make_unique<GpuScene>(ctx, scene);
+    const bool animated = !scene.nodes.empty();
+    // A moving scene keeps the bounds of its whole animation: a fixed depth range and
+    // shadow-map fit, instead of ones that breathe with the pose.
+    if (animated) scene_->setFixedBounds(animationBounds(scene, settings.animation));
+    if (scene_->deforms()) skinningPass_ = std::make_unique<SkinningPass>(ctx, *scene_);
     frameUniform_ = PerFrameUniform(ctx, sizeof(gpu::FrameUniform), kFramesInFlight, "frame uniform");
     gbufferPass_ = std::make_unique<GBufferPass>(ctx, *scene_, frameUniform_);
     shadowMapPass_ = std::make_unique<ShadowMapPass>(ctx, *scene_, settings.shadowMapResolution);
@@ -54,6 +59,11 @@ DeferredPipeline::DeferredPipeline(const GpuContext& ctx, const Scene& scene,
     lightingPass_ = std::make_unique<DeferredLightingPass>(ctx, w, h);
     tonemapPass_ = std::make_unique<TonemapPass>(ctx, w, h);
     createSizeDependent();
+    if (animated) {
+        SceneUpdate first;
+        first.pose = evaluatePose(scene, settings.animation, settings.time);
+        update(first);
+    }
 }
 
 DeferredPipeline::~DeferredPipeline() {
@@ -120,6 +130,17 @@ void DeferredPipeline::update(const SceneUpdate& change) {
         scene_->setInstanceTransform(instance, transform);
         tlasDirty_ = true;
     }
+    if (change.pose) {
+        const Pose& pose = *change.pose;
+        for (uint32_t i = 0; i < pose.instanceTransforms.size(); ++i)
+            scene_->setInstanceTransform(i, pose.instanceTransforms[i]);
+        tlasDirty_ = true;
+        if (scene_->scene().lightNode >= 0) light_ = pose.light;
+        if (skinningPass_) {
+            pose_ = pose;
+            deformDirty_ = true;
+        }
+    }
 }
 
 glm::mat4 DeferredPipeline::viewProjection() const {
@@ -184,6 +205,16 @@ void DeferredPipeline::submitFrame() {
             copyWholeImage(rec, gbuffer_->position, history_->position);
             copyWholeImage(rec, gbuffer_->normal, history_->normal);
         });
+    if (skinningPass_ && deformDirty_) {
+        skinningPass_->setPose(frame, pose_);
+        pass("skinning", [&] { skinningPass_->record(rec); });
+        if (accel_) {
+            const bool rebuild = refitsSinceRebuild_ == 0 || refitsSinceRebuild_ >= settings_.blasRebuildInterval;
+            pass(rebuild ? "blas_rebuild" : "blas_refit", [&] { accel_->recordBlasRefit(rec, rebuild); });
+            refitsSinceRebuild_ = rebuild ? 1 : refitsSinceRebuild_ + 1;
+        }
+        deformDirty_ = false;
+    }
     if (accel_ && tlasDirty_) {
         pass("tlas_build", [&] { accel_->recordTlasBuild(rec); });
         tlasDirty_ = false;

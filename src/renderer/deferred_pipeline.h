@@ -1,5 +1,6 @@
 // DeferredPipeline: owns the passes and the frame, and wires their inputs and outputs.
 //
+//   [skinning + BLAS refit if meshes deform]
 //   [TLAS rebuild if instances moved] ─ G-buffer ─┬─ shadow map (pcf only) ─┐
 //                                                 ├─ SSGI (if on) ──────────┤
 //                                                 └─ RT shadow (rt only) ───┴─ lighting ─ tonemap
@@ -33,6 +34,7 @@
 #include "renderer/rt_shadow.h"
 #include "renderer/shadow_backend.h"
 #include "renderer/shadow_map_pass.h"
+#include "renderer/skinning_pass.h"
 #include "renderer/tonemap_pass.h"
 #include "scene/image_io.h"
 
@@ -50,6 +52,10 @@ struct RenderSettings {
     uint32_t shadowMapResolution = 2048;
     // Keep last frame's shadow factor, position and normal (temporal filters read them).
     bool history = false;
+    // Animated scenes: which animation (-1 = rest pose) and the time of the first frame.
+    int animation = -1;
+    float time = 0.0f;
+    uint32_t blasRebuildInterval = 60;  // deforming BLASes: a full rebuild after this many refits
 };
 
 struct FrameTimings {
@@ -63,6 +69,9 @@ struct SceneUpdate {
     std::optional<Camera> camera;
     std::optional<DirectionalLight> light;
     std::vector<std::pair<uint32_t, glm::mat4>> instanceTransforms;  // instance index, object -> world
+    // An animated scene's pose (scene/animation.h): every instance transform, the joints and
+    // morph weights the skinning pass deforms with, and the light if it hangs on a node.
+    std::optional<Pose> pose;
 };
 
 class DeferredPipeline {
@@ -125,11 +134,15 @@ private:
     Camera camera_;
     DirectionalLight light_;
     bool tlasDirty_ = false;
+    bool deformDirty_ = false;
+    uint32_t refitsSinceRebuild_ = 0;
+    Pose pose_;
     bool historyValid_ = false;  // the history images hold a frame of the current size
     std::unique_ptr<GpuScene> scene_;
     FrameRing frames_;
     PerFrameUniform frameUniform_;
     std::unique_ptr<GBuffer> gbuffer_;
+    std::unique_ptr<SkinningPass> skinningPass_;
     std::unique_ptr<GBufferPass> gbufferPass_;
     std::unique_ptr<ShadowMapPass> shadowMapPass_;
     std::unique_ptr<Ibl> ibl_;

@@ -1,5 +1,7 @@
 #include "renderer/gpu_scene.h"
 
+#include <algorithm>
+
 #include <meshoptimizer.h>
 
 #include "gpu/pipelines.h"
@@ -53,6 +55,11 @@ GpuScene::GpuScene(const GpuContext& ctx, const Scene& scene) : scene_(scene) {
                                    usage | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "scene vertices");
     indices_ = createDeviceBuffer(ctx, std::span<const uint32_t>(indices),
                                   usage | VK_BUFFER_USAGE_INDEX_BUFFER_BIT, "scene indices");
+    deforms_ = std::any_of(scene.meshes.begin(), scene.meshes.end(),
+                           [](const Mesh& m) { return m.deformation.deforms(); });
+    if (deforms_)
+        deformed_ = createDeviceBuffer(ctx, std::span<const Vertex>(vertices),
+                                       usage | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "scene deformed vertices");
 
     for (const Texture& t : scene.textures) {
         Image image(ctx, {VK_FORMAT_R8G8B8A8_SRGB, t.width, t.height, 1, 1, false,
@@ -82,8 +89,14 @@ void GpuScene::setInstanceTransform(uint32_t instance, const glm::mat4& transfor
     if (instance >= scene_.instances.size())
         throw std::out_of_range("GpuScene::setInstanceTransform: no instance " + std::to_string(instance));
     scene_.instances[instance].transform = transform;
+    if (fixedBounds_) return;
     bounds_ = scene_.bounds();
     if (bounds_.empty()) bounds_.grow(glm::vec3(0.0f));
+}
+
+void GpuScene::setFixedBounds(const Bounds& bounds) {
+    fixedBounds_ = !bounds.empty();
+    if (fixedBounds_) bounds_ = bounds;
 }
 
 VkImageView GpuScene::baseColorView(uint32_t material) const {

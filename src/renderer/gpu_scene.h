@@ -31,7 +31,11 @@ public:
     GpuScene(const GpuContext& ctx, const Scene& scene);
 
     const Scene& scene() const { return scene_; }
-    const Buffer& vertexBuffer() const { return vertices_; }
+    // The vertices every pass draws and every BLAS is built from: the deformed copy when the
+    // scene has skinned or morphed meshes (SkinningPass rewrites their ranges), else the base.
+    const Buffer& vertexBuffer() const { return deforms_ ? deformed_ : vertices_; }
+    const Buffer& baseVertexBuffer() const { return vertices_; }
+    bool deforms() const { return deforms_; }
     const Buffer& indexBuffer() const { return indices_; }
     const std::vector<GpuMeshRange>& meshes() const { return meshes_; }
     // Base colour texture view per material (a 1x1 white one where none is set).
@@ -43,12 +47,17 @@ public:
     size_t triangleCount() const { return triangles_; }
 
     // Moves an instance (between frames; DeferredPipeline::update). The bounds are
-    // recomputed exactly, as at load, so the shadow-map fit and depth range follow.
+    // recomputed exactly, as at load, so the shadow-map fit and depth range follow -- unless
+    // fixed bounds were set (an animation's, which cover every pose).
     void setInstanceTransform(uint32_t instance, const glm::mat4& transform);
+    void setFixedBounds(const Bounds& bounds);
 
 private:
     Scene scene_;  // CPU copy: instances and materials are read per frame
     Buffer vertices_;
+    Buffer deformed_;
+    bool deforms_ = false;
+    bool fixedBounds_ = false;
     Buffer indices_;
     std::vector<GpuMeshRange> meshes_;
     std::vector<Image> textures_;

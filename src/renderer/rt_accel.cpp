@@ -107,7 +107,10 @@ void RtAccel::buildBlases() {
     std::vector<VkAccelerationStructureGeometryKHR> geometries(meshes.size());
     std::vector<VkAccelerationStructureBuildGeometryInfoKHR> builds(meshes.size());
     std::vector<VkAccelerationStructureBuildRangeInfoKHR> ranges(meshes.size());
-    VkDeviceSize scratchSize = 0;
+    VkDeviceSize scratchSize = 0, updateScratchSize = 0;
+    std::vector<bool> deforms(meshes.size(), false);
+    for (const Instance& inst : scene_.scene().instances)
+        if (scene_.scene().meshes[inst.mesh].deformation.deforms()) deforms[inst.mesh] = true;
     for (size_t i = 0; i < meshes.size(); ++i) {
         const GpuMeshRange& m = meshes[i];
         VkAccelerationStructureGeometryKHR& g = geometries[i];
@@ -128,7 +131,8 @@ void RtAccel::buildBlases() {
         b = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_GEOMETRY_INFO_KHR};
         b.type = VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR;
         b.flags = VK_BUILD_ACCELERATION_STRUCTURE_PREFER_FAST_TRACE_BIT_KHR |
-                  VK_BUILD_ACCELERATION_STRUCTURE_ALLOW_COMPACTION_BIT_KHR;
+                  (deforms[i] ? VK_BUILD_ACCELERATION_STRUCTURE_ALLOW_UPDATE_BIT_KHR
+                              : VK_BUILD_ACCELERATION_STRUCTURE_ALLOW_COMPACTION_BIT_KHR);
         b.mode = VK_BUILD_ACCELERATION_STRUCTURE_MODE_BUILD_KHR;
         b.geometryCount = 1;
         b.pGeometries = &g;
@@ -136,6 +140,10 @@ void RtAccel::buildBlases() {
         ctx_.rt().getAccelerationStructureBuildSizes(dev, VK_ACCELERATION_STRUCTURE_BUILD_TYPE_DEVICE_KHR, &b,
                                                      &ranges[i].primitiveCount, &si);
         scratchSize = std::max(scratchSize, si.buildScratchSize);
+        if (deforms[i]) {
+            updateScratchSize = std::max({updateScratchSize, si.updateScratchSize, si.buildScratchSize});
+            deforming_.push_back({uint32_t(i), g, ranges[i]});
+        }
         blasList_.push_back(create(VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR, si.accelerationStructureSize, "blas"));
         b.dstAccelerationStructure = blasList_.back().handle;
         stats_.blasBytes += si.accelerationStructureSize;
@@ -147,6 +155,13 @@ void RtAccel::buildBlases() {
                       VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "accel scratch");
     scratchAddress_ = alignUp(scratch_.address(), align);
     stats_.scratchBytes = scratchSize;
+    stats_.deformingBlases = uint32_t(deforming_.size());
+    if (!deforming_.empty()) {
+        refitScratch_ = Buffer(ctx_, updateScratchSize + align,
+                               VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT,
+                               VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "blas refit scratch");
+        refitScratchAddress_ = alignUp(refitScratch_.address(), align);
+    }
 
     VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     qi.queryType = VK_QUERY_TYPE_ACCELERATION_STRUCTURE_COMPACTED_SIZE_KHR;
@@ -154,8 +169,14 @@ void RtAccel::buildBlases() {
     VkQueryPool rawPool;
     VK_CHECK(vkCreateQueryPool(dev, &qi, nullptr, &rawPool));
     UniqueQueryPool compactPool(dev, rawPool);
+    // Compaction for the rigid BLASes only (deforming ones are refitted in place).
     std::vector<VkAccelerationStructureKHR> handles;
-    for (auto& b : blasList_) handles.push_back(b.handle);
+    std::vector<size_t> compactable;
+    for (size_t i = 0; i < blasList_.size(); ++i)
+        if (!deforms[i]) {
+            handles.push_back(blasList_[i].handle);
+            compactable.push_back(i);
+        }
 
     using namespace access;
     GpuTimer buildTimer(ctx_, 4);
@@ -175,7 +196,7 @@ void RtAccel::buildBlases() {
         buildTimer.end(rec);
         if (!handles.empty()) {
             std::vector<ResourceUse> uses;
-            for (const auto& b : blasList_) uses.push_back(read(b.storage, kAccelBuildRead));
+            for (size_t i : compactable) uses.push_back(read(blasList_[i].storage, kAccelBuildRead));
             rec.require(uses);
             ctx_.rt().cmdWriteAccelerationStructuresProperties(
                 rec, uint32_t(handles.size()), handles.data(),
@@ -196,14 +217,15 @@ void RtAccel::buildBlases() {
         compactList.push_back(create(VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR, compacted[i], "blas compacted"));
         stats_.blasCompactedBytes += compacted[i];
     }
+    for (const Deforming& d : deforming_) stats_.blasCompactedBytes += blasList_[d.mesh].storage.size();
     GpuTimer compactTimer(ctx_, 2);
     ctx_.submitAndWait([&](CommandRecorder& rec) {
         compactTimer.begin(rec);
         compactTimer.scope(rec, "blas compact");
         std::vector<ResourceUse> uses;
-        for (size_t i = 0; i < handles.size(); ++i) {
-            uses.push_back(read(blasList_[i].storage, kAccelBuildRead));  // copies run in the build stage
-            uses.push_back(write(compactList[i].storage, kAccelBuildWrite));
+        for (size_t k = 0; k < handles.size(); ++k) {
+            uses.push_back(read(blasList_[compactable[k]].storage, kAccelBuildRead));  // copies run in the build stage
+            uses.push_back(write(compactList[k].storage, kAccelBuildWrite));
         }
         rec.require(uses);
         for (size_t i = 0; i < handles.size(); ++i) {
@@ -216,7 +238,8 @@ void RtAccel::buildBlases() {
         compactTimer.end(rec);
     });
     stats_.blasCompactMs = compactTimer.results()[0].second;
-    blasList_ = std::move(compactList);  // the uncompacted BLASes are freed here (the copy finished)
+    // The uncompacted rigid BLASes are freed here (the copy finished).
+    for (size_t k = 0; k < compactable.size(); ++k) blasList_[compactable[k]] = std::move(compactList[k]);
 }
 
 void RtAccel::writeInstances(uint32_t frame) {
@@ -255,6 +278,31 @@ void RtAccel::recordTlas(CommandRecorder& rec, uint32_t frame) {
     for (const auto& b : blasList_) uses.push_back(read(b.storage, kAccelBuildRead));
     rec.require(uses);
     ctx_.rt().cmdBuildAccelerationStructures(rec, 1, &build, &rangePtr);
+}
+
+void RtAccel::recordBlasRefit(CommandRecorder& rec, bool rebuild) {
+    using namespace access;
+    for (Deforming& d : deforming_) {
+        AccelerationStructure& blas = blasList_[d.mesh];
+        VkAccelerationStructureBuildGeometryInfoKHR b{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_GEOMETRY_INFO_KHR};
+        b.type = VK_ACCELERATION_STRUCTURE_TYPE_BOTTOM_LEVEL_KHR;
+        b.flags = VK_BUILD_ACCELERATION_STRUCTURE_PREFER_FAST_TRACE_BIT_KHR |
+                  VK_BUILD_ACCELERATION_STRUCTURE_ALLOW_UPDATE_BIT_KHR;
+        b.mode = rebuild ? VK_BUILD_ACCELERATION_STRUCTURE_MODE_BUILD_KHR : VK_BUILD_ACCELERATION_STRUCTURE_MODE_UPDATE_KHR;
+        b.srcAccelerationStructure = rebuild ? VK_NULL_HANDLE : blas.handle.get();  // in place
+        b.dstAccelerationStructure = blas.handle;
+        b.geometryCount = 1;
+        b.pGeometries = &d.geometry;
+        b.scratchData.deviceAddress = refitScratchAddress_;
+        // Each refit shares the scratch buffer with the one before: declared, so they order.
+        rec.require({read(scene_.vertexBuffer(), kAccelBuildInput), read(scene_.indexBuffer(), kAccelBuildInput),
+                     write(refitScratch_, kAccelBuildScratch),
+                     write(blas.storage, {kAccelBuild, VK_ACCESS_2_ACCELERATION_STRUCTURE_READ_BIT_KHR |
+                                                           VK_ACCESS_2_ACCELERATION_STRUCTURE_WRITE_BIT_KHR})});
+        const VkAccelerationStructureBuildRangeInfoKHR* range = &d.range;
+        ctx_.rt().cmdBuildAccelerationStructures(rec, 1, &b, &range);
+    }
+    (rebuild ? stats_.blasRebuilds : stats_.blasRefits) += 1;
 }
 
 void RtAccel::recordTlasBuild(CommandRecorder& rec) {

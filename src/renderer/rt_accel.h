@@ -4,11 +4,15 @@
 // spatially sorted scene buffers, then compacted) and one TLAS with an instance per scene
 // instance (3x4 row-major transform, mask 0xFF, custom index = instance id).
 //
-// Meshes are rigid: BLASes are built once at load. Instances may move between frames
+// Rigid meshes' BLASes are built once at load and compacted. Deforming meshes (skinned,
+// morphed: GpuScene::deforms) are built ALLOW_UPDATE and kept uncompacted; after the skinning
+// pass, recordBlasRefit() updates them in place (MODE_UPDATE) or rebuilds them (every
+// `rebuildInterval` refits: refits keep the tree's topology, so its quality decays as the
+// mesh moves away from the pose it was built in). Instances may move between frames
 // (DeferredPipeline::update): recordTlasBuild() then rebuilds the TLAS inside the frame's
-// command buffer from that frame's slice of a host-visible instance buffer, with a scratch
-// buffer kept from load. The barriers around it (after the previous frame's trace, before
-// this frame's) come from the declared uses, like every other pass.
+// command buffer from that frame's slice of a host-visible instance buffer. Scratch buffers
+// are kept from load. The barriers around all of this (after the previous frame's trace,
+// before this frame's) come from the declared uses, like every other pass.
 #pragma once
 
 #include <vector>
@@ -27,6 +31,8 @@ struct RtAccelStats {
     VkDeviceSize scratchBytes = 0;        // largest scratch buffer used
     double blasBuildMs = 0, blasCompactMs = 0, tlasBuildMs = 0;  // GPU timestamps, at load
     uint32_t tlasRebuilds = 0;            // per-frame rebuilds since load
+    uint32_t deformingBlases = 0;         // built ALLOW_UPDATE, not compacted
+    uint32_t blasRefits = 0, blasRebuilds = 0;  // per-frame, since load
 };
 
 class RtAccel {
@@ -40,6 +46,9 @@ public:
 
     // Rebuilds the TLAS from the scene's current instance transforms, in `rec`'s frame.
     void recordTlasBuild(CommandRecorder& rec);
+    // Refits (or, when `rebuild`, rebuilds) the deforming meshes' BLASes from the deformed
+    // vertex buffer.
+    void recordBlasRefit(CommandRecorder& rec, bool rebuild);
 
 private:
     struct AccelerationStructure {
@@ -57,6 +66,14 @@ private:
     const GpuContext& ctx_;
     const GpuScene& scene_;
     std::vector<AccelerationStructure> blasList_;  // indexed like GpuScene::meshes()
+    struct Deforming {
+        uint32_t mesh;
+        VkAccelerationStructureGeometryKHR geometry;
+        VkAccelerationStructureBuildRangeInfoKHR range;
+    };
+    std::vector<Deforming> deforming_;
+    Buffer refitScratch_;
+    VkDeviceAddress refitScratchAddress_ = 0;
     std::vector<uint32_t> instanceOf_;             // TLAS instance -> scene instance
     AccelerationStructure tlas_;
     Buffer instances_;  // kFramesInFlight slices of instanceOf_.size() records

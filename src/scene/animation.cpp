@@ -118,14 +118,15 @@ Pose evaluatePose(const Scene& scene, int animation, float time) {
     pose.world.resize(nodes.size());
     for (size_t i = 0; i < nodes.size(); ++i) {
         const glm::mat4 local = nodes[i].local();
-        pose.world[i] = nodes[i].parent >= 0 ? pose.world[size_t(nodes[i].parent)] * local : local;
+        pose.world[i] = (nodes[i].parent >= 0 ? pose.world[size_t(nodes[i].parent)] : scene.rootTransform) * local;
     }
     pose.instanceTransforms.resize(scene.instances.size());
     pose.morphWeights.resize(scene.meshes.size());
     for (size_t i = 0; i < scene.instances.size(); ++i) {
         const Instance& inst = scene.instances[i];
         pose.instanceTransforms[i] = inst.node >= 0 ? pose.world[size_t(inst.node)] : inst.transform;
-        // A skinned mesh is placed by its joints alone (glTF: the node's transform is ignored).
+        // A skinned mesh is placed by its joints alone (glTF: the node's transform is ignored);
+        // the joints' world transforms already include the root transform.
         if (inst.skin >= 0) pose.instanceTransforms[i] = glm::mat4(1.0f);
         if (scene.meshes[inst.mesh].deformation.morphed()) {
             std::vector<float> w = meshWeights[inst.mesh];
@@ -178,6 +179,7 @@ Scene posedScene(const Scene& scene, const Pose& pose) {
     out.skins.clear();
     out.animations.clear();
     out.lightNode = -1;
+    out.rootTransform = glm::mat4(1.0f);  // baked into the instances
     out.light = pose.light;
     for (size_t i = 0; i < out.instances.size(); ++i) {
         Instance& inst = out.instances[i];
@@ -193,6 +195,11 @@ Scene posedScene(const Scene& scene, const Pose& pose) {
         inst.skin = -1;
     }
     return out;
+}
+
+Scene sceneAtTime(const Scene& scene, const std::string& animationSpec, float time) {
+    if (scene.nodes.empty()) return scene;
+    return posedScene(scene, evaluatePose(scene, findAnimation(scene, animationSpec), time));
 }
 
 Bounds animationBounds(const Scene& scene, int animation, int samples) {

@@ -38,6 +38,11 @@ void deformVertices(const Scene& scene, const Pose& pose, uint32_t instance, std
 // meshes replaced by their posed vertices (one mesh per deforming instance).
 Scene posedScene(const Scene& scene, const Pose& pose);
 
+// The scene as it is at `time` of the animation `spec` names (findAnimation), as a static
+// scene: what the CPU reference traces for a dump of an animated scene. A scene without a
+// node hierarchy is returned as it is.
+Scene sceneAtTime(const Scene& scene, const std::string& animationSpec, float time);
+
 // World bounds over the whole animation (the rest pose and `samples` poses across it), so
 // that the depth range and shadow-map fit stay fixed while the scene moves.
 Bounds animationBounds(const Scene& scene, int animation, int samples = 33);

@@ -989,6 +989,7 @@ private:
                         throw error(name + " refers to missing skin " + std::to_string(node.skin));
                     inst.skin = node.skin;
                     inst.transform = glm::mat4(1.0f);  // glTF: a skinned mesh ignores its node's transform
+                    // (the bind-pose vertices are drawn as stored until a Pose deforms them)
                 }
                 // Each deforming instance gets its own mesh: the GPU deforms meshes, not instances.
                 if (visit >= 0 && d.deforms() && !deformingUsed_.insert(uint32_t(mesh)).second) {

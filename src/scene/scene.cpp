@@ -1,6 +1,8 @@
 // Scene-level operations that do not depend on a file format.
 #include "scene/scene.h"
 
+#include "scene/animation.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -99,13 +101,15 @@ Scene loadScene(const std::string& spec, const LoadLimits& limits) {
 void transformScene(Scene& scene, float scale, const glm::vec3& translate) {
     glm::mat4 t = glm::scale(glm::translate(glm::mat4(1.0f), translate), glm::vec3(scale));
     for (Instance& inst : scene.instances) inst.transform = t * inst.transform;
+    scene.rootTransform = t * scene.rootTransform;  // animated poses start from it
     scene.camera.eye = glm::vec3(t * glm::vec4(scene.camera.eye, 1.0f));
     scene.camera.target = glm::vec3(t * glm::vec4(scene.camera.target, 1.0f));
 }
 
 void fitCameraToBounds(Scene& scene) {
     if (scene.hasCamera) return;
-    Bounds b = scene.bounds();
+    // An animated scene is framed over its whole (first) animation, so it stays in view.
+    Bounds b = scene.nodes.empty() ? scene.bounds() : animationBounds(scene, scene.animations.empty() ? -1 : 0);
     Camera cam;  // keeps the default 50 degree field of view and +Y up
     if (!b.empty()) {
         float radius = b.radius();

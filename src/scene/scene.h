@@ -156,6 +156,7 @@ struct Scene {
     std::vector<Skin> skins;
     std::vector<Animation> animations;
     int32_t lightNode = -1;   // node the directional light hangs on (its -Z is the direction)
+    glm::mat4 rootTransform{1.0f};  // applied above the root nodes (transformScene's --scale)
 
     // World-space bounds of all instanced geometry.
     Bounds bounds() const;
@@ -193,8 +194,8 @@ std::vector<std::string> builtinSceneNames();
 // "builtin:NAME" or a file path.
 Scene loadScene(const std::string& spec, const LoadLimits& limits = {});
 
-// Applies world = T * world to every instance, the camera and nothing else (light direction
-// is unchanged because a uniform scale plus translation keeps directions).
+// Applies world = T * world to every instance, the camera and the root of the node hierarchy
+// (light direction is unchanged because a uniform scale plus translation keeps directions).
 void transformScene(Scene& scene, float scale, const glm::vec3& translate);
 
 // When the scene has no camera, places one that frames the bounds from the front-above.

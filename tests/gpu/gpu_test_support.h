@@ -15,6 +15,7 @@
 #include "app/demo.h"
 #include "gpu/gpu_context.h"
 #include "reference/embree_reference.h"
+#include "scene/animation.h"
 
 namespace voltex::test {
 
@@ -72,6 +73,7 @@ inline ReferenceResult checkAgainstReference(const DemoFrame& frame, const GpuCo
     Scene scene = loadScene(*r.info.scene);
     if (!scene.hasCamera) fitCameraToBounds(scene);
     transformScene(scene, float(r.info.scale.value_or(1.0)), glm::vec3(r.info.translate.value_or(glm::dvec3(0))));
+    scene = sceneAtTime(scene, r.info.animation.value_or(""), float(r.info.time.value_or(0.0)));
     reference::EmbreeScene embree(scene);
     reference::ReferenceMask mask = reference::traceReference(embree, dump, *r.info.lightDirection, embree.radius());
     r.agreement = reference::compareMasks(dump.shadow, mask);

@@ -1,0 +1,111 @@
+#include "renderer/skinning_pass.h"
+
+#include <algorithm>
+
+#include "shaders/shared/skinning.h"
+
+namespace voltex {
+
+SkinningPass::SkinningPass(const GpuContext& ctx, const GpuScene& gpuScene) : ctx_(ctx), scene_(gpuScene) {
+    const Scene& scene = gpuScene.scene();
+    std::vector<gpu::SkinInfluence> influences;
+    std::vector<glm::vec4> morph;
+    std::vector<uint32_t> jointBase(scene.skins.size(), 0);
+    for (size_t s = 0; s < scene.skins.size(); ++s) {
+        jointBase[s] = jointsPerFrame_;
+        jointsPerFrame_ += uint32_t(scene.skins[s].joints.size());
+    }
+    for (uint32_t i = 0; i < scene.instances.size(); ++i) {
+        const Instance& inst = scene.instances[i];
+        const Mesh& mesh = scene.meshes[inst.mesh];
+        const MeshDeformation& d = mesh.deformation;
+        const bool skinned = d.skinned() && inst.skin >= 0;
+        if (!skinned && !d.morphed()) continue;
+        Range r;
+        r.mesh = inst.mesh;
+        r.instance = i;
+        r.skin = skinned ? inst.skin : -1;
+        if (skinned) {
+            r.firstInfluence = uint32_t(influences.size());
+            r.firstJoint = jointBase[size_t(inst.skin)];
+            for (size_t v = 0; v < mesh.vertices.size(); ++v)
+                influences.push_back({glm::uvec4(d.joints[v]), d.weights[v]});
+        }
+        r.firstMorph = uint32_t(morph.size());
+        r.targets = uint32_t(d.targetPositions.size());
+        r.firstWeight = weightsPerFrame_;
+        weightsPerFrame_ += r.targets;
+        for (uint32_t t = 0; t < r.targets; ++t)
+            for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+                morph.push_back(glm::vec4(d.targetPositions[t][v], 0.0f));
+                morph.push_back(glm::vec4(d.targetNormals[t].empty() ? glm::vec3(0.0f) : d.targetNormals[t][v], 0.0f));
+            }
+        ranges_.push_back(r);
+        meshes_.push_back(inst.mesh);
+    }
+    const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    const VkMemoryPropertyFlags host = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+    if (influences.empty()) influences.push_back({});
+    if (morph.empty()) morph.push_back({});
+    influences_ = createDeviceBuffer(ctx, std::span<const gpu::SkinInfluence>(influences), storage, "skin influences");
+    morph_ = createDeviceBuffer(ctx, std::span<const glm::vec4>(morph), storage, "morph deltas");
+    joints_ = Buffer(ctx, std::max(jointsPerFrame_, 1u) * kFramesInFlight * sizeof(glm::mat4), storage, host, "joint matrices");
+    weights_ = Buffer(ctx, std::max(weightsPerFrame_, 1u) * kFramesInFlight * sizeof(float), storage, host, "morph weights");
+
+    const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
+    const VkDescriptorType sb = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    setLayout_ = createSetLayout(ctx,
+                                 {{VOLTEX_BINDING_SKIN_BASE, sb, cs},
+                                  {VOLTEX_BINDING_SKIN_OUT, sb, cs},
+                                  {VOLTEX_BINDING_SKIN_INFLUENCE, sb, cs},
+                                  {VOLTEX_BINDING_SKIN_MORPH, sb, cs},
+                                  {VOLTEX_BINDING_SKIN_JOINTS, sb, cs},
+                                  {VOLTEX_BINDING_SKIN_WEIGHTS, sb, cs}},
+                                 "skinning");
+    layout_ = createPipelineLayout(ctx, {setLayout_}, sizeof(gpu::SkinningPushConstants), cs);
+    pipeline_ = createComputePipeline(ctx, layout_, "skinning.comp");
+    pool_ = DescriptorPool(ctx, 1);
+    set_ = pool_.allocate(setLayout_);
+    DescriptorWriter()
+        .buffer(VOLTEX_BINDING_SKIN_BASE, gpuScene.baseVertexBuffer(), sb)
+        .buffer(VOLTEX_BINDING_SKIN_OUT, gpuScene.vertexBuffer(), sb)
+        .buffer(VOLTEX_BINDING_SKIN_INFLUENCE, influences_, sb)
+        .buffer(VOLTEX_BINDING_SKIN_MORPH, morph_, sb)
+        .buffer(VOLTEX_BINDING_SKIN_JOINTS, joints_, sb)
+        .buffer(VOLTEX_BINDING_SKIN_WEIGHTS, weights_, sb)
+        .update(ctx.device(), set_);
+}
+
+void SkinningPass::setPose(uint32_t frame, const Pose& pose) {
+    auto* joints = static_cast<glm::mat4*>(joints_.data()) + size_t(frame) * jointsPerFrame_;
+    for (size_t s = 0, k = 0; s < pose.jointMatrices.size(); ++s)
+        for (const glm::mat4& m : pose.jointMatrices[s]) joints[k++] = m;
+    auto* weights = static_cast<float*>(weights_.data()) + size_t(frame) * weightsPerFrame_;
+    for (const Range& r : ranges_)
+        for (uint32_t t = 0; t < r.targets; ++t) {
+            const std::vector<float>& w = pose.morphWeights[r.mesh];
+            weights[r.firstWeight + t] = t < w.size() ? w[t] : 0.0f;
+        }
+}
+
+void SkinningPass::record(CommandRecorder& rec) const {
+    using namespace access;
+    // Host-written slices (joints, weights) need no barrier; the deformed buffer waits for the
+    // previous frame's readers (G-buffer, shadow map, BLAS refit) through its state.
+    rec.require({read(scene_.baseVertexBuffer(), bufferRead(kCompute)), read(influences_, bufferRead(kCompute)),
+                 read(morph_, bufferRead(kCompute)), read(joints_, bufferRead(kCompute)),
+                 read(weights_, bufferRead(kCompute)), write(scene_.vertexBuffer(), bufferWrite(kCompute))});
+    vkCmdBindPipeline(rec, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
+    vkCmdBindDescriptorSets(rec, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set_, 0, nullptr);
+    for (const Range& r : ranges_) {
+        const GpuMeshRange& m = scene_.meshes()[r.mesh];
+        gpu::SkinningPushConstants pc{};
+        pc.range = {m.vertexOffset, m.vertexCount, r.skin >= 0 ? r.firstInfluence : VOLTEX_NO_SKIN,
+                    rec.frame() * jointsPerFrame_ + r.firstJoint};
+        pc.morph = {r.firstMorph, r.targets, rec.frame() * weightsPerFrame_ + r.firstWeight, 0};
+        vkCmdPushConstants(rec, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
+        vkCmdDispatch(rec, (m.vertexCount + VOLTEX_SKINNING_WORKGROUP - 1) / VOLTEX_SKINNING_WORKGROUP, 1, 1);
+    }
+}
+
+}  // namespace voltex
