@@ -13,6 +13,8 @@
 layout(location = 0) in vec3 inWorldPos;
 layout(location = 1) in vec3 inNormal;
 layout(location = 2) in vec2 inUv;
+layout(location = 3) in vec4 inClip;
+layout(location = 4) in vec4 inPrevClip;
 
 layout(std140, set = VOLTEX_SET_FRAME, binding = VOLTEX_BINDING_FRAME_UNIFORM) uniform FrameBlock {
     FrameUniform frame;
@@ -31,6 +33,7 @@ layout(location = VOLTEX_GBUFFER_NORMAL) out vec4 outGeometricNormal;
 layout(location = VOLTEX_GBUFFER_SHADING_NORMAL) out vec4 outShadingNormal;
 layout(location = VOLTEX_GBUFFER_ALBEDO) out vec4 outAlbedo;
 layout(location = VOLTEX_GBUFFER_MATERIAL) out vec4 outMaterial;
+layout(location = VOLTEX_GBUFFER_MOTION) out vec2 outMotion;
 
 vec3 objectPosition(uint corner) {
     uint v = indexData[draw.geometry.x + 3u * uint(gl_PrimitiveID) + corner] + draw.geometry.y;
@@ -56,4 +59,7 @@ void main() {
     outShadingNormal = vec4(ns, 0.0);
     outAlbedo = vec4(albedo.rgb, 1.0);
     outMaterial = vec4(draw.material.x, draw.material.y, 0.0, 1.0);
+    // Screen-space motion in pixels, previous minus current (add it to find last frame's pixel).
+    const vec2 ndc = inClip.xy / inClip.w, prevNdc = inPrevClip.xy / inPrevClip.w;
+    outMotion = (prevNdc - ndc) * 0.5 * frame.viewport.xy;
 }

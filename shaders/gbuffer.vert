@@ -11,11 +11,19 @@ layout(location = 2) in vec2 inUv;
 layout(std140, set = VOLTEX_SET_FRAME, binding = VOLTEX_BINDING_FRAME_UNIFORM) uniform FrameBlock {
     FrameUniform frame;
 };
+layout(std430, set = VOLTEX_SET_FRAME, binding = VOLTEX_BINDING_SCENE_PREV_VERTICES) readonly buffer PrevVertices {
+    float prevVertexData[];  // last frame's vertices (deformed meshes move; the rest repeat)
+};
+layout(std430, set = VOLTEX_SET_FRAME, binding = VOLTEX_BINDING_SCENE_PREV_MODELS) readonly buffer PrevModels {
+    mat4 prevModels[];
+};
 layout(push_constant) uniform PushBlock { DrawPushConstants draw; };
 
 layout(location = 0) out vec3 outWorldPos;
 layout(location = 1) out vec3 outNormal;
 layout(location = 2) out vec2 outUv;
+layout(location = 3) out vec4 outClip;      // this frame's clip position
+layout(location = 4) out vec4 outPrevClip;  // where the same point was last frame
 
 mat3 cofactor(mat3 m) {
     // Transforms normals like the inverse transpose, up to a positive-or-negative scale that
@@ -29,4 +37,8 @@ void main() {
     outNormal = cofactor(mat3(draw.model)) * inNormal;
     outUv = inUv;
     gl_Position = frame.viewProj * world;
+    const uint v = uint(gl_VertexIndex);  // includes the draw's vertex offset
+    const vec3 prevPosition = vec3(prevVertexData[8u * v], prevVertexData[8u * v + 1u], prevVertexData[8u * v + 2u]);
+    outClip = gl_Position;
+    outPrevClip = frame.prevViewProj * (prevModels[draw.geometry.z] * vec4(prevPosition, 1.0));
 }

@@ -8,6 +8,8 @@
 #define VOLTEX_BINDING_FRAME_UNIFORM 0   // FrameUniform
 #define VOLTEX_BINDING_SCENE_VERTICES 1  // Vertex[] as floats (G-buffer: geometric normals)
 #define VOLTEX_BINDING_SCENE_INDICES 2   // uint[]
+#define VOLTEX_BINDING_SCENE_PREV_VERTICES 3  // Vertex[] as floats: last frame's (motion vectors)
+#define VOLTEX_BINDING_SCENE_PREV_MODELS 4    // mat4[]: last frame's instance transforms, per frame slice
 
 // ---- G-buffer pass set 1: one set per material.
 #define VOLTEX_SET_MATERIAL 1
@@ -19,7 +21,8 @@
 #define VOLTEX_GBUFFER_SHADING_NORMAL 2  // RGBA16F: interpolated normal (lighting)
 #define VOLTEX_GBUFFER_ALBEDO 3          // RGBA8 sRGB: base colour
 #define VOLTEX_GBUFFER_MATERIAL 4        // RGBA8: x metallic, y roughness
-#define VOLTEX_GBUFFER_COUNT 5
+#define VOLTEX_GBUFFER_MOTION 5          // RG16F: pixels from here to where the surface was last frame
+#define VOLTEX_GBUFFER_COUNT 6
 
 // ---- Lighting pass set 1: the G-buffer as sampled images (texelFetch, no sampler).
 #define VOLTEX_SET_GBUFFER 1

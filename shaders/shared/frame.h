@@ -30,15 +30,17 @@ struct FrameUniform {
     uvec4 options;     // x shadow source, y view mode, z IBL on, w SSGI on
     vec4 viewport;     // width, height, 1/width, 1/height
     vec4 sceneScale;   // x: scene radius (world units), for debug views and SSGI radii
+    mat4 prevViewProj; // last frame's viewProj (motion vectors); the current one on frame 0
 };
-VOLTEX_ASSERT_SIZE(FrameUniform, 240);
+VOLTEX_ASSERT_SIZE(FrameUniform, 304);
 
 // G-buffer draw: one per instance. 112 bytes, within the 128 every device guarantees.
 struct DrawPushConstants {
     mat4 model;           // object -> world
     vec4 baseColor;       // linear RGBA factor
     vec4 material;        // x metallic, y roughness, z 1 if a base colour texture is bound
-    uvec4 geometry;       // x first index, y vertex offset (into the packed scene buffers)
+    uvec4 geometry;       // x first index, y vertex offset (into the packed scene buffers),
+                          // z this instance's entry in the previous-transform buffer
 };
 VOLTEX_ASSERT_SIZE(DrawPushConstants, 112);
 

@@ -171,6 +171,8 @@ void DeferredPipeline::writeFrameUniform(uint32_t frame) {
     u.viewport = {float(settings_.width), float(settings_.height), 1.0f / settings_.width,
                   1.0f / settings_.height};
     u.sceneScale = {radius, 0, 0, 0};
+    u.prevViewProj = framesSubmitted() == 0 ? u.viewProj : prevViewProj_;
+    prevViewProj_ = u.viewProj;
     frameUniform_.write(frame, u);
 }
 
@@ -190,6 +192,7 @@ void DeferredPipeline::submitFrame() {
     CommandRecorder rec = frames_.begin();
     const uint32_t frame = rec.frame();
     writeFrameUniform(frame);
+    scene_->latchPreviousTransforms(frame);
     shadowMapPass_->setLight(frame, light_.direction);  // lighting reads it in every mode
     GpuTimer& timer = frames_.timer();
     timer.begin(rec);
@@ -205,6 +208,7 @@ void DeferredPipeline::submitFrame() {
             copyWholeImage(rec, gbuffer_->position, history_->position);
             copyWholeImage(rec, gbuffer_->normal, history_->normal);
         });
+    if (scene_->deforms()) pass("previous_vertices", [&] { scene_->recordPreviousVertices(rec); });
     if (skinningPass_ && deformDirty_) {
         skinningPass_->setPose(frame, pose_);
         pass("skinning", [&] { skinningPass_->record(rec); });
@@ -303,6 +307,14 @@ ImageRgb32f DeferredPipeline::readNormals() const {
         glm::vec3 n(glm::unpackHalf1x16(h[4 * i]), glm::unpackHalf1x16(h[4 * i + 1]), glm::unpackHalf1x16(h[4 * i + 2]));
         img.pixels[i] = glm::normalize(n);
     }
+    return img;
+}
+
+std::vector<glm::vec2> DeferredPipeline::readMotion() const {
+    std::vector<uint8_t> raw = readbackImage(ctx_, gbuffer_->motion);
+    const uint16_t* h = reinterpret_cast<const uint16_t*>(raw.data());
+    std::vector<glm::vec2> img(size_t(settings_.width) * settings_.height);
+    for (size_t i = 0; i < img.size(); ++i) img[i] = {glm::unpackHalf1x16(h[2 * i]), glm::unpackHalf1x16(h[2 * i + 1])};
     return img;
 }
 

@@ -106,6 +106,9 @@ public:
     ImageRgb32f readPositions() const; // NaN where background
     ImageRgb32f readNormals() const;   // geometric normals the shadow pass used; NaN background
     std::vector<glm::vec4> readHdr() const;  // lighting's linear HDR RGBA (before tonemap)
+    // The G-buffer's motion vectors: pixels from each pixel to where its surface was the
+    // frame before (0 on the first frame and on background).
+    std::vector<glm::vec2> readMotion() const;
     // The frame before the last one's shadow factor (RenderSettings::history).
     Image8 readPreviousShadowFactor() const;
 
@@ -137,6 +140,7 @@ private:
     bool deformDirty_ = false;
     uint32_t refitsSinceRebuild_ = 0;
     Pose pose_;
+    glm::mat4 prevViewProj_{1.0f};
     bool historyValid_ = false;  // the history images hold a frame of the current size
     std::unique_ptr<GpuScene> scene_;
     FrameRing frames_;

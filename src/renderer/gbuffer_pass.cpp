@@ -11,7 +11,7 @@ constexpr VkImageUsageFlags kTargetUsage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT |
                                            VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
 constexpr VkFormat kFormats[VOLTEX_GBUFFER_COUNT] = {
     VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
-    VK_FORMAT_R8G8B8A8_SRGB, VK_FORMAT_R8G8B8A8_UNORM};
+    VK_FORMAT_R8G8B8A8_SRGB, VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_R16G16_SFLOAT};
 }  // namespace
 
 GBuffer::GBuffer(const GpuContext& ctx, uint32_t w, uint32_t h)
@@ -23,6 +23,7 @@ GBuffer::GBuffer(const GpuContext& ctx, uint32_t w, uint32_t h)
                           "gbuffer shading normal"}),
       albedo(ctx, {kFormats[VOLTEX_GBUFFER_ALBEDO], w, h, 1, 1, false, kTargetUsage, "gbuffer albedo"}),
       material(ctx, {kFormats[VOLTEX_GBUFFER_MATERIAL], w, h, 1, 1, false, kTargetUsage, "gbuffer material"}),
+      motion(ctx, {kFormats[VOLTEX_GBUFFER_MOTION], w, h, 1, 1, false, kTargetUsage, "gbuffer motion"}),
       depth(ctx, {VK_FORMAT_D32_SFLOAT, w, h, 1, 1, false,
                   VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
                       VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
@@ -35,7 +36,9 @@ GBufferPass::GBufferPass(const GpuContext& ctx, const GpuScene& scene, const Per
         ctx,
         {{VOLTEX_BINDING_FRAME_UNIFORM, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, vf},
          {VOLTEX_BINDING_SCENE_VERTICES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
-         {VOLTEX_BINDING_SCENE_INDICES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}},
+         {VOLTEX_BINDING_SCENE_INDICES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
+         {VOLTEX_BINDING_SCENE_PREV_VERTICES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
+         {VOLTEX_BINDING_SCENE_PREV_MODELS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT}},
         "gbuffer frame");
     materialLayout_ = createSetLayout(
         ctx,
@@ -63,6 +66,8 @@ GBufferPass::GBufferPass(const GpuContext& ctx, const GpuScene& scene, const Per
         .perFrame(VOLTEX_BINDING_FRAME_UNIFORM, frameUniform)
         .buffer(VOLTEX_BINDING_SCENE_VERTICES, scene.vertexBuffer(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
         .buffer(VOLTEX_BINDING_SCENE_INDICES, scene.indexBuffer(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
+        .buffer(VOLTEX_BINDING_SCENE_PREV_VERTICES, scene.previousVertexBuffer(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
+        .buffer(VOLTEX_BINDING_SCENE_PREV_MODELS, scene.previousTransformBuffer(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
         .update(ctx.device(), frameSet_);
     for (size_t m = 0; m < materialCount; ++m) {
         VkDescriptorSet set = pool_.allocate(materialLayout_);
@@ -77,7 +82,7 @@ GBufferPass::GBufferPass(const GpuContext& ctx, const GpuScene& scene, const Per
 
 void GBufferPass::record(CommandRecorder& rec, const GBuffer& g) const {
     const Image* targets[VOLTEX_GBUFFER_COUNT] = {&g.position, &g.normal, &g.shadingNormal,
-                                                  &g.albedo, &g.material};
+                                                  &g.albedo, &g.material, &g.motion};
     // Every target is cleared and redrawn: last frame's contents are not needed.
     std::vector<ResourceUse> uses;
     for (const Image* t : targets) uses.push_back(write(*t, access::kColorAttachmentWrite, true));
@@ -87,6 +92,8 @@ void GBufferPass::record(CommandRecorder& rec, const GBuffer& g) const {
     uses.push_back(read(scene_.indexBuffer(), {VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT | access::kFragment,
                                               VK_ACCESS_2_INDEX_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT}));
     for (const Image* texture : scene_.textures()) uses.push_back(read(*texture, access::sampledRead(access::kFragment)));
+    uses.push_back(read(scene_.previousVertexBuffer(), access::bufferRead(access::kVertex)));
+    uses.push_back(read(scene_.previousTransformBuffer(), access::bufferRead(access::kVertex)));
     rec.require(uses);
     VkCommandBuffer cmd = rec.cmd();
 
@@ -130,7 +137,8 @@ void GBufferPass::record(CommandRecorder& rec, const GBuffer& g) const {
         pc.model = inst.transform;
         pc.baseColor = mat.baseColorFactor;
         pc.material = {mat.metallic, mat.roughness, mat.baseColorTexture >= 0 ? 1.0f : 0.0f, 0.0f};
-        pc.geometry = {r.firstIndex, r.vertexOffset, 0, 0};
+        pc.geometry = {r.firstIndex, r.vertexOffset,
+                       rec.frame() * uint32_t(s.instances.size()) + uint32_t(&inst - s.instances.data()), 0};
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, VOLTEX_SET_MATERIAL, 1,
                                 &materialSets_[r.material], 0, nullptr);
         vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,

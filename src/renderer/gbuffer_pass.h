@@ -8,6 +8,8 @@
 //   shadingNormal  RGBA16F  interpolated vertex normal, for lighting
 //   albedo         RGBA8 sRGB
 //   material       RGBA8    x metallic, y roughness
+//   motion         RG16F    pixels to where the surface was last frame (camera, instance and
+//                           deformation motion)
 //   depth          D32F
 #pragma once
 
@@ -20,7 +22,7 @@ namespace voltex {
 struct GBuffer {
     GBuffer(const GpuContext& ctx, uint32_t width, uint32_t height);
     uint32_t width, height;
-    Image position, normal, shadingNormal, albedo, material, depth;
+    Image position, normal, shadingNormal, albedo, material, motion, depth;
 };
 
 class GBufferPass {

@@ -57,9 +57,18 @@ GpuScene::GpuScene(const GpuContext& ctx, const Scene& scene) : scene_(scene) {
                                   usage | VK_BUFFER_USAGE_INDEX_BUFFER_BIT, "scene indices");
     deforms_ = std::any_of(scene.meshes.begin(), scene.meshes.end(),
                            [](const Mesh& m) { return m.deformation.deforms(); });
-    if (deforms_)
+    if (deforms_) {
         deformed_ = createDeviceBuffer(ctx, std::span<const Vertex>(vertices),
-                                       usage | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "scene deformed vertices");
+                                       usage | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                                       "scene deformed vertices");
+        previousDeformed_ = createDeviceBuffer(ctx, std::span<const Vertex>(vertices), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                               "scene previous vertices");
+    }
+    for (const Instance& inst : scene.instances) lastTransforms_.push_back(inst.transform);
+    previousTransforms_ = Buffer(ctx, std::max<size_t>(lastTransforms_.size(), 1) * kFramesInFlight * sizeof(glm::mat4),
+                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                 VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
+                                 "previous instance transforms");
 
     for (const Texture& t : scene.textures) {
         Image image(ctx, {VK_FORMAT_R8G8B8A8_SRGB, t.width, t.height, 1, 1, false,
@@ -92,6 +101,20 @@ void GpuScene::setInstanceTransform(uint32_t instance, const glm::mat4& transfor
     if (fixedBounds_) return;
     bounds_ = scene_.bounds();
     if (bounds_.empty()) bounds_.grow(glm::vec3(0.0f));
+}
+
+void GpuScene::latchPreviousTransforms(uint32_t frame) {
+    auto* slice = static_cast<glm::mat4*>(previousTransforms_.data()) + size_t(frame) * lastTransforms_.size();
+    std::copy(lastTransforms_.begin(), lastTransforms_.end(), slice);
+    for (size_t i = 0; i < lastTransforms_.size(); ++i) lastTransforms_[i] = scene_.instances[i].transform;
+}
+
+void GpuScene::recordPreviousVertices(CommandRecorder& rec) const {
+    if (!deforms_) return;
+    rec.require({read(deformed_, {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT}),
+                 write(previousDeformed_, {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT})});
+    const VkBufferCopy region{0, 0, deformed_.size()};
+    vkCmdCopyBuffer(rec, deformed_, previousDeformed_, 1, &region);
 }
 
 void GpuScene::setFixedBounds(const Bounds& bounds) {

@@ -36,6 +36,17 @@ public:
     const Buffer& vertexBuffer() const { return deforms_ ? deformed_ : vertices_; }
     const Buffer& baseVertexBuffer() const { return vertices_; }
     bool deforms() const { return deforms_; }
+
+    // Last frame's state, for motion vectors: its vertices (a copy of the deformed buffer made
+    // before this frame deforms it; the base vertices when nothing deforms) and its instance
+    // transforms (one host-written slice per frame in flight).
+    const Buffer& previousVertexBuffer() const { return deforms_ ? previousDeformed_ : vertices_; }
+    const Buffer& previousTransformBuffer() const { return previousTransforms_; }
+    // Writes frame `frame`'s slice with the transforms the instances had at the last call,
+    // then remembers the current ones. Once per frame, before recording.
+    void latchPreviousTransforms(uint32_t frame);
+    // Copies the deformed vertices (still last frame's) into the previous-vertex buffer.
+    void recordPreviousVertices(CommandRecorder& rec) const;
     const Buffer& indexBuffer() const { return indices_; }
     const std::vector<GpuMeshRange>& meshes() const { return meshes_; }
     // Base colour texture view per material (a 1x1 white one where none is set).
@@ -55,7 +66,9 @@ public:
 private:
     Scene scene_;  // CPU copy: instances and materials are read per frame
     Buffer vertices_;
-    Buffer deformed_;
+    Buffer deformed_, previousDeformed_;
+    Buffer previousTransforms_;
+    std::vector<glm::mat4> lastTransforms_;
     bool deforms_ = false;
     bool fixedBounds_ = false;
     Buffer indices_;

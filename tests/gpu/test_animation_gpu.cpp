@@ -87,6 +87,74 @@ TEST(AnimatedDebianModels, SkinAndMorphDeformOnTheGpu) {
     }
 }
 
+// Motion vectors (G-buffer target 5): pixels from each pixel to where its surface was the
+// frame before, for camera motion (checked against the reprojection of the G-buffer's world
+// positions), instance motion and skinning.
+TEST(MotionVectors, CameraMotionMatchesTheReprojectedPositions) {
+    auto ctx = test::makeContext();
+    Scene scene = loadScene("builtin:default");
+    RenderSettings rs;
+    rs.width = 160;
+    rs.height = 96;
+    DeferredPipeline p(*ctx, scene, rs);
+    p.renderFrame();
+    for (const glm::vec2& m : p.readMotion()) ASSERT_EQ(m, glm::vec2(0.0f)) << "the first frame has no past";
+    const glm::mat4 before = p.viewProjection();
+    SceneUpdate u;
+    u.camera = scene.camera;
+    u.camera->eye += glm::vec3(0.6f, 0.3f, -0.4f);
+    p.update(u);
+    p.renderFrame();
+    const glm::mat4 now = p.viewProjection();
+    const std::vector<glm::vec2> motion = p.readMotion();
+    const ImageRgb32f pos = p.readPositions();
+    size_t checked = 0, moving = 0;
+    double worst = 0.0;
+    for (size_t i = 0; i < pos.pixels.size(); ++i) {
+        if (std::isnan(pos.pixels[i].x)) continue;
+        const glm::vec4 a = before * glm::vec4(pos.pixels[i], 1.0f), b = now * glm::vec4(pos.pixels[i], 1.0f);
+        const glm::vec2 expected = (glm::vec2(a) / a.w - glm::vec2(b) / b.w) * 0.5f * glm::vec2(rs.width, rs.height);
+        worst = std::max(worst, double(glm::distance(expected, motion[i])));
+        moving += glm::length(expected) > 1.0f;
+        ++checked;
+    }
+    EXPECT_GT(checked, pos.pixels.size() / 3);
+    EXPECT_GT(moving, checked / 2) << "the camera move must be visible";
+    EXPECT_LT(worst, 0.1) << "pixels of error in the worst motion vector";
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
+TEST(MotionVectors, MovingAndSkinnedGeometryMovesAndTheGroundDoesNot) {
+    auto ctx = test::makeContext();
+    DemoOptions o = test::options(kAnimated, ShadowMode::Pcf, 240, 135);
+    o.frames = 2;
+    o.fps = 4.0f;  // 0.25 s apart: the box slides 1.25 m, the column bends
+    DemoFrame f = renderDemoFrame(*ctx, o);
+    const std::vector<glm::vec2> motion = f.pipeline->readMotion();
+    const ImageRgb32f pos = f.pipeline->readPositions();
+    size_t ground = 0, groundMoving = 0, moving = 0, tower = 0, towerMoving = 0;
+    for (size_t i = 0; i < pos.pixels.size(); ++i) {
+        const glm::vec3 p = pos.pixels[i];
+        if (std::isnan(p.x)) continue;
+        const bool m = glm::length(motion[i]) > 0.25f;
+        moving += m;
+        if (std::abs(p.y) < 1e-3f && glm::length(glm::vec2(p.x, p.z) - glm::vec2(-2.0f, 1.5f)) > 1.5f) {
+            ++ground;
+            groundMoving += m;
+        }
+        if (p.y > 1.8f && glm::length(glm::vec2(p.x, p.z + 1.0f)) < 1.5f) {  // the column's bending top
+            ++tower;
+            towerMoving += m;
+        }
+    }
+    EXPECT_GT(ground, 1000u);
+    EXPECT_EQ(groundMoving, 0u) << "a static camera sees no motion on static ground";
+    EXPECT_GT(moving, 200u);
+    EXPECT_GT(tower, 20u);
+    EXPECT_GT(towerMoving, tower / 2) << "skinned vertices carry their motion";
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
 TEST(AnimatedCli, BadAnimationInputIsOneLineAndExitTwo) {
     auto ctx = test::makeContext();
     DemoOptions o = test::options("builtin:default", ShadowMode::Pcf, 32, 32);
