@@ -134,6 +134,12 @@ GpuContext::GpuContext(const GpuContextOptions& options) : validation_(options.v
     }
     std::vector<const char*> instanceExtNames;
     if (debugUtils_) instanceExtNames.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+    for (const std::string& name : options.instanceExtensions) {
+        if (!hasExtension(instanceExts, name.c_str()))
+            throw UserError("the Vulkan loader lacks the instance extension " + name +
+                            " (needed to present to a window)");
+        instanceExtNames.push_back(name.c_str());
+    }
     // Synchronization validation is on wherever validation is: a missing or wrong barrier is
     // the bug class the plain layer cannot see. VK_EXT_validation_features is the layer's own.
     if (validation_) {
@@ -242,6 +248,8 @@ GpuContext::GpuContext(const GpuContextOptions& options) : validation_(options.v
     if (hasAs) *ptail = &accelProps_;
     vkGetPhysicalDeviceProperties2(physical_, &props2);
     properties_ = props2.properties;
+    if (options.presentation && !hasExtension(deviceExts, VK_KHR_SWAPCHAIN_EXTENSION_NAME))
+        throw UserError(std::string(properties_.deviceName) + " lacks VK_KHR_swapchain (cannot present to a window)");
     rtPipelineProps_.pNext = nullptr;
     accelProps_.pNext = nullptr;
     driverInfo_ = formatDriver(driverProps, properties_);
@@ -306,6 +314,7 @@ GpuContext::GpuContext(const GpuContextOptions& options) : validation_(options.v
 
     // ---- device: enable exactly what we use, chaining RT structs only when obtained
     std::vector<const char*> exts;
+    if (options.presentation) exts.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
     VkPhysicalDeviceVulkan12Features e12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
     VkPhysicalDeviceVulkan13Features e13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
     VkPhysicalDeviceAccelerationStructureFeaturesKHR eAs{
@@ -415,24 +424,34 @@ GpuContext::~GpuContext() {
     garbage_.clear();
 }
 
-uint64_t GpuContext::submit(VkCommandBuffer cmd) const {
+uint64_t GpuContext::submit(VkCommandBuffer cmd, const SubmitSemaphores& binary) const {
     const uint64_t serial = lastSubmitted_ + 1;
     VkCommandBufferSubmitInfo cb{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
     cb.commandBuffer = cmd;
-    VkSemaphoreSubmitInfo signal{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
-    signal.semaphore = timeline_;
-    signal.value = serial;
-    signal.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    VkSemaphoreSubmitInfo signal[2]{{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO},
+                                    {VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO}};
+    signal[0].semaphore = timeline_;
+    signal[0].value = serial;
+    signal[0].stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    signal[1].semaphore = binary.signal;
+    signal[1].stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    VkSemaphoreSubmitInfo wait{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+    wait.semaphore = binary.wait;
+    wait.stageMask = binary.waitStages;
     VkSubmitInfo2 si{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+    si.waitSemaphoreInfoCount = binary.wait ? 1 : 0;
+    si.pWaitSemaphoreInfos = &wait;
     si.commandBufferInfoCount = 1;
     si.pCommandBufferInfos = &cb;
-    si.signalSemaphoreInfoCount = 1;
-    si.pSignalSemaphoreInfos = &signal;
+    si.signalSemaphoreInfoCount = binary.signal ? 2 : 1;
+    si.pSignalSemaphoreInfos = signal;
     VK_CHECK(vkQueueSubmit2(queue_, 1, &si, VK_NULL_HANDLE));
     lastSubmitted_ = serial;
     collectGarbage();
     return serial;
 }
+
+VkResult GpuContext::present(const VkPresentInfoKHR& info) const { return vkQueuePresentKHR(queue_, &info); }
 
 void GpuContext::wait(uint64_t serial) const {
     if (serial > completed_) {

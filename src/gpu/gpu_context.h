@@ -31,6 +31,19 @@ struct GpuContextOptions {
     bool validation = false;     // enable VK_LAYER_KHRONOS_validation (always on in tests)
     std::string gpuFilter;       // case-insensitive substring of the device name; empty = best
     uint32_t maskedFeatures = 0; // FeatureBits to pretend the device lacks
+    // Presentation (the viewer): extra instance extensions (VK_KHR_surface and the window
+    // system's, as glfwGetRequiredInstanceExtensions names them) and, with `presentation`,
+    // the device extension VK_KHR_swapchain. Nothing is requested unless asked for.
+    std::vector<std::string> instanceExtensions;
+    bool presentation = false;
+};
+
+// Binary semaphores one submission waits for and signals (swapchain acquire and present);
+// every submission signals the timeline as well.
+struct SubmitSemaphores {
+    VkSemaphore wait = VK_NULL_HANDLE;
+    VkPipelineStageFlags2 waitStages = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;  // what waits for it
+    VkSemaphore signal = VK_NULL_HANDLE;
 };
 
 struct GpuFeatures {
@@ -97,9 +110,12 @@ public:
     GpuContext(const GpuContext&) = delete;
     GpuContext& operator=(const GpuContext&) = delete;
 
+    VkInstance instance() const { return instance_.handle; }
     VkPhysicalDevice physicalDevice() const { return physical_; }
     VkDevice device() const { return device_.handle; }
     uint32_t queueFamily() const { return queueFamily_; }
+    // The one queue, for what must name it (ImGui's Vulkan backend); submit through submit().
+    VkQueue queue() const { return queue_; }
 
     const GpuFeatures& features() const { return features_; }
     const VkPhysicalDeviceProperties& properties() const { return properties_; }
@@ -125,7 +141,9 @@ public:
     // ---- submissions. Everything goes to one queue in recording order (the barrier model of
     // resource_state.h relies on it). Each submission signals the next value of one timeline
     // semaphore, its serial; waiting for a serial is the fence of that submission.
-    uint64_t submit(VkCommandBuffer cmd) const;
+    uint64_t submit(VkCommandBuffer cmd, const SubmitSemaphores& binary = {}) const;
+    // vkQueuePresentKHR on the same queue (needs options.presentation); returns its result.
+    VkResult present(const VkPresentInfoKHR& info) const;
     void wait(uint64_t serial) const;
     void waitIdle() const { wait(lastSubmitted_); }
     // Records with `record`, submits and waits. For loads, builds and readbacks.

@@ -77,11 +77,12 @@ void CommandRecorder::require(std::span<const ResourceUse> uses) {
     images_.clear();
     buffers_.clear();
     for (const ResourceUse& u : uses) {
-        ResourceState& state = u.image ? u.image->state() : u.buffer->state();
-        const BarrierPlan p = planBarrier(state, u.access, u.image != nullptr, u.discard);
+        const bool isImage = u.image || u.external;
+        ResourceState& state = u.image ? u.image->state() : u.external ? u.external->state : u.buffer->state();
+        const BarrierPlan p = planBarrier(state, u.access, isImage, u.discard);
         state = p.after;
         if (!p.needed) continue;
-        if (u.image) {
+        if (isImage) {
             VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
             b.srcStageMask = p.srcStages;
             b.srcAccessMask = p.srcAccess;
@@ -91,8 +92,9 @@ void CommandRecorder::require(std::span<const ResourceUse> uses) {
             b.newLayout = p.newLayout;
             b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
             b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-            b.image = u.image->get();
-            b.subresourceRange = {u.image->aspect(), 0, VK_REMAINING_MIP_LEVELS, 0, VK_REMAINING_ARRAY_LAYERS};
+            b.image = u.image ? u.image->get() : u.external->image;
+            b.subresourceRange = {u.image ? u.image->aspect() : u.external->aspect, 0, VK_REMAINING_MIP_LEVELS,
+                                  0, VK_REMAINING_ARRAY_LAYERS};
             images_.push_back(b);
         } else {
             VkBufferMemoryBarrier2 b{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};

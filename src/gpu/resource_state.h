@@ -64,12 +64,22 @@ struct BarrierPlan {
 };
 BarrierPlan planBarrier(const ResourceState& state, const Access& use, bool isImage, bool discard);
 
+// An image Voltex does not own -- a swapchain image -- tracked like an Image, so that its
+// uses are declared and its barriers derived like any other's. Its owner sets `state` when
+// the presentation engine hands the image back (viewer/swapchain.h says how).
+struct ExternalImage {
+    VkImage image = VK_NULL_HANDLE;
+    VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT;
+    mutable ResourceState state;
+};
+
 // One declared use of an image or a buffer.
 struct ResourceUse {
     const Image* image = nullptr;
     const Buffer* buffer = nullptr;
     Access access;
     bool discard = false;
+    const ExternalImage* external = nullptr;
 };
 
 inline ResourceUse read(const Image& image, const Access& a) { return {&image, nullptr, a, false}; }
@@ -79,6 +89,10 @@ inline ResourceUse write(const Image& image, const Access& a, bool discard = fal
     return {&image, nullptr, a, discard};
 }
 inline ResourceUse write(const Buffer& buffer, const Access& a) { return {nullptr, &buffer, a, false}; }
+inline ResourceUse read(const ExternalImage& image, const Access& a) { return {nullptr, nullptr, a, false, &image}; }
+inline ResourceUse write(const ExternalImage& image, const Access& a, bool discard = false) {
+    return {nullptr, nullptr, a, discard, &image};
+}
 
 // The common uses. Stages are parameters where a use can happen in several (a ray-query
 // compute shader and a raygen shader read the G-buffer alike).

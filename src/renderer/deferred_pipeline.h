@@ -91,6 +91,9 @@ public:
     // World -> Vulkan clip space for the current camera (y down), as the G-buffer uses it.
     glm::mat4 viewProjection() const;
 
+    // The tonemapped frame (RGBA8 UNORM holding sRGB-encoded values), for presenting it.
+    const Image& finalImage() const { return tonemapPass_->output(); }
+
     // Readbacks of the last submitted frame (they wait for it; top row first).
     Image8 readFinal() const;
     Image8 readShadowFactor() const;   // what lighting applied, 255 lit
