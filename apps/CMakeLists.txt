@@ -1,5 +1,5 @@
 add_executable(deferred_demo deferred_demo/main.cpp)
-target_link_libraries(deferred_demo PRIVATE voltex_app)
+target_link_libraries(deferred_demo PRIVATE voltex_viewer)
 add_subdirectory(voltex_reference)
 add_subdirectory(voltex_bench)
 add_subdirectory(voltex_loadcheck)

@@ -5,6 +5,7 @@
 #   voltex_gpu        GpuContext, RAII, resources, barriers, frames      Vulkan
 #   voltex_renderer   the passes and DeferredPipeline                   gpu + scene
 #   voltex_app        deferred_demo as a library (CLI, dumps)           renderer
+#   voltex_viewer     the interactive window (GLFW, ImGui, swapchain)   app
 #   voltex_reference  the Embree CPU reference (tests and tools only)   scene
 #   (voltex_bench_*   in apps/voltex_bench: app + reference's formats)
 #
@@ -50,3 +51,13 @@ target_precompile_headers(voltex_app REUSE_FROM voltex_gpu)
 file(GLOB_RECURSE reference_sources CONFIGURE_DEPENDS reference/*.cpp)
 add_library(voltex_reference STATIC ${reference_sources})
 target_link_libraries(voltex_reference PUBLIC voltex_scene voltex_common embree)
+
+# voltex_viewer: the interactive window (GLFW, swapchain, Dear ImGui). Debian's libimgui-dev
+# ships a static libimgui.a with the GLFW and Vulkan backends compiled in; only viewer .cpp
+# files include ImGui or GLFW.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GLFW3 REQUIRED IMPORTED_TARGET glfw3)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+file(GLOB_RECURSE viewer_sources CONFIGURE_DEPENDS viewer/*.cpp)
+add_library(voltex_viewer STATIC ${viewer_sources})
+target_link_libraries(voltex_viewer PUBLIC voltex_app PRIVATE PkgConfig::GLFW3 PkgConfig::IMGUI)
