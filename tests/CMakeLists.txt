@@ -1,5 +1,6 @@
 add_subdirectory(unit)
 add_subdirectory(gpu)
+add_subdirectory(viewer)
 
 # The hostile-file corpus (tests/data/bad, written by its generate.py): every file through the
 # CPU-only loader driver under a 2 GiB address-space cap and a per-file timeout, checking the

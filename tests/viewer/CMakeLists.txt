@@ -1,0 +1,8 @@
+# The viewer under Xvfb (xvfb-run + xdotool, lavapipe, validation on): run_xvfb_test.sh.
+add_executable(viewer_check check_screenshot.cpp)
+target_link_libraries(viewer_check PRIVATE voltex_scene)
+add_test(NAME viewer_xvfb
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_xvfb_test.sh $<TARGET_FILE:deferred_demo>
+                 $<TARGET_FILE:viewer_check> ${CMAKE_CURRENT_SOURCE_DIR}/flight.script
+                 ${CMAKE_BINARY_DIR}/test-output/viewer)
+set_tests_properties(viewer_xvfb PROPERTIES TIMEOUT 120)

@@ -1,0 +1,77 @@
+// viewer_check: what the Xvfb viewer test asserts about the viewer's screenshots.
+//   viewer_check visible PNG PANEL_RIGHT   the ImGui panel (opaque WindowBg pixels) is in
+//                                          x < PANEL_RIGHT and the scene (many distinct,
+//                                          non-uniform pixels) is right of it
+//   viewer_check differ A.png B.png PANEL_RIGHT   the scene part of B differs from A's
+// Exit 0 when it holds, 1 with a line saying why.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <set>
+#include <string>
+
+#include "scene/image_io.h"
+
+namespace {
+
+// ImGui's dark style WindowBg (0.06, 0.06, 0.06), made opaque by the viewer: 15/255.
+constexpr int kPanelBg = 15;
+
+int visible(const voltex::Image8& img, uint32_t panelRight) {
+    size_t bg = 0, panelPixels = 0;
+    for (uint32_t y = 40; y + 40 < img.height; ++y)
+        for (uint32_t x = 16; x + 8 < panelRight && x < img.width; ++x, ++panelPixels) {
+            const uint8_t* p = &img.pixels[(size_t(y) * img.width + x) * img.channels];
+            if (std::abs(p[0] - kPanelBg) <= 2 && std::abs(p[1] - kPanelBg) <= 2 && std::abs(p[2] - kPanelBg) <= 2) ++bg;
+        }
+    const double bgFraction = panelPixels ? double(bg) / double(panelPixels) : 0.0;
+    std::set<uint32_t> colours;
+    double sum = 0, sum2 = 0;
+    size_t n = 0;
+    for (uint32_t y = 0; y < img.height; ++y)
+        for (uint32_t x = panelRight + 8; x < img.width; ++x, ++n) {
+            const uint8_t* p = &img.pixels[(size_t(y) * img.width + x) * img.channels];
+            colours.insert(p[0] << 16 | p[1] << 8 | p[2]);
+            const double l = 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+            sum += l;
+            sum2 += l * l;
+        }
+    const double mean = n ? sum / double(n) : 0, stddev = n ? std::sqrt(std::max(0.0, sum2 / double(n) - mean * mean)) : 0;
+    printf("panel: %.1f%% of its region is WindowBg; scene: %zu colours, luminance mean %.1f stddev %.1f\n",
+           100.0 * bgFraction, colours.size(), mean, stddev);
+    if (bgFraction < 0.30) return printf("the panel is not visible\n"), 1;
+    if (colours.size() < 64 || stddev < 4.0) return printf("the scene is not visible (uniform)\n"), 1;
+    return 0;
+}
+
+int differ(const voltex::Image8& a, const voltex::Image8& b, uint32_t panelRight) {
+    if (a.width != b.width || a.height != b.height) return printf("sizes differ\n"), 1;
+    size_t changed = 0, n = 0;
+    for (uint32_t y = 0; y < a.height; ++y)
+        for (uint32_t x = panelRight + 8; x < a.width; ++x, ++n) {
+            const size_t i = (size_t(y) * a.width + x) * a.channels;
+            int d = 0;
+            for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(a.pixels[i + c] - b.pixels[i + c]));
+            if (d > 8) ++changed;
+        }
+    const double fraction = n ? double(changed) / double(n) : 0.0;
+    printf("scene: %.1f%% of pixels changed by more than 8/255\n", 100.0 * fraction);
+    if (fraction < 0.02) return printf("the image did not change\n"), 1;
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        const std::string mode = argc > 1 ? argv[1] : "";
+        if (mode == "visible" && argc == 4) return visible(voltex::readPng(argv[2]), uint32_t(std::atoi(argv[3])));
+        if (mode == "differ" && argc == 5)
+            return differ(voltex::readPng(argv[2]), voltex::readPng(argv[3]), uint32_t(std::atoi(argv[4])));
+    } catch (const std::exception& e) {
+        printf("%s\n", e.what());
+        return 1;
+    }
+    fprintf(stderr, "usage: viewer_check visible PNG PANEL_RIGHT | differ A B PANEL_RIGHT\n");
+    return 2;
+}
