@@ -540,6 +540,11 @@ void Viewer::buildPanel() {
                 swapchain_->presentMode() == VK_PRESENT_MODE_FIFO_KHR ? "FIFO" :
                 swapchain_->presentMode() == VK_PRESENT_MODE_MAILBOX_KHR ? "MAILBOX" : "IMMEDIATE");
 
+    if (!lastError_.empty()) {
+        ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.4f, 0.3f, 1.0f));
+        ImGui::TextWrapped("%s", lastError_.c_str());
+        ImGui::PopStyleColor();
+    }
     Wanted w = pendingRebuild_.value_or(current_);
     bool changed = false;
     if (ImGui::BeginCombo("shadows", backendName(w.backend))) {
@@ -591,11 +596,6 @@ void Viewer::buildPanel() {
     ImGui::TextDisabled("scroll speed, F12 screenshot, F1 panel");
     ImGui::TextDisabled("drop .gltf/.glb/.obj to load");
     if (!lastScreenshot_.empty()) ImGui::TextWrapped("saved %s", lastScreenshot_.c_str());
-    if (!lastError_.empty()) {
-        ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.4f, 0.3f, 1.0f));
-        ImGui::TextWrapped("%s", lastError_.c_str());
-        ImGui::PopStyleColor();
-    }
     ImGui::PopItemWidth();
     ImGui::End();
 }

@@ -6,3 +6,8 @@ add_test(NAME viewer_xvfb
                  $<TARGET_FILE:viewer_check> ${CMAKE_CURRENT_SOURCE_DIR}/flight.script
                  ${CMAKE_BINARY_DIR}/test-output/viewer)
 set_tests_properties(viewer_xvfb PROPERTIES TIMEOUT 120)
+add_test(NAME viewer_xvfb_features
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_features_test.sh $<TARGET_FILE:deferred_demo>
+                 $<TARGET_FILE:viewer_check> ${CMAKE_CURRENT_SOURCE_DIR}/features.script
+                 ${CMAKE_BINARY_DIR}/test-output/viewer_features)
+set_tests_properties(viewer_xvfb_features PROPERTIES TIMEOUT 120)
