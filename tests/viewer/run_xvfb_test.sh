@@ -26,7 +26,6 @@ wait_for() {  # FILE SECONDS
   echo "timed out waiting for $1"; cat viewer.log; kill $pid; exit 1
 }
 wait_for scripted.png 40
-grep -q "script: waiting for key F12" viewer.log || sleep 1
 
 wid=$(xdotool search --name '^Voltex' | head -1)
 title=$(xdotool getwindowname "$wid")
@@ -36,6 +35,8 @@ xdotool windowfocus --sync "$wid" || xdotool windowfocus "$wid"
 xdotool mousemove --window "$wid" 460 200
 xdotool mousedown 3 sleep 0.3 mousemove_relative --sync -- -60 0 sleep 0.3 mouseup 3
 xdotool keydown w sleep 1.0 keyup w
+# F12 only once the script waits for it (a key pressed before would not be awaited).
+for _ in $(seq 300); do grep -q "script: waiting for key F12" viewer.log && break; sleep 0.1; done
 xdotool key F12
 
 rc=0
