@@ -9,7 +9,7 @@ add_library(voltex_bench_common STATIC ${bench_dir}/workloads.cpp ${bench_dir}/e
 target_link_libraries(voltex_bench_common PUBLIC voltex_scene)
 
 add_library(voltex_bench_lib STATIC
-  ${bench_dir}/bench.cpp ${bench_dir}/options.cpp ${bench_dir}/bare_kernel.cpp
+  ${bench_dir}/bench.cpp ${bench_dir}/options.cpp ${bench_dir}/bare_kernel.cpp ${bench_dir}/dynamic.cpp
   ${bench_dir}/report.cpp)
 target_link_libraries(voltex_bench_lib PUBLIC voltex_app voltex_bench_common)
 # Same flags as voltex, so its precompiled header (Vulkan, glm, the standard headers) serves.
@@ -34,6 +34,10 @@ endif()
 # setup error, or any validation message (exit 3).
 add_test(NAME bench_ci COMMAND voltex_bench --preset ci --validation)
 set_tests_properties(bench_ci PROPERTIES TIMEOUT 600)
+# The moving-scene costs (issue 12), small: TLAS rebuild/update, skinned BLAS refit/rebuild,
+# under synchronization validation (exit 3 on any message). No timing asserts.
+add_test(NAME bench_dynamic_ci COMMAND voltex_bench --dynamic --preset ci --validation)
+set_tests_properties(bench_dynamic_ci PROPERTIES TIMEOUT 300)
 # Usage errors are one line and exit code 2.
 add_test(NAME bench_bad_flag
   COMMAND sh -c "$<TARGET_FILE:voltex_bench> --resolutions 1280 2>&1; test $? -eq 2")

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "bench/bare_kernel.h"
+#include "bench/dynamic.h"
 #include "bench/embree_tool.h"
 #include "bench/options.h"
 #include "bench/report.h"
@@ -230,6 +231,23 @@ int benchMain(const std::vector<std::string>& args, std::ostream& out, std::ostr
         co.maskedFeatures = o.maskedFeatures;
         GpuContext ctx(co);
         const std::vector<ShadowBackend> backends = resolveBackends(o, ctx);
+        if (o.dynamic) {
+            DynamicOptions d;
+            d.backend = backends.front() == ShadowBackend::Pcf ? ShadowBackend::Pipeline : backends.front();
+            if (!ctx.features().accelerationStructure) throw UserError("--dynamic needs ray tracing: " + ctx.featureReport());
+            if (o.preset == "ci") {  // seconds on lavapipe: the path, not the numbers
+                d.instanceCounts = {1000};
+                d.skinnedTriangles = {20000};
+                d.frames = 3;
+                d.refits = 10;
+                d.width = 160;
+                d.height = 90;
+            } else {
+                d.frames = o.frames;
+            }
+            runDynamicBench(ctx, d, out);
+            return validationExitCode(ctx, err);
+        }
 
         BenchReport report;
         std::unique_ptr<EmbreeTool> embree;

@@ -99,6 +99,7 @@ BenchOptions parseBenchArgs(const std::vector<std::string>& args) {
     cl.option("--frames", [&](const std::string& v) { frames = parseUint("--frames", v, 1, 100000); });
     cl.option("--ssgi", [&](const std::string& v) { o.ssgi = parseOnOff("--ssgi", v); });
     cl.flag("--no-embree", [&] { o.embree = false; });
+    cl.flag("--dynamic", [&] { o.dynamic = true; });
     cl.flag("--validation", [&] { o.validation = true; });
     cl.option("--gpu", [&](const std::string& v) { o.gpu = v; });
     cl.option("--mask-features", [&](const std::string& v) { o.maskedFeatures = parseFeatureMask(v); });
@@ -137,6 +138,9 @@ backends also rays/s, a bare shadow-ray kernel on the same rays, and Embree on t
                               has, all = all three or fail        [auto]
   --warmup W, --frames M      frames per configuration            [3, 20]
   --ssgi on|off               include the SSGI pass               [off]
+  --dynamic                   per-frame cost of moving scenes instead: TLAS rebuild vs update
+                              (1k/10k/100k instances), skinned BLAS refit vs rebuild
+                              (100k/1M triangles), RT pass after 100 refits (--preset ci: small)
   --no-embree                 skip the Embree CPU comparison (it is skipped anyway, with a
                               note, where lib/libvoltex_bench_embree.so or Embree is missing)
   --model FILE.obj            the model the tri* series instances

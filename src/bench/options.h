@@ -29,6 +29,7 @@ struct BenchOptions {
     uint32_t frames = 20;
     bool ssgi = false;
     bool embree = true;  // --no-embree turns the CPU comparison off
+    bool dynamic = false;  // --dynamic: the moving-scene costs (bench/dynamic.h) instead
     bool validation = false;
     std::string gpu;
     uint32_t maskedFeatures = 0;

@@ -45,7 +45,7 @@ DeferredPipeline::DeferredPipeline(const GpuContext& ctx, const Scene& scene,
     ibl_ = std::make_unique<Ibl>(ctx, settings.ibl);
     if (settings.ssgi) ssgiPass_ = std::make_unique<SsgiPass>(ctx, w, h);
     if (settings.backend != ShadowBackend::Pcf) {
-        accel_ = std::make_unique<RtAccel>(ctx, *scene_);
+        accel_ = std::make_unique<RtAccel>(ctx, *scene_, settings.tlasUpdates);
         rtResources_ = std::make_unique<RtShadowResources>(ctx, w, h);
         rtPass_ = std::make_unique<RtShadowPass>(
             ctx, settings.backend == ShadowBackend::RayQuery ? RtShadowVariant::RayQuery
@@ -220,7 +220,7 @@ void DeferredPipeline::submitFrame() {
         deformDirty_ = false;
     }
     if (accel_ && tlasDirty_) {
-        pass("tlas_build", [&] { accel_->recordTlasBuild(rec); });
+        pass(accel_->tlasUpdates() ? "tlas_update" : "tlas_build", [&] { accel_->recordTlasBuild(rec); });
         tlasDirty_ = false;
     }
     pass("gbuffer", [&] { gbufferPass_->record(rec, *gbuffer_); });

@@ -56,6 +56,7 @@ struct RenderSettings {
     int animation = -1;
     float time = 0.0f;
     uint32_t blasRebuildInterval = 60;  // deforming BLASes: a full rebuild after this many refits
+    bool tlasUpdates = false;           // moved instances refit the TLAS instead of rebuilding it
 };
 
 struct FrameTimings {
@@ -94,6 +95,11 @@ public:
     // Timings of every frame that completed since the last call, oldest first.
     std::vector<FrameTimings> takeCompletedTimings();
     uint64_t framesSubmitted() const { return frames_.framesSubmitted(); }
+    // The next frame rebuilds the deforming BLASes (and re-deforms) whatever the interval says.
+    void requestBlasRebuild() {
+        refitsSinceRebuild_ = 0;
+        deformDirty_ = skinningPass_ != nullptr;
+    }
 
     const Camera& camera() const { return camera_; }
     const DirectionalLight& light() const { return light_; }

@@ -45,10 +45,12 @@ VkAccelerationStructureGeometryKHR instanceGeometry(VkDeviceAddress instances) {
     return g;
 }
 
-VkAccelerationStructureBuildGeometryInfoKHR tlasBuildInfo(const VkAccelerationStructureGeometryKHR* geometry) {
+VkAccelerationStructureBuildGeometryInfoKHR tlasBuildInfo(const VkAccelerationStructureGeometryKHR* geometry,
+                                                          bool allowUpdate) {
     VkAccelerationStructureBuildGeometryInfoKHR b{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_GEOMETRY_INFO_KHR};
     b.type = VK_ACCELERATION_STRUCTURE_TYPE_TOP_LEVEL_KHR;
-    b.flags = VK_BUILD_ACCELERATION_STRUCTURE_PREFER_FAST_TRACE_BIT_KHR;
+    b.flags = VK_BUILD_ACCELERATION_STRUCTURE_PREFER_FAST_TRACE_BIT_KHR |
+              (allowUpdate ? VK_BUILD_ACCELERATION_STRUCTURE_ALLOW_UPDATE_BIT_KHR : 0);
     b.mode = VK_BUILD_ACCELERATION_STRUCTURE_MODE_BUILD_KHR;
     b.geometryCount = 1;
     b.pGeometries = geometry;
@@ -56,7 +58,8 @@ VkAccelerationStructureBuildGeometryInfoKHR tlasBuildInfo(const VkAccelerationSt
 }
 }  // namespace
 
-RtAccel::RtAccel(const GpuContext& ctx, const GpuScene& scene) : ctx_(ctx), scene_(scene) {
+RtAccel::RtAccel(const GpuContext& ctx, const GpuScene& scene, bool tlasUpdates)
+    : ctx_(ctx), scene_(scene), tlasUpdates_(tlasUpdates) {
     if (!ctx.features().accelerationStructure)
         throw UserError(ctx.deviceName() + " has no acceleration structures; RT shadows are unavailable");
     const std::vector<GpuMeshRange>& meshes = scene.meshes();
@@ -74,11 +77,12 @@ RtAccel::RtAccel(const GpuContext& ctx, const GpuScene& scene) : ctx_(ctx), scen
 
     // ---- TLAS over the compacted BLASes.
     VkAccelerationStructureGeometryKHR geometry = instanceGeometry(instances_.address());
-    VkAccelerationStructureBuildGeometryInfoKHR build = tlasBuildInfo(&geometry);
+    VkAccelerationStructureBuildGeometryInfoKHR build = tlasBuildInfo(&geometry, tlasUpdates_);
     uint32_t count = uint32_t(instanceOf_.size());
     VkAccelerationStructureBuildSizesInfoKHR sizes{VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_BUILD_SIZES_INFO_KHR};
     ctx.rt().getAccelerationStructureBuildSizes(ctx.device(), VK_ACCELERATION_STRUCTURE_BUILD_TYPE_DEVICE_KHR,
                                                 &build, &count, &sizes);
+    sizes.buildScratchSize = std::max(sizes.buildScratchSize, tlasUpdates_ ? sizes.updateScratchSize : 0);
     if (sizes.buildScratchSize > stats_.scratchBytes) {
         ctx.retire(std::move(scratch_));
         const VkDeviceSize align = ctx.accelProperties().minAccelerationStructureScratchOffsetAlignment;
@@ -94,7 +98,7 @@ RtAccel::RtAccel(const GpuContext& ctx, const GpuScene& scene) : ctx_(ctx), scen
     ctx.submitAndWait([&](CommandRecorder& rec) {
         timer.begin(rec);
         timer.scope(rec, "tlas build");
-        recordTlas(rec, 0);
+        recordTlas(rec, 0, false);
         timer.end(rec);
     });
     stats_.tlasBuildMs = timer.results()[0].second;
@@ -259,14 +263,16 @@ void RtAccel::writeInstances(uint32_t frame) {
     }
 }
 
-void RtAccel::recordTlas(CommandRecorder& rec, uint32_t frame) {
+void RtAccel::recordTlas(CommandRecorder& rec, uint32_t frame, bool update) {
     // The host writes this frame's slice now; the other slice may be in use by the frame in
     // flight. Host writes before the submission need no barrier.
     writeInstances(frame);
     const VkDeviceAddress slice =
         instances_.address() + VkDeviceSize(frame) * instanceOf_.size() * sizeof(VkAccelerationStructureInstanceKHR);
     VkAccelerationStructureGeometryKHR geometry = instanceGeometry(slice);
-    VkAccelerationStructureBuildGeometryInfoKHR build = tlasBuildInfo(&geometry);
+    VkAccelerationStructureBuildGeometryInfoKHR build = tlasBuildInfo(&geometry, tlasUpdates_);
+    build.mode = update ? VK_BUILD_ACCELERATION_STRUCTURE_MODE_UPDATE_KHR : VK_BUILD_ACCELERATION_STRUCTURE_MODE_BUILD_KHR;
+    build.srcAccelerationStructure = update ? tlas_.handle.get() : VK_NULL_HANDLE;  // in place
     build.dstAccelerationStructure = tlas_.handle;
     build.scratchData.deviceAddress = scratchAddress_;
     VkAccelerationStructureBuildRangeInfoKHR range{uint32_t(instanceOf_.size()), 0, 0, 0};
@@ -306,7 +312,7 @@ void RtAccel::recordBlasRefit(CommandRecorder& rec, bool rebuild) {
 }
 
 void RtAccel::recordTlasBuild(CommandRecorder& rec) {
-    recordTlas(rec, rec.frame());
+    recordTlas(rec, rec.frame(), tlasUpdates_);
     ++stats_.tlasRebuilds;
 }
 

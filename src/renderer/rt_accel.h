@@ -30,14 +30,17 @@ struct RtAccelStats {
     VkDeviceSize tlasBytes = 0;
     VkDeviceSize scratchBytes = 0;        // largest scratch buffer used
     double blasBuildMs = 0, blasCompactMs = 0, tlasBuildMs = 0;  // GPU timestamps, at load
-    uint32_t tlasRebuilds = 0;            // per-frame rebuilds since load
+    uint32_t tlasRebuilds = 0;            // per-frame rebuilds (or updates) since load
     uint32_t deformingBlases = 0;         // built ALLOW_UPDATE, not compacted
     uint32_t blasRefits = 0, blasRebuilds = 0;  // per-frame, since load
 };
 
 class RtAccel {
 public:
-    RtAccel(const GpuContext& ctx, const GpuScene& scene);
+    // `tlasUpdates`: build the TLAS with ALLOW_UPDATE so that moved instances refit it in place
+    // (MODE_UPDATE) instead of rebuilding it: cheaper per frame, at some cost in trace speed
+    // as instances move far from where it was built.
+    RtAccel(const GpuContext& ctx, const GpuScene& scene, bool tlasUpdates = false);
 
     VkAccelerationStructureKHR tlas() const { return tlas_.handle; }
     // The TLAS's storage: what its readers declare (access::accelRead) and its build writes.
@@ -46,6 +49,7 @@ public:
 
     // Rebuilds the TLAS from the scene's current instance transforms, in `rec`'s frame.
     void recordTlasBuild(CommandRecorder& rec);
+    bool tlasUpdates() const { return tlasUpdates_; }
     // Refits (or, when `rebuild`, rebuilds) the deforming meshes' BLASes from the deformed
     // vertex buffer.
     void recordBlasRefit(CommandRecorder& rec, bool rebuild);
@@ -61,7 +65,7 @@ private:
     void buildBlases();
     // Writes the instance records of frame slot `frame` from the scene's transforms.
     void writeInstances(uint32_t frame);
-    void recordTlas(CommandRecorder& rec, uint32_t frame);
+    void recordTlas(CommandRecorder& rec, uint32_t frame, bool update);
 
     const GpuContext& ctx_;
     const GpuScene& scene_;
@@ -79,6 +83,7 @@ private:
     Buffer instances_;  // kFramesInFlight slices of instanceOf_.size() records
     Buffer scratch_;
     VkDeviceAddress scratchAddress_ = 0;
+    bool tlasUpdates_ = false;
     RtAccelStats stats_;
 };
 
