@@ -245,6 +245,8 @@ int benchMain(const std::vector<std::string>& args, std::ostream& out, std::ostr
             } else {
                 d.frames = o.frames;
             }
+            if (!o.dynamicInstances.empty()) d.instanceCounts = o.dynamicInstances;
+            if (!o.dynamicTriangles.empty()) d.skinnedTriangles = o.dynamicTriangles;
             runDynamicBench(ctx, d, out);
             return validationExitCode(ctx, err);
         }

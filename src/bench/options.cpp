@@ -100,6 +100,13 @@ BenchOptions parseBenchArgs(const std::vector<std::string>& args) {
     cl.option("--ssgi", [&](const std::string& v) { o.ssgi = parseOnOff("--ssgi", v); });
     cl.flag("--no-embree", [&] { o.embree = false; });
     cl.flag("--dynamic", [&] { o.dynamic = true; });
+    auto counts = [&](const char* flag, const std::string& v, uint32_t max) {
+        std::vector<uint32_t> out;
+        for (const std::string& item : splitList(flag, v)) out.push_back(parseUint(flag, item, 1, max));
+        return out;
+    };
+    cl.option("--instances", [&](const std::string& v) { o.dynamicInstances = counts("--instances", v, 1000000); });
+    cl.option("--skinned", [&](const std::string& v) { o.dynamicTriangles = counts("--skinned", v, 10000000); });
     cl.flag("--validation", [&] { o.validation = true; });
     cl.option("--gpu", [&](const std::string& v) { o.gpu = v; });
     cl.option("--mask-features", [&](const std::string& v) { o.maskedFeatures = parseFeatureMask(v); });
@@ -141,6 +148,7 @@ backends also rays/s, a bare shadow-ray kernel on the same rays, and Embree on t
   --dynamic                   per-frame cost of moving scenes instead: TLAS rebuild vs update
                               (1k/10k/100k instances), skinned BLAS refit vs rebuild
                               (100k/1M triangles), RT pass after 100 refits (--preset ci: small)
+  --instances N,.. --skinned T,..  with --dynamic: the instance counts and skinned triangle counts
   --no-embree                 skip the Embree CPU comparison (it is skipped anyway, with a
                               note, where lib/libvoltex_bench_embree.so or Embree is missing)
   --model FILE.obj            the model the tri* series instances

@@ -30,6 +30,7 @@ struct BenchOptions {
     bool ssgi = false;
     bool embree = true;  // --no-embree turns the CPU comparison off
     bool dynamic = false;  // --dynamic: the moving-scene costs (bench/dynamic.h) instead
+    std::vector<uint32_t> dynamicInstances, dynamicTriangles;  // empty: bench/dynamic.h's defaults
     bool validation = false;
     std::string gpu;
     uint32_t maskedFeatures = 0;

@@ -71,6 +71,7 @@ TEST(DemoCli, BadValuesAreUsageErrors) {
         {"--frames", "100001"}, {"--width", "+64"}, {"--width", " 64"}, {"--width", "64px"},
         {"--light-dir", "1,2,3,"}, {"--translate", "1,,3"}, {"--scale", "inf"}, {"--scale", "1e999"},
         {"--scale", "-1"}, {"--scene", ""}, {"--out", ""}, {"--dump-dir", ""}, {"--validation=yes"},
+        {"--time", "-1"}, {"--fps", "0"}, {"--fps", "5000"}, {"--video", "x.mp4"}, {"--animation", ""},
         {"stray"}};
     for (const auto& args : bad) {
         try {
