@@ -63,6 +63,25 @@ void checkDimensions(int w, int h, uint32_t maxDimension, const char* what,
     }
 }
 
+// TGA (RLE or raw) and BMP have no compressed stream for stb to run out of: past the end of
+// the file it reads zeros and decodes every pixel the header claims, so a 25-byte TGA that
+// says 6666x16130 took seconds and 430 MB (found by fuzz_image). An RLE packet holds at most
+// 128 pixels in at least 2 bytes and a BMP pixel at least 1 bit, so a real file of either has
+// fewer than 128 pixels per byte; more means the data is missing. PNG and JPEG stop at the
+// end of their stream (and PNG's 1-bit rows after deflate can legitimately exceed this).
+void checkDataCoversPixels(const uint8_t* data, size_t size, int w, int h,
+                           const std::function<std::runtime_error(const std::string&)>& fail) {
+    bool png = size >= 8 && std::memcmp(data, "\x89PNG\r\n\x1a\n", 8) == 0;
+    bool jpeg = size >= 2 && data[0] == 0xFF && data[1] == 0xD8;
+    if (png || jpeg) return;
+    constexpr uint64_t kMaxPixelsPerByte = 128;
+    if (uint64_t(w) * uint64_t(h) > kMaxPixelsPerByte * size) {
+        throw fail("cannot decode image (the TGA/BMP header claims " + std::to_string(w) + "x" +
+                   std::to_string(h) + " pixels, more than its " + std::to_string(size) +
+                   " bytes can hold)");
+    }
+}
+
 uint32_t byteSwap32(uint32_t v) {
     return (v >> 24) | ((v >> 8) & 0xff00u) | ((v << 8) & 0xff0000u) | (v << 24);
 }
@@ -121,6 +140,8 @@ Image8 readPng(const std::filesystem::path& path) {
     }
     checkDimensions(w, h, kMaxImageDimension, "the image",
                     [&](const std::string& reason) { return imageError(path, reason); });
+    checkDataCoversPixels(bytes.data(), bytes.size(), w, h,
+                          [&](const std::string& reason) { return imageError(path, reason); });
     // Gray+alpha is widened to RGBA so callers only ever see 1, 3 or 4 channels.
     int want = c == 2 ? 4 : c;
     stbi_uc* data = stbi_load_from_memory(bytes.data(), int(bytes.size()), &w, &h, &c, want);
@@ -247,6 +268,8 @@ Image8 decodeImageRgba8(const uint8_t* data, size_t size, uint32_t maxDimension)
     ImageInfo info = probeImage(data, size);
     checkDimensions(int(info.width), int(info.height), std::min(maxDimension, kMaxImageDimension),
                     "the image", [](const std::string& reason) { return std::runtime_error(reason); });
+    checkDataCoversPixels(data, size, int(info.width), int(info.height),
+                          [](const std::string& reason) { return std::runtime_error(reason); });
     int w = 0, h = 0, c = 0;
     stbi_uc* pixels = stbi_load_from_memory(data, int(size), &w, &h, &c, 4);
     if (!pixels) throw std::runtime_error(stbReason());

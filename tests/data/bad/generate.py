@@ -497,6 +497,25 @@ def main():
         raw("png_paletted_%d.png" % i, png(2, 2, color_type=3, plte=plte, trns=trns), 1,
             "cannot decode image (", "png")
     raw("png_idat_garbage.png", png(4, 4)[:41] + b"garbage" + png(4, 4)[48:], 1, "cannot decode image", "png")
+    # TGA and BMP: stb reads zeros past the end and decodes every pixel the header claims
+    # X, so the header's pixels
+    # must fit in the file (at most 128 per byte).
+    def tga(w, h, image_type=2, bpp=24, body=b""):
+        return struct.pack("<BBBHHBHHHHBB", 0, 0, image_type, 0, 0, 0, 0, 0, w, h, bpp, 0) + body
+    def bmp(w, h, bpp=24, body=b""):
+        dib = struct.pack("<IiiHHIIiiII", 40, w, h, 1, bpp, 0, len(body), 2835, 2835, 0, 0)
+        return b"BM" + struct.pack("<IHHI", 54 + len(body), 0, 0, 54) + dib + body
+    raw("tga_ok.tga", tga(2, 2, body=bytes(range(12))), 0, "2x2 PNG, 3 channels", "png")
+    raw("tga_rle_16384sq_no_data.tga", tga(16384, 16384, 10, 32, b"\xff\0\0\0\0"), 1,
+        "the TGA/BMP header claims 16384x16384 pixels, more than its 23 bytes can hold", "png")
+    raw("tga_raw_16384sq_no_data.tga", tga(16384, 16384), 1,
+        "the TGA/BMP header claims 16384x16384 pixels, more than its 18 bytes can hold", "png")
+    raw("tga_fuzz_rle_6666x16130.tga",
+        base64.b64decode("FQAKMjAKAIlQTkcNChoCPyBgggD/QAAAQA=="), 1,
+        "the TGA/BMP header claims 6666x16130 pixels, more than its 25 bytes can hold", "png")
+    raw("bmp_ok.bmp", bmp(1, 1, body=b"\1\2\3\0"), 0, "1x1 PNG, 3 channels", "png")
+    raw("bmp_16384sq_no_data.bmp", bmp(16384, 16384), 1,
+        "the TGA/BMP header claims 16384x16384 pixels, more than its 54 bytes can hold", "png")
     pfm_ok = b"PF\n2 1\n-1.0\n" + struct.pack("<6f", 1, 2, 3, 4, 5, 6)
     raw("pfm_ok.pfm", pfm_ok, 0, "2x1 PFM", "pfm")
     for name, header, frag in [
