@@ -13,7 +13,19 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 # machine of the device tool): link the GCC runtime statically and find the few shared
 # libraries we do need (meshoptimizer) next to the binary.
 set(CMAKE_BUILD_RPATH "\$ORIGIN/../lib")
-add_link_options(-static-libstdc++ -static-libgcc)
+
+# ASan + UBSan build of the tests (scripts/test builds build-asan/ with it). The static GCC
+# runtime above is incompatible with ASan (it must interpose operator new/delete), so this
+# build links the shared one; its binaries are for this machine only.
+option(VOLTEX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(VOLTEX_SANITIZE)
+  set(_voltex_sanitize -fsanitize=address,undefined -fno-omit-frame-pointer
+                       -fno-sanitize-recover=undefined)
+  add_compile_options(${_voltex_sanitize})
+  add_link_options(${_voltex_sanitize})
+else()
+  add_link_options(-static-libstdc++ -static-libgcc)
+endif()
 
 find_package(Vulkan REQUIRED)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)

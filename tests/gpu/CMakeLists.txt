@@ -9,4 +9,8 @@ target_compile_definitions(voltex_gpu_tests PRIVATE
 target_precompile_headers(voltex_gpu_tests PRIVATE <gtest/gtest.h> <vulkan/vulkan.h> <glm/glm.hpp>)
 
 include(GoogleTest)
-gtest_discover_tests(voltex_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+gtest_discover_tests(voltex_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS gpu)
+if(VOLTEX_SANITIZE)
+  # Keeps the Vulkan ICDs and layers mapped so that LeakSanitizer can see their globals.
+  target_sources(voltex_gpu_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/sanitizer/keep_vulkan_libraries_loaded.cpp)
+endif()

@@ -232,6 +232,11 @@ TEST(DeferredDestruction, RetiredObjectsOutliveTheirSubmissions) {
 // 200 continuous frames hold resident memory flat (frames 10 vs 200): nothing is allocated
 // per frame. The figures go to docs/architecture.md.
 TEST(FrameModelMemory, TwoHundredFramesHoldResidentMemoryFlat) {
+#if defined(__SANITIZE_ADDRESS__)
+    // ASan's quarantine keeps freed blocks resident (up to 256 MB) to catch use after free, so
+    // resident memory grows under it whatever the frame loop does; the ordinary build checks.
+    GTEST_SKIP() << "resident memory is not measurable under AddressSanitizer";
+#endif
     auto ctx = test::makeContext();
     test::requireRayTracing(*ctx);
     DemoOptions o = test::options("builtin:default", ShadowMode::RayQuery, 64, 48);

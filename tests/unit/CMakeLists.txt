@@ -6,4 +6,4 @@ target_compile_definitions(voltex_unit_tests PRIVATE
   VOLTEX_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 
 include(GoogleTest)
-gtest_discover_tests(voltex_unit_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(voltex_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
