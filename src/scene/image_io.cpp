@@ -22,8 +22,20 @@
 #define STBI_ONLY_TGA
 #define STBI_ONLY_BMP
 #define STB_IMAGE_WRITE_IMPLEMENTATION
+// stb copies a PNG's IDAT chunks with memcpy(z->idata + ioff, ..., length), and a zero-length
+// first IDAT (valid PNG) makes that memcpy(NULL, p, 0): undefined behaviour that UBSan reports
+// (found by fuzz_image; corpus case png_empty_first_idat.png). Inside stb only, memcpy skips
+// empty copies.
+#include <cstring>
+namespace voltex::stb_detail {
+inline void* memcpyNonEmpty(void* dst, const void* src, size_t n) {
+    return n == 0 ? dst : std::memcpy(dst, src, n);
+}
+}  // namespace voltex::stb_detail
+#define memcpy(dst, src, n) ::voltex::stb_detail::memcpyNonEmpty(dst, src, n)
 #include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
+#undef memcpy
 
 #include "scene/file_io.h"
 

@@ -496,6 +496,11 @@ def main():
                                       (b"\0" * 900, None), (b"\0\0\0", b"\0" * 9)]):
         raw("png_paletted_%d.png" % i, png(2, 2, color_type=3, plte=plte, trns=trns), 1,
             "cannot decode image (", "png")
+    # An empty IDAT before the data (valid; stb did memcpy(NULL, p, 0), a UBSan report).
+    ok = png(3, 2)
+    at = ok.index(b"IDAT") - 4
+    raw("png_empty_first_idat.png", ok[:at] + struct.pack(">I", 0) + b"IDAT" +
+        struct.pack(">I", zlib.crc32(b"IDAT")) + ok[at:], 0, "3x2 PNG", "png")
     raw("png_idat_garbage.png", png(4, 4)[:41] + b"garbage" + png(4, 4)[48:], 1, "cannot decode image", "png")
     # TGA and BMP: stb reads zeros past the end and decodes every pixel the header claims
     # X, so the header's pixels
