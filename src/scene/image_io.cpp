@@ -81,10 +81,47 @@ void checkDimensions(int w, int h, uint32_t maxDimension, const char* what,
 // 128 pixels in at least 2 bytes and a BMP pixel at least 1 bit, so a real file of either has
 // fewer than 128 pixels per byte; more means the data is missing. PNG and JPEG stop at the
 // end of their stream (and PNG's 1-bit rows after deflate can legitimately exceed this).
+// A JPEG as stb recognises one: 0xFF fill bytes, then SOI (0xD8).
+bool looksLikeJpeg(const uint8_t* data, size_t size) {
+    size_t i = 0;
+    while (i < size && data[i] == 0xFF) ++i;
+    return i > 0 && i < size && data[i] == 0xD8;
+}
+
+// stb's DHT reader (this Debian snapshot, 2022-09-08) writes a table's 16 code counts into a
+// 257-entry size list and its symbols into a 256-entry array without checking that the counts
+// add up to at most 256: a JPEG whose counts add up to 4080 writes past both (found by
+// fuzz_image under UBSan, stb_image.h:1990). Later stb refuses such a table; here every
+// DHT marker in the file (fill bytes allowed, as stb skips them) is checked before stb runs.
+// Entropy-coded data cannot contain 0xFF 0xC4 (0xFF is stuffed as 0xFF 0x00), so a match
+// elsewhere is in metadata at worst, and its table is checked the same way.
+void checkJpegHuffmanTables(const uint8_t* data, size_t size) {
+    for (size_t at = 0; at + 1 < size; ++at) {
+        if (data[at] != 0xFF || data[at + 1] != 0xC4) continue;
+        if (at + 4 > size) break;
+        size_t length = size_t(data[at + 2]) << 8 | data[at + 3];
+        // stb reads zeros past the end of the data, and so does this check.
+        auto byteAt = [&](size_t i) -> unsigned { return i < size ? data[i] : 0u; };
+        size_t pos = at + 4, end = std::min(size, at + 2 + length);
+        while (pos < end) {
+            unsigned q = byteAt(pos);
+            if ((q >> 4) > 1 || (q & 15) > 3) break;  // stb refuses this header itself
+            unsigned codes = 0;
+            for (size_t i = 1; i <= 16; ++i) codes += byteAt(pos + i);
+            if (codes > 256) {
+                throw std::runtime_error("cannot decode image (a JPEG Huffman table defines " +
+                                         std::to_string(codes) +
+                                         " codes, more than the 256 allowed)");
+            }
+            pos += 17 + codes;
+        }
+    }
+}
+
 void checkDataCoversPixels(const uint8_t* data, size_t size, int w, int h,
                            const std::function<std::runtime_error(const std::string&)>& fail) {
     bool png = size >= 8 && std::memcmp(data, "\x89PNG\r\n\x1a\n", 8) == 0;
-    bool jpeg = size >= 2 && data[0] == 0xFF && data[1] == 0xD8;
+    bool jpeg = looksLikeJpeg(data, size);
     if (png || jpeg) return;
     constexpr uint64_t kMaxPixelsPerByte = 128;
     if (uint64_t(w) * uint64_t(h) > kMaxPixelsPerByte * size) {
@@ -147,6 +184,13 @@ Image8 readPng(const std::filesystem::path& path) {
         throw imageError(path, "file too large");
     }
     int w = 0, h = 0, c = 0;
+    if (looksLikeJpeg(bytes.data(), bytes.size())) {
+        try {
+            checkJpegHuffmanTables(bytes.data(), bytes.size());
+        } catch (const std::runtime_error& e) {
+            throw imageError(path, e.what());
+        }
+    }
     if (!stbi_info_from_memory(bytes.data(), int(bytes.size()), &w, &h, &c)) {
         throw imageError(path, stbReason());
     }
@@ -271,6 +315,7 @@ ImageInfo probeImage(const uint8_t* data, size_t size) {
         throw std::runtime_error("cannot decode image (larger than 2 GiB)");
     }
     int w = 0, h = 0, c = 0;
+    if (looksLikeJpeg(data, size)) checkJpegHuffmanTables(data, size);
     if (!stbi_info_from_memory(data, int(size), &w, &h, &c)) throw std::runtime_error(stbReason());
     if (w <= 0 || h <= 0) throw std::runtime_error("cannot decode image (empty size)");
     return ImageInfo{uint32_t(w), uint32_t(h)};

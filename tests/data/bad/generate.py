@@ -501,6 +501,13 @@ def main():
     at = ok.index(b"IDAT") - 4
     raw("png_empty_first_idat.png", ok[:at] + struct.pack(">I", 0) + b"IDAT" +
         struct.pack(">I", zlib.crc32(b"IDAT")) + ok[at:], 0, "3x2 PNG", "png")
+    # JPEG Huffman tables whose 16 counts add up to more than 256 codes (stb wrote past its
+    # 257-entry size list): the fuzz input, and a well-formed DHT segment with 16 x 255.
+    raw("jpeg_fuzz_dht_overflow.jpg", base64.b64decode("///////Y/8TExAAAAQLExP///+//AA=="), 1,
+        "a JPEG Huffman table defines 1654 codes, more than the 256 allowed", "png")
+    raw("jpeg_dht_4080_codes.jpg", b"\xff\xd8\xff\xc4" + struct.pack(">H", 19) + b"\x00" +
+        b"\xff" * 16 + b"\xff\xd9", 1,
+        "a JPEG Huffman table defines 4080 codes, more than the 256 allowed", "png")
     raw("png_idat_garbage.png", png(4, 4)[:41] + b"garbage" + png(4, 4)[48:], 1, "cannot decode image", "png")
     # TGA and BMP: stb reads zeros past the end and decodes every pixel the header claims
     # X, so the header's pixels
