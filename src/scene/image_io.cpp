@@ -22,8 +22,20 @@
 #define STBI_ONLY_TGA
 #define STBI_ONLY_BMP
 #define STB_IMAGE_WRITE_IMPLEMENTATION
+// stb copies a PNG's IDAT chunks with memcpy(z->idata + ioff, ..., length), and a zero-length
+// first IDAT (valid PNG) makes that memcpy(NULL, p, 0): undefined behaviour that UBSan reports
+// (found by fuzz_image; corpus case png_empty_first_idat.png). Inside stb only, memcpy skips
+// empty copies.
+#include <cstring>
+namespace voltex::stb_detail {
+inline void* memcpyNonEmpty(void* dst, const void* src, size_t n) {
+    return n == 0 ? dst : std::memcpy(dst, src, n);
+}
+}  // namespace voltex::stb_detail
+#define memcpy(dst, src, n) ::voltex::stb_detail::memcpyNonEmpty(dst, src, n)
 #include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
+#undef memcpy
 
 #include "scene/file_io.h"
 
@@ -60,6 +72,62 @@ void checkDimensions(int w, int h, uint32_t maxDimension, const char* what,
     if (uint32_t(w) > maxDimension || uint32_t(h) > maxDimension) {
         throw fail(std::string(what) + " is " + std::to_string(w) + "x" + std::to_string(h) +
                    ", above the limit of " + std::to_string(maxDimension) + " texels per side");
+    }
+}
+
+// TGA (RLE or raw) and BMP have no compressed stream for stb to run out of: past the end of
+// the file it reads zeros and decodes every pixel the header claims, so a 25-byte TGA that
+// says 6666x16130 took seconds and 430 MB (found by fuzz_image). An RLE packet holds at most
+// 128 pixels in at least 2 bytes and a BMP pixel at least 1 bit, so a real file of either has
+// fewer than 128 pixels per byte; more means the data is missing. PNG and JPEG stop at the
+// end of their stream (and PNG's 1-bit rows after deflate can legitimately exceed this).
+// A JPEG as stb recognises one: 0xFF fill bytes, then SOI (0xD8).
+bool looksLikeJpeg(const uint8_t* data, size_t size) {
+    size_t i = 0;
+    while (i < size && data[i] == 0xFF) ++i;
+    return i > 0 && i < size && data[i] == 0xD8;
+}
+
+// stb's DHT reader (this Debian snapshot, 2022-09-08) writes a table's 16 code counts into a
+// 257-entry size list and its symbols into a 256-entry array without checking that the counts
+// add up to at most 256: a JPEG whose counts add up to 4080 writes past both (found by
+// fuzz_image under UBSan, stb_image.h:1990). Later stb refuses such a table; here every
+// DHT marker in the file (fill bytes allowed, as stb skips them) is checked before stb runs.
+// Entropy-coded data cannot contain 0xFF 0xC4 (0xFF is stuffed as 0xFF 0x00), so a match
+// elsewhere is in metadata at worst, and its table is checked the same way.
+void checkJpegHuffmanTables(const uint8_t* data, size_t size) {
+    for (size_t at = 0; at + 1 < size; ++at) {
+        if (data[at] != 0xFF || data[at + 1] != 0xC4) continue;
+        if (at + 4 > size) break;
+        size_t length = size_t(data[at + 2]) << 8 | data[at + 3];
+        // stb reads zeros past the end of the data, and so does this check.
+        auto byteAt = [&](size_t i) -> unsigned { return i < size ? data[i] : 0u; };
+        size_t pos = at + 4, end = std::min(size, at + 2 + length);
+        while (pos < end) {
+            unsigned q = byteAt(pos);
+            if ((q >> 4) > 1 || (q & 15) > 3) break;  // stb refuses this header itself
+            unsigned codes = 0;
+            for (size_t i = 1; i <= 16; ++i) codes += byteAt(pos + i);
+            if (codes > 256) {
+                throw std::runtime_error("cannot decode image (a JPEG Huffman table defines " +
+                                         std::to_string(codes) +
+                                         " codes, more than the 256 allowed)");
+            }
+            pos += 17 + codes;
+        }
+    }
+}
+
+void checkDataCoversPixels(const uint8_t* data, size_t size, int w, int h,
+                           const std::function<std::runtime_error(const std::string&)>& fail) {
+    bool png = size >= 8 && std::memcmp(data, "\x89PNG\r\n\x1a\n", 8) == 0;
+    bool jpeg = looksLikeJpeg(data, size);
+    if (png || jpeg) return;
+    constexpr uint64_t kMaxPixelsPerByte = 128;
+    if (uint64_t(w) * uint64_t(h) > kMaxPixelsPerByte * size) {
+        throw fail("cannot decode image (the TGA/BMP header claims " + std::to_string(w) + "x" +
+                   std::to_string(h) + " pixels, more than its " + std::to_string(size) +
+                   " bytes can hold)");
     }
 }
 
@@ -116,11 +184,20 @@ Image8 readPng(const std::filesystem::path& path) {
         throw imageError(path, "file too large");
     }
     int w = 0, h = 0, c = 0;
+    if (looksLikeJpeg(bytes.data(), bytes.size())) {
+        try {
+            checkJpegHuffmanTables(bytes.data(), bytes.size());
+        } catch (const std::runtime_error& e) {
+            throw imageError(path, e.what());
+        }
+    }
     if (!stbi_info_from_memory(bytes.data(), int(bytes.size()), &w, &h, &c)) {
         throw imageError(path, stbReason());
     }
     checkDimensions(w, h, kMaxImageDimension, "the image",
                     [&](const std::string& reason) { return imageError(path, reason); });
+    checkDataCoversPixels(bytes.data(), bytes.size(), w, h,
+                          [&](const std::string& reason) { return imageError(path, reason); });
     // Gray+alpha is widened to RGBA so callers only ever see 1, 3 or 4 channels.
     int want = c == 2 ? 4 : c;
     stbi_uc* data = stbi_load_from_memory(bytes.data(), int(bytes.size()), &w, &h, &c, want);
@@ -238,6 +315,7 @@ ImageInfo probeImage(const uint8_t* data, size_t size) {
         throw std::runtime_error("cannot decode image (larger than 2 GiB)");
     }
     int w = 0, h = 0, c = 0;
+    if (looksLikeJpeg(data, size)) checkJpegHuffmanTables(data, size);
     if (!stbi_info_from_memory(data, int(size), &w, &h, &c)) throw std::runtime_error(stbReason());
     if (w <= 0 || h <= 0) throw std::runtime_error("cannot decode image (empty size)");
     return ImageInfo{uint32_t(w), uint32_t(h)};
@@ -247,6 +325,8 @@ Image8 decodeImageRgba8(const uint8_t* data, size_t size, uint32_t maxDimension)
     ImageInfo info = probeImage(data, size);
     checkDimensions(int(info.width), int(info.height), std::min(maxDimension, kMaxImageDimension),
                     "the image", [](const std::string& reason) { return std::runtime_error(reason); });
+    checkDataCoversPixels(data, size, int(info.width), int(info.height),
+                          [](const std::string& reason) { return std::runtime_error(reason); });
     int w = 0, h = 0, c = 0;
     stbi_uc* pixels = stbi_load_from_memory(data, int(size), &w, &h, &c, 4);
     if (!pixels) throw std::runtime_error(stbReason());
