@@ -174,7 +174,7 @@ void runDynamicBench(const GpuContext& ctx, const DynamicOptions& o, std::ostrea
             rt[update] = m.get("rt_shadow");
         }
         out << "           " << std::setw(9) << count << std::setw(10) << ms[0] << std::setw(9) << ms[1] << std::setw(20)
-            << rt[0] << std::setw(19) << rt[1] << "\n";
+            << rt[0] << std::setw(19) << rt[1] << std::endl;  // each row as soon as it is measured
     }
 
     out << "BLAS       triangles  skinning   refit   rebuild   rt_shadow: after " << o.refits
@@ -212,7 +212,8 @@ void runDynamicBench(const GpuContext& ctx, const DynamicOptions& o, std::ostrea
         }
         out << "           " << std::setw(9) << triangles << std::setw(10) << skinning << std::setw(8) << refit
             << std::setw(10) << rebuild << std::setw(12) << rtRefit << " / " << rtRebuilt << " ("
-            << std::setprecision(2) << (rtRebuilt > 0 ? rtRefit / rtRebuilt : 0.0) << "x)" << std::setprecision(3) << "\n";
+            << std::setprecision(2) << (rtRebuilt > 0 ? rtRefit / rtRebuilt : 0.0) << "x)" << std::setprecision(3)
+            << std::endl;
     }
 }
 
