@@ -24,7 +24,9 @@ target_link_libraries(voltex_common PUBLIC nlohmann_json::nlohmann_json PRIVATE 
 # voltex_scene: CPU scene data, loaders and built-in scenes (no Vulkan; unit-testable).
 file(GLOB_RECURSE scene_sources CONFIGURE_DEPENDS scene/*.cpp)
 add_library(voltex_scene STATIC ${scene_sources})
-target_link_libraries(voltex_scene PUBLIC voltex_common meshoptimizer::meshoptimizer)
+find_package(OpenEXR 3 REQUIRED)
+# OpenEXR only inside scene/exr_io.cpp (environment maps).
+target_link_libraries(voltex_scene PUBLIC voltex_common meshoptimizer::meshoptimizer PRIVATE OpenEXR::OpenEXR)
 target_precompile_headers(voltex_scene PRIVATE ${common_pch})
 
 # voltex_gpu: the Vulkan layer. Knows nothing of scenes or passes.
@@ -33,11 +35,10 @@ add_library(voltex_gpu STATIC ${gpu_sources})
 target_link_libraries(voltex_gpu PUBLIC voltex_common voltex_shaders Vulkan::Vulkan)
 target_precompile_headers(voltex_gpu PRIVATE <vulkan/vulkan.h> <glm/gtc/matrix_transform.hpp> ${common_pch})
 
-# voltex_renderer: the passes and the frame. OpenEXR (environment maps) only inside ibl.cpp.
-find_package(OpenEXR 3 REQUIRED)
+# voltex_renderer: the passes and the frame.
 file(GLOB_RECURSE renderer_sources CONFIGURE_DEPENDS renderer/*.cpp)
 add_library(voltex_renderer STATIC ${renderer_sources})
-target_link_libraries(voltex_renderer PUBLIC voltex_gpu voltex_scene PRIVATE OpenEXR::OpenEXR)
+target_link_libraries(voltex_renderer PUBLIC voltex_gpu voltex_scene)
 target_precompile_headers(voltex_renderer REUSE_FROM voltex_gpu)
 
 # voltex_app: the deferred_demo flow as a library (shared by the app, the bench and the tests).
