@@ -98,9 +98,16 @@ void GpuScene::setInstanceTransform(uint32_t instance, const glm::mat4& transfor
     if (instance >= scene_.instances.size())
         throw std::out_of_range("GpuScene::setInstanceTransform: no instance " + std::to_string(instance));
     scene_.instances[instance].transform = transform;
-    if (fixedBounds_) return;
-    bounds_ = scene_.bounds();
-    if (bounds_.empty()) bounds_.grow(glm::vec3(0.0f));
+    boundsDirty_ = !fixedBounds_;
+}
+
+Bounds GpuScene::bounds() const {
+    if (boundsDirty_) {
+        bounds_ = scene_.bounds();
+        if (bounds_.empty()) bounds_.grow(glm::vec3(0.0f));
+        boundsDirty_ = false;
+    }
+    return bounds_;
 }
 
 void GpuScene::latchPreviousTransforms(uint32_t frame) {
@@ -119,7 +126,10 @@ void GpuScene::recordPreviousVertices(CommandRecorder& rec) const {
 
 void GpuScene::setFixedBounds(const Bounds& bounds) {
     fixedBounds_ = !bounds.empty();
-    if (fixedBounds_) bounds_ = bounds;
+    if (fixedBounds_) {
+        bounds_ = bounds;
+        boundsDirty_ = false;
+    }
 }
 
 VkImageView GpuScene::baseColorView(uint32_t material) const {

@@ -54,10 +54,11 @@ public:
     // Every texture a material can bind (the white one included), for declaring their use.
     std::vector<const Image*> textures() const;
     VkSampler textureSampler() const { return sampler_; }
-    Bounds bounds() const { return bounds_; }
+    // Recomputed on first use after instances moved (once per frame, not once per instance).
+    Bounds bounds() const;
     size_t triangleCount() const { return triangles_; }
 
-    // Moves an instance (between frames; DeferredPipeline::update). The bounds are
+    // Moves an instance (between frames; DeferredPipeline::update). The bounds are then
     // recomputed exactly, as at load, so the shadow-map fit and depth range follow -- unless
     // fixed bounds were set (an animation's, which cover every pose).
     void setInstanceTransform(uint32_t instance, const glm::mat4& transform);
@@ -76,7 +77,8 @@ private:
     std::vector<Image> textures_;
     Image white_;
     UniqueSampler sampler_;
-    Bounds bounds_;
+    mutable Bounds bounds_;
+    mutable bool boundsDirty_ = false;
     size_t triangles_ = 0;
 };
 
