@@ -82,28 +82,27 @@ void CommandRecorder::require(std::span<const ResourceUse> uses) {
         const BarrierPlan p = planBarrier(state, u.access, isImage, u.discard);
         state = p.after;
         if (!p.needed) continue;
-        if (isImage) {
-            VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+        // The fields image and buffer barriers share.
+        auto scopes = [&](auto& b) {
             b.srcStageMask = p.srcStages;
             b.srcAccessMask = p.srcAccess;
             b.dstStageMask = p.dstStages;
             b.dstAccessMask = p.dstAccess;
-            b.oldLayout = p.oldLayout;
-            b.newLayout = p.newLayout;
             b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
             b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+        };
+        if (isImage) {
+            VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+            scopes(b);
+            b.oldLayout = p.oldLayout;
+            b.newLayout = p.newLayout;
             b.image = u.image ? u.image->get() : u.external->image;
             b.subresourceRange = {u.image ? u.image->aspect() : u.external->aspect, 0, VK_REMAINING_MIP_LEVELS,
                                   0, VK_REMAINING_ARRAY_LAYERS};
             images_.push_back(b);
         } else {
             VkBufferMemoryBarrier2 b{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
-            b.srcStageMask = p.srcStages;
-            b.srcAccessMask = p.srcAccess;
-            b.dstStageMask = p.dstStages;
-            b.dstAccessMask = p.dstAccess;
-            b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-            b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+            scopes(b);
             b.buffer = u.buffer->get();
             b.offset = 0;
             b.size = VK_WHOLE_SIZE;

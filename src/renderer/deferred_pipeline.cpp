@@ -240,16 +240,19 @@ FrameTimings DeferredPipeline::toTimings(std::vector<std::pair<std::string, doub
     return t;
 }
 
-std::vector<FrameTimings> DeferredPipeline::takeCompletedTimings() {
+void DeferredPipeline::collectTimings() {
     for (auto& passes : frames_.takeCompletedTimings()) completed_.push_back(toTimings(std::move(passes)));
     if (!completed_.empty()) lastTimings_ = completed_.back();
+}
+
+std::vector<FrameTimings> DeferredPipeline::takeCompletedTimings() {
+    collectTimings();
     return std::exchange(completed_, {});
 }
 
 FrameTimings DeferredPipeline::finish() {
     frames_.waitIdle();
-    for (auto& passes : frames_.takeCompletedTimings()) completed_.push_back(toTimings(std::move(passes)));
-    if (!completed_.empty()) lastTimings_ = completed_.back();
+    collectTimings();
     return lastTimings_;
 }
 

@@ -139,6 +139,7 @@ private:
     void createSizeDependent();  // G-buffer, RT mask, history, and every pass's bindings
     void bindPasses();
     void writeFrameUniform(uint32_t frame);
+    void collectTimings();  // the FrameRing's completed frames into completed_ / lastTimings_
     static FrameTimings toTimings(std::vector<std::pair<std::string, double>> passes);
 
     const GpuContext& ctx_;
