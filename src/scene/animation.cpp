@@ -146,6 +146,15 @@ Pose evaluatePose(const Scene& scene, int animation, float time) {
         glm::vec3 d = glm::mat3(pose.world[size_t(scene.lightNode)]) * glm::vec3(0, 0, -1);
         if (glm::length(d) > 0.0f) pose.light.direction = glm::normalize(d);
     }
+    // Point and spot lights sit at their node's origin and shine down its -Z.
+    pose.localLights = scene.localLights;
+    for (LocalLight& l : pose.localLights) {
+        if (l.node < 0) continue;
+        const glm::mat4& m = pose.world[size_t(l.node)];
+        l.position = glm::vec3(m[3]);
+        glm::vec3 d = glm::mat3(m) * glm::vec3(0, 0, -1);
+        if (glm::length(d) > 0.0f) l.direction = glm::normalize(d);
+    }
     return pose;
 }
 
@@ -181,6 +190,8 @@ Scene posedScene(const Scene& scene, const Pose& pose) {
     out.lightNode = -1;
     out.rootTransform = glm::mat4(1.0f);  // baked into the instances
     out.light = pose.light;
+    out.localLights = pose.localLights;
+    for (LocalLight& l : out.localLights) l.node = -1;
     for (size_t i = 0; i < out.instances.size(); ++i) {
         Instance& inst = out.instances[i];
         inst.transform = pose.instanceTransforms[i];

@@ -20,6 +20,7 @@ struct Pose {
     std::vector<std::vector<glm::mat4>> jointMatrices;  // per Scene::skins: world(joint) * inverseBind
     std::vector<std::vector<float>> morphWeights;       // per Scene::meshes (empty if not morphed)
     DirectionalLight light;                             // the scene's light, moved with its node
+    std::vector<LocalLight> localLights;                // Scene::localLights, moved with their nodes
 };
 
 // "NAME" or "INDEX" -> animation index; -1 when the scene has none and spec is empty.

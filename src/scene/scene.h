@@ -122,10 +122,35 @@ struct Camera {
     float yfov = glm::radians(50.0f);  // vertical field of view, radians
 };
 
+// The sun. intensity is the renderer's unitless scale (see gltf_loader's mapLightIntensity);
+// intensity 0 means the scene has no sun (a glTF that brings only point and spot lights).
 struct DirectionalLight {
     glm::vec3 direction{-0.4f, -1.0f, -0.3f};  // the direction light TRAVELS (sun -> scene)
     glm::vec3 color{1.0f};
     float intensity = 2.5f;
+    // Full apex angle of the sun's cone of directions, radians (the real sun: 0.53 degrees).
+    // 0 = a point at infinity: hard shadows, traced by the spec's one-ray mask.
+    float angularDiameter = kSunAngularDiameter;
+    bool enabled() const { return intensity > 0.0f; }
+    static constexpr float kSunAngularDiameter = 0.53f * 3.14159265358979f / 180.0f;
+};
+
+// A KHR_lights_punctual point or spot light, given a size (glTF has none: the light's
+// extras "radius", or --light-radius) so that it casts soft shadows: a sphere of `radius`
+// metres; 0 = a point, hard shadows.
+enum class LocalLightType { Point, Spot };
+struct LocalLight {
+    LocalLightType type = LocalLightType::Point;
+    glm::vec3 position{0.0f};            // world
+    glm::vec3 direction{0.0f, -1.0f, 0.0f};  // spot: the axis, the direction light travels (unit)
+    glm::vec3 color{1.0f};               // linear
+    float intensity = 1.0f;              // candela (lm/sr), as the extension specifies
+    float range = 0.0f;                  // 0 = infinite (inverse square only)
+    float radius = 0.0f;                 // sphere light radius, world units
+    float innerConeAngle = 0.0f;         // spot, radians, 0 <= inner < outer <= pi/2
+    float outerConeAngle = 3.14159265358979f / 4.0f;
+    int32_t node = -1;                   // Scene::nodes index it hangs on (animated), -1 = fixed
+    std::string name;
 };
 
 struct Bounds {
@@ -149,6 +174,8 @@ struct Scene {
     std::vector<Instance> instances;
     Camera camera;
     DirectionalLight light;
+    // Point and spot lights, shadowed like the sun. A light on a node moves with it (Pose).
+    std::vector<LocalLight> localLights;
     bool hasCamera = false;  // the file provided a camera (else one is fitted to the bounds)
     bool hasLight = false;   // the file provided a directional light
     // Animation (empty for static scenes): see scene/animation.h.
