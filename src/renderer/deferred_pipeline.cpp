@@ -31,7 +31,8 @@ Image makeConstantImage(const GpuContext& ctx, VkFormat format, const void* texe
 
 DeferredPipeline::DeferredPipeline(const GpuContext& ctx, const Scene& scene,
                                    const RenderSettings& settings)
-    : ctx_(ctx), settings_(settings), camera_(scene.camera), light_(scene.light), frames_(ctx, 16) {
+    : ctx_(ctx), settings_(settings), camera_(scene.camera), light_(scene.light),
+      localLights_(scene.localLights), frames_(ctx, 16) {
     const uint32_t w = settings.width, h = settings.height;
     scene_ = std::make_unique<GpuScene>(ctx, scene);
     const bool animated = !scene.nodes.empty();
@@ -126,6 +127,7 @@ void DeferredPipeline::resize(uint32_t width, uint32_t height) {
 void DeferredPipeline::update(const SceneUpdate& change) {
     if (change.camera) camera_ = *change.camera;
     if (change.light) light_ = *change.light;
+    if (change.localLights) localLights_ = *change.localLights;
     for (const auto& [instance, transform] : change.instanceTransforms) {
         scene_->setInstanceTransform(instance, transform);
         tlasDirty_ = true;
@@ -136,6 +138,7 @@ void DeferredPipeline::update(const SceneUpdate& change) {
             scene_->setInstanceTransform(i, pose.instanceTransforms[i]);
         tlasDirty_ = true;
         if (scene_->scene().lightNode >= 0) light_ = pose.light;
+        localLights_ = pose.localLights;
         if (skinningPass_) {
             pose_ = pose;
             deformDirty_ = true;
@@ -273,6 +276,14 @@ Image8 DeferredPipeline::readShadowFactor() const {
     Image8 img{settings_.width, settings_.height, 1, {}};
     img.pixels = readbackImage(ctx_, lightingPass_->shadowFactor());
     return img;
+}
+
+Image8 DeferredPipeline::readVisibility(uint32_t index) const {
+    if (index >= lightCount())
+        throw std::out_of_range("readVisibility: light " + std::to_string(index) + " of " +
+                                std::to_string(lightCount()));
+    // Hard shadows from the sun alone: the visibility is the shadow factor.
+    return readShadowFactor();
 }
 
 Image8 DeferredPipeline::readPreviousShadowFactor() const {

@@ -57,6 +57,8 @@ struct RenderSettings {
     float time = 0.0f;
     uint32_t blasRebuildInterval = 60;  // deforming BLASes: a full rebuild after this many refits
     bool tlasUpdates = false;           // moved instances refit the TLAS instead of rebuilding it
+    // Soft shadows (docs/soft_shadows.md): samples per light per pixel per frame.
+    uint32_t shadowRays = 1;
 };
 
 struct FrameTimings {
@@ -69,6 +71,7 @@ struct FrameTimings {
 struct SceneUpdate {
     std::optional<Camera> camera;
     std::optional<DirectionalLight> light;
+    std::optional<std::vector<LocalLight>> localLights;  // the whole list (count may change)
     std::vector<std::pair<uint32_t, glm::mat4>> instanceTransforms;  // instance index, object -> world
     // An animated scene's pose (scene/animation.h): every instance transform, the joints and
     // morph weights the skinning pass deforms with, and the light if it hangs on a node.
@@ -103,6 +106,10 @@ public:
 
     const Camera& camera() const { return camera_; }
     const DirectionalLight& light() const { return light_; }
+    const std::vector<LocalLight>& localLights() const { return localLights_; }
+    // The dump's light order (docs/soft_shadows.md): the sun if it is enabled, then the local
+    // lights. lightCount() is the length of that list.
+    uint32_t lightCount() const { return (light_.enabled() ? 1u : 0u) + uint32_t(localLights_.size()); }
     // World -> Vulkan clip space for the current camera (y down), as the G-buffer uses it.
     glm::mat4 viewProjection() const;
 
@@ -112,6 +119,8 @@ public:
     // Readbacks of the last submitted frame (they wait for it; top row first).
     Image8 readFinal() const;
     Image8 readShadowFactor() const;   // what lighting applied, 255 lit
+    // The visibility lighting used for light `index` of the dump's order, 255 = fully visible.
+    Image8 readVisibility(uint32_t index) const;
     ImageRgb32f readPositions() const; // NaN where background
     ImageRgb32f readNormals() const;   // geometric normals the shadow pass used; NaN background
     std::vector<glm::vec4> readHdr() const;  // lighting's linear HDR RGBA (before tonemap)
@@ -146,6 +155,7 @@ private:
     RenderSettings settings_;
     Camera camera_;
     DirectionalLight light_;
+    std::vector<LocalLight> localLights_;
     bool tlasDirty_ = false;
     bool deformDirty_ = false;
     uint32_t refitsSinceRebuild_ = 0;
