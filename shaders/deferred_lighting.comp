@@ -1,16 +1,19 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_samplerless_texture_functions : require
-// Pass 4, deferred lighting: Cook-Torrance GGX for the sun, IBL split-sum and SSGI for the
-// ambient, and the shadow factor from either the RT mask (bindings 7/8 of set 2, as the spec)
-// or PCF over the shadow map. Writes HDR colour and, separately, the shadow factor it used
-// (the dump's shadow.png, so the dump shows what lighting actually applied).
+// Pass 4, deferred lighting: Cook-Torrance GGX for the sun and the point and spot lights
+// (KHR_lights_punctual attenuation), IBL split-sum and SSGI for the ambient. The sun's shadow
+// factor comes from the RT mask (bindings 7/8 of set 2, as the spec), PCF (PCSS-softened for
+// a sized sun) over the shadow map, or -- soft shadows -- the denoised visibility of every
+// light (binding 9, a layer per light of binding 10's list). Writes HDR colour and, separately,
+// light 0's shadow factor (the dump's shadow.png, so the dump shows what lighting applied).
 // A compute shader, not a full-screen fragment pass: one thread per pixel is all it needs,
 // and on compute-first GPUs (NVIDIA H100: few graphics-capable TPCs) fragment throughput,
 // not memory, bounded the full-screen version (docs/benchmarks.md).
 #include "shared/bindings.h"
 #include "shared/frame.h"
 #include "shared/shadow_map.h"
+#include "shared/shadow_lights.h"
 #include "sky.glsl"
 
 layout(local_size_x = VOLTEX_SCREEN_WORKGROUP, local_size_y = VOLTEX_SCREEN_WORKGROUP) in;
@@ -38,6 +41,10 @@ layout(set = VOLTEX_SET_LIGHTING, binding = VOLTEX_BINDING_BRDF_LUT) uniform sam
 layout(set = VOLTEX_SET_LIGHTING, binding = VOLTEX_BINDING_SSGI) uniform sampler2D t_ssgi;
 layout(set = VOLTEX_SET_LIGHTING, binding = VOLTEX_BINDING_RT_SHADOW) uniform texture2D t_rt_shadow;
 layout(set = VOLTEX_SET_LIGHTING, binding = VOLTEX_BINDING_RT_SHADOW_SAMPLER) uniform sampler s_rt_shadow;
+layout(set = VOLTEX_SET_LIGHTING, binding = VOLTEX_BINDING_VISIBILITY) uniform texture2DArray t_visibility;
+layout(std140, set = VOLTEX_SET_LIGHTING, binding = VOLTEX_BINDING_SHADOW_LIGHTS) uniform ShadowLightsBlock {
+    ShadowLightsUniform shadowLights;
+};
 
 const float PI = 3.14159265358979;
 
@@ -58,6 +65,45 @@ float pcfShadow(vec3 worldPos, vec3 ng) {
     return sum / float((2 * r + 1) * (2 * r + 1));
 }
 
+// PCSS (Fernando 2005) for a sun of cone half-angle `halfAngle`: the average blocker depth
+// over a search region sets the filter width, so the PCF fallback's penumbra widens with the
+// distance to the occluder like the RT path's instead of staying one kernel wide. The map is
+// orthographic: world sizes convert to map units through the rows of lightViewProj.
+float pcssShadow(vec3 worldPos, vec3 ng, float halfAngle) {
+    vec4 clip = shadow.lightViewProj * vec4(worldPos + ng * shadow.params.z, 1.0);
+    vec3 ndc = clip.xyz / clip.w;
+    vec2 uv = ndc.xy * 0.5 + 0.5;
+    if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || ndc.z > 1.0) return 1.0;
+    mat4 m = shadow.lightViewProj;
+    float uvPerWorld = 0.5 * length(vec3(m[0][0], m[1][0], m[2][0]));
+    float depthPerWorld = length(vec3(m[0][2], m[1][2], m[2][2]));
+    float ref = ndc.z - shadow.params.w;
+    float spread = 2.0 * tan(halfAngle);  // penumbra width per unit of occluder distance
+    float texel = shadow.params.x;
+    ivec2 size = textureSize(t_shadow, 0);
+    // Blockers can be anywhere between the receiver and the light: search the region the
+    // widest possible penumbra covers, capped at 32 texels.
+    float searchUv = clamp(ref / depthPerWorld * spread * uvPerWorld, texel, 32.0 * texel);
+    float blockerSum = 0.0, blockers = 0.0;
+    for (int y = -3; y <= 3; ++y)
+        for (int x = -3; x <= 3; ++x) {
+            vec2 s = uv + vec2(x, y) * (searchUv / 3.0);
+            float d = texelFetch(t_shadow, clamp(ivec2(s * vec2(size)), ivec2(0), size - 1), 0).r;
+            if (d < ref) {
+                blockerSum += d;
+                blockers += 1.0;
+            }
+        }
+    if (blockers == 0.0) return 1.0;
+    float occluderDistance = (ref - blockerSum / blockers) / depthPerWorld;
+    float filterUv = max(0.5 * occluderDistance * spread * uvPerWorld, texel);
+    float sum = 0.0;
+    for (int y = -3; y <= 3; ++y)
+        for (int x = -3; x <= 3; ++x)
+            sum += textureLod(sampler2DShadow(t_shadow, s_shadow), vec3(uv + vec2(x, y) * (filterUv / 3.0), ref), 0.0);
+    return sum / 49.0;
+}
+
 float distributionGGX(float NdotH, float a) {
     float a2 = a * a;
     float d = NdotH * NdotH * (a2 - 1.0) + 1.0;
@@ -75,6 +121,21 @@ vec3 fresnelSchlick(float cosTheta, vec3 F0) {
 
 vec3 fresnelSchlickRoughness(float cosTheta, vec3 F0, float roughness) {
     return F0 + (max(vec3(1.0 - roughness), F0) - F0) * pow(clamp(1.0 - cosTheta, 0.0, 1.0), 5.0);
+}
+
+// Cook-Torrance GGX plus Lambert for one light direction L, times N.L: multiply by the
+// light's radiance (and shadow) to get its contribution.
+vec3 brdfTimesCosine(vec3 N, vec3 V, vec3 L, vec3 albedo, float metallic, float roughness, vec3 F0) {
+    float NdotV = max(dot(N, V), 1e-4);
+    float NdotL = max(dot(N, L), 0.0);
+    vec3 H = normalize(V + L);
+    float NdotH = max(dot(N, H), 0.0);
+    vec3 F = fresnelSchlick(max(dot(H, V), 0.0), F0);
+    float D = distributionGGX(NdotH, roughness * roughness);
+    float G = geometrySmith(NdotV, NdotL, roughness);
+    vec3 specular = D * G * F / max(4.0 * NdotV * NdotL, 1e-4);
+    vec3 kd = (1.0 - F) * (1.0 - metallic);
+    return (kd * albedo / PI + specular) * NdotL;
 }
 
 vec3 viewRay(vec2 uv) {
@@ -114,10 +175,14 @@ void main() {
     // whatever the occluders (the RT pass applies the same rule before tracing).
     float shadowFactor = 1.0;
     uint source = frame.options.x;
+    bool sunListed = shadowLights.counts.w != 0u;
     if (source == VOLTEX_SHADOW_SOURCE_RT) {
         shadowFactor = textureLod(sampler2D(t_rt_shadow, s_rt_shadow), uv, 0.0).r;
+    } else if (source == VOLTEX_SHADOW_SOURCE_SOFT) {
+        shadowFactor = shadowLights.counts.x > 0u ? texelFetch(t_visibility, ivec3(px, 0), 0).r : 1.0;
     } else if (source == VOLTEX_SHADOW_SOURCE_PCF) {
-        shadowFactor = dot(ng, L) > 0.0 ? pcfShadow(P, ng) : 0.0;
+        float halfAngle = sunListed ? shadowLights.lights[0].directionAngle.w : 0.0;
+        shadowFactor = dot(ng, L) <= 0.0 ? 0.0 : halfAngle > 0.0 ? pcssShadow(P, ng, halfAngle) : pcfShadow(P, ng);
     }
 
     // SSGI: rgb indirect diffuse irradiance / pi, a ambient occlusion (1 = open).
@@ -126,15 +191,31 @@ void main() {
 
     vec3 F0 = mix(vec3(0.04), albedo, metallic);
     float NdotV = max(dot(N, V), 1e-4);
-    float NdotL = max(dot(N, L), 0.0);
-    vec3 H = normalize(V + L);
-    float NdotH = max(dot(N, H), 0.0);
-    vec3 F = fresnelSchlick(max(dot(H, V), 0.0), F0);
-    float D = distributionGGX(NdotH, roughness * roughness);
-    float G = geometrySmith(NdotV, NdotL, roughness);
-    vec3 specular = D * G * F / max(4.0 * NdotV * NdotL, 1e-4);
-    vec3 kd = (1.0 - F) * (1.0 - metallic);
-    vec3 direct = (kd * albedo / PI + specular) * frame.lightColor.rgb * NdotL * shadowFactor;
+    float sunShadow = sunListed || source != VOLTEX_SHADOW_SOURCE_SOFT ? shadowFactor : 1.0;
+    vec3 direct = brdfTimesCosine(N, V, L, albedo, metallic, roughness, F0) * frame.lightColor.rgb * sunShadow;
+
+    // Point and spot lights, after the sun in the list. Only the soft path shadows them; the
+    // PCF fallback and the hard mask light them unshadowed (docs/soft_shadows.md).
+    for (uint i = sunListed ? 1u : 0u; i < shadowLights.counts.x; ++i) {
+#define light shadowLights.lights[i]  // by index: a whole std140 struct copy is OpCopyLogical
+        vec3 toLight = light.positionRadius.xyz - P;
+        float d2 = max(dot(toLight, toLight), 1e-8);
+        vec3 Ll = toLight * inversesqrt(d2);
+        float range = light.colorRange.w;
+        // KHR_lights_punctual's recommended window: smooth to zero at the range.
+        float window = range > 0.0 ? clamp(1.0 - pow(d2 / (range * range), 2.0), 0.0, 1.0) : 1.0;
+        float attenuation = window / d2;
+        if (light.params.x == VOLTEX_LIGHT_SPOT) {
+            float cosOuter = uintBitsToFloat(light.params.z), cosInner = uintBitsToFloat(light.params.w);
+            float t = clamp((dot(light.directionAngle.xyz, -Ll) - cosOuter) / max(1e-3, cosInner - cosOuter), 0.0, 1.0);
+            attenuation *= t * t;
+        }
+        if (attenuation <= 0.0) continue;
+        float visibility = source == VOLTEX_SHADOW_SOURCE_SOFT ? texelFetch(t_visibility, ivec3(px, i), 0).r : 1.0;
+        direct += brdfTimesCosine(N, V, Ll, albedo, metallic, roughness, F0) * light.colorRange.rgb * attenuation *
+                  visibility;
+#undef light
+    }
 
     // Ambient light: a diffuse part (occluded by AO), a specular part (occluded by the
     // specular occlusion derived from AO), and SSGI's indirect diffuse on top. The

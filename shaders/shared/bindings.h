@@ -43,6 +43,8 @@
 #define VOLTEX_BINDING_SSGI 6              // sampler2D, rgb indirect diffuse, a ambient occlusion
 #define VOLTEX_BINDING_RT_SHADOW 7         // texture2D, R8 mask from the RT shadow pass
 #define VOLTEX_BINDING_RT_SHADOW_SAMPLER 8 // filtering sampler
+#define VOLTEX_BINDING_VISIBILITY 9        // texture2DArray rg16f: denoised visibility per light (soft mode)
+#define VOLTEX_BINDING_SHADOW_LIGHTS 10    // ShadowLightsUniform
 
 // ---- Lighting pass set 3: its outputs, as storage images (a compute pass).
 #define VOLTEX_SET_LIGHTING_OUTPUT 3
@@ -62,6 +64,24 @@
 #define VOLTEX_BINDING_RT_UNIFORM 2        // RtShadowUniform
 
 #define VOLTEX_RT_SHADOW_WORKGROUP 8       // 8x8 threads, as the spec
+
+// ---- Soft RT shadow pass (every light, sized): set 0 is the RT G-buffer set above.
+#define VOLTEX_SET_SOFT_DATA 1
+#define VOLTEX_BINDING_SOFT_TLAS 0         // accelerationStructureEXT
+#define VOLTEX_BINDING_SOFT_OUTPUT 1       // image2DArray rg16f: visibility, mean hit distance; a layer per light
+#define VOLTEX_BINDING_SOFT_LIGHTS 2       // ShadowLightsUniform
+
+// ---- Shadow denoiser (temporal, tiles, spatial x2): one set layout for its four stages.
+#define VOLTEX_BINDING_DENOISE_LIGHTS 0         // ShadowLightsUniform
+#define VOLTEX_BINDING_DENOISE_POSITION 1       // texture2D, G-buffer world position
+#define VOLTEX_BINDING_DENOISE_NORMAL 2         // texture2D, G-buffer geometric normal
+#define VOLTEX_BINDING_DENOISE_MOTION 3         // texture2D, G-buffer motion (pixels)
+#define VOLTEX_BINDING_DENOISE_PREV_POSITION 4  // texture2D, last frame's position
+#define VOLTEX_BINDING_DENOISE_PREV_NORMAL 5    // texture2D, last frame's geometric normal
+#define VOLTEX_BINDING_DENOISE_INPUT 6          // texture2DArray: the stage's input
+#define VOLTEX_BINDING_DENOISE_AUX 7            // texture2DArray: temporal: last accumulation; spatial: tiles
+#define VOLTEX_BINDING_DENOISE_OUTPUT 8         // image2DArray: the stage's output
+#define VOLTEX_DENOISE_TILE 8                   // tile side in pixels (the tiles stage's workgroup)
 
 // ---- Tonemap set 0.
 #define VOLTEX_BINDING_TONEMAP_HDR 0       // texture2D, lighting output

@@ -7,6 +7,7 @@
 #define VOLTEX_SHADOW_SOURCE_NONE 0
 #define VOLTEX_SHADOW_SOURCE_PCF 1
 #define VOLTEX_SHADOW_SOURCE_RT 2
+#define VOLTEX_SHADOW_SOURCE_SOFT 3  // denoised per-light visibility (binding 9), every light
 
 // FrameUniform.options.y: which buffer the frame shows (deferred_demo --view).
 #define VOLTEX_VIEW_FINAL 0

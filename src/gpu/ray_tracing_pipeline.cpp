@@ -10,14 +10,17 @@ namespace voltex {
 
 VisibilityRayPipeline::VisibilityRayPipeline(const GpuContext& ctx, VkPipelineLayout layout,
                                              std::string_view raygen, std::string_view miss,
-                                             const char* name) {
+                                             const char* name, std::string_view closestHit) {
     UniqueShaderModule rgen = createShaderModule(ctx, raygen);
     UniqueShaderModule rmiss = createShaderModule(ctx, miss);
-    VkPipelineShaderStageCreateInfo stages[2] = {
+    UniqueShaderModule rchit = closestHit.empty() ? UniqueShaderModule() : createShaderModule(ctx, closestHit);
+    VkPipelineShaderStageCreateInfo stages[3] = {
         {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
          VK_SHADER_STAGE_RAYGEN_BIT_KHR, rgen, "main", nullptr},
         {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
-         VK_SHADER_STAGE_MISS_BIT_KHR, rmiss, "main", nullptr}};
+         VK_SHADER_STAGE_MISS_BIT_KHR, rmiss, "main", nullptr},
+        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
+         VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, rchit, "main", nullptr}};
     VkRayTracingShaderGroupCreateInfoKHR groups[3];
     for (auto& g : groups) {
         g = {VK_STRUCTURE_TYPE_RAY_TRACING_SHADER_GROUP_CREATE_INFO_KHR};
@@ -29,9 +32,10 @@ VisibilityRayPipeline::VisibilityRayPipeline(const GpuContext& ctx, VkPipelineLa
     groups[1].type = VK_RAY_TRACING_SHADER_GROUP_TYPE_GENERAL_KHR;
     groups[1].generalShader = 1;
     groups[2].type = VK_RAY_TRACING_SHADER_GROUP_TYPE_TRIANGLES_HIT_GROUP_KHR;
+    if (rchit) groups[2].closestHitShader = 2;
 
     VkRayTracingPipelineCreateInfoKHR ci{VK_STRUCTURE_TYPE_RAY_TRACING_PIPELINE_CREATE_INFO_KHR};
-    ci.stageCount = 2;
+    ci.stageCount = rchit ? 3 : 2;
     ci.pStages = stages;
     ci.groupCount = 3;
     ci.pGroups = groups;

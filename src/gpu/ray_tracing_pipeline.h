@@ -1,8 +1,9 @@
 // A ray-tracing pipeline of one raygen and one miss shader for visibility rays, with its
 // shader binding table.
 //
-// Groups: 0 raygen, 1 miss, 2 an empty triangle hit group. Hits need a record to index, but
-// with opaque geometry and SkipClosestHitShader no hit shader ever runs. Each region starts
+// Groups: 0 raygen, 1 miss, 2 a triangle hit group: empty (hits need a record to index, but
+// with opaque geometry and SkipClosestHitShader no hit shader ever runs), or with a
+// closest-hit shader where the ray wants its hit distance (soft shadows). Each region starts
 // at the device's shaderGroupBaseAlignment and each record at shaderGroupHandleAlignment.
 // Used by the RT shadow pass and the benchmark's bare kernel, so both trace alike.
 #pragma once
@@ -17,7 +18,7 @@ class VisibilityRayPipeline {
 public:
     VisibilityRayPipeline() = default;
     VisibilityRayPipeline(const GpuContext& ctx, VkPipelineLayout layout, std::string_view raygen,
-                          std::string_view miss, const char* name);
+                          std::string_view miss, const char* name, std::string_view closestHit = {});
 
     VkPipeline pipeline() const { return pipeline_; }
     explicit operator bool() const { return bool(pipeline_); }

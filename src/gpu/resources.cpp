@@ -141,7 +141,7 @@ Image::Image(const GpuContext& ctx, const ImageDesc& desc) : desc_(desc) {
         VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
         vi.image = raw;
         vi.viewType = desc.cube ? VK_IMAGE_VIEW_TYPE_CUBE
-                                : (desc.layers > 1 ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D);
+                                : (desc.layers > 1 || desc.array ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D);
         vi.format = desc.format;
         vi.subresourceRange = {aspect(), baseMip, mipCount, 0, desc.layers};
         VkImageView view;
@@ -169,7 +169,7 @@ void uploadImage(const GpuContext& ctx, const Image& image, const void* pixels, 
     });
 }
 
-std::vector<uint8_t> readbackImage(const GpuContext& ctx, const Image& image) {
+std::vector<uint8_t> readbackImage(const GpuContext& ctx, const Image& image, uint32_t layer) {
     size_t bytes = size_t(image.width()) * image.height() * formatBytesPerPixel(image.format());
     Buffer staging(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                    VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
@@ -178,7 +178,7 @@ std::vector<uint8_t> readbackImage(const GpuContext& ctx, const Image& image) {
         rec.require({read(image, access::kTransferRead),
                      write(staging, {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT})});
         VkBufferImageCopy region{};
-        region.imageSubresource = {image.aspect(), 0, 0, 1};
+        region.imageSubresource = {image.aspect(), 0, layer, 1};
         region.imageExtent = {image.width(), image.height(), 1};
         vkCmdCopyImageToBuffer(rec, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging, 1, &region);
         rec.require({read(staging, access::kHostRead)});

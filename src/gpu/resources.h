@@ -103,6 +103,7 @@ struct ImageDesc {
     bool cube = false;
     VkImageUsageFlags usage = VK_IMAGE_USAGE_SAMPLED_BIT;
     const char* name = "image";
+    bool array = false;  // a 2D_ARRAY view even with one layer (shaders that index layers)
 };
 
 class Image {
@@ -150,8 +151,8 @@ uint32_t formatBytesPerPixel(VkFormat format);
 // Uploads tightly packed pixels into mip 0 / layer 0, ready to be sampled from any shader.
 void uploadImage(const GpuContext& ctx, const Image& image, const void* pixels, size_t bytes);
 
-// Copies mip 0 / layer 0 (colour or depth aspect) back to the host, tightly packed, after
+// Copies mip 0 of one layer (colour or depth aspect) back to the host, tightly packed, after
 // whatever was submitted before (the image's tracked state says what to wait for).
-std::vector<uint8_t> readbackImage(const GpuContext& ctx, const Image& image);
+std::vector<uint8_t> readbackImage(const GpuContext& ctx, const Image& image, uint32_t layer = 0);
 
 }  // namespace voltex

@@ -38,7 +38,9 @@ DeferredLightingPass::DeferredLightingPass(const GpuContext& ctx, uint32_t width
          {VOLTEX_BINDING_BRDF_LUT, cis, fs},
          {VOLTEX_BINDING_SSGI, cis, fs},
          {VOLTEX_BINDING_RT_SHADOW, img, fs},
-         {VOLTEX_BINDING_RT_SHADOW_SAMPLER, VK_DESCRIPTOR_TYPE_SAMPLER, fs}},
+         {VOLTEX_BINDING_RT_SHADOW_SAMPLER, VK_DESCRIPTOR_TYPE_SAMPLER, fs},
+         {VOLTEX_BINDING_VISIBILITY, img, fs},
+         {VOLTEX_BINDING_SHADOW_LIGHTS, perFrame, fs}},
         "lighting group 2");
     outputLayout_ = createSetLayout(ctx,
                                     {{VOLTEX_BINDING_LIGHTING_HDR, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, fs},
@@ -85,6 +87,8 @@ void DeferredLightingPass::setInputs(const Inputs& in) {
         .image(VOLTEX_BINDING_SSGI, in.ssgi->view(), ro, cis, in.ssgiSampler)
         .image(VOLTEX_BINDING_RT_SHADOW, in.rtShadow->view(), ro)
         .sampler(VOLTEX_BINDING_RT_SHADOW_SAMPLER, rtSampler_)
+        .image(VOLTEX_BINDING_VISIBILITY, in.visibility->view(), ro)
+        .perFrame(VOLTEX_BINDING_SHADOW_LIGHTS, *in.shadowLights)
         .update(ctx_.device(), sets_[2]);
     DescriptorWriter()
         .image(VOLTEX_BINDING_LIGHTING_HDR, hdr_.view(), VK_IMAGE_LAYOUT_GENERAL, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)
@@ -100,12 +104,14 @@ void DeferredLightingPass::record(CommandRecorder& rec) const {
     rec.require({read(g.position, sampled), read(g.normal, sampled), read(g.shadingNormal, sampled),
                  read(g.albedo, sampled), read(g.material, sampled), read(*in_.shadowMap, sampled),
                  read(*in_.irradiance, sampled), read(*in_.prefiltered, sampled), read(*in_.brdfLut, sampled),
-                 read(*in_.ssgi, sampled), read(*in_.rtShadow, sampled),
+                 read(*in_.ssgi, sampled), read(*in_.rtShadow, sampled), read(*in_.visibility, sampled),
                  write(hdr_, storageWrite(kCompute), true), write(shadowFactor_, storageWrite(kCompute), true)});
-    // Dynamic offsets in set-then-binding order: the frame uniform (set 0), the shadow uniform (set 2).
-    const uint32_t offsets[2] = {in_.frameUniform->offset(rec.frame()), in_.shadowUniform->offset(rec.frame())};
+    // Dynamic offsets in set-then-binding order: the frame uniform (set 0), then set 2's shadow
+    // uniform (binding 2) and light list (binding 10).
+    const uint32_t offsets[3] = {in_.frameUniform->offset(rec.frame()), in_.shadowUniform->offset(rec.frame()),
+                                 in_.shadowLights->offset(rec.frame())};
     vkCmdBindPipeline(rec, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
-    vkCmdBindDescriptorSets(rec, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 4, sets_, 2, offsets);
+    vkCmdBindDescriptorSets(rec, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 4, sets_, 3, offsets);
     const uint32_t wg = VOLTEX_SCREEN_WORKGROUP;
     vkCmdDispatch(rec, (width_ + wg - 1) / wg, (height_ + wg - 1) / wg, 1);
 }

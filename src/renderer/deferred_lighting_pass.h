@@ -2,7 +2,8 @@
 //
 // Inputs : per-frame FrameUniform (set 0); G-buffer (set 1); set 2 = the spec's "group 2":
 //          0 shadow map, 1 comparison sampler, 2 per-frame ShadowUniform, 3 irradiance,
-//          4 prefiltered radiance, 5 BRDF LUT, 6 SSGI, 7 RT shadow mask, 8 its sampler.
+//          4 prefiltered radiance, 5 BRDF LUT, 6 SSGI, 7 RT shadow mask, 8 its sampler,
+//          9 denoised per-light visibility (soft shadows), 10 the per-frame light list.
 // Outputs: HDR colour RGBA16F, and the shadow factor it applied as R8 (the dump's
 //          shadow.png), written whole as storage images (set 3).
 // The shadow source (RT mask, PCF or none) is a uniform, not a pipeline variant: every
@@ -28,6 +29,8 @@ public:
         const Image* ssgi;
         VkSampler ssgiSampler;
         const Image* rtShadow;
+        const Image* visibility;              // RG16F array, a layer per light
+        const PerFrameUniform* shadowLights;  // ShadowLightsUniform
     };
 
     DeferredLightingPass(const GpuContext& ctx, uint32_t width, uint32_t height);

@@ -1,5 +1,6 @@
 #include "renderer/deferred_pipeline.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -21,9 +22,9 @@ double FrameTimings::get(const std::string& name) const {
 
 namespace {
 Image makeConstantImage(const GpuContext& ctx, VkFormat format, const void* texel, size_t bytes,
-                        const char* name) {
+                        const char* name, bool array = false) {
     Image image(ctx, {format, 1, 1, 1, 1, false,
-                      VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, name});
+                      VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, name, array});
     uploadImage(ctx, image, texel, bytes);
     return image;
 }
@@ -48,10 +49,16 @@ DeferredPipeline::DeferredPipeline(const GpuContext& ctx, const Scene& scene,
     if (settings.backend != ShadowBackend::Pcf) {
         accel_ = std::make_unique<RtAccel>(ctx, *scene_, settings.tlasUpdates);
         rtResources_ = std::make_unique<RtShadowResources>(ctx, w, h);
-        rtPass_ = std::make_unique<RtShadowPass>(
-            ctx, settings.backend == ShadowBackend::RayQuery ? RtShadowVariant::RayQuery
-                                                             : RtShadowVariant::Pipeline);
+        const RtShadowVariant variant =
+            settings.backend == ShadowBackend::RayQuery ? RtShadowVariant::RayQuery : RtShadowVariant::Pipeline;
+        rtPass_ = std::make_unique<RtShadowPass>(ctx, variant);
+        softPass_ = std::make_unique<RtSoftShadowPass>(ctx, variant);
+        denoisePass_ = std::make_unique<ShadowDenoisePass>(ctx);
     }
+    // Every mode reads the light list: lighting shades point and spot lights from it.
+    shadowLights_ = PerFrameUniform(ctx, sizeof(gpu::ShadowLightsUniform), kFramesInFlight, "shadow lights");
+    const uint16_t visible[2] = {0x3C00, 0};  // half floats (1, 0)
+    litVisibility_ = makeConstantImage(ctx, VK_FORMAT_R16G16_SFLOAT, visible, sizeof visible, "lit visibility", true);
     const uint16_t neutral[4] = {0, 0, 0, 0x3C00};  // half floats (0, 0, 0, 1)
     neutralSsgi_ = makeConstantImage(ctx, VK_FORMAT_R16G16B16A16_SFLOAT, neutral, sizeof neutral, "ssgi neutral");
     const uint8_t lit = 255;
@@ -84,11 +91,16 @@ void DeferredPipeline::createSizeDependent() {
     const uint32_t w = settings_.width, h = settings_.height;
     ctx_.retire(std::move(gbuffer_));
     gbuffer_ = std::make_unique<GBuffer>(ctx_, w, h);
-    if (settings_.history) {
+    if (settings_.history || history_) {
         ctx_.retire(std::move(history_));
         history_ = std::make_unique<History>(ctx_, w, h);
     }
     historyValid_ = false;
+    softWasActive_ = false;
+    if (softPass_) softPass_->setInputs(*gbuffer_, *accel_, shadowLights_, lightCount());
+    if (denoisePass_) denoisePass_->setInputs({gbuffer_.get(), history_ ? &history_->position : &gbuffer_->position,
+                                               history_ ? &history_->normal : &gbuffer_->normal,
+                                               &softPass_->rawVisibility(), &shadowLights_, softPass_->layers()});
     bindPasses();
 }
 
@@ -108,6 +120,8 @@ void DeferredPipeline::bindPasses() {
     in.ssgi = ssgiPass_ ? &ssgiPass_->outputImage() : &neutralSsgi_;
     in.ssgiSampler = ssgiPass_ ? ssgiPass_->sampler() : clampSampler_.get();
     in.rtShadow = rtResources_ ? &rtResources_->shadow_texture : &litMask_;
+    in.visibility = softActive_ ? &denoisePass_->output() : &litVisibility_;
+    in.shadowLights = &shadowLights_;
     lightingPass_->setInputs(in);
     tonemapPass_->setInputs(lightingPass_->hdr(), frameUniform_);
 }
@@ -169,6 +183,7 @@ void DeferredPipeline::writeFrameUniform(uint32_t frame) {
     u.lightColor = glm::vec4(light_.color * light_.intensity, 0.0f);
     u.ambient = glm::vec4(0.30f, 0.34f, 0.40f, 1.0f);
     uint32_t source = settings_.backend == ShadowBackend::Pcf ? VOLTEX_SHADOW_SOURCE_PCF
+                      : softActive_                           ? VOLTEX_SHADOW_SOURCE_SOFT
                                                               : VOLTEX_SHADOW_SOURCE_RT;
     u.options = {source, settings_.viewMode, ibl_->enabled() ? 1u : 0u, ssgiPass_ ? 1u : 0u};
     u.viewport = {float(settings_.width), float(settings_.height), 1.0f / settings_.width,
@@ -191,10 +206,41 @@ void copyWholeImage(CommandRecorder& rec, const Image& from, const Image& to) {
 }
 }  // namespace
 
+void DeferredPipeline::prepareSoftShadows() {
+    const bool soft = softPass_ && needsSoftShadows(light_, localLights_);
+    const bool layersChanged = soft && softPass_->layers() != std::max(lightCount(), 1u);
+    if (soft && (!history_ || layersChanged)) {
+        // The denoiser reprojects against last frame's G-buffer: keep it from now on.
+        if (!history_) history_ = std::make_unique<History>(ctx_, settings_.width, settings_.height);
+        createSizeDependent();  // fresh soft images for this light count, the history restarts
+    }
+    if (soft != softActive_) {
+        softActive_ = soft;
+        bindPasses();  // lighting reads the denoised visibility or the constant "lit" one
+    }
+}
+
+void DeferredPipeline::writeShadowLights(uint32_t frame) {
+    ShadowLightsFrame f;
+    f.width = settings_.width;
+    f.height = settings_.height;
+    f.eye = camera_.eye;
+    f.yfov = camera_.yfov;
+    f.samples = settings_.shadowRays;
+    f.frameIndex = uint32_t(framesSubmitted());
+    // The denoiser may reuse last frame's accumulation only when there is one for this image.
+    const bool reusable = softActive_ && softWasActive_ && historyValid_;
+    const gpu::ShadowLightsUniform u = packShadowLights(light_, localLights_, f, reusable ? &lastShadowLights_ : nullptr);
+    shadowLights_.write(frame, u);
+    lastShadowLights_ = u;
+}
+
 void DeferredPipeline::submitFrame() {
+    prepareSoftShadows();
     CommandRecorder rec = frames_.begin();
     const uint32_t frame = rec.frame();
     writeFrameUniform(frame);
+    writeShadowLights(frame);
     scene_->latchPreviousTransforms(frame);
     shadowMapPass_->setLight(frame, light_.direction);  // lighting reads it in every mode
     GpuTimer& timer = frames_.timer();
@@ -229,11 +275,17 @@ void DeferredPipeline::submitFrame() {
     pass("gbuffer", [&] { gbufferPass_->record(rec, *gbuffer_); });
     if (settings_.backend == ShadowBackend::Pcf) pass("shadow_map", [&] { shadowMapPass_->record(rec); });
     if (ssgiPass_) pass("ssgi", [&] { ssgiPass_->record(rec); });
-    if (rtPass_) pass("rt_shadow", [&] { rtPass_->record(rec, *rtResources_, light_.direction); });
+    if (rtPass_ && softActive_) {
+        pass("rt_soft_shadow", [&] { softPass_->record(rec); });
+        pass("shadow_denoise", [&] { denoisePass_->record(rec); });
+    } else if (rtPass_) {
+        pass("rt_shadow", [&] { rtPass_->record(rec, *rtResources_, light_.direction); });
+    }
     pass("lighting", [&] { lightingPass_->record(rec); });
     pass("tonemap", [&] { tonemapPass_->record(rec); });
     frames_.submit();
     historyValid_ = history_ != nullptr;
+    softWasActive_ = softActive_;
 }
 
 FrameTimings DeferredPipeline::toTimings(std::vector<std::pair<std::string, double>> passes) {
@@ -283,7 +335,14 @@ Image8 DeferredPipeline::readVisibility(uint32_t index) const {
         throw std::out_of_range("readVisibility: light " + std::to_string(index) + " of " +
                                 std::to_string(lightCount()));
     // Hard shadows from the sun alone: the visibility is the shadow factor.
-    return readShadowFactor();
+    if (!softWasActive_) return readShadowFactor();
+    std::vector<uint8_t> raw = readbackImage(ctx_, denoisePass_->output(), index);
+    const uint16_t* h = reinterpret_cast<const uint16_t*>(raw.data());
+    Image8 img{settings_.width, settings_.height, 1, {}};
+    img.pixels.resize(size_t(img.width) * img.height);
+    for (size_t i = 0; i < img.pixels.size(); ++i)
+        img.pixels[i] = uint8_t(std::lround(std::clamp(glm::unpackHalf1x16(h[2 * i]), 0.0f, 1.0f) * 255.0f));
+    return img;
 }
 
 Image8 DeferredPipeline::readPreviousShadowFactor() const {

@@ -1,10 +1,14 @@
 // DeferredPipeline: owns the passes and the frame, and wires their inputs and outputs.
 //
 //   [skinning + BLAS refit if meshes deform]
-//   [TLAS rebuild if instances moved] ─ G-buffer ─┬─ shadow map (pcf only) ─┐
-//                                                 ├─ SSGI (if on) ──────────┤
-//                                                 └─ RT shadow (rt only) ───┴─ lighting ─ tonemap
-//                                                                     [history copies if kept]
+//   [history copies if kept] [TLAS rebuild if instances moved]
+//      ─ G-buffer ─┬─ shadow map (pcf only) ─────────────────────┐
+//                  ├─ SSGI (if on) ──────────────────────────────┤
+//                  ├─ RT shadow (rt, hard sun alone) ────────────┤
+//                  └─ RT soft shadow ─ shadow denoise (rt, else) ┴─ lighting ─ tonemap
+//
+// The soft path (docs/soft_shadows.md) runs whenever a light has a size or there are point
+// and spot lights; the spec's one-ray mask traces the hard sun alone, bit-identical to it.
 //
 // Continuous rendering: submitFrame() records one frame into the FrameRing's next command
 // buffer and submits it without waiting for it; the CPU waits only when it reuses the slot
@@ -32,6 +36,9 @@
 #include "renderer/ibl.h"
 #include "renderer/rt_accel.h"
 #include "renderer/rt_shadow.h"
+#include "renderer/rt_soft_shadow.h"
+#include "renderer/shadow_denoise_pass.h"
+#include "renderer/shadow_lights.h"
 #include "renderer/shadow_backend.h"
 #include "renderer/shadow_map_pass.h"
 #include "renderer/skinning_pass.h"
@@ -148,7 +155,9 @@ private:
     void createSizeDependent();  // G-buffer, RT mask, history, and every pass's bindings
     void bindPasses();
     void writeFrameUniform(uint32_t frame);
-    void collectTimings();  // the FrameRing's completed frames into completed_ / lastTimings_
+    void collectTimings();
+    void prepareSoftShadows();  // history, soft pass and denoiser bound for this light count
+    void writeShadowLights(uint32_t frame);  // the FrameRing's completed frames into completed_ / lastTimings_
     static FrameTimings toTimings(std::vector<std::pair<std::string, double>> passes);
 
     const GpuContext& ctx_;
@@ -174,6 +183,13 @@ private:
     std::unique_ptr<RtAccel> accel_;
     std::unique_ptr<RtShadowResources> rtResources_;
     std::unique_ptr<RtShadowPass> rtPass_;
+    std::unique_ptr<RtSoftShadowPass> softPass_;
+    std::unique_ptr<ShadowDenoisePass> denoisePass_;
+    PerFrameUniform shadowLights_;
+    gpu::ShadowLightsUniform lastShadowLights_{};
+    bool softActive_ = false;      // this frame takes the soft path
+    bool softWasActive_ = false;   // the last frame did (its accumulation is usable)
+    Image litVisibility_;          // 1x1x1 RG16F = 1, bound at binding 9 when soft is off
     std::unique_ptr<DeferredLightingPass> lightingPass_;
     std::unique_ptr<TonemapPass> tonemapPass_;
     std::unique_ptr<History> history_;

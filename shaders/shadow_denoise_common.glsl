@@ -1,0 +1,46 @@
+// The soft-shadow denoiser's bindings and shared helpers (four stages: shadow_temporal,
+// shadow_tiles, shadow_spatial twice). After NVIDIA NRD's SIGMA: temporal accumulation with
+// reprojection and disocclusion tests, tiles that classify where a penumbra is and how wide
+// it can be, and a spatial filter whose footprint follows that penumbra width.
+#include "shared/bindings.h"
+#include "shared/shadow_lights.h"
+
+layout(std140, set = 0, binding = VOLTEX_BINDING_DENOISE_LIGHTS) uniform ShadowLightsBlock {
+    ShadowLightsUniform shadowLights;
+};
+layout(set = 0, binding = VOLTEX_BINDING_DENOISE_POSITION) uniform texture2D gPosition;
+layout(set = 0, binding = VOLTEX_BINDING_DENOISE_NORMAL) uniform texture2D gNormal;
+layout(set = 0, binding = VOLTEX_BINDING_DENOISE_MOTION) uniform texture2D gMotion;
+layout(set = 0, binding = VOLTEX_BINDING_DENOISE_PREV_POSITION) uniform texture2D gPrevPosition;
+layout(set = 0, binding = VOLTEX_BINDING_DENOISE_PREV_NORMAL) uniform texture2D gPrevNormal;
+layout(set = 0, binding = VOLTEX_BINDING_DENOISE_INPUT) uniform texture2DArray stageInput;
+layout(set = 0, binding = VOLTEX_BINDING_DENOISE_AUX) uniform texture2DArray stageAux;
+
+bool insideViewport(ivec2 px) {
+    return px.x >= 0 && px.y >= 0 && px.x < int(shadowLights.viewport.x) && px.y < int(shadowLights.viewport.y);
+}
+
+// World size of a pixel at P (perspective: grows with the distance to the camera).
+float pixelFootprint(vec3 P) { return length(P - shadowLights.camera.xyz) * shadowLights.camera.w; }
+
+// Lights are read from the block by index, never copied whole: a std140 struct copied into
+// a local becomes OpCopyLogical, which this glslang cannot validate.
+#define light shadowLights.lights[index]
+bool hardLight(uint index) {
+    return light.params.x == VOLTEX_LIGHT_DIRECTIONAL ? light.directionAngle.w == 0.0 : light.positionRadius.w == 0.0;
+}
+
+// Penumbra width in pixels at P for an occluder meanHit away (toward the light): the light's
+// angular size seen past the occluder. Sun: hit * 2 tan(half-angle); sphere light at distance
+// D: 2 r hit / (D - hit), similar triangles.
+float penumbraPixels(uint index, vec3 P, float meanHit) {
+    float width;
+    if (light.params.x == VOLTEX_LIGHT_DIRECTIONAL) {
+        width = meanHit * 2.0 * tan(light.directionAngle.w);
+    } else {
+        float D = length(light.positionRadius.xyz - P);
+        width = 2.0 * light.positionRadius.w * meanHit / max(D - meanHit, 1e-3 * D);
+    }
+    return width / max(pixelFootprint(P), 1e-12);
+}
+#undef light

@@ -1,0 +1,74 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_samplerless_texture_functions : require
+// Denoiser stages 3 and 4, the spatial filter, separable: horizontal (input: the temporal
+// accumulation, aux: the tiles; writes visibility and the footprint it chose) then vertical
+// (input: the horizontal result, reusing its footprint). The footprint is the widest
+// penumbra of the 3x3 tiles around the pixel, narrowed as the pixel's history grows (more
+// frames, less spatial help needed). Taps are weighted by a Gaussian and by geometry: only
+// samples on the pixel's plane with a similar normal count, so no shadow leaks across a
+// geometric edge. Tiles with no penumbra near them are copied unfiltered.
+#include "shadow_denoise_common.glsl"
+
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(set = 0, binding = VOLTEX_BINDING_DENOISE_OUTPUT, rg16f) uniform writeonly image2DArray filtered;
+layout(push_constant) uniform SpatialPush {
+    uint vertical;  // 0: horizontal pass, 1: vertical pass
+} pc;
+
+const int kTaps = 8;            // per side
+const float kMaxRadius = 32.0;  // pixels
+
+float chooseRadius(ivec2 px, int layer, float historyLength) {
+    ivec2 tile = px / VOLTEX_DENOISE_TILE;
+    ivec2 tilesSize = (ivec2(shadowLights.viewport.xy) + VOLTEX_DENOISE_TILE - 1) / VOLTEX_DENOISE_TILE;
+    float radius = -1.0;  // no penumbra near
+    for (int y = -1; y <= 1; ++y)
+        for (int x = -1; x <= 1; ++x) {
+            ivec2 t = tile + ivec2(x, y);
+            if (any(lessThan(t, ivec2(0))) || any(greaterThanEqual(t, tilesSize))) continue;
+            vec2 info = texelFetch(stageAux, ivec3(t, layer), 0).xy;
+            if (info.y > 0.0) radius = max(radius, info.x);
+        }
+    if (radius < 0.0) return 0.0;
+    // Half the penumbra's width covers its ramp; at least 1.5 px so thin penumbrae are smoothed.
+    radius = clamp(0.5 * radius * max(0.5, inversesqrt(historyLength)), 1.5, kMaxRadius);
+    return radius;
+}
+
+void main() {
+    ivec3 id = ivec3(gl_GlobalInvocationID);
+    if (!insideViewport(id.xy) || uint(id.z) >= shadowLights.counts.x) return;
+    vec4 center = texelFetch(stageInput, id, 0);
+    vec4 position = texelFetch(gPosition, id.xy, 0);
+    float radius = pc.vertical != 0u ? center.y : 0.0;
+    if (position.w != 0.0 && pc.vertical == 0u && !hardLight(id.z))
+        radius = chooseRadius(id.xy, id.z, center.w);
+    if (radius == 0.0) {
+        imageStore(filtered, id, vec4(center.x, 0.0, 0.0, 0.0));
+        return;
+    }
+    vec3 P = position.xyz;
+    vec3 n = normalize(texelFetch(gNormal, id.xy, 0).xyz);
+    float footprint = pixelFootprint(P);
+    ivec2 axis = pc.vertical != 0u ? ivec2(0, 1) : ivec2(1, 0);
+    float step = max(1.0, radius / float(kTaps));
+    float sigma = 0.5 * radius;
+    float sum = center.x, weights = 1.0;
+    for (int k = -kTaps; k <= kTaps; ++k) {
+        float offset = float(k) * step;
+        if (k == 0 || abs(offset) > radius) continue;
+        ivec2 q = id.xy + axis * int(round(offset));
+        if (!insideViewport(q)) continue;
+        vec4 Pq = texelFetch(gPosition, q, 0);
+        if (Pq.w == 0.0) continue;
+        vec3 nq = normalize(texelFetch(gNormal, q, 0).xyz);
+        float plane = abs(dot(n, Pq.xyz - P));
+        float w = exp(-0.5 * offset * offset / (sigma * sigma)) *
+                  exp(-plane / (footprint * (1.0 + 0.25 * abs(offset)))) *
+                  smoothstep(0.8, 0.95, dot(n, nq));
+        sum += w * texelFetch(stageInput, ivec3(q, id.z), 0).x;
+        weights += w;
+    }
+    imageStore(filtered, id, vec4(sum / weights, radius, 0.0, 0.0));
+}

@@ -1,0 +1,44 @@
+// The shadowed lights of a frame (docs/soft_shadows.md), read by the soft RT shadow pass, the
+// shadow denoiser and the lighting pass. One slice per frame in flight (std140).
+//
+// Layer i of the visibility arrays belongs to lights[i]: the sun first when the scene has
+// one, then the point and spot lights -- the order of the dump's `lights` array.
+#ifndef VOLTEX_SHADOW_LIGHTS_H
+#define VOLTEX_SHADOW_LIGHTS_H
+#include "interop.h"
+
+#define VOLTEX_LIGHT_DIRECTIONAL 0u
+#define VOLTEX_LIGHT_POINT 1u
+#define VOLTEX_LIGHT_SPOT 2u
+
+// ShadowLight.cone.w bits.
+#define VOLTEX_LIGHT_FLAG_RESET_HISTORY 1u  // the light moved or changed: no temporal reuse
+
+// At least 32 shadowed local lights (issue 10), plus the sun; 4 KiB of uniform data.
+#define VOLTEX_MAX_SHADOW_LIGHTS 64
+
+VOLTEX_BEGIN_NAMESPACE
+
+struct ShadowLight {
+    vec4 positionRadius;  // xyz world position (point, spot); w sphere radius (0 = hard)
+    vec4 directionAngle;  // xyz the direction light travels (sun, spot axis), unit;
+                          // w the sun's cone half-angle, radians (0 = hard)
+    vec4 colorRange;      // rgb colour * intensity; w range (0 = infinite)
+    uvec4 params;         // x VOLTEX_LIGHT_*, y flags, z floatBitsToUint(cos outer),
+                          // w floatBitsToUint(cos inner)
+};
+VOLTEX_ASSERT_SIZE(ShadowLight, 64);
+
+struct ShadowLightsUniform {
+    uvec4 counts;    // x lights (= visibility layers), y samples per light per pixel,
+                     // z frame index (the sample sequence), w 1 if lights[0] is the sun
+    uvec4 viewport;  // x width, y height
+    vec4 camera;     // xyz eye (world), w tan(yfov / 2) / (height / 2): world size of a pixel
+                     // at unit distance
+    vec4 _pad;
+    ShadowLight lights[VOLTEX_MAX_SHADOW_LIGHTS];
+};
+VOLTEX_ASSERT_SIZE(ShadowLightsUniform, 64 + 64 * VOLTEX_MAX_SHADOW_LIGHTS);
+
+VOLTEX_END_NAMESPACE
+#endif

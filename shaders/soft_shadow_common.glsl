@@ -1,0 +1,135 @@
+// Soft shadow rays toward every shadowed light (docs/soft_shadows.md), shared by both RT
+// variants: the light list, the sample sequence, the cone / spherical-cap sampling and the
+// per-light loop. A variant defines traceOccluded() and includes this file: the rays, and so
+// the raw visibility, are the same in both.
+#include "shared/bindings.h"
+#include "shared/shadow_lights.h"
+#include "ray_offset.glsl"
+
+layout(set = VOLTEX_SET_RT_GBUFFER, binding = VOLTEX_BINDING_RT_POSITION) uniform texture2D gPosition;
+layout(set = VOLTEX_SET_RT_GBUFFER, binding = VOLTEX_BINDING_RT_NORMAL) uniform texture2D gNormal;
+layout(set = VOLTEX_SET_SOFT_DATA, binding = VOLTEX_BINDING_SOFT_OUTPUT, rg16f) uniform writeonly image2DArray softOut;
+layout(std140, set = VOLTEX_SET_SOFT_DATA, binding = VOLTEX_BINDING_SOFT_LIGHTS) uniform ShadowLightsBlock {
+    ShadowLightsUniform shadowLights;
+};
+
+// Unbounded, as the hard pass: the sun is infinitely far away.
+const float kSunRayTMax = 3.0e38;
+const float kTwoPi = 6.28318530718;
+
+// True if a ray from origin along dir hits anything before tMax; hitT is where (any hit).
+bool traceOccluded(vec3 origin, vec3 dir, float tMax, out float hitT);
+
+// Interleaved gradient noise (Jimenez 2014): a per-pixel offset that decorrelates neighbours
+// so the spatial filter averages independent samples.
+float interleavedGradientNoise(vec2 p) {
+    return fract(52.9829189 * fract(dot(p, vec2(0.06711056, 0.00583715))));
+}
+
+// Sample k of frame f: the R2 sequence (Roberts 2018, the plastic number) advanced once per
+// sample, Cranley-Patterson rotated per pixel. Low-discrepancy over frames at each pixel.
+vec2 shadowSample(ivec2 px, uint index) {
+    const vec2 alpha = vec2(0.7548776662466927, 0.5698402909980532);
+    vec2 rotation = vec2(interleavedGradientNoise(vec2(px)), interleavedGradientNoise(vec2(px) + vec2(47.0, 17.0)));
+    return fract(vec2(0.5) + alpha * float(index & 0xFFFFu) + rotation);
+}
+
+// A direction uniform in solid angle over the cone of half-angle acos(cosMax) around w.
+vec3 sampleCone(vec3 w, float cosMax, vec2 u) {
+    float cosT = 1.0 - u.x * (1.0 - cosMax);
+    float sinT = sqrt(max(0.0, 1.0 - cosT * cosT));
+    float phi = kTwoPi * u.y;
+    // Orthonormal basis around w (Duff et al. 2017).
+    float s = w.z >= 0.0 ? 1.0 : -1.0;
+    float a = -1.0 / (s + w.z);
+    float b = w.x * w.y * a;
+    vec3 t = vec3(1.0 + s * w.x * w.x * a, s * b, -s * w.x);
+    vec3 bt = vec3(b, s + w.y * w.y * a, -w.y);
+    return normalize(t * (cos(phi) * sinT) + bt * (sin(phi) * sinT) + w * cosT);
+}
+
+// What a pixel sees of one light before sampling it.
+struct LightView {
+    vec3 axis;      // unit, from the surface toward the light's centre
+    float cosMax;   // the cone of directions that reach the light (1 = a point)
+    float distance; // to the centre (local lights)
+    float radius;   // sphere radius (local lights)
+    bool sun;
+};
+
+// False when the light cannot reach the point at all: out of range, outside the spot's outer
+// cone (seen from the light's centre) or wholly below the surface's horizon. Those pixels get
+// visibility 0 without a ray -- the light cannot light them.
+// (Lights are read from the block by index, never copied whole: a std140 struct copied into
+// a local becomes OpCopyLogical, which this glslang cannot validate.)
+#define light shadowLights.lights[index]
+bool viewLight(uint index, vec3 P, vec3 n, out LightView v) {
+    v.sun = light.params.x == VOLTEX_LIGHT_DIRECTIONAL;
+    v.radius = light.positionRadius.w;
+    if (v.sun) {
+        v.axis = -normalize(light.directionAngle.xyz);
+        v.cosMax = cos(light.directionAngle.w);
+        v.distance = kSunRayTMax;
+    } else {
+        vec3 toLight = light.positionRadius.xyz - P;
+        v.distance = length(toLight);
+        if (light.colorRange.w > 0.0 && v.distance >= light.colorRange.w) return false;
+        v.axis = toLight / v.distance;
+        if (light.params.x == VOLTEX_LIGHT_SPOT &&
+            dot(-v.axis, light.directionAngle.xyz) < uintBitsToFloat(light.params.z)) return false;
+        float sinMax = v.distance > v.radius ? v.radius / v.distance : 1.0;
+        v.cosMax = sqrt(max(0.0, 1.0 - sinMax * sinMax));
+    }
+    // The cone's widest direction still below the horizon: dot(n, axis) <= -sin(half-angle).
+    float sinMax = sqrt(max(0.0, 1.0 - v.cosMax * v.cosMax));
+    return dot(n, v.axis) > -sinMax;  // a point light: > 0, the hard pass's facing rule
+}
+#undef light
+
+// The ray length to the sampled point on the light's sphere (the nearer intersection).
+float rayTMax(LightView v, vec3 dir) {
+    if (v.sun) return kSunRayTMax;
+    if (v.radius == 0.0 || v.distance <= v.radius) return v.distance;
+    float b = v.distance * dot(v.axis, dir);
+    float c = v.distance * v.distance - v.radius * v.radius;
+    return b - sqrt(max(0.0, b * b - c));
+}
+
+// Visibility of light `layer` from pixel px: the unoccluded fraction of the samples, and the
+// mean hit distance of the occluded ones (0 if none), which the denoiser turns into a
+// penumbra width.
+vec2 lightVisibility(ivec2 px, uint layer, vec3 P, vec3 n) {
+    LightView v;
+    if (!viewLight(layer, P, n, v)) return vec2(0.0);
+    vec3 origin = offsetRayOrigin(P, n);
+    uint samples = shadowLights.counts.y;
+    // A point (or the hard sun) has one direction: one ray, whatever --shadow-rays says.
+    if (v.cosMax == 1.0) samples = 1u;
+    float visible = 0.0, hitSum = 0.0, hits = 0.0;
+    for (uint k = 0u; k < samples; ++k) {
+        vec3 dir = v.axis;
+        if (v.cosMax < 1.0) dir = sampleCone(v.axis, v.cosMax, shadowSample(px, shadowLights.counts.z * samples + k));
+        if (dot(n, dir) <= 0.0) continue;  // below the horizon: occluded by the surface itself
+        float hitT;
+        if (traceOccluded(origin, dir, rayTMax(v, dir), hitT)) {
+            hitSum += hitT;
+            hits += 1.0;
+        } else {
+            visible += 1.0;
+        }
+    }
+    return vec2(visible / float(samples), hits > 0.0 ? hitSum / hits : 0.0);
+}
+
+// Every light's layer for pixel px. Background: fully visible (nothing to shadow).
+void writeSoftShadows(ivec2 px) {
+    vec4 position = texelFetch(gPosition, px, 0);
+    uint lights = shadowLights.counts.x;
+    if (position.w == 0.0) {
+        for (uint i = 0u; i < lights; ++i) imageStore(softOut, ivec3(px, i), vec4(1.0, 0.0, 0.0, 0.0));
+        return;
+    }
+    vec3 n = normalize(texelFetch(gNormal, px, 0).xyz);
+    for (uint i = 0u; i < lights; ++i)
+        imageStore(softOut, ivec3(px, i), vec4(lightVisibility(px, i, position.xyz, n), 0.0, 0.0));
+}

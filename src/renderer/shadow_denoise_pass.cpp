@@ -1,0 +1,108 @@
+#include "renderer/shadow_denoise_pass.h"
+
+#include "shaders/shared/bindings.h"
+
+namespace voltex {
+
+namespace {
+constexpr VkImageUsageFlags kUsage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
+                                     VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+constexpr uint32_t kGroup = 8;
+uint32_t groups(uint32_t n, uint32_t g) { return (n + g - 1) / g; }
+}  // namespace
+
+ShadowDenoisePass::ShadowDenoisePass(const GpuContext& ctx) : ctx_(ctx) {
+    const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
+    const VkDescriptorType img = VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE;
+    setLayout_ = createSetLayout(ctx,
+                                 {{VOLTEX_BINDING_DENOISE_LIGHTS, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, cs},
+                                  {VOLTEX_BINDING_DENOISE_POSITION, img, cs},
+                                  {VOLTEX_BINDING_DENOISE_NORMAL, img, cs},
+                                  {VOLTEX_BINDING_DENOISE_MOTION, img, cs},
+                                  {VOLTEX_BINDING_DENOISE_PREV_POSITION, img, cs},
+                                  {VOLTEX_BINDING_DENOISE_PREV_NORMAL, img, cs},
+                                  {VOLTEX_BINDING_DENOISE_INPUT, img, cs},
+                                  {VOLTEX_BINDING_DENOISE_AUX, img, cs},
+                                  {VOLTEX_BINDING_DENOISE_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs}},
+                                 "shadow denoise");
+    layout_ = createPipelineLayout(ctx, {setLayout_}, sizeof(uint32_t), cs);
+    temporal_ = createComputePipeline(ctx, layout_, "shadow_temporal.comp");
+    tiles_ = createComputePipeline(ctx, layout_, "shadow_tiles.comp");
+    spatial_ = createComputePipeline(ctx, layout_, "shadow_spatial.comp");
+}
+
+void ShadowDenoisePass::writeSet(VkDescriptorSet set, const Image& input, const Image& aux,
+                                 const Image& output) const {
+    const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+    const GBuffer& g = *in_.gbuffer;
+    DescriptorWriter()
+        .perFrame(VOLTEX_BINDING_DENOISE_LIGHTS, *in_.lights)
+        .image(VOLTEX_BINDING_DENOISE_POSITION, g.position.view(), ro)
+        .image(VOLTEX_BINDING_DENOISE_NORMAL, g.normal.view(), ro)
+        .image(VOLTEX_BINDING_DENOISE_MOTION, g.motion.view(), ro)
+        .image(VOLTEX_BINDING_DENOISE_PREV_POSITION, in_.previousPosition->view(), ro)
+        .image(VOLTEX_BINDING_DENOISE_PREV_NORMAL, in_.previousNormal->view(), ro)
+        .image(VOLTEX_BINDING_DENOISE_INPUT, input.view(), ro)
+        .image(VOLTEX_BINDING_DENOISE_AUX, aux.view(), ro)
+        .image(VOLTEX_BINDING_DENOISE_OUTPUT, output.view(), VK_IMAGE_LAYOUT_GENERAL, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)
+        .update(ctx_.device(), set);
+}
+
+void ShadowDenoisePass::setInputs(const Inputs& in) {
+    in_ = in;
+    const uint32_t w = in.gbuffer->width, h = in.gbuffer->height, layers = in.layers;
+    for (Image* image : {&accumulation_[0], &accumulation_[1], &tileInfo_, &horizontal_, &output_})
+        ctx_.retire(std::move(*image));
+    for (Image& a : accumulation_)
+        a = Image(ctx_, {VK_FORMAT_R16G16B16A16_SFLOAT, w, h, 1, layers, false, kUsage, "shadow accumulation", true});
+    tileInfo_ = Image(ctx_, {VK_FORMAT_R16G16_SFLOAT, groups(w, VOLTEX_DENOISE_TILE), groups(h, VOLTEX_DENOISE_TILE),
+                             1, layers, false, kUsage, "shadow tiles", true});
+    horizontal_ = Image(ctx_, {VK_FORMAT_R16G16_SFLOAT, w, h, 1, layers, false, kUsage, "shadow spatial h", true});
+    output_ = Image(ctx_, {VK_FORMAT_R16G16_SFLOAT, w, h, 1, layers, false, kUsage, "denoised visibility", true});
+    ctx_.retire(std::move(pool_));
+    pool_ = DescriptorPool(ctx_, 8);
+    for (uint32_t p = 0; p < 2; ++p) {
+        const Image& current = accumulation_[p];
+        const Image& previous = accumulation_[1 - p];
+        for (Stage* s : {&temporalSets_, &tilesSets_, &horizontalSets_, &verticalSets_}) s->sets[p] = pool_.allocate(setLayout_);
+        writeSet(temporalSets_.sets[p], *in.raw, previous, current);
+        writeSet(tilesSets_.sets[p], current, previous, tileInfo_);
+        writeSet(horizontalSets_.sets[p], current, tileInfo_, horizontal_);
+        writeSet(verticalSets_.sets[p], horizontal_, tileInfo_, output_);
+    }
+}
+
+void ShadowDenoisePass::dispatch(CommandRecorder& rec, VkPipeline pipeline, VkDescriptorSet set, uint32_t x,
+                                 uint32_t y, uint32_t vertical) const {
+    const uint32_t offset = in_.lights->offset(rec.frame());
+    vkCmdBindPipeline(rec, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+    vkCmdBindDescriptorSets(rec, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set, 1, &offset);
+    vkCmdPushConstants(rec, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof vertical, &vertical);
+    vkCmdDispatch(rec, x, y, in_.layers);
+}
+
+void ShadowDenoisePass::record(CommandRecorder& rec) {
+    using namespace access;
+    const Access sampled = sampledRead(kCompute);
+    const Access store = storageWrite(kCompute);
+    const GBuffer& g = *in_.gbuffer;
+    const uint32_t w = g.width, h = g.height;
+    const uint32_t p = parity_;
+    const Image& current = accumulation_[p];
+    const Image& previous = accumulation_[1 - p];
+    // The accumulation's own layout and last use carry over from the last frame, so the
+    // history read below waits for last frame's temporal write.
+    rec.require({read(g.position, sampled), read(g.normal, sampled), read(g.motion, sampled),
+                 read(*in_.previousPosition, sampled), read(*in_.previousNormal, sampled), read(*in_.raw, sampled),
+                 read(previous, sampled), write(current, store, true)});
+    dispatch(rec, temporal_, temporalSets_.sets[p], groups(w, kGroup), groups(h, kGroup), 0);
+    rec.require({read(current, sampled), write(tileInfo_, store, true)});
+    dispatch(rec, tiles_, tilesSets_.sets[p], groups(w, VOLTEX_DENOISE_TILE), groups(h, VOLTEX_DENOISE_TILE), 0);
+    rec.require({read(tileInfo_, sampled), write(horizontal_, store, true)});
+    dispatch(rec, spatial_, horizontalSets_.sets[p], groups(w, kGroup), groups(h, kGroup), 0);
+    rec.require({read(horizontal_, sampled), write(output_, store, true)});
+    dispatch(rec, spatial_, verticalSets_.sets[p], groups(w, kGroup), groups(h, kGroup), 1);
+    parity_ = 1 - p;
+}
+
+}  // namespace voltex

@@ -1,0 +1,58 @@
+// ShadowDenoisePass (issue 10): turns the soft shadow pass's 1-ray-per-light visibility into
+// a smooth one, per light (a layer each), in four compute dispatches after NVIDIA NRD's SIGMA:
+//   temporal  reproject last frame's accumulation with the motion vectors, reject it where
+//             the surface was not there (position/normal) or the light changed, blend
+//   tiles     per 8x8 tile: is there a penumbra, how wide can it be (hit distance, light size)
+//   spatial   horizontal then vertical, footprint from the tiles, weights stop at geometric
+//             edges; tiles far from any penumbra pass through unchanged
+//
+// Inputs : raw visibility (RtSoftShadowPass), the G-buffer (position, normal, motion), last
+//          frame's position and normal (the pipeline's history), ShadowLightsUniform.
+// Outputs: denoised visibility, RG16F array (x), a layer per light, written whole each frame.
+// Persistent: the two accumulation arrays (ping-pong: this frame's and the last one's).
+#pragma once
+
+#include "gpu/pipelines.h"
+#include "gpu/resources.h"
+#include "renderer/gbuffer_pass.h"
+
+namespace voltex {
+
+class ShadowDenoisePass {
+public:
+    struct Inputs {
+        const GBuffer* gbuffer;
+        const Image* previousPosition;
+        const Image* previousNormal;
+        const Image* raw;  // RG16F array, `layers` layers
+        const PerFrameUniform* lights;
+        uint32_t layers;
+    };
+
+    explicit ShadowDenoisePass(const GpuContext& ctx);
+    // (Re)creates every image for this size and layer count (the old ones retired; the
+    // history starts again) and writes fresh descriptor sets.
+    void setInputs(const Inputs& inputs);
+    void record(CommandRecorder& rec);
+    const Image& output() const { return output_; }
+
+private:
+    struct Stage {
+        VkDescriptorSet sets[2] = {};  // by accumulation parity
+    };
+    void writeSet(VkDescriptorSet set, const Image& input, const Image& aux, const Image& output) const;
+    void dispatch(CommandRecorder& rec, VkPipeline pipeline, VkDescriptorSet set, uint32_t x, uint32_t y,
+                  uint32_t vertical) const;
+
+    const GpuContext& ctx_;
+    Inputs in_{};
+    UniqueDescriptorSetLayout setLayout_;
+    UniquePipelineLayout layout_;
+    UniquePipeline temporal_, tiles_, spatial_;
+    DescriptorPool pool_;
+    Stage temporalSets_, tilesSets_, horizontalSets_, verticalSets_;
+    Image accumulation_[2], tileInfo_, horizontal_, output_;
+    uint32_t parity_ = 0;  // accumulation_[parity_] is written this frame
+};
+
+}  // namespace voltex

@@ -1,0 +1,70 @@
+#include "renderer/shadow_lights.h"
+
+#include <cmath>
+#include <cstring>
+
+#include "common/errors.h"
+
+namespace voltex {
+
+namespace {
+uint32_t floatBits(float f) {
+    uint32_t u;
+    std::memcpy(&u, &f, sizeof u);
+    return u;
+}
+
+bool sameLight(const gpu::ShadowLight& a, const gpu::ShadowLight& b) {
+    return a.positionRadius == b.positionRadius && a.directionAngle == b.directionAngle &&
+           a.colorRange == b.colorRange && a.params.x == b.params.x && a.params.z == b.params.z &&
+           a.params.w == b.params.w;
+}
+}  // namespace
+
+bool needsSoftShadows(const DirectionalLight& sun, const std::vector<LocalLight>& locals) {
+    return (sun.enabled() && sun.angularDiameter > 0.0f) || !locals.empty();
+}
+
+gpu::ShadowLightsUniform packShadowLights(const DirectionalLight& sun, const std::vector<LocalLight>& locals,
+                                          const ShadowLightsFrame& frame,
+                                          const gpu::ShadowLightsUniform* previous) {
+    gpu::ShadowLightsUniform u{};
+    uint32_t count = 0;
+    auto add = [&](const gpu::ShadowLight& light) {
+        if (count == VOLTEX_MAX_SHADOW_LIGHTS)
+            throw UserError("the scene has " + std::to_string(locals.size() + (sun.enabled() ? 1 : 0)) +
+                            " lights; Voltex shadows at most " + std::to_string(VOLTEX_MAX_SHADOW_LIGHTS));
+        u.lights[count] = light;
+        const bool unchanged = previous && count < previous->counts.x && sameLight(previous->lights[count], light);
+        if (!unchanged) u.lights[count].params.y |= VOLTEX_LIGHT_FLAG_RESET_HISTORY;
+        ++count;
+    };
+    if (sun.enabled()) {
+        gpu::ShadowLight l{};
+        // Normalised here and again in the shader, exactly as the hard pass does: a hard sun
+        // traces the very rays of the spec's mask.
+        l.directionAngle = glm::vec4(glm::normalize(sun.direction), 0.5f * sun.angularDiameter);
+        l.colorRange = glm::vec4(sun.color * sun.intensity, 0.0f);
+        l.params = {VOLTEX_LIGHT_DIRECTIONAL, 0u, 0u, 0u};
+        add(l);
+    }
+    for (const LocalLight& local : locals) {
+        gpu::ShadowLight l{};
+        l.positionRadius = glm::vec4(local.position, std::max(local.radius, 0.0f));
+        glm::vec3 axis = glm::length(local.direction) > 0.0f ? glm::normalize(local.direction) : glm::vec3(0, -1, 0);
+        l.directionAngle = glm::vec4(axis, 0.0f);
+        l.colorRange = glm::vec4(local.color * local.intensity, std::max(local.range, 0.0f));
+        const bool spot = local.type == LocalLightType::Spot;
+        l.params = {spot ? VOLTEX_LIGHT_SPOT : VOLTEX_LIGHT_POINT, 0u,
+                    floatBits(spot ? std::cos(local.outerConeAngle) : -1.0f),
+                    floatBits(spot ? std::cos(local.innerConeAngle) : -1.0f)};
+        add(l);
+    }
+    u.counts = {count, std::max(frame.samples, 1u), frame.frameIndex, sun.enabled() ? 1u : 0u};
+    u.viewport = {frame.width, frame.height, 0u, 0u};
+    const float pixelAtUnitDistance = 2.0f * std::tan(0.5f * frame.yfov) / float(std::max(frame.height, 1u));
+    u.camera = glm::vec4(frame.eye, pixelAtUnitDistance);
+    return u;
+}
+
+}  // namespace voltex
