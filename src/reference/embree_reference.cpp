@@ -1,20 +1,20 @@
 #include "reference/embree_reference.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 #include <utility>
 
 #include <embree3/rtcore.h>
+#include <glm/gtc/constants.hpp>
 #include <nlohmann/json.hpp>
 
 #include "common/json_read.h"
+#include "reference/parallel_rows.h"
 
 namespace voltex::reference {
 
@@ -222,11 +222,10 @@ void EmbreeScene::release() noexcept {
 
 double EmbreeScene::radius() const { return glm::length(boundsMax_ - boundsMin_) * 0.5; }
 
-bool EmbreeScene::occluded(const glm::dvec3& origin, const glm::dvec3& dir) const {
-    if (!scene_) return false;
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    const glm::vec3 o(origin - base_);
+namespace {
+
+// A shadow ray in Embree's frame: origin already rebased, tnear 0, tfar = tmax (float).
+RTCRay makeShadowRay(const glm::vec3& o, const glm::dvec3& dir, double tmax) {
     const glm::vec3 d(dir);
     RTCRay ray{};
     ray.org_x = o.x;
@@ -237,18 +236,88 @@ bool EmbreeScene::occluded(const glm::dvec3& origin, const glm::dvec3& dir) cons
     ray.dir_y = d.y;
     ray.dir_z = d.z;
     ray.time = 0.0f;
-    ray.tfar = std::numeric_limits<float>::infinity();
+    // A tmax beyond float range is an unbounded ray, not an overflow.
+    ray.tfar = tmax >= double(std::numeric_limits<float>::max())
+                   ? std::numeric_limits<float>::infinity()
+                   : float(tmax);
     ray.mask = ~0u;
     ray.id = 0;
     ray.flags = 0;
+    return ray;
+}
+
+}  // namespace
+
+bool EmbreeScene::occluded(const glm::dvec3& origin, const glm::dvec3& dir, double tmax) const {
+    if (!scene_) return false;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRay ray = makeShadowRay(glm::vec3(origin - base_), dir, tmax);
     rtcOccluded1(scene_, &context, &ray);
     // Embree signals a hit by setting tfar to -inf.
     return ray.tfar < 0.0f;
 }
 
+size_t EmbreeScene::countOccluded(const glm::dvec3& origin, std::span<const glm::dvec3> dirs,
+                                  std::span<const double> tmax) const {
+    if (dirs.size() != tmax.size()) {
+        throw std::invalid_argument("EmbreeScene::countOccluded: dirs and tmax differ in length.");
+    }
+    if (!scene_ || dirs.empty()) return 0;
+    // One buffer per thread, reused for every pixel that thread traces.
+    thread_local std::vector<RTCRay> rays;
+    rays.resize(dirs.size());
+    const glm::vec3 o(origin - base_);
+    for (size_t k = 0; k < dirs.size(); ++k) rays[k] = makeShadowRay(o, dirs[k], tmax[k]);
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    rtcOccluded1M(scene_, &context, rays.data(), unsigned(rays.size()), sizeof(RTCRay));
+    size_t hits = 0;
+    for (const RTCRay& ray : rays) hits += ray.tfar < 0.0f;
+    return hits;
+}
+
 // -----------------------------------------------------------------------------------------
 // Dump files
 // -----------------------------------------------------------------------------------------
+
+namespace {
+
+std::string sizeText(uint32_t w, uint32_t h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+// A grey 8-bit dump image (shadow.png, visibility_<i>.png) as one channel, checked against
+// the size of position.pfm.
+voltex::Image8 readGreyImage(const std::filesystem::path& path, uint32_t width,
+                             uint32_t height) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) {
+        throw std::runtime_error(path.string() + ": the file is missing from the dump.");
+    }
+    voltex::Image8 image = voltex::readPng(path);  // throws "PATH: reason"
+    if (image.width != width || image.height != height) {
+        throw std::runtime_error(path.string() + ": the image is " +
+                                 sizeText(image.width, image.height) + " but position.pfm is " +
+                                 sizeText(width, height) + ".");
+    }
+    if (image.channels == 0 ||
+        image.pixels.size() != size_t(image.width) * image.height * image.channels) {
+        throw std::runtime_error(path.string() + ": the pixel data does not match the image size.");
+    }
+    if (image.channels == 1) return image;
+    // A grey PNG saved as RGB(A) carries the value in every colour channel.
+    voltex::Image8 grey;
+    grey.width = image.width;
+    grey.height = image.height;
+    grey.channels = 1;
+    grey.pixels.resize(size_t(image.width) * image.height);
+    for (size_t i = 0; i < grey.pixels.size(); ++i) {
+        grey.pixels[i] = image.pixels[i * image.channels];
+    }
+    return grey;
+}
+
+}  // namespace
 
 DumpData readDump(const std::filesystem::path& dir) {
     std::error_code ec;
@@ -266,11 +335,6 @@ DumpData readDump(const std::filesystem::path& dir) {
     // readPfm/readPng already throw "PATH: reason".
     const voltex::ImageRgb32f position = voltex::readPfm(positionPath);
     const voltex::ImageRgb32f normal = voltex::readPfm(normalPath);
-    voltex::Image8 shadow = voltex::readPng(shadowPath);
-
-    auto size = [](uint32_t w, uint32_t h) {
-        return std::to_string(w) + "x" + std::to_string(h);
-    };
     if (position.width == 0 || position.height == 0) {
         throw std::runtime_error(positionPath.string() + ": the image is empty.");
     }
@@ -280,31 +344,11 @@ DumpData readDump(const std::filesystem::path& dir) {
     }
     if (normal.width != position.width || normal.height != position.height) {
         throw std::runtime_error(normalPath.string() + ": the image is " +
-                                 size(normal.width, normal.height) + " but position.pfm is " +
-                                 size(position.width, position.height) + ".");
+                                 sizeText(normal.width, normal.height) +
+                                 " but position.pfm is " +
+                                 sizeText(position.width, position.height) + ".");
     }
-    if (shadow.width != position.width || shadow.height != position.height) {
-        throw std::runtime_error(shadowPath.string() + ": the image is " +
-                                 size(shadow.width, shadow.height) + " but position.pfm is " +
-                                 size(position.width, position.height) + ".");
-    }
-    if (shadow.channels == 0 ||
-        shadow.pixels.size() != size_t(shadow.width) * shadow.height * shadow.channels) {
-        throw std::runtime_error(shadowPath.string() +
-                                 ": the pixel data does not match the image size.");
-    }
-    if (shadow.channels != 1) {
-        // A grey PNG saved as RGB(A) carries the value in every colour channel.
-        voltex::Image8 grey;
-        grey.width = shadow.width;
-        grey.height = shadow.height;
-        grey.channels = 1;
-        grey.pixels.resize(size_t(shadow.width) * shadow.height);
-        for (size_t i = 0; i < grey.pixels.size(); ++i) {
-            grey.pixels[i] = shadow.pixels[i * shadow.channels];
-        }
-        shadow = std::move(grey);
-    }
+    voltex::Image8 shadow = readGreyImage(shadowPath, position.width, position.height);
 
     DumpData dump;
     dump.width = position.width;
@@ -315,6 +359,11 @@ DumpData readDump(const std::filesystem::path& dir) {
     return dump;
 }
 
+voltex::Image8 readVisibility(const std::filesystem::path& dir, size_t light, uint32_t width,
+                              uint32_t height) {
+    return readGreyImage(dir / ("visibility_" + std::to_string(light) + ".png"), width, height);
+}
+
 // -----------------------------------------------------------------------------------------
 // info.json
 // -----------------------------------------------------------------------------------------
@@ -323,7 +372,8 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-[[noreturn]] void badField(const std::string& source, const char* key, const char* expected) {
+[[noreturn]] void badField(const std::string& source, const std::string& key,
+                           const char* expected) {
     throw std::runtime_error(source + ": \"" + key + "\" is not " + expected + ".");
 }
 
@@ -333,16 +383,85 @@ const Json* field(const Json& root, const char* key) {
     return it == root.end() || it->is_null() ? nullptr : &*it;
 }
 
-std::optional<glm::dvec3> readVec3(const Json& root, const char* key, const std::string& source) {
+// `name` is the key as error messages spell it ("lights[2].position" for a nested one).
+std::optional<glm::dvec3> readVec3(const Json& root, const char* key, const std::string& source,
+                                   const std::string& name) {
     const Json* f = field(root, key);
     if (!f) return std::nullopt;
-    if (!f->is_array() || f->size() != 3) badField(source, key, "an array of 3 numbers");
+    if (!f->is_array() || f->size() != 3) badField(source, name, "an array of 3 numbers");
     glm::dvec3 out;
     for (int i = 0; i < 3; ++i) {
-        if (!(*f)[size_t(i)].is_number()) badField(source, key, "an array of 3 numbers");
+        if (!(*f)[size_t(i)].is_number()) badField(source, name, "an array of 3 numbers");
         out[i] = (*f)[size_t(i)].get<double>();
     }
     return out;
+}
+
+std::optional<glm::dvec3> readVec3(const Json& root, const char* key, const std::string& source) {
+    return readVec3(root, key, source, key);
+}
+
+// A number >= 0 (a size, a range or an angle), or nullopt where absent.
+std::optional<double> readNonNegative(const Json& root, const char* key, const std::string& source,
+                                      const std::string& name) {
+    const Json* f = field(root, key);
+    if (!f) return std::nullopt;
+    if (!f->is_number() || !(f->get<double>() >= 0.0)) {
+        badField(source, name, "a non-negative number");
+    }
+    return f->get<double>();
+}
+
+DumpLight parseLight(const Json& entry, size_t index, const std::string& source) {
+    const std::string prefix = "lights[" + std::to_string(index) + "]";
+    if (!entry.is_object()) badField(source, prefix, "an object");
+    auto name = [&](const char* key) { return prefix + "." + key; };
+    auto required = [&](const char* key) -> glm::dvec3 {
+        const auto v = readVec3(entry, key, source, name(key));
+        if (!v) throw std::runtime_error(source + ": \"" + name(key) + "\" is missing.");
+        return *v;
+    };
+    DumpLight light;
+    const Json* type = field(entry, "type");
+    if (!type) throw std::runtime_error(source + ": \"" + name("type") + "\" is missing.");
+    if (!type->is_string()) badField(source, name("type"), "a string");
+    const std::string t = type->get<std::string>();
+    if (t == "directional") light.type = DumpLightType::Directional;
+    else if (t == "point") light.type = DumpLightType::Point;
+    else if (t == "spot") light.type = DumpLightType::Spot;
+    else badField(source, name("type"), "\"directional\", \"point\" or \"spot\"");
+
+    if (light.type != DumpLightType::Point) {
+        light.direction = required("direction");
+        if (!(glm::length(light.direction) > 0.0)) {
+            badField(source, name("direction"), "a non-zero vector");
+        }
+    }
+    if (light.type != DumpLightType::Directional) light.position = required("position");
+    if (auto c = readVec3(entry, "color", source, name("color"))) light.color = *c;
+    if (const Json* f = field(entry, "intensity")) {
+        if (!f->is_number()) badField(source, name("intensity"), "a number");
+        light.intensity = f->get<double>();
+    }
+    auto optional = [&](const char* key, double& out) {
+        if (auto v = readNonNegative(entry, key, source, name(key))) out = *v;
+    };
+    optional("range", light.range);
+    optional("radius", light.radius);
+    double degrees = light.angularDiameter * 180.0 / glm::pi<double>();
+    optional("angular_diameter_degrees", degrees);
+    // A cone of directions wider than a hemisphere is not a sun.
+    if (degrees >= 180.0) badField(source, name("angular_diameter_degrees"), "below 180");
+    light.angularDiameter = degrees * glm::pi<double>() / 180.0;
+    optional("inner_cone_angle", light.innerConeAngle);
+    optional("outer_cone_angle", light.outerConeAngle);
+    if (light.outerConeAngle > glm::half_pi<double>()) {
+        badField(source, name("outer_cone_angle"), "at most pi/2");
+    }
+    if (light.innerConeAngle > light.outerConeAngle) {
+        badField(source, name("inner_cone_angle"), "at most the outer cone angle");
+    }
+    return light;
 }
 
 }  // namespace
@@ -369,6 +488,18 @@ DumpInfo parseDumpInfo(const std::string& jsonText, const std::string& source) {
     if (const Json* f = field(root, "scale")) {
         if (!f->is_number()) badField(source, "scale", "a number");
         info.scale = f->get<double>();
+    }
+    if (const Json* f = field(root, "lights")) {
+        if (!f->is_array()) badField(source, "lights", "an array");
+        info.lights.emplace();
+        for (size_t i = 0; i < f->size(); ++i) info.lights->push_back(parseLight((*f)[i], i, source));
+    }
+    if (const Json* f = field(root, "shadow_rays")) {
+        if (!f->is_number_unsigned() || f->get<uint64_t>() < 1 ||
+            f->get<uint64_t>() > std::numeric_limits<uint32_t>::max()) {
+            badField(source, "shadow_rays", "a positive integer");
+        }
+        info.shadowRays = uint32_t(f->get<uint64_t>());
     }
     return info;
 }
@@ -451,27 +582,11 @@ ReferenceMask traceReference(const EmbreeScene& scene, const DumpData& dump,
         return scene.occluded(origin, toLight) ? kRefOccluded : kRefLit;
     };
 
-    // Rows are handed out in small chunks from an atomic counter so the threads stay busy
-    // however unevenly the geometry is spread over the image.
-    const unsigned threadCount = std::max(1u, std::thread::hardware_concurrency());
-    constexpr uint32_t kRowsPerChunk = 8;
-    std::atomic<uint32_t> nextRow{0};
-    auto worker = [&] {
-        for (;;) {
-            const uint32_t y0 = nextRow.fetch_add(kRowsPerChunk);
-            if (y0 >= dump.height) return;
-            const uint32_t y1 = std::min(dump.height, y0 + kRowsPerChunk);
-            for (size_t i = size_t(y0) * dump.width; i < size_t(y1) * dump.width; ++i) {
-                mask.values[i] = shade(i);
-            }
+    parallelRows(dump.height, [&](uint32_t y0, uint32_t y1) {
+        for (size_t i = size_t(y0) * dump.width; i < size_t(y1) * dump.width; ++i) {
+            mask.values[i] = shade(i);
         }
-    };
-    {
-        std::vector<std::jthread> threads;
-        threads.reserve(threadCount - 1);
-        for (unsigned t = 1; t < threadCount; ++t) threads.emplace_back(worker);
-        worker();
-    }  // join every worker before mask can be moved out
+    });
     return mask;
 }
 

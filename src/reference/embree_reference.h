@@ -13,8 +13,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -45,9 +47,16 @@ public:
     EmbreeScene(const EmbreeScene&) = delete;
     EmbreeScene& operator=(const EmbreeScene&) = delete;
 
-    // True if the ray origin + t * dir, 0 <= t < +inf, hits any triangle. World space.
-    // Thread-safe (Embree queries on a committed scene are).
-    bool occluded(const glm::dvec3& origin, const glm::dvec3& dir) const;
+    // True if the ray origin + t * dir, 0 <= t <= tmax, hits any triangle; t counts in units
+    // of |dir|. World space. Thread-safe (Embree queries on a committed scene are).
+    bool occluded(const glm::dvec3& origin, const glm::dvec3& dir,
+                  double tmax = std::numeric_limits<double>::infinity()) const;
+    // How many of the rays origin + t * dirs[k], 0 <= t <= tmax[k], hit a triangle. One
+    // pixel's samples toward an area light share an origin and nearly a direction, so they go
+    // to Embree as one coherent stream, which it traces as packets (several times faster than
+    // ray by ray). dirs and tmax must have the same length. Thread-safe.
+    size_t countOccluded(const glm::dvec3& origin, std::span<const glm::dvec3> dirs,
+                         std::span<const double> tmax) const;
 
     glm::dvec3 boundsMin() const { return boundsMin_; }
     glm::dvec3 boundsMax() const { return boundsMax_; }
@@ -81,6 +90,34 @@ struct DumpData {
 // std::runtime_error with one sentence naming the file and the reason.
 DumpData readDump(const std::filesystem::path& dir);
 
+// Reads DIR/visibility_<light>.png, the renderer's visibility of light `light` of the dump's
+// "lights" array, and checks that it is width x height (the dump's size). A multi-channel PNG
+// is reduced to its first channel. Throws std::runtime_error with one sentence naming the file.
+voltex::Image8 readVisibility(const std::filesystem::path& dir, size_t light, uint32_t width,
+                              uint32_t height);
+
+// One entry of info.json's "lights" array (docs/soft_shadows.md), in the renderer's units.
+// Fields a type does not use keep their defaults.
+enum class DumpLightType { Directional, Point, Spot };
+struct DumpLight {
+    DumpLightType type = DumpLightType::Directional;
+    glm::dvec3 position{0.0};                // point, spot: world space
+    glm::dvec3 direction{0.0, -1.0, 0.0};    // directional, spot: the direction light TRAVELS
+    glm::dvec3 color{1.0};
+    double intensity = 1.0;
+    double range = 0.0;                      // point, spot: 0 = infinite
+    double radius = 0.0;                     // point, spot: sphere radius, 0 = hard
+    // directional: the full apex angle of the cone, RADIANS (the file gives degrees; absent =
+    // the real sun's 0.53 degrees, as the scene's default); 0 = hard.
+    double angularDiameter = 0.53 * 3.14159265358979323846 / 180.0;
+    double innerConeAngle = 0.0;             // spot, radians
+    double outerConeAngle = 3.14159265358979323846 / 4.0;  // spot, radians (the glTF default)
+    // A light of size 0 casts hard shadows: one ray, as traceReference traces the sun.
+    bool sized() const {
+        return type == DumpLightType::Directional ? angularDiameter > 0.0 : radius > 0.0;
+    }
+};
+
 // The fields of DIR/info.json that the reference needs; a field absent from the file stays
 // empty so a caller can say which one is missing or take an override.
 struct DumpInfo {
@@ -91,10 +128,17 @@ struct DumpInfo {
     std::optional<glm::dvec3> translate;      // "translate": [x, y, z]
     std::optional<double> time;               // "time": seconds into the animation (animated scenes)
     std::optional<std::string> animation;     // "animation": its name or index
+    // "lights": light i is the one visibility_<i>.png shows. Required per entry: "type"
+    // ("directional" | "point" | "spot"), "direction" (directional, spot), "position" (point,
+    // spot); the rest default as DumpLight does.
+    std::optional<std::vector<DumpLight>> lights;
+    std::optional<uint32_t> shadowRays;       // "shadow_rays": the renderer's rays per light per pixel per frame
 };
 
 // Parses a JSON text (the whole grammar; only the fields above are kept). Throws
-// std::runtime_error("SOURCE: reason") for malformed JSON or a field of the wrong type.
+// std::runtime_error("SOURCE: reason") for malformed JSON, a field of the wrong type, a
+// missing required light field or a light value out of range (a negative size or range, an
+// unknown type, a zero direction, cone angles not 0 <= inner <= outer <= 90 degrees).
 DumpInfo parseDumpInfo(const std::string& jsonText, const std::string& source = "info.json");
 // Reads DIR/info.json.
 DumpInfo readDumpInfo(const std::filesystem::path& dir);
