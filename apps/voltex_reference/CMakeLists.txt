@@ -15,3 +15,11 @@ add_test(NAME reference_empty_scene
   COMMAND sh -c "$<TARGET_FILE:voltex_reference_cli> --dump-dir . --scene '' 2>&1; echo exit=$?")
 set_tests_properties(reference_empty_scene PROPERTIES
   PASS_REGULAR_EXPRESSION "^voltex_reference: --scene: empty path\nexit=2\n$")
+add_test(NAME reference_bad_samples
+  COMMAND sh -c "$<TARGET_FILE:voltex_reference_cli> --dump-dir . --samples 0 2>&1; echo exit=$?")
+set_tests_properties(reference_bad_samples PROPERTIES
+  PASS_REGULAR_EXPRESSION "^voltex_reference: --samples expects an integer from 1 to 1048576, got '0'\nexit=2\n$")
+add_test(NAME reference_bad_max_leaks
+  COMMAND sh -c "$<TARGET_FILE:voltex_reference_cli> --dump-dir . --max-leaks 2 2>&1; echo exit=$?")
+set_tests_properties(reference_bad_max_leaks PROPERTIES
+  PASS_REGULAR_EXPRESSION "^voltex_reference: --max-leaks must be a fraction between 0 and 1, not '2'.\nexit=2\n$")

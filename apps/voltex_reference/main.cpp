@@ -25,6 +25,7 @@
 // reference_<i>.png, error_<i>.png and side_by_side_<i>.png (GPU, reference, error).
 // Exit status: 0 every check passes, 1 one fails (or nothing to compare), 2 bad arguments or
 // input.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -161,7 +162,7 @@ double percentOf(size_t part, size_t whole) {
 // that precision means the check passed (the 1e-9 keeps 0.031 from printing as 0.032).
 double roundedUp(double value, int decimals) {
     const double scale = std::pow(10.0, decimals);
-    return std::ceil(value * scale - 1e-9) / scale;
+    return std::max(0.0, std::ceil(value * scale - 1e-9) / scale);  // never "-0.000"
 }
 
 using Clock = std::chrono::steady_clock;

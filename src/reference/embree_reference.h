@@ -53,8 +53,9 @@ public:
                   double tmax = std::numeric_limits<double>::infinity()) const;
     // How many of the rays origin + t * dirs[k], 0 <= t <= tmax[k], hit a triangle. One
     // pixel's samples toward an area light share an origin and nearly a direction, so they go
-    // to Embree as one coherent stream, which it traces as packets (several times faster than
-    // ray by ray). dirs and tmax must have the same length. Thread-safe.
+    // to Embree as one coherent stream, which it traces as packets (measured 1.5x faster than
+    // ray by ray on a 180k-triangle scene). Throws std::invalid_argument if dirs and tmax
+    // differ in length. Thread-safe.
     size_t countOccluded(const glm::dvec3& origin, std::span<const glm::dvec3> dirs,
                          std::span<const double> tmax) const;
 

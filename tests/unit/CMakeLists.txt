@@ -7,3 +7,8 @@ target_compile_definitions(voltex_unit_tests PRIVATE
 
 include(GoogleTest)
 gtest_discover_tests(voltex_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# test_soft_reference runs the voltex_reference tool end to end on a synthetic dump.
+add_dependencies(voltex_unit_tests voltex_reference_cli)
+target_compile_definitions(voltex_unit_tests PRIVATE
+  VOLTEX_REFERENCE_CLI="$<TARGET_FILE:voltex_reference_cli>")
