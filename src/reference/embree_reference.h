@@ -6,6 +6,9 @@
 // code with the GPU path on purpose: the geometry comes straight from the voltex::Scene, the
 // ray offset is chosen here (see traceReference), and the comparison ignores pixels near
 // shadow edges and silhouettes, where a one-pixel difference in rasterisation is not a bug.
+// The soft-shadow reference (soft_reference.h, soft_compare.h) builds on the same scene and
+// dump readers: the bounded and batched occlusion queries, the "lights" array of info.json
+// and the per-light visibility_<i>.png are here for it.
 //
 // Embree and JSON stay out of this header: the RTC handles are forward-declared.
 #pragma once

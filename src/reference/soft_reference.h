@@ -24,7 +24,6 @@ namespace voltex::reference {
 struct SoftReference {
     uint32_t width = 0, height = 0;
     std::vector<float> visibility;
-    float at(uint32_t x, uint32_t y) const { return visibility[size_t(y) * width + x]; }
     bool background(size_t i) const { return std::isnan(visibility[i]); }
 };
 
