@@ -443,18 +443,18 @@ DumpLight parseLight(const Json& entry, size_t index, const std::string& source)
         if (!f->is_number()) badField(source, name("intensity"), "a number");
         light.intensity = f->get<double>();
     }
-    auto optional = [&](const char* key, double& out) {
+    auto readOptional = [&](const char* key, double& out) {
         if (auto v = readNonNegative(entry, key, source, name(key))) out = *v;
     };
-    optional("range", light.range);
-    optional("radius", light.radius);
+    readOptional("range", light.range);
+    readOptional("radius", light.radius);
     double degrees = light.angularDiameter * 180.0 / glm::pi<double>();
-    optional("angular_diameter_degrees", degrees);
+    readOptional("angular_diameter_degrees", degrees);
     // A cone of directions wider than a hemisphere is not a sun.
     if (degrees >= 180.0) badField(source, name("angular_diameter_degrees"), "below 180");
     light.angularDiameter = degrees * glm::pi<double>() / 180.0;
-    optional("inner_cone_angle", light.innerConeAngle);
-    optional("outer_cone_angle", light.outerConeAngle);
+    readOptional("inner_cone_angle", light.innerConeAngle);
+    readOptional("outer_cone_angle", light.outerConeAngle);
     if (light.outerConeAngle > glm::half_pi<double>()) {
         badField(source, name("outer_cone_angle"), "at most pi/2");
     }
