@@ -19,7 +19,8 @@ constexpr Spec kCommands[] = {
     {"hold", 2, 2},       {"look", 2, 2},  {"camera", 1, 1}, {"speed", 1, 1},  {"sun", 2, 2},
     {"backend", 1, 1},    {"view", 1, 1},  {"ibl", 1, 1},    {"ssgi", 1, 1},   {"vsync", 1, 1},
     {"panel", 1, 1},      {"resize", 2, 2}, {"load", 1, 1},  {"screenshot", 1, 1},
-    {"await-key", 2, 2},  {"quit", 0, 0},
+    {"await-key", 2, 2},  {"quit", 0, 0},   {"sun-angle", 1, 1}, {"light-radius", 1, 1},
+    {"lights", 1, 1},     {"time", 1, 1},  {"pause", 0, 0},  {"play", 0, 0},
 };
 
 // Checks the arguments now, so that a typo fails before the window opens, not mid-run.
@@ -48,6 +49,13 @@ void checkArgs(const ScriptCommand& c) {
     } else if (n == "resize") {
         parseUint("resize", a[0], 1, 16384);
         parseUint("resize", a[1], 1, 16384);
+    } else if (n == "sun-angle") {
+        const float deg = parseFloat("sun-angle", a[0]);
+        if (deg < 0.0f || deg > 90.0f) throw UserError("sun-angle: degrees must be in [0, 90]", 2);
+    } else if (n == "light-radius" || n == "time") {
+        if (parseFloat(n, a[0]) < 0.0f) throw UserError(n + ": must not be negative", 2);
+    } else if (n == "lights") {
+        parseUint("lights", a[0], 0, 1000000);
     } else if (n == "await-key") {
         if (parseFloat("await-key", a[1]) <= 0.0f) throw UserError("await-key: seconds must be positive", 2);
     }

@@ -11,6 +11,11 @@
 //   sun AZIMUTH ELEVATION      sun direction (degrees)
 //   backend auto|rayquery|pipeline|pcf, view MODE, ibl on|off, ssgi on|off, vsync on|off
 //   panel on|off         show or hide the ImGui panel
+//   sun-angle DEGREES    the sun's angular diameter (0 = hard shadows)
+//   light-radius R       every point/spot light's radius (scene units; 0 = a point)
+//   lights N             enable the first N point/spot lights
+//   time SECONDS         jump to this time of the animation
+//   pause, play          stop or resume the animation
 //   resize W H           resize the window
 //   load PATH            load a scene file, as a dropped file would
 //   screenshot PATH      write what the window shows (panel included) as PNG

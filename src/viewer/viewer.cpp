@@ -18,8 +18,10 @@
 #include "common/cli_parse.h"
 #include "common/errors.h"
 #include "gpu/vk_check.h"
+#include "scene/animation.h"
 #include "shaders/shared/frame.h"
 #include "viewer/fly_camera.h"
+#include "viewer/scene_controls.h"
 #include "viewer/script.h"
 #include "viewer/swapchain.h"
 
@@ -124,6 +126,13 @@ private:
     void scriptCommand(const ScriptCommand& c);
     void buildPanel();
     void updateCamera(float dt);
+    // Animation and lights: the panel and the script edit the viewer's copy, and every frame
+    // sends the pose (when the time moved), then the lights, so that the edits win over what
+    // the pose moved.
+    void resetSceneControls();
+    void advanceAnimation(float dt);
+    void sendPose();
+    void reportLights();
     void collectTimings();
     void renderAndPresent();
     void writeScreenshot(const std::vector<uint8_t>& pixels, VkExtent2D size, bool bgra, const std::string& path);
@@ -160,7 +169,21 @@ private:
     std::optional<bool> pendingVsync_;
     FlyCamera fly_;
     SunAngles sun_;
-    DirectionalLight light_;
+    DirectionalLight light_;  // direction from sun_; angularDiameter from the panel
+    // The scene's point/spot lights as the current pose places them (the scene's own when it
+    // has no nodes), of which the first localLightCount_ are on, each with radius
+    // localRadius_ once the panel or the script set one (until then, its own).
+    std::vector<LocalLight> posedLocalLights_;
+    uint32_t localLightCount_ = 0;
+    std::optional<float> localRadius_;
+    bool reportLights_ = false;  // a script changed a light: print what the pipeline got
+    // The animation played (-1: none, a static scene or one without animations), its time,
+    // and whether the time advances by itself.
+    int animation_ = -1;
+    float animTime_ = 0.0f;
+    bool playing_ = false;
+    bool scrubbing_ = false;  // the time slider is held: the panel, not the clock, moves time
+    bool poseDirty_ = false;  // animTime_ (or the scene) changed: the pipeline needs the pose
 
     // input
     std::vector<int> pressed_;  // key presses since the last frame
@@ -195,6 +218,10 @@ Viewer::Viewer(DemoOptions o, ViewerFlags f, std::ostream& out, std::ostream& er
     if (!flags_.script.empty()) script_.emplace(loadScript(flags_.script));
     scene_ = prepareScene(options_);
     sceneName_ = options_.scene;
+    if (!options_.animation.empty() && scene_.animations.empty())
+        throw UserError(options_.scene + ": --animation: the scene has no animations", 2);
+    if (!scene_.nodes.empty()) animation_ = findAnimation(scene_, options_.animation);
+    animTime_ = options_.time;
 
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
     window_.window = glfwCreateWindow(int(options_.width), int(options_.height), "Voltex", nullptr, nullptr);
@@ -282,6 +309,7 @@ Viewer::Viewer(DemoOptions o, ViewerFlags f, std::ostream& out, std::ostream& er
     light_ = scene_.light;
     sun_ = sunFromDirection(light_.direction);
     fly_ = FlyCamera(scene_.camera, glm::length(scene_.bounds().max - scene_.bounds().min));
+    resetSceneControls();
     rebuildPipeline(current_);
     if (!pipeline_) throw UserError(lastError_);
     out_ << "window: " << swapchain_->extent().width << "x" << swapchain_->extent().height << ", "
@@ -364,6 +392,8 @@ void Viewer::rebuildPipeline(const Wanted& w) {
     rs.ibl.environment = options_.env;
     rs.ssgi = w.ssgi;
     rs.shadowMapResolution = options_.shadowMapSize;
+    rs.animation = animation_;  // the fixed bounds (shadow-map fit, depth range) cover its poses
+    rs.time = animTime_;
     try {
         auto fresh = std::make_unique<DeferredPipeline>(*ctx_, scene_, rs);
         ctx_->waitIdle();  // the old pipeline's final image may still be blitted
@@ -388,13 +418,18 @@ void Viewer::loadScene(const std::string& path) {
     o.lightDir.reset();
     try {
         Scene next = prepareScene(o);
+        const int nextAnimation = next.nodes.empty() ? -1 : findAnimation(next, "");
         std::swap(scene_, next);
         auto oldPipeline = std::move(pipeline_);
+        const int oldAnimation = std::exchange(animation_, nextAnimation);
+        const float oldTime = std::exchange(animTime_, 0.0f);
         const Wanted w = current_;
         rebuildPipeline(w);
         if (!pipeline_) {  // the renderer refused it (e.g. a texture too large): keep the old one
             std::swap(scene_, next);
             pipeline_ = std::move(oldPipeline);
+            animation_ = oldAnimation;
+            animTime_ = oldTime;
             lastError_ = path + ": " + lastError_;
             return;
         }
@@ -402,6 +437,7 @@ void Viewer::loadScene(const std::string& path) {
         light_ = scene_.light;
         sun_ = sunFromDirection(light_.direction);
         fly_ = FlyCamera(scene_.camera, glm::length(scene_.bounds().max - scene_.bounds().min));
+        resetSceneControls();
         out_ << "loaded: " << path << " (" << scene_.triangleCount() << " triangles)\n";
     } catch (const std::exception& e) {
         lastError_ = e.what();
@@ -452,6 +488,29 @@ void Viewer::scriptCommand(const ScriptCommand& c) {
     } else if (n == "resize") {
         glfwSetWindowSize(window_.window, int(cli::parseUint("resize", a[0], 1, 16384)),
                           int(cli::parseUint("resize", a[1], 1, 16384)));
+    } else if (n == "sun-angle") {
+        light_.angularDiameter = glm::radians(cli::parseFloat("sun-angle", a[0]));
+        reportLights_ = true;
+    } else if (n == "light-radius" || n == "lights") {
+        if (posedLocalLights_.empty()) fail(n + ": the scene has no point or spot lights");
+        if (n == "light-radius") {
+            localRadius_ = cli::parseFloat("light-radius", a[0]);
+        } else {
+            const uint32_t count = uint32_t(posedLocalLights_.size());
+            localLightCount_ = cli::parseUint("lights", a[0], 0, 1000000);
+            if (localLightCount_ > count)
+                fail("lights: the scene has " + std::to_string(count) + " point/spot light(s), not " + a[0]);
+        }
+        reportLights_ = true;
+    } else if (n == "time" || n == "pause" || n == "play") {
+        if (animation_ < 0) fail(n + ": the scene has no animation");
+        if (n == "time") {
+            animTime_ = std::min(cli::parseFloat("time", a[0]), scene_.animations[animation_].duration);
+            poseDirty_ = true;
+        }
+        if (n != "time") playing_ = n == "play";
+        out_ << "animation: " << animTime_ << " s, " << (playing_ ? "playing" : "paused") << "\n";
+        out_.flush();
     } else if (n == "load") {
         pendingLoad_ = a[0];
     } else if (n == "screenshot") {
@@ -522,6 +581,48 @@ void Viewer::updateCamera(float dt) {
     fly_.apply(in, dt);
 }
 
+void Viewer::resetSceneControls() {
+    posedLocalLights_ = scene_.localLights;
+    localLightCount_ = uint32_t(posedLocalLights_.size());
+    localRadius_.reset();
+    playing_ = animation_ >= 0;
+    // A scene with nodes is posed (at animTime_, or its rest pose) before its first frame.
+    poseDirty_ = !scene_.nodes.empty();
+}
+
+void Viewer::advanceAnimation(float dt) {
+    if (animation_ < 0 || !playing_ || scrubbing_) return;
+    animTime_ = advanceAnimationTime(animTime_, dt, scene_.animations[animation_].duration);
+    poseDirty_ = true;
+}
+
+void Viewer::sendPose() {
+    Pose pose = evaluatePose(scene_, animation_, animTime_);
+    posedLocalLights_ = pose.localLights;
+    // A sun on an animated node moves with it; the sliders follow (and set it while paused).
+    if (scene_.lightNode >= 0) sun_ = sunFromDirection(pose.light.direction);
+    SceneUpdate up;
+    up.pose = std::move(pose);
+    pipeline_->update(up);
+    poseDirty_ = false;
+}
+
+// What the pipeline holds after update(), not what the viewer meant to send.
+void Viewer::reportLights() {
+    const std::vector<LocalLight>& local = pipeline_->localLights();
+    char line[160];
+    snprintf(line, sizeof line, "lights: %u (sun %.2f deg, %zu of %zu local", pipeline_->lightCount(),
+             glm::degrees(pipeline_->light().angularDiameter), local.size(), posedLocalLights_.size());
+    out_ << line;
+    for (const LocalLight& l : local) {
+        snprintf(line, sizeof line, " r=%.3g", l.radius);
+        out_ << line;
+    }
+    out_ << ")\n";
+    out_.flush();
+    reportLights_ = false;
+}
+
 void Viewer::collectTimings() {
     for (FrameTimings& t : pipeline_->takeCompletedTimings()) {
         gpuHistory_.push_back(float(t.frameMs));
@@ -571,6 +672,39 @@ void Viewer::buildPanel() {
     ImGui::SliderFloat("sun elevation", &sun_.elevation, 1.0f, 90.0f, "%.0f deg");
     float speed = fly_.speed();
     if (ImGui::DragFloat("fly speed", &speed, speed * 0.01f, 1e-4f, 1e6f, "%.3g")) fly_.setSpeed(speed);
+
+    if (ImGui::CollapsingHeader("Lights", ImGuiTreeNodeFlags_DefaultOpen)) {
+        if (posedLocalLights_.empty())
+            ImGui::Text("lights  %u (%s)", pipeline_->lightCount(), light_.enabled() ? "sun" : "none");
+        else
+            ImGui::Text("lights  %u (%s%u of %zu point/spot)", pipeline_->lightCount(), light_.enabled() ? "sun + " : "",
+                        std::min<uint32_t>(localLightCount_, uint32_t(posedLocalLights_.size())),
+                        posedLocalLights_.size());
+        // The full apex angle: 0 is a point at infinity (hard shadows), the real sun 0.53.
+        float sunDeg = glm::degrees(light_.angularDiameter);
+        if (ImGui::SliderFloat("sun size", &sunDeg, 0.0f, 10.0f, "%.2f deg"))
+            light_.angularDiameter = glm::radians(std::max(sunDeg, 0.0f));
+        if (!posedLocalLights_.empty()) {
+            int count = int(std::min<size_t>(localLightCount_, posedLocalLights_.size()));
+            if (ImGui::SliderInt("point/spot on", &count, 0, int(posedLocalLights_.size())))
+                localLightCount_ = uint32_t(std::max(count, 0));
+            // Sized relative to the scene, and never below what the scene's lights have.
+            float radius = localRadius_.value_or(posedLocalLights_.front().radius);
+            float maxRadius = 0.1f * glm::length(scene_.bounds().extent());
+            for (const LocalLight& l : posedLocalLights_) maxRadius = std::max(maxRadius, l.radius);
+            if (ImGui::SliderFloat("light radius", &radius, 0.0f, maxRadius, "%.3g"))
+                localRadius_ = std::max(radius, 0.0f);
+        }
+    }
+    if (animation_ >= 0 && ImGui::CollapsingHeader("Animation", ImGuiTreeNodeFlags_DefaultOpen)) {
+        const Animation& a = scene_.animations[animation_];
+        ImGui::Text("%s  (%.2f s)", a.name.empty() ? ("#" + std::to_string(animation_)).c_str() : a.name.c_str(),
+                    a.duration);
+        if (ImGui::Button(playing_ ? "pause" : "play")) playing_ = !playing_;
+        ImGui::SameLine();
+        if (ImGui::SliderFloat("time", &animTime_, 0.0f, a.duration, "%.2f s")) poseDirty_ = true;
+        scrubbing_ = ImGui::IsItemActive();
+    }
 
     if (ImGui::CollapsingHeader("GPU timings", ImGuiTreeNodeFlags_DefaultOpen)) {
         for (const auto& [name, ms] : timings_.passes) ImGui::Text("%-12s %7.2f ms", name.c_str(), ms);
@@ -748,13 +882,18 @@ int Viewer::run() {
         fpsHistory_.push_back(wallDt > 0 ? 1.0f / wallDt : 0.0f);
         if (fpsHistory_.size() > 120) fpsHistory_.pop_front();
         // A script moves by a fixed step per frame, so its run is the same on any machine.
-        updateCamera(script_ ? 1.0f / 60.0f : std::min(wallDt, 0.1f));
+        const float dt = script_ ? 1.0f / 60.0f : std::min(wallDt, 0.1f);
+        updateCamera(dt);
         pressed_.clear();
+        advanceAnimation(dt);
+        if (poseDirty_) sendPose();
         light_.direction = directionFromSun(sun_);
         SceneUpdate up;
         up.camera = fly_.camera();
         up.light = light_;
+        up.localLights = enabledLocalLights(posedLocalLights_, localLightCount_, localRadius_);
         pipeline_->update(up);
+        if (reportLights_) reportLights();
         pipeline_->submitFrame();
         collectTimings();
         renderAndPresent();

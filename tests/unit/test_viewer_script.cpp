@@ -3,6 +3,7 @@
 
 #include "common/errors.h"
 #include "viewer/fly_camera.h"
+#include "viewer/scene_controls.h"
 #include "viewer/script.h"
 
 using namespace voltex;
@@ -50,6 +51,65 @@ TEST(ViewerScript, BadLinesNameTheFileAndLine) {
     EXPECT_NE(message("1 view tiles\n").find("f.script:1:"), std::string::npos);
     EXPECT_NE(message("-1 quit\n").find("f.script:1:"), std::string::npos);
     EXPECT_NE(message("1 look 5\n").find("takes 2"), std::string::npos);
+}
+
+TEST(ViewerScript, ParsesLightAndAnimationCommands) {
+    const auto cmds = parseScript("1 sun-angle 2.5\n1 light-radius 0.25\n2 lights 0\n3 pause\n3 time 1.5\n4 play\n", "s");
+    ASSERT_EQ(cmds.size(), 6u);
+    EXPECT_EQ(cmds[0].name, "sun-angle");
+    EXPECT_EQ(cmds[0].args, (std::vector<std::string>{"2.5"}));
+    EXPECT_EQ(cmds[2].name, "lights");
+    EXPECT_EQ(cmds[2].args, (std::vector<std::string>{"0"}));
+    EXPECT_EQ(cmds[3].name, "pause");
+    EXPECT_TRUE(cmds[3].args.empty());
+    EXPECT_EQ(cmds[4].name, "time");
+    EXPECT_EQ(cmds[4].frame, 3u);
+    EXPECT_EQ(cmds[5].name, "play");
+}
+
+TEST(ViewerScript, BadLightAndAnimationArgumentsFailBeforeTheRun) {
+    auto fails = [](const std::string& text, const std::string& expect) {
+        try {
+            parseScript(text, "f.script");
+        } catch (const UserError& e) {
+            EXPECT_EQ(e.exitCode, 2);
+            EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
+            return;
+        }
+        ADD_FAILURE() << "no error for: " << text;
+    };
+    fails("1 sun-angle -1\n", "f.script:1: sun-angle");
+    fails("1 sun-angle 91\n", "f.script:1: sun-angle");
+    fails("1 sun-angle wide\n", "f.script:1:");
+    fails("1 light-radius -0.5\n", "f.script:1: light-radius");
+    fails("1 lights -1\n", "f.script:1:");
+    fails("1 lights 2.5\n", "f.script:1:");
+    fails("1 time -2\n", "f.script:1: time");
+    fails("1 time\n", "takes 1");
+    fails("1 pause now\n", "takes 0");
+    fails("1 play 1\n", "takes 0");
+}
+
+TEST(ViewerControls, EnablesTheFirstLocalLightsWithTheChosenRadius) {
+    std::vector<LocalLight> lights(3);
+    for (size_t i = 0; i < lights.size(); ++i) {
+        lights[i].radius = 0.1f * float(i + 1);
+        lights[i].name = "l" + std::to_string(i);
+    }
+    const auto two = enabledLocalLights(lights, 2, std::nullopt);
+    ASSERT_EQ(two.size(), 2u);
+    EXPECT_EQ(two[1].name, "l1");
+    EXPECT_FLOAT_EQ(two[1].radius, 0.2f);  // its own until a radius is chosen
+    const auto all = enabledLocalLights(lights, 10, 0.5f);
+    ASSERT_EQ(all.size(), 3u);
+    for (const LocalLight& l : all) EXPECT_FLOAT_EQ(l.radius, 0.5f);
+    EXPECT_TRUE(enabledLocalLights(lights, 0, 0.5f).empty());
+}
+
+TEST(ViewerControls, AnimationTimeLoopsOverTheDuration) {
+    EXPECT_FLOAT_EQ(advanceAnimationTime(0.5f, 0.25f, 2.0f), 0.75f);
+    EXPECT_NEAR(advanceAnimationTime(1.9f, 0.2f, 2.0f), 0.1f, 1e-5f);
+    EXPECT_FLOAT_EQ(advanceAnimationTime(1.0f, 0.5f, 0.0f), 0.0f);
 }
 
 TEST(FlyCamera, KeepsTheViewAndMovesAlongIt) {
