@@ -3,11 +3,17 @@
 //                                          x < PANEL_RIGHT and the scene (many distinct,
 //                                          non-uniform pixels) is right of it
 //   viewer_check differ A.png B.png PANEL_RIGHT   the scene part of B differs from A's
+//   viewer_check same A.png B.png PANEL_RIGHT     the scene part of A is B's (a headless render
+//                                                 of the same view): what the panel's draws must
+//                                                 not change
+//   viewer_check darker PNG X0,Y0,X1,Y1 X0,Y0,X1,Y1   the first box's mean luminance is under
+//                                                     half the second's (a shadow and lit floor)
 // Exit 0 when it holds, 1 with a line saying why.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <set>
+#include <stdexcept>
 #include <string>
 
 #include "scene/image_io.h"
@@ -44,19 +50,65 @@ int visible(const voltex::Image8& img, uint32_t panelRight) {
     return 0;
 }
 
-int differ(const voltex::Image8& a, const voltex::Image8& b, uint32_t panelRight) {
-    if (a.width != b.width || a.height != b.height) return printf("sizes differ\n"), 1;
+// The fraction of the scene part's pixels (right of the panel) that differ by more than 8/255.
+double changedFraction(const voltex::Image8& a, const voltex::Image8& b, uint32_t panelRight) {
     size_t changed = 0, n = 0;
     for (uint32_t y = 0; y < a.height; ++y)
         for (uint32_t x = panelRight + 8; x < a.width; ++x, ++n) {
-            const size_t i = (size_t(y) * a.width + x) * a.channels;
+            const uint8_t* pa = &a.pixels[(size_t(y) * a.width + x) * a.channels];
+            const uint8_t* pb = &b.pixels[(size_t(y) * b.width + x) * b.channels];
             int d = 0;
-            for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(a.pixels[i + c] - b.pixels[i + c]));
+            for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(pa[c] - pb[c]));
             if (d > 8) ++changed;
         }
-    const double fraction = n ? double(changed) / double(n) : 0.0;
+    return n ? double(changed) / double(n) : 0.0;
+}
+
+int differ(const voltex::Image8& a, const voltex::Image8& b, uint32_t panelRight) {
+    if (a.width != b.width || a.height != b.height) return printf("sizes differ\n"), 1;
+    const double fraction = changedFraction(a, b, panelRight);
     printf("scene: %.1f%% of pixels changed by more than 8/255\n", 100.0 * fraction);
     if (fraction < 0.02) return printf("the image did not change\n"), 1;
+    return 0;
+}
+
+// The same view renders the same pixels but at the few where the viewer's camera and sun
+// (rebuilt from yaw/pitch and azimuth/elevation) round differently: 0.5% is far below the
+// cast shadows right of the panel (a few percent of the region) that a broken pass would lose.
+int same(const voltex::Image8& a, const voltex::Image8& b, uint32_t panelRight) {
+    if (a.width != b.width || a.height != b.height) return printf("sizes differ\n"), 1;
+    const double fraction = changedFraction(a, b, panelRight);
+    printf("scene: %.2f%% of pixels differ from the reference by more than 8/255\n", 100.0 * fraction);
+    if (fraction > 0.005) return printf("the scene is not the reference's\n"), 1;
+    return 0;
+}
+
+struct Box {
+    uint32_t x0, y0, x1, y1;
+};
+
+Box parseBox(const char* text) {
+    Box b{};
+    if (sscanf(text, "%u,%u,%u,%u", &b.x0, &b.y0, &b.x1, &b.y1) != 4 || b.x0 >= b.x1 || b.y0 >= b.y1)
+        throw std::runtime_error(std::string("not a box X0,Y0,X1,Y1: ") + text);
+    return b;
+}
+
+double meanLuminance(const voltex::Image8& img, const Box& b) {
+    if (b.x1 > img.width || b.y1 > img.height) throw std::runtime_error("the box is outside the image");
+    double sum = 0;
+    for (uint32_t y = b.y0; y < b.y1; ++y)
+        for (uint32_t x = b.x0; x < b.x1; ++x) {
+            const uint8_t* p = &img.pixels[(size_t(y) * img.width + x) * img.channels];
+            sum += 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+        }
+    return sum / double((b.x1 - b.x0) * (b.y1 - b.y0));
+}
+
+int darker(const voltex::Image8& img, const Box& shadow, const Box& lit) {
+    const double s = meanLuminance(img, shadow), l = meanLuminance(img, lit);
+    printf("shadowed box: luminance %.1f, lit box: %.1f\n", s, l);
+    if (!(s < 0.5 * l)) return printf("the shadowed region is not darker than the lit one\n"), 1;
     return 0;
 }
 
@@ -68,10 +120,15 @@ int main(int argc, char** argv) {
         if (mode == "visible" && argc == 4) return visible(voltex::readPng(argv[2]), uint32_t(std::atoi(argv[3])));
         if (mode == "differ" && argc == 5)
             return differ(voltex::readPng(argv[2]), voltex::readPng(argv[3]), uint32_t(std::atoi(argv[4])));
+        if (mode == "same" && argc == 5)
+            return same(voltex::readPng(argv[2]), voltex::readPng(argv[3]), uint32_t(std::atoi(argv[4])));
+        if (mode == "darker" && argc == 5) return darker(voltex::readPng(argv[2]), parseBox(argv[3]), parseBox(argv[4]));
     } catch (const std::exception& e) {
         printf("%s\n", e.what());
         return 1;
     }
-    fprintf(stderr, "usage: viewer_check visible PNG PANEL_RIGHT | differ A B PANEL_RIGHT\n");
+    fprintf(stderr,
+            "usage: viewer_check visible PNG PANEL_RIGHT | differ A B PANEL_RIGHT | same A B PANEL_RIGHT |"
+            " darker PNG X0,Y0,X1,Y1 X0,Y0,X1,Y1\n");
     return 2;
 }

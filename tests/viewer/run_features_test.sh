@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The viewer's window features under Xvfb, scripted: resize (the swapchain and pipeline
 # follow), vsync on/off (swapchain recreation), a debug view, a bad file load (error shown,
-# scene kept) and a good one. Validation on; any message fails.
+# scene kept) and a good one, an animated scene paused and scrubbed, the sun's size.
+# Validation on; any message fails.
 #   run_features_test.sh DEFERRED_DEMO VIEWER_CHECK SCRIPT OUTDIR
 set -euo pipefail
 demo="$1" check="$2" script="$3" outdir="$4"
@@ -9,7 +10,8 @@ command -v xvfb-run >/dev/null || { echo "viewer test: xvfb-run is missing (scri
 rm -rf "$outdir" && mkdir -p "$outdir" && cd "$outdir"
 bunny=/usr/share/glmark2/models/bunny.obj
 [ -f "$bunny" ] || { echo "missing $bunny (glmark2-data)"; exit 1; }
-sed "s#BUNNY#$bunny#" "$script" > features.script
+animated="$(cd "$(dirname "$script")/../data/gltf" && pwd)/animated_shadows.gltf"
+sed -e "s#BUNNY#$bunny#" -e "s#ANIMATED#$animated#" "$script" > features.script
 rc=0
 xvfb-run -a -s "-screen 0 800x600x24" "$demo" --window --validation --vsync off --width 640 --height 400 \
   --ssgi off --script features.script >viewer.log 2>&1 || rc=$?
@@ -24,4 +26,8 @@ size() { od -An -tu1 -j16 -N8 "$1" | awk '{print $3*256+$4 "x" $7*256+$8}'; }
 "$check" visible after-bad-load.png 285
 "$check" visible bunny.png 285
 echo "bunny replaced the scene:"; "$check" differ after-bad-load.png bunny.png 285
+grep -q "loaded: $animated" viewer.log || { echo "the animated scene did not load"; exit 1; }
+grep -q "animation: 1.5 s, paused" viewer.log || { echo "the script's time did not set the animation's"; exit 1; }
+echo "scrubbing the paused animation moved it:"; "$check" differ anim-0.png anim-1.5.png 285
+grep -q "lights: 1 (sun 2.00 deg" viewer.log || { echo "the pipeline did not get the sun's size"; exit 1; }
 echo "viewer features test: passed"
