@@ -496,10 +496,11 @@ void Viewer::scriptCommand(const ScriptCommand& c) {
         if (n == "light-radius") {
             localRadius_ = cli::parseFloat("light-radius", a[0]);
         } else {
-            const uint32_t count = uint32_t(posedLocalLights_.size());
-            localLightCount_ = cli::parseUint("lights", a[0], 0, 1000000);
-            if (localLightCount_ > count)
-                fail("lights: the scene has " + std::to_string(count) + " point/spot light(s), not " + a[0]);
+            const uint32_t count = cli::parseUint("lights", a[0], 0, 1000000);
+            if (count > posedLocalLights_.size())
+                fail("lights: the scene has " + std::to_string(posedLocalLights_.size()) + " point/spot light(s), not " +
+                     a[0]);
+            localLightCount_ = count;
         }
         reportLights_ = true;
     } else if (n == "time" || n == "pause" || n == "play") {
@@ -859,6 +860,7 @@ int Viewer::run() {
         ImGui_ImplVulkan_NewFrame();
         ImGui_ImplGlfw_NewFrame();
         ImGui::NewFrame();
+        scrubbing_ = false;  // held only while a drawn panel's time slider is
         if (panel_) buildPanel();
         ImGui::Render();
 
