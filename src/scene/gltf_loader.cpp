@@ -183,6 +183,10 @@ public:
         parse();
         convertMaterials();
         traverseScene();
+        // A file's lights replace the default sun: with point and spot lights but no
+        // directional light, the scene has no sun at all.
+        scene_.hasLight = sunTaken_ || !scene_.localLights.empty();
+        if (!sunTaken_ && !scene_.localLights.empty()) scene_.light.intensity = 0.0f;
         if (scene_.materials.empty()) scene_.materials.push_back(Material{});
         checkLoadedScene(path_, scene_, limits_);
         fitCameraToBounds(scene_);
@@ -1001,10 +1005,7 @@ private:
             }
         }
         if (node.camera >= 0 && !scene_.hasCamera) takeCamera(node, world, name);
-        if (!scene_.hasLight) {
-            takeLight(node, world, name);
-            if (scene_.hasLight) scene_.lightNode = visit;
-        }
+        takeLight(node, world, name, visit);
         return world;
     }
 
@@ -1038,7 +1039,10 @@ private:
         scene_.hasCamera = true;
     }
 
-    void takeLight(const tinygltf::Node& node, const glm::mat4& world, const std::string& name) {
+    // KHR_lights_punctual on a node: the first directional light is the sun (the renderer has
+    // one); point and spot lights become Scene::localLights, one per node that references them.
+    void takeLight(const tinygltf::Node& node, const glm::mat4& world, const std::string& name,
+                   int32_t visit) {
         auto ext = node.extensions.find("KHR_lights_punctual");
         if (ext == node.extensions.end() || !ext->second.IsObject()) return;
         const tinygltf::Value& lightRef = ext->second.Get("light");
@@ -1048,22 +1052,119 @@ private:
             throw error(name + " refers to missing light " + std::to_string(index));
         }
         const tinygltf::Light& light = model_.lights[size_t(index)];
-        if (light.type != "directional") return;  // point and spot lights are not supported
+        const std::string label = "light " + std::to_string(index);
+        if (light.type == "directional") {
+            takeSun(light, world, name, label, visit);
+        } else if (light.type == "point" || light.type == "spot") {
+            takeLocalLight(light, world, name, label, visit);
+        } else {
+            warn(label + " has unknown type '" + light.type + "', which Voltex ignores");
+        }
+    }
+
+    void takeSun(const tinygltf::Light& light, const glm::mat4& world, const std::string& name,
+                 const std::string& label, int32_t visit) {
+        if (sunTaken_) {
+            warn(name + " places directional " + label + ", but Voltex renders only the first "
+                 "directional light (the sun); it is ignored");
+            return;
+        }
         glm::vec3 dir = glm::mat3(world) * glm::vec3(0.0f, 0.0f, -1.0f);
         if (!(glm::length(dir) > 0.0f)) {
-            warn(name + " places light " + std::to_string(index) + " with a zero-scale "
-                 "transform, so it has no direction; the default light is used");
+            warn(name + " places " + label + " with a zero-scale transform, so it has no "
+                 "direction; it is ignored");
             return;
         }
         scene_.light.direction = glm::normalize(dir);
-        if (light.color.size() == 3) {
-            glm::vec3 color(float(light.color[0]), float(light.color[1]), float(light.color[2]));
-            if (std::isfinite(color.x + color.y + color.z)) {
-                scene_.light.color = glm::max(color, glm::vec3(0.0f));
+        scene_.light.color = lightColor(light, scene_.light.color);
+        scene_.light.intensity = mapLightIntensity(light.intensity);
+        if (std::optional<double> deg = extrasNumber(light, "angularDiameter", label)) {
+            if (std::isfinite(*deg) && *deg >= 0.0 && *deg <= DirectionalLight::kMaxAngularDiameterDegrees) {
+                scene_.light.angularDiameter = float(glm::radians(*deg));
+            } else {
+                warn(label + " has extras.angularDiameter " + std::to_string(*deg) +
+                     ", outside [0, " + std::to_string(int(DirectionalLight::kMaxAngularDiameterDegrees)) +
+                     "] degrees; using the sun's 0.53");
             }
         }
-        scene_.light.intensity = mapLightIntensity(light.intensity);
-        scene_.hasLight = true;
+        sunTaken_ = true;
+        scene_.lightNode = visit;
+    }
+
+    void takeLocalLight(const tinygltf::Light& light, const glm::mat4& world,
+                        const std::string& name, const std::string& label, int32_t visit) {
+        if (scene_.localLights.size() >= limits_.maxLocalLights) {
+            throw error("the node hierarchy expands to more than " +
+                        std::to_string(limits_.maxLocalLights) + " point and spot lights, the limit");
+        }
+        LocalLight l;
+        l.type = light.type == "spot" ? LocalLightType::Spot : LocalLightType::Point;
+        l.name = light.name;
+        l.node = visit;
+        // The node's scale moves the light but, per the extension, scales none of its properties.
+        l.position = glm::vec3(world[3]);
+        glm::vec3 dir = glm::mat3(world) * glm::vec3(0.0f, 0.0f, -1.0f);
+        if (glm::length(dir) > 0.0f) {
+            l.direction = glm::normalize(dir);
+        } else if (l.type == LocalLightType::Spot) {
+            warn(name + " places " + label + " with a zero-scale transform, so the spot has no "
+                 "direction; it is ignored");
+            return;
+        }
+        l.color = lightColor(light, l.color);
+        if (std::isfinite(light.intensity) && light.intensity >= 0.0) {
+            l.intensity = float(light.intensity);  // candela: the renderer divides by d^2 itself
+        } else {
+            warn(label + " has intensity " + std::to_string(light.intensity) + "; using 1 candela");
+        }
+        // tinygltf reads an absent range as 0, which is also how Voltex writes "infinite".
+        if (std::isfinite(light.range) && light.range >= 0.0) {
+            l.range = float(light.range);
+        } else {
+            warn(label + " has range " + std::to_string(light.range) +
+                 ", not a positive distance; the light's range is infinite");
+        }
+        if (l.type == LocalLightType::Spot) {
+            const double inner = light.spot.innerConeAngle, outer = light.spot.outerConeAngle;
+            if (std::isfinite(inner) && std::isfinite(outer) && inner >= 0.0 && inner < outer &&
+                outer <= glm::half_pi<double>()) {
+                l.innerConeAngle = float(inner);
+                l.outerConeAngle = float(outer);
+            } else {
+                warn(label + " has cone angles " + std::to_string(inner) + " and " +
+                     std::to_string(outer) + ", not 0 <= inner < outer <= pi/2; using 0 and pi/4");
+            }
+        }
+        if (std::optional<double> radius = extrasNumber(light, "radius", label)) {
+            if (std::isfinite(*radius) && *radius >= 0.0) {
+                l.radius = float(*radius);
+            } else {
+                warn(label + " has extras.radius " + std::to_string(*radius) +
+                     ", not a size in metres; using 0 (hard shadows)");
+            }
+        }
+        scene_.localLights.push_back(std::move(l));
+    }
+
+    // The light's colour, negative components clamped; `fallback` when it is not 3 finite numbers.
+    static glm::vec3 lightColor(const tinygltf::Light& light, const glm::vec3& fallback) {
+        if (light.color.size() != 3) return fallback;
+        glm::vec3 color(float(light.color[0]), float(light.color[1]), float(light.color[2]));
+        if (!std::isfinite(color.x + color.y + color.z)) return fallback;
+        return glm::max(color, glm::vec3(0.0f));
+    }
+
+    // A light size from the light's extras (KHR_lights_punctual has none): nullopt when the
+    // key is absent, or present but not a number (with a warning).
+    std::optional<double> extrasNumber(const tinygltf::Light& light, const std::string& key,
+                                       const std::string& label) const {
+        if (!light.extras.IsObject() || !light.extras.Has(key)) return std::nullopt;
+        const tinygltf::Value& v = light.extras.Get(key);
+        if (!v.IsNumber()) {
+            warn(label + " has a non-numeric extras." + key + "; it is ignored");
+            return std::nullopt;
+        }
+        return v.GetNumberAsDouble();
     }
 
     std::filesystem::path path_;
@@ -1076,6 +1177,7 @@ private:
     int defaultMaterial_ = -1;
     std::vector<int32_t> firstVisit_;     // file node -> its first Scene::nodes entry
     std::set<uint32_t> deformingUsed_;    // deforming meshes already instanced
+    bool sunTaken_ = false;               // the first directional light is the sun
     uint64_t vertices_ = 0;      // over the meshes converted so far
     uint64_t textureBytes_ = 0;  // decoded, over the textures so far
 };

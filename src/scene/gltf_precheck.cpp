@@ -14,9 +14,9 @@ namespace {
 using nlohmann::json;
 
 // Required extensions Voltex reads (KHR_mesh_quantization: normalised integer attributes;
-// KHR_lights_punctual: the directional light) or may ignore without drawing the wrong surface
-// (material and texture-transform extensions change shading only, and the fallback material is
-// the core one). glTF 2.0 section 3.12: a required extension not in this list is an error.
+// KHR_lights_punctual: directional, point and spot lights) or may ignore without drawing the
+// wrong surface (material and texture-transform extensions change shading only, and the
+// fallback material is the core one). glTF 2.0 section 3.12: a required extension not in this list is an error.
 const char* const kKnownRequiredExtensions[] = {
     "KHR_mesh_quantization",
     "KHR_lights_punctual",

@@ -133,6 +133,9 @@ struct DirectionalLight {
     float angularDiameter = kSunAngularDiameter;
     bool enabled() const { return intensity > 0.0f; }
     static constexpr float kSunAngularDiameter = 0.53f * 3.14159265358979f / 180.0f;
+    // The widest sun a file's extras or --sun-angle may ask for, in degrees: far past the real
+    // sun's, yet a cone narrow enough that one sun still reads as a direction.
+    static constexpr float kMaxAngularDiameterDegrees = 20.0f;
 };
 
 // A KHR_lights_punctual point or spot light, given a size (glTF has none: the light's
@@ -177,7 +180,9 @@ struct Scene {
     // Point and spot lights, shadowed like the sun. A light on a node moves with it (Pose).
     std::vector<LocalLight> localLights;
     bool hasCamera = false;  // the file provided a camera (else one is fitted to the bounds)
-    bool hasLight = false;   // the file provided a directional light
+    // The file provided its lights (a directional light, or point/spot lights only, in which
+    // case light.intensity is 0: no sun); otherwise the default sun is used.
+    bool hasLight = false;
     // Animation (empty for static scenes): see scene/animation.h.
     std::vector<Node> nodes;
     std::vector<Skin> skins;
@@ -204,6 +209,8 @@ struct LoadLimits {
     uint64_t maxInstances = uint64_t(1) << 20;     // after the node hierarchy is expanded
     uint64_t maxTextureBytes = uint64_t(2) << 30;  // decoded RGBA8 over all textures
     uint32_t maxTextureDimension = 16384;          // texels per side (kMaxImageDimension)
+    // Point and spot lights after the hierarchy is expanded (one per node visit that names one).
+    uint64_t maxLocalLights = uint64_t(1) << 16;
 };
 
 // Loads .gltf, .glb or .obj by extension. Throws SceneError with one clear sentence.

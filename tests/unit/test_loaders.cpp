@@ -3,6 +3,7 @@
 // SceneError naming the file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -12,6 +13,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "scene/animation.h"
 #include "scene/image_io.h"
 #include "scene/scene.h"
 #include "temp_dir.h"
@@ -191,10 +193,109 @@ TEST(GltfLoader, ReadsCameraAndDirectionalLight) {
     expectVec3Near(scene.camera.up, glm::vec3(0, 1, 0));
     EXPECT_NEAR(scene.camera.yfov, 0.8f, 1e-6f);
     ASSERT_TRUE(scene.hasLight);
-    // The point light comes first and is skipped; the sun is rotated -90 degrees about X.
+    // The point light comes first and is a local light, not the sun; the sun is rotated -90
+    // degrees about X.
     expectVec3Near(scene.light.direction, glm::vec3(0, -1, 0));
     expectVec3Near(scene.light.color, glm::vec3(1.0f, 0.9f, 0.8f));
     EXPECT_FLOAT_EQ(scene.light.intensity, 2.5f);
+    EXPECT_FLOAT_EQ(scene.light.angularDiameter, DirectionalLight::kSunAngularDiameter);
+    ASSERT_EQ(scene.localLights.size(), 1u);
+    expectVec3Near(scene.localLights[0].position, glm::vec3(0, 3, 0));
+    EXPECT_FLOAT_EQ(scene.localLights[0].intensity, 50.0f);
+}
+
+TEST(GltfLoader, ReadsPointAndSpotLightsWithSizesFromExtras) {
+    testing::internal::CaptureStderr();
+    Scene scene = loadSceneFile(kData / "gltf/local_lights.gltf");
+    const std::string err = testing::internal::GetCapturedStderr();
+    // The second directional light: one warning, and the first stays the sun.
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_NE(err.find("renders only the first directional light"), std::string::npos) << err;
+    ASSERT_TRUE(scene.hasLight);
+    expectVec3Near(scene.light.direction, glm::vec3(0, -1, 0));
+    EXPECT_FLOAT_EQ(scene.light.intensity, 2.0f);
+    EXPECT_NEAR(scene.light.angularDiameter, glm::radians(5.0f), 1e-6f);
+
+    // The point light is referenced by two nodes: one local light per node, in visit order.
+    ASSERT_EQ(scene.localLights.size(), 3u);
+    for (int i = 0; i < 2; ++i) {
+        const LocalLight& l = scene.localLights[size_t(i)];
+        EXPECT_EQ(l.type, LocalLightType::Point);
+        EXPECT_EQ(l.name, "bulb");
+        expectVec3Near(l.color, glm::vec3(1.0f, 0.5f, 0.25f));
+        EXPECT_FLOAT_EQ(l.intensity, 40.0f);  // candela, not remapped like the sun's lux
+        EXPECT_FLOAT_EQ(l.range, 12.0f);
+        EXPECT_FLOAT_EQ(l.radius, 0.1f);
+        EXPECT_EQ(l.node, -1);  // not animated
+    }
+    expectVec3Near(scene.localLights[0].position, glm::vec3(1, 2, 3));
+    expectVec3Near(scene.localLights[1].position, glm::vec3(-1, 2, 0));
+    const LocalLight& spot = scene.localLights[2];
+    EXPECT_EQ(spot.type, LocalLightType::Spot);
+    expectVec3Near(spot.position, glm::vec3(0, 0, 4));
+    expectVec3Near(spot.direction, glm::vec3(0, 1, 0));  // the node's -Z, rotated +90 about X
+    expectVec3Near(spot.color, glm::vec3(1.0f));
+    EXPECT_FLOAT_EQ(spot.intensity, 80.0f);
+    EXPECT_FLOAT_EQ(spot.range, 0.0f);  // absent: infinite
+    EXPECT_FLOAT_EQ(spot.radius, 0.05f);
+    EXPECT_FLOAT_EQ(spot.innerConeAngle, 0.2f);
+    EXPECT_FLOAT_EQ(spot.outerConeAngle, 0.6f);
+}
+
+TEST(GltfLoader, LocalLightsAreLimited) {
+    LoadLimits limits;
+    limits.maxLocalLights = 2;  // the file places 3
+    try {
+        loadSceneFile(kData / "gltf/local_lights.gltf", limits);
+        ADD_FAILURE() << "loaded";
+    } catch (const SceneError& e) {
+        EXPECT_NE(std::string(e.what()).find("more than 2 point and spot lights"), std::string::npos) << e.what();
+    }
+}
+
+TEST(GltfLoader, InvalidLightValuesWarnAndFallBackToDefaults) {
+    testing::internal::CaptureStderr();
+    Scene scene = loadSceneFile(kData / "gltf/bad_lights.gltf");
+    const std::string err = testing::internal::GetCapturedStderr();
+    for (const char* what : {"light 0 has range -2", "light 0 has a non-numeric extras.radius",
+                             "light 1 has cone angles 1.0", "light 1 has extras.radius -0.5",
+                             "light 2 has extras.angularDiameter 45"})
+        EXPECT_NE(err.find(what), std::string::npos) << what << " in:\n" << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 5) << err;
+    ASSERT_EQ(scene.localLights.size(), 2u);
+    EXPECT_FLOAT_EQ(scene.localLights[0].range, 0.0f);
+    EXPECT_FLOAT_EQ(scene.localLights[0].radius, 0.0f);
+    EXPECT_FLOAT_EQ(scene.localLights[1].radius, 0.0f);
+    EXPECT_FLOAT_EQ(scene.localLights[1].innerConeAngle, 0.0f);
+    EXPECT_FLOAT_EQ(scene.localLights[1].outerConeAngle, glm::quarter_pi<float>());
+    EXPECT_FLOAT_EQ(scene.light.angularDiameter, DirectionalLight::kSunAngularDiameter);
+}
+
+TEST(GltfLoader, LocalLightsWithoutADirectionalLightMeanNoSun) {
+    Scene scene = loadSceneFile(kData / "gltf/point_light_only.gltf");
+    EXPECT_TRUE(scene.hasLight);  // the file's lights replace the default sun
+    EXPECT_FALSE(scene.light.enabled());
+    ASSERT_EQ(scene.localLights.size(), 1u);
+    expectVec3Near(scene.localLights[0].position, glm::vec3(0, 1, 1));
+    // A file without any light keeps the default sun.
+    Scene plain = loadSceneFile(kData / "gltf/hierarchy.gltf");
+    EXPECT_FALSE(plain.hasLight);
+    EXPECT_TRUE(plain.light.enabled());
+    EXPECT_TRUE(plain.localLights.empty());
+}
+
+TEST(GltfLoader, AnimatedLocalLightFollowsItsNode) {
+    Scene scene = loadSceneFile(kData / "gltf/animated_spot.gltf");
+    ASSERT_EQ(scene.localLights.size(), 1u);
+    const LocalLight& spot = scene.localLights[0];
+    ASSERT_GE(spot.node, 0);
+    ASSERT_LT(size_t(spot.node), scene.nodes.size());
+    EXPECT_EQ(scene.nodes[size_t(spot.node)].source, 1u);
+    EXPECT_FLOAT_EQ(spot.outerConeAngle, glm::quarter_pi<float>());  // the extension's default
+    expectVec3Near(spot.direction, glm::vec3(0, 0, -1));
+    Pose pose = evaluatePose(scene, 0, 0.5f);
+    ASSERT_EQ(pose.localLights.size(), 1u);
+    expectVec3Near(pose.localLights[0].position, glm::vec3(2, 2, 0));
 }
 
 TEST(GltfLoader, MapsLuxIntensityToRendererScale) {

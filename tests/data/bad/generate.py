@@ -420,6 +420,13 @@ def main():
     g["nodes"].append({"scale": [0, 0, 0], "extensions": {"KHR_lights_punctual": {"light": 0}}})
     g["scenes"][0]["nodes"].append(1)
     gltf("light_zero_scale.gltf", g, 0, "places light 0 with a zero-scale transform")
+    # a DAG that places one point light 2^17 times: each visit would be a shadowed light
+    g = triangle(); g["extensionsUsed"] = ["KHR_lights_punctual"]; n = 17
+    g["extensions"] = {"KHR_lights_punctual": {"lights": [{"type": "point"}]}}
+    g["nodes"] += [{"children": [i + 2, i + 2]} for i in range(n)]
+    g["nodes"].append({"extensions": {"KHR_lights_punctual": {"light": 0}}})
+    g["scenes"][0]["nodes"].append(1)
+    gltf("dag_2e17_point_lights.gltf", g, 1, "more than 65536 point and spot lights, the limit")
     # non-finite and overflowing transforms and positions
     g = triangle(); g["nodes"] = [{"scale": [1e38] * 3, "children": [1]}, {"scale": [1e38] * 3, "mesh": 0}]
     gltf("transform_product_overflow.gltf", g, 1, "node 1's world transform overflows")

@@ -62,9 +62,9 @@ def main():
     g["scene"] = 0
     write("hierarchy.gltf", g)
 
-    # Camera on a child of a translated parent, and lights: a point light first (must be
-    # skipped), then a directional light on a node rotated -90 degrees about X, so its -Z
-    # points straight down.
+    # Camera on a child of a translated parent, and lights: a point light first (a local
+    # light, not the sun), then a directional light on a node rotated -90 degrees about X, so
+    # its -Z points straight down.
     g = triangle()
     s = 0.7071067811865476
     g["extensionsUsed"] = ["KHR_lights_punctual"]
@@ -94,6 +94,80 @@ def main():
     g["nodes"] = [{"mesh": 0}, {"extensions": {"KHR_lights_punctual": {"light": 0}}}]
     g["scenes"] = [{"nodes": [0, 1]}]
     write("light_lux.gltf", g)
+
+    # Every KHR_lights_punctual type with sizes in extras: a point light referenced by two
+    # nodes (two local lights), a spot on a node rotated +90 degrees about X (its -Z points
+    # up, +Y), then two directional lights, of which only the first is the sun.
+    g = triangle()
+    g["extensionsUsed"] = ["KHR_lights_punctual"]
+    g["extensions"] = {"KHR_lights_punctual": {"lights": [
+        {"type": "point", "name": "bulb", "color": [1.0, 0.5, 0.25], "intensity": 40,
+         "range": 12, "extras": {"radius": 0.1}},
+        {"type": "spot", "intensity": 80, "spot": {"innerConeAngle": 0.2, "outerConeAngle": 0.6},
+         "extras": {"radius": 0.05}},
+        {"type": "directional", "intensity": 2.0, "extras": {"angularDiameter": 5}},
+        {"type": "directional", "intensity": 1.0},
+    ]}}
+    g["nodes"] = [
+        {"mesh": 0},
+        {"translation": [1, 2, 3], "extensions": {"KHR_lights_punctual": {"light": 0}}},
+        {"translation": [-1, 2, 0], "extensions": {"KHR_lights_punctual": {"light": 0}}},
+        {"translation": [0, 0, 4], "rotation": [s, 0, 0, s],
+         "extensions": {"KHR_lights_punctual": {"light": 1}}},
+        {"rotation": [-s, 0, 0, s], "extensions": {"KHR_lights_punctual": {"light": 2}}},
+        {"extensions": {"KHR_lights_punctual": {"light": 3}}},
+    ]
+    g["scenes"] = [{"nodes": [0, 1, 2, 3, 4, 5]}]
+    write("local_lights.gltf", g)
+
+    # Lights with values outside the extension's rules or Voltex's: a negative range, a
+    # non-numeric and a negative radius, crossed cone angles, a 45-degree sun.
+    g = triangle()
+    g["extensionsUsed"] = ["KHR_lights_punctual"]
+    g["extensions"] = {"KHR_lights_punctual": {"lights": [
+        {"type": "point", "intensity": 5, "range": -2, "extras": {"radius": "large"}},
+        {"type": "spot", "intensity": 5, "spot": {"innerConeAngle": 1.0, "outerConeAngle": 0.5},
+         "extras": {"radius": -0.5}},
+        {"type": "directional", "extras": {"angularDiameter": 45}},
+    ]}}
+    g["nodes"] = [
+        {"mesh": 0},
+        {"translation": [0, 2, 0], "extensions": {"KHR_lights_punctual": {"light": 0}}},
+        {"translation": [0, 3, 0], "extensions": {"KHR_lights_punctual": {"light": 1}}},
+        {"extensions": {"KHR_lights_punctual": {"light": 2}}},
+    ]
+    g["scenes"] = [{"nodes": [0, 1, 2, 3]}]
+    write("bad_lights.gltf", g)
+
+    # One point light and no directional light: the scene has no sun.
+    g = triangle()
+    g["extensionsUsed"] = ["KHR_lights_punctual"]
+    g["extensions"] = {"KHR_lights_punctual": {"lights": [{"type": "point", "intensity": 20}]}}
+    g["nodes"] = [{"mesh": 0},
+                  {"translation": [0, 1, 1], "extensions": {"KHR_lights_punctual": {"light": 0}}}]
+    g["scenes"] = [{"nodes": [0, 1]}]
+    write("point_light_only.gltf", g)
+
+    # A spot light on a node that an animation moves from (0,2,0) to (4,2,0) over 1 s: the
+    # local light hangs on its node and follows the pose.
+    g = triangle()
+    blob = base64.b64decode(g["buffers"][0]["uri"].split(",", 1)[1])
+    keys = struct.pack("<2f", 0, 1) + struct.pack("<6f", 0, 2, 0, 4, 2, 0)
+    g["buffers"][0] = {"byteLength": len(blob) + len(keys), "uri": data_uri(blob + keys)}
+    g["bufferViews"].append({"buffer": 0, "byteOffset": len(blob), "byteLength": len(keys)})
+    g["accessors"] += [
+        {"bufferView": 2, "componentType": 5126, "count": 2, "type": "SCALAR",
+         "min": [0], "max": [1]},
+        {"bufferView": 2, "byteOffset": 8, "componentType": 5126, "count": 2, "type": "VEC3"}]
+    g["animations"] = [{"samplers": [{"input": 2, "output": 3}],
+                        "channels": [{"sampler": 0, "target": {"node": 1, "path": "translation"}}]}]
+    g["extensionsUsed"] = ["KHR_lights_punctual"]
+    g["extensions"] = {"KHR_lights_punctual": {"lights": [
+        {"type": "spot", "intensity": 30, "spot": {}}]}}
+    g["nodes"] = [{"mesh": 0},
+                  {"translation": [0, 2, 0], "extensions": {"KHR_lights_punctual": {"light": 0}}}]
+    g["scenes"] = [{"nodes": [0, 1]}]
+    write("animated_spot.gltf", g)
 
     # No indices and no normals: indices are generated and normals come out as +Z.
     g = triangle(with_indices=False)
