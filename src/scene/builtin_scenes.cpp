@@ -5,6 +5,11 @@
 //  instances  many instances of three meshes with rotations and non-uniform scales
 //  terrain    a low-poly smooth-shaded heightfield under a sun 8 degrees above the horizon
 //  thin       slats and wires (a few cm) over a floor: thin occluders that BVHs must not miss
+//  contact    a box resting on a floor with no gap, seen close up: soft shadows must harden to
+//             nothing where the box meets the floor (contact hardening)
+//  room       an open-top room (floor, three walls) with boxes and pillars lit by 10 point and
+//             spot lights of different sizes, ranges and colours, and no sun
+//  room32     the same room under a grid of 32 point and spot lights (the many-lights benchmark)
 #include <cmath>
 #include <random>
 
@@ -271,15 +276,142 @@ Scene makeThin() {
     return s;
 }
 
+// A 1 x 1.5 x 1 m box whose bottom face lies exactly in the floor's plane (y = 0 in float:
+// 0.75 - 0.5 * 1.5), so there is no gap for light to pass under it: the shadow's penumbra
+// must shrink to zero width along the contact line.
+Scene makeContact() {
+    Scene s;
+    s.name = "contact";
+    uint32_t floorMat = addMaterial(s, {0.75f, 0.75f, 0.72f}, 0.9f);
+    uint32_t boxMat = addMaterial(s, {0.70f, 0.35f, 0.25f}, 0.6f);
+    addInstance(s, addMesh(s, makeGround(floorMat, 10.0f)), glm::mat4(1.0f));
+    addInstance(s, addMesh(s, makeCube(boxMat)), trs({0.0f, 0.75f, 0.0f}, {1.0f, 1.5f, 1.0f}));
+    // Sun 35 degrees up, travelling toward +x and +z: the shadow falls to the front right, and
+    // its two side edges start at the box's front-right and back-left bottom corners.
+    const float elev = glm::radians(35.0f);
+    const glm::vec3 across = glm::normalize(glm::vec3(0.8f, 0.0f, 0.6f));
+    s.light.direction = glm::normalize(across * std::cos(elev) - glm::vec3(0, std::sin(elev), 0));
+    s.hasLight = true;
+    // Close on the front-right bottom corner, where the shadow's edge meets the box.
+    s.camera.eye = {1.6f, 1.1f, 2.6f};
+    s.camera.target = {0.7f, 0.1f, 0.6f};
+    s.hasCamera = true;
+    return s;
+}
+
+// Floor, back and side walls 3 m high, boxes on the floor and two pillars: occluders at
+// several distances from lights at several heights. The front and the top are open so that
+// one camera sees the whole floor.
+void addRoomGeometry(Scene& s) {
+    uint32_t floorMat = addMaterial(s, {0.70f, 0.68f, 0.64f}, 0.9f);
+    uint32_t wallMat = addMaterial(s, {0.80f, 0.78f, 0.74f}, 0.95f);
+    uint32_t boxMat = addMaterial(s, {0.35f, 0.50f, 0.70f}, 0.6f);
+    uint32_t pillarMat = addMaterial(s, {0.65f, 0.60f, 0.50f}, 0.7f);
+    addInstance(s, addMesh(s, makeGround(floorMat, 6.0f)), glm::mat4(1.0f));
+    uint32_t wall = addMesh(s, makeCube(wallMat));
+    addInstance(s, wall, trs({0.0f, 1.5f, -3.1f}, {8.4f, 3.0f, 0.2f}));   // back
+    addInstance(s, wall, trs({-4.1f, 1.5f, 0.0f}, {0.2f, 3.0f, 6.0f}));   // left
+    addInstance(s, wall, trs({4.1f, 1.5f, 0.0f}, {0.2f, 3.0f, 6.0f}));    // right
+    uint32_t box = addMesh(s, makeCube(boxMat));
+    addInstance(s, box, trs({-1.0f, 0.5f, -1.0f}, {1.0f, 1.0f, 1.0f}, 20.0f));
+    addInstance(s, box, trs({1.8f, 0.3f, 0.4f}, {0.8f, 0.6f, 1.2f}, -15.0f));
+    addInstance(s, box, trs({-2.6f, 0.2f, 1.2f}, {0.6f, 0.4f, 0.6f}));
+    // A shelf: a slab on two posts, 0.9 m up, that overhead lights shadow the floor under.
+    addInstance(s, box, trs({1.2f, 0.9f, -2.2f}, {1.8f, 0.08f, 0.6f}));
+    addInstance(s, box, trs({0.4f, 0.43f, -2.2f}, {0.08f, 0.86f, 0.5f}));
+    addInstance(s, box, trs({2.0f, 0.43f, -2.2f}, {0.08f, 0.86f, 0.5f}));
+    uint32_t pillar = addMesh(s, makeCylinder(pillarMat));
+    addInstance(s, pillar, trs({0.6f, 1.25f, 1.6f}, {0.5f, 2.5f, 0.5f}));
+    addInstance(s, pillar, trs({-2.2f, 1.25f, -1.8f}, {0.4f, 2.5f, 0.4f}));
+    s.camera.eye = {0.0f, 6.0f, 9.0f};
+    s.camera.target = {0.0f, 0.6f, -0.4f};
+    s.hasCamera = true;
+    // Lit by its local lights only.
+    s.light.intensity = 0.0f;
+    s.hasLight = true;
+}
+
+LocalLight pointLight(glm::vec3 position, glm::vec3 color, float candela, float range, float radius) {
+    LocalLight l;
+    l.type = LocalLightType::Point;
+    l.position = position;
+    l.color = color;
+    l.intensity = candela;
+    l.range = range;
+    l.radius = radius;
+    return l;
+}
+
+LocalLight spotLight(glm::vec3 position, glm::vec3 target, glm::vec3 color, float candela, float range,
+                     float radius, float inner, float outer) {
+    LocalLight l = pointLight(position, color, candela, range, radius);
+    l.type = LocalLightType::Spot;
+    l.direction = glm::normalize(target - position);
+    l.innerConeAngle = inner;
+    l.outerConeAngle = outer;
+    return l;
+}
+
+// Candela are chosen so that the floor receives, on average, about what the default scene's
+// sun gives it (intensity 2.5, i.e. 1.5 at its 37 degrees): a point light adds
+// color * intensity * cos / d^2, so a few candela 2-3 m away compare with the sun.
+Scene makeRoom() {
+    Scene s;
+    s.name = "room";
+    addRoomGeometry(s);
+    // Radii from 2 cm (near-hard shadows) to 30 cm (wide penumbrae); ranges 0 (infinite) to 12 m.
+    s.localLights = {
+        pointLight({-2.8f, 2.4f, -0.9f}, {1.0f, 0.85f, 0.7f}, 9.0f, 0.0f, 0.3f),
+        pointLight({2.5f, 2.4f, -1.5f}, {0.7f, 0.8f, 1.0f}, 9.0f, 8.0f, 0.2f),
+        pointLight({0.0f, 1.2f, 1.0f}, {1.0f, 1.0f, 1.0f}, 3.0f, 5.0f, 0.02f),
+        pointLight({-3.0f, 0.6f, 1.8f}, {1.0f, 0.6f, 0.3f}, 2.5f, 4.0f, 0.05f),
+        pointLight({3.0f, 1.5f, 1.5f}, {0.6f, 1.0f, 0.6f}, 4.5f, 0.0f, 0.1f),
+        pointLight({0.0f, 2.6f, -2.5f}, {1.0f, 1.0f, 1.0f}, 7.5f, 6.0f, 0.15f),
+        spotLight({-3.5f, 2.7f, -2.6f}, {-1.5f, 0.0f, -0.5f}, {1.0f, 0.6f, 0.8f}, 30.0f, 10.0f, 0.05f, 0.3f, 0.5f),
+        spotLight({3.5f, 2.7f, -2.6f}, {1.5f, 0.0f, 0.0f}, {0.6f, 0.7f, 1.0f}, 30.0f, 0.0f, 0.08f, 0.25f, 0.45f),
+        spotLight({0.0f, 2.8f, 2.0f}, {0.0f, 0.0f, 1.0f}, {1.0f, 0.9f, 0.75f}, 18.0f, 0.0f, 0.03f, 0.4f, 0.7f),
+        spotLight({-1.5f, 2.0f, 2.5f}, {-1.0f, 0.0f, -1.0f}, {1.0f, 1.0f, 0.6f}, 15.0f, 12.0f, 0.25f, 0.1f, 0.35f),
+    };
+    return s;
+}
+
+// An 8 x 4 grid of lights 2.7 m up (above the pillars), points and down-facing spots alternating, cycling through
+// radii, ranges and colours; each dimmer than the room's so that the floor is lit alike.
+Scene makeRoom32() {
+    Scene s;
+    s.name = "room32";
+    addRoomGeometry(s);
+    const glm::vec3 colors[] = {{1.0f, 0.85f, 0.7f}, {0.7f, 0.8f, 1.0f}, {1.0f, 0.6f, 0.8f},
+                                {0.6f, 1.0f, 0.6f},  {1.0f, 1.0f, 1.0f}, {1.0f, 0.9f, 0.5f}};
+    const float radii[] = {0.02f, 0.05f, 0.1f, 0.2f, 0.3f};
+    const float ranges[] = {0.0f, 3.0f, 5.0f, 8.0f};
+    for (int i = 0; i < 32; ++i) {
+        const glm::vec3 p{-3.5f + float(i % 8), 2.7f, -2.25f + 1.5f * float(i / 8)};
+        const glm::vec3 color = colors[i % 6];
+        const float range = ranges[i % 4], radius = radii[i % 5];
+        if (i % 2 == 0)
+            s.localLights.push_back(pointLight(p, color, 3.0f, range, radius));
+        else
+            s.localLights.push_back(
+                spotLight(p, p + glm::vec3(0.0f, -2.7f, 0.3f), color, 6.0f, range, radius, 0.35f, 0.75f));
+    }
+    return s;
+}
+
 }  // namespace
 
-std::vector<std::string> builtinSceneNames() { return {"default", "instances", "terrain", "thin"}; }
+std::vector<std::string> builtinSceneNames() {
+    return {"default", "instances", "terrain", "thin", "contact", "room", "room32"};
+}
 
 Scene makeBuiltinScene(const std::string& name) {
     if (name == "default") return makeDefault();
     if (name == "instances") return makeInstances();
     if (name == "terrain") return makeTerrain();
     if (name == "thin") return makeThin();
+    if (name == "contact") return makeContact();
+    if (name == "room") return makeRoom();
+    if (name == "room32") return makeRoom32();
     std::string list;
     for (const std::string& n : builtinSceneNames()) list += (list.empty() ? "" : ", ") + n;
     throw SceneError("builtin:" + name + ": no such built-in scene (available: " + list + ")");

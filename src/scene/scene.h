@@ -221,7 +221,8 @@ Scene loadGltf(const std::filesystem::path& path, const LoadLimits& limits = {})
 Scene loadObj(const std::filesystem::path& path, const LoadLimits& limits = {});
 
 // Built-in scenes generated in code (no files). Names: "default", "instances", "terrain",
-// "thin", "origin". Throws SceneError for an unknown name.
+// "thin", "contact" (a box on a floor: contact hardening), "room" (10 point and spot lights,
+// no sun), "room32" (the room under 32 local lights). Throws SceneError for an unknown name.
 Scene makeBuiltinScene(const std::string& name);
 std::vector<std::string> builtinSceneNames();
 
