@@ -16,6 +16,7 @@ namespace {
 // Indexed by VOLTEX_VIEW_*.
 constexpr std::string_view kViewModes[] = {"final", "albedo", "normal", "position", "depth", "shadow", "ssgi", "ao"};
 static_assert(std::size(kViewModes) == VOLTEX_VIEW_AO + 1);
+static_assert(DirectionalLight::kMaxAngularDiameterDegrees == 20.0f, "--sun-angle's usage and message say 20");
 
 }  // namespace
 
@@ -24,11 +25,15 @@ std::string demoUsage() {
 Renders a scene with the Voltex deferred renderer and writes a PNG (headless).
 
   --scene PATH|builtin:NAME   glTF (.gltf/.glb) or OBJ file, or a built-in scene:
-                              default, instances, terrain, thin   [builtin:default]
+                              default, instances, terrain, thin,
+                              contact, room, room32               [builtin:default]
   --width N, --height N       image size                          [1280 x 720]
   --out PNG                   output image                        [out/deferred_demo.png]
   --shadows MODE              auto | rayquery | pipeline | pcf    [auto]
   --light-dir x,y,z           direction the sunlight travels      [the scene's]
+  --sun-angle DEG             the sun's angular diameter, 0 to 20 (0 = hard) [the scene's]
+  --light-radius M            radius of every point and spot light (0 = hard) [the scene's]
+  --shadow-rays N             shadow rays per light per pixel per frame, 1 to 64 [1]
   --camera ex,ey,ez,tx,ty,tz  camera eye and target               [the scene's]
   --scale S, --translate x,y,z  transform the whole scene (and camera) first
   --ibl on|off, --ssgi on|off image-based lighting, screen-space GI   [on, on]
@@ -41,7 +46,8 @@ Renders a scene with the Voltex deferred renderer and writes a PNG (headless).
   --fps F                     frames per second of animation time [30]
   --out-dir DIR               write every frame as DIR/frame_00000.png ...
   --video FILE.mp4            encode the --out-dir frames with ffmpeg (where installed)
-  --dump-dir DIR              also write position.pfm, normal.pfm, shadow.png, final.png, info.json
+  --dump-dir DIR              also write position.pfm, normal.pfm, shadow.png, final.png,
+                              visibility_<i>.png per light, info.json
   --gpu SUBSTRING             pick the Vulkan device whose name contains SUBSTRING
   --mask-features LIST        pretend the device lacks: rayquery,pipeline,accel
                               (also VOLTEX_MASK_FEATURES=LIST)
@@ -65,6 +71,18 @@ DemoOptions parseDemoArgs(const std::vector<std::string>& args) {
         if (glm::length(d) < 1e-6f) bad("--light-dir must not be the zero vector");
         o.lightDir = glm::normalize(d);
     });
+    cl.option("--sun-angle", [&](const std::string& v) {
+        const float deg = parseFloat("--sun-angle", v);
+        if (deg < 0.0f || deg > DirectionalLight::kMaxAngularDiameterDegrees)
+            bad("--sun-angle must be from 0 to 20 degrees, not '" + v + "'");
+        o.sunAngle = deg;
+    });
+    cl.option("--light-radius", [&](const std::string& v) {
+        const float radius = parseFloat("--light-radius", v);
+        if (radius < 0.0f) bad("--light-radius must not be negative, not '" + v + "'");
+        o.lightRadius = radius;
+    });
+    cl.option("--shadow-rays", [&](const std::string& v) { o.shadowRays = parseUint("--shadow-rays", v, 1, 64); });
     cl.option("--camera", [&](const std::string& v) {
         const std::vector<float> f = parseFloats("--camera", v, 6);
         const glm::vec3 eye{f[0], f[1], f[2]}, target{f[3], f[4], f[5]};

@@ -19,6 +19,10 @@ struct DemoOptions {
     std::string out = "out/deferred_demo.png";
     ShadowMode shadows = ShadowMode::Auto;
     std::optional<glm::vec3> lightDir;  // direction light travels
+    // Soft shadows (docs/soft_shadows.md): light sizes that replace the scene's, and rays.
+    std::optional<float> sunAngle;      // the sun's angular diameter, degrees
+    std::optional<float> lightRadius;   // every point and spot light's radius, world units
+    uint32_t shadowRays = 1;            // per light per pixel per frame
     std::optional<std::pair<glm::vec3, glm::vec3>> camera;  // eye, target
     std::string gpu;
     bool validation = false;

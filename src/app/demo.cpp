@@ -31,6 +31,9 @@ Scene prepareScene(const DemoOptions& o) {
         scene.camera.target = o.camera->second;
     }
     if (o.lightDir) scene.light.direction = *o.lightDir;
+    if (o.sunAngle) scene.light.angularDiameter = glm::radians(*o.sunAngle);
+    if (o.lightRadius)
+        for (LocalLight& l : scene.localLights) l.radius = *o.lightRadius;
     return scene;
 }
 
@@ -73,6 +76,7 @@ DemoFrame renderDemoFrame(const GpuContext& ctx, const DemoOptions& o) {
     rs.ibl.environment = o.env;
     rs.ssgi = o.ssgi;
     rs.shadowMapResolution = o.shadowMapSize;
+    rs.shadowRays = o.shadowRays;
     if (animated) {
         f.animation = findAnimation(f.scene, o.animation);
         rs.animation = f.animation;
@@ -149,6 +153,33 @@ std::string quoted(const std::string& text) {
     }
     return out + "\"";
 }
+
+// The dump's light order (docs/soft_shadows.md): the sun when it is enabled, then the local
+// lights, as the pipeline posed them for the dumped frame.
+std::string lightsJson(const DeferredPipeline& p) {
+    std::ostringstream s;
+    s << std::setprecision(9) << "[";
+    const char* sep = "\n    ";
+    if (const DirectionalLight& sun = p.light(); sun.enabled()) {
+        s << sep << "{\"type\": \"directional\", \"direction\": " << json(glm::normalize(sun.direction))
+          << ", \"color\": " << json(sun.color) << ", \"intensity\": " << sun.intensity
+          << ", \"angular_diameter_degrees\": " << glm::degrees(sun.angularDiameter) << "}";
+        sep = ",\n    ";
+    }
+    for (const LocalLight& l : p.localLights()) {
+        const bool spot = l.type == LocalLightType::Spot;
+        s << sep << "{\"type\": " << (spot ? "\"spot\"" : "\"point\"") << ", \"position\": " << json(l.position);
+        if (spot) s << ", \"direction\": " << json(glm::normalize(l.direction));
+        s << ", \"color\": " << json(l.color) << ", \"intensity\": " << l.intensity << ", \"range\": " << l.range
+          << ", \"radius\": " << l.radius;
+        if (spot)
+            s << ", \"inner_cone_angle\": " << l.innerConeAngle << ", \"outer_cone_angle\": " << l.outerConeAngle;
+        s << "}";
+        sep = ",\n    ";
+    }
+    s << (p.lightCount() > 0 ? "\n  ]" : "]");
+    return s.str();
+}
 }  // namespace
 
 void writeDump(const std::filesystem::path& dir, const DemoFrame& f, const GpuContext& ctx,
@@ -161,6 +192,8 @@ void writeDump(const std::filesystem::path& dir, const DemoFrame& f, const GpuCo
     writePfm(dir / "normal.pfm", p.readNormals());
     writePng(dir / "shadow.png", p.readShadowFactor());
     writePng(dir / "final.png", p.readFinal());
+    for (uint32_t i = 0; i < p.lightCount(); ++i)
+        writePng(dir / ("visibility_" + std::to_string(i) + ".png"), p.readVisibility(i));
 
     std::ofstream js(dir / "info.json");
     js << std::setprecision(9);
@@ -174,6 +207,8 @@ void writeDump(const std::filesystem::path& dir, const DemoFrame& f, const GpuCo
     js << "  \"translate\": " << json(o.translate) << ",\n";
     js << "  \"width\": " << o.width << ",\n  \"height\": " << o.height << ",\n";
     js << "  \"light_direction\": " << json(glm::normalize(p.light().direction)) << ",\n";
+    js << "  \"lights\": " << lightsJson(p) << ",\n";
+    js << "  \"shadow_rays\": " << p.settings().shadowRays << ",\n";
     js << "  \"camera\": {\"eye\": " << json(p.camera().eye) << ", \"target\": " << json(p.camera().target)
        << ", \"up\": " << json(p.camera().up) << ", \"yfov_radians\": " << p.camera().yfov << "},\n";
     js << "  \"triangles\": " << p.gpuScene().triangleCount() << ",\n";

@@ -36,7 +36,8 @@ DemoFrame renderDemoFrame(const GpuContext& ctx, const DemoOptions& options);
 // The process's resident set size in MiB (Linux /proc/self/statm; 0 where unavailable).
 double residentMiB();
 
-// The dump contract: position.pfm, normal.pfm, shadow.png, final.png, info.json.
+// The dump contract: position.pfm, normal.pfm, shadow.png, final.png, visibility_<i>.png per
+// light, info.json (docs/soft_shadows.md adds the lights).
 void writeDump(const std::filesystem::path& dir, const DemoFrame& frame, const GpuContext& ctx,
                const DemoOptions& options);
 

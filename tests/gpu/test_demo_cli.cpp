@@ -4,6 +4,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "gpu_test_support.h"
 #include "scene/image_io.h"
 
@@ -84,6 +86,74 @@ TEST(DemoCli, DumpContract) {
     std::string text((std::istreambuf_iterator<char>(js)), {});
     for (const char* key : {"\"device\"", "\"camera\"", "\"gpu_ms\"", "\"rt_shadow\"", "\"gbuffer\""})
         EXPECT_NE(text.find(key), std::string::npos) << key;
+}
+
+nlohmann::json readInfo(const std::filesystem::path& dir) {
+    std::ifstream in(dir / "info.json");
+    return nlohmann::json::parse(in);
+}
+
+// docs/soft_shadows.md: the lights array in the dump's light order, one visibility PNG each.
+TEST(DemoCli, RoomDumpListsItsLocalLightsWithAVisibilityEach) {
+    std::filesystem::path dir = test::outputDir("cli_dump_room");
+    std::filesystem::remove_all(dir);
+    DemoRun r = runDemo({"--scene", "builtin:room", "--width", "64", "--height", "48", "--out",
+                         (dir / "x.png").string(), "--dump-dir", dir.string(), "--shadow-rays", "2",
+                         "--light-radius", "0.07", "--scale", "2"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    const nlohmann::json info = readInfo(dir);
+    EXPECT_EQ(info.at("shadow_rays"), 2);
+    const Scene room = makeBuiltinScene("room");
+    const nlohmann::json& lights = info.at("lights");
+    ASSERT_EQ(lights.size(), room.localLights.size());  // no sun: local lights only
+    for (size_t i = 0; i < lights.size(); ++i) {
+        SCOPED_TRACE(i);
+        const nlohmann::json& l = lights[i];
+        const LocalLight& want = room.localLights[i];
+        const bool spot = want.type == LocalLightType::Spot;
+        EXPECT_EQ(l.at("type"), spot ? "spot" : "point");
+        // World space after --scale 2: positions, ranges and (the overridden) radius scale, and
+        // candela by 4 so the illuminance stays the same.
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(l.at("position")[k].get<float>(), 2.0f * want.position[k], 1e-4f);
+        EXPECT_NEAR(l.at("range").get<float>(), 2.0f * want.range, 1e-5f);
+        EXPECT_NEAR(l.at("radius").get<float>(), 0.07f, 1e-6f);  // --light-radius is in scaled units
+        EXPECT_NEAR(l.at("intensity").get<float>(), 4.0f * want.intensity, 1e-3f);
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(l.at("color")[k].get<float>(), want.color[k], 1e-6f);
+        EXPECT_EQ(l.contains("direction"), spot);
+        if (spot) {
+            for (int k = 0; k < 3; ++k) EXPECT_NEAR(l.at("direction")[k].get<float>(), want.direction[k], 1e-5f);
+            EXPECT_NEAR(l.at("inner_cone_angle").get<float>(), want.innerConeAngle, 1e-6f);
+            EXPECT_NEAR(l.at("outer_cone_angle").get<float>(), want.outerConeAngle, 1e-6f);
+        }
+        Image8 vis = readPng(dir / ("visibility_" + std::to_string(i) + ".png"));
+        EXPECT_EQ(vis.channels, 1u);
+        EXPECT_EQ(vis.width, 64u);
+        EXPECT_EQ(vis.height, 48u);
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir / ("visibility_" + std::to_string(lights.size()) + ".png")));
+    // Every field of the contract before issue 10 stays.
+    for (const char* key : {"light_direction", "camera", "gpu_ms", "frames", "backend", "triangles"})
+        EXPECT_TRUE(info.contains(key)) << key;
+}
+
+TEST(DemoCli, SunIsLightZeroWithItsAngularDiameter) {
+    std::filesystem::path dir = test::outputDir("cli_dump_sun");
+    std::filesystem::remove_all(dir);
+    DemoRun r = runDemo({"--width", "48", "--height", "32", "--out", (dir / "x.png").string(), "--dump-dir",
+                         dir.string(), "--sun-angle", "5"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json info = readInfo(dir);
+    EXPECT_EQ(info.at("shadow_rays"), 1);
+    ASSERT_EQ(info.at("lights").size(), 1u);  // builtin:default has the sun only
+    const nlohmann::json& sun = info.at("lights")[0];
+    EXPECT_EQ(sun.at("type"), "directional");
+    EXPECT_NEAR(sun.at("angular_diameter_degrees").get<float>(), 5.0f, 1e-4f);
+    EXPECT_NEAR(sun.at("intensity").get<float>(), 2.5f, 1e-6f);
+    for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(sun.at("direction")[k].get<float>(), info.at("light_direction")[k].get<float>(), 1e-6f);
+    EXPECT_TRUE(std::filesystem::exists(dir / "visibility_0.png"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "visibility_1.png"));
 }
 
 TEST(DemoCli, PcfDumpHasShadowToo) {

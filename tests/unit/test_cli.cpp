@@ -21,7 +21,26 @@ TEST(DemoCli, Defaults) {
     EXPECT_TRUE(o.ibl);
     EXPECT_TRUE(o.ssgi);
     EXPECT_EQ(o.frames, 1u);
+    EXPECT_FALSE(o.sunAngle.has_value());  // the scene's sizes
+    EXPECT_FALSE(o.lightRadius.has_value());
+    EXPECT_EQ(o.shadowRays, 1u);
     EXPECT_FALSE(o.help);
+}
+
+TEST(DemoCli, ParsesLightSizesAndShadowRays) {
+    DemoOptions o = parseDemoArgs({"--sun-angle", "5", "--light-radius", "0.25", "--shadow-rays", "64"});
+    ASSERT_TRUE(o.sunAngle);
+    EXPECT_FLOAT_EQ(*o.sunAngle, 5.0f);
+    ASSERT_TRUE(o.lightRadius);
+    EXPECT_FLOAT_EQ(*o.lightRadius, 0.25f);
+    EXPECT_EQ(o.shadowRays, 64u);
+    // Size 0 is hard shadows, and the range ends are accepted.
+    o = parseDemoArgs({"--sun-angle", "0", "--light-radius", "0", "--shadow-rays", "1"});
+    EXPECT_EQ(o.sunAngle, 0.0f);
+    EXPECT_EQ(o.lightRadius, 0.0f);
+    EXPECT_EQ(parseDemoArgs({"--sun-angle", "20"}).sunAngle, 20.0f);
+    for (const char* flag : {"--sun-angle DEG", "--light-radius M", "--shadow-rays N", "room32"})
+        EXPECT_NE(demoUsage().find(flag), std::string::npos) << flag;
 }
 
 TEST(DemoCli, ParsesEveryFlag) {
@@ -71,6 +90,9 @@ TEST(DemoCli, BadValuesAreUsageErrors) {
         {"--frames", "100001"}, {"--width", "+64"}, {"--width", " 64"}, {"--width", "64px"},
         {"--light-dir", "1,2,3,"}, {"--translate", "1,,3"}, {"--scale", "inf"}, {"--scale", "1e999"},
         {"--scale", "-1"}, {"--scene", ""}, {"--out", ""}, {"--dump-dir", ""}, {"--validation=yes"},
+        {"--sun-angle", "-0.1"}, {"--sun-angle", "20.5"}, {"--sun-angle", "nan"}, {"--sun-angle", "5deg"},
+        {"--light-radius", "-1"}, {"--light-radius", "inf"}, {"--shadow-rays", "0"}, {"--shadow-rays", "65"},
+        {"--shadow-rays", "2.5"},
         {"--time", "-1"}, {"--fps", "0"}, {"--fps", "5000"}, {"--video", "x.mp4"}, {"--animation", ""},
         {"stray"}};
     for (const auto& args : bad) {
@@ -97,6 +119,9 @@ TEST(DemoCli, MessagesNameTheFlagAndTheValue) {
     EXPECT_EQ(message({"--width", "+64"}), "--width expects an integer from 1 to 16384, got '+64'");
     EXPECT_EQ(message({"--light-dir", "1,2,3,"}), "--light-dir expects 3 comma-separated numbers, got '1,2,3,'");
     EXPECT_EQ(message({"--frames", "0"}), "--frames expects an integer from 1 to 100000, got '0'");
+    EXPECT_EQ(message({"--sun-angle", "30"}), "--sun-angle must be from 0 to 20 degrees, not '30'");
+    EXPECT_EQ(message({"--light-radius", "-0.5"}), "--light-radius must not be negative, not '-0.5'");
+    EXPECT_EQ(message({"--shadow-rays", "0"}), "--shadow-rays expects an integer from 1 to 64, got '0'");
     EXPECT_EQ(message({"--nope"}), "unknown option '--nope' (see --help)");
     EXPECT_EQ(message({"--width"}), "--width needs a value");
 }
