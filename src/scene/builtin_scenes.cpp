@@ -292,9 +292,10 @@ Scene makeContact() {
     const glm::vec3 across = glm::normalize(glm::vec3(0.8f, 0.0f, 0.6f));
     s.light.direction = glm::normalize(across * std::cos(elev) - glm::vec3(0, std::sin(elev), 0));
     s.hasLight = true;
-    // Close on the front-right bottom corner, where the shadow's edge meets the box.
-    s.camera.eye = {1.6f, 1.1f, 2.6f};
-    s.camera.target = {0.7f, 0.1f, 0.6f};
+    // Close enough that the contact line spans many pixels, far enough to see each shadow
+    // edge from the corner where it starts (no penumbra) to the far end (the widest).
+    s.camera.eye = {2.2f, 1.9f, 3.9f};
+    s.camera.target = {0.9f, 0.35f, 0.9f};
     s.hasCamera = true;
     return s;
 }

@@ -70,14 +70,18 @@ TEST(BuiltinScenes, ContactBoxTouchesTheFloorInView) {
     EXPECT_EQ(floor.min.y, 0.0f);
     EXPECT_EQ(floor.max.y, 0.0f);
     EXPECT_EQ(box.min.y, 0.0f);  // exactly: no gap for light to pass under the box
-    // The sun about 35 degrees up, and the bottom corner its shadow's edge starts from in view.
+    // The sun about 35 degrees up; the bottom corners the shadow's edges start from and the
+    // far end of the shadow (the top edge's, 1.5 / tan 35 degrees away) in view.
     EXPECT_TRUE(s.light.enabled());
     EXPECT_NEAR(std::asin(-s.light.direction.y), glm::radians(35.0f), 1e-4f);
-    EXPECT_TRUE(inView(s.camera, {box.max.x, 0.0f, box.max.z}));
+    EXPECT_TRUE(inView(s.camera, {box.min.x, 0.0f, box.max.z}));
+    EXPECT_TRUE(inView(s.camera, {box.max.x, 0.0f, box.min.z}));
+    const glm::vec3 along = glm::normalize(glm::vec3(s.light.direction.x, 0.0f, s.light.direction.z));
+    EXPECT_TRUE(inView(s.camera, glm::vec3(box.max.x, 0.0f, box.max.z) + along * (1.5f / std::tan(glm::radians(35.0f)))));
     // Close up: the box fills a good part of the image.
     const glm::vec3 top = project(s.camera, {box.max.x, box.max.y, box.max.z});
     const glm::vec3 bottom = project(s.camera, {box.max.x, 0.0f, box.max.z});
-    EXPECT_GT(top.y - bottom.y, 0.5f);
+    EXPECT_GT(top.y - bottom.y, 0.5f);  // NDC: a quarter of the image height
 }
 
 TEST(BuiltinScenes, RoomsAreLitByLocalLightsClearOfTheGeometry) {
