@@ -52,7 +52,17 @@ inline DemoOptions options(const std::string& scene, ShadowMode mode, uint32_t w
     // Shadow and golden tests pin the direct-light image; IBL and SSGI have their own tests.
     o.ibl = false;
     o.ssgi = false;
+    // The hard sun: these tests check the spec's one-ray mask against Embree's hard reference
+    // (soft shadows have their own tests, tests/gpu/test_soft_shadows.cpp).
+    o.sunAngle = 0.0f;
     return o;
+}
+
+// A scene loaded directly, with the hard sun (see options()).
+inline Scene hardSunScene(const std::string& spec) {
+    Scene scene = loadScene(spec);
+    scene.light.angularDiameter = 0.0f;
+    return scene;
 }
 
 struct ReferenceResult {

@@ -30,7 +30,7 @@ TEST_P(AnimatedShadows, DumpsAtSeveralTimesMatchEmbreeWithRefittedBlases) {
     EXPECT_EQ(a.blasRefits, 11u);
     EXPECT_EQ(a.tlasRebuilds, 12u);
 
-    Scene file = loadScene(kAnimated);
+    Scene file = test::hardSunScene(kAnimated);
     for (int frame : {2, 6, 11}) {
         const std::filesystem::path dir = dumps / (frame < 10 ? "0" + std::to_string(frame) : std::to_string(frame));
         const reference::DumpInfo info = reference::readDumpInfo(dir);
@@ -92,7 +92,7 @@ TEST(AnimatedDebianModels, SkinAndMorphDeformOnTheGpu) {
 // positions), instance motion and skinning.
 TEST(MotionVectors, CameraMotionMatchesTheReprojectedPositions) {
     auto ctx = test::makeContext();
-    Scene scene = loadScene("builtin:default");
+    Scene scene = test::hardSunScene("builtin:default");
     RenderSettings rs;
     rs.width = 160;
     rs.height = 96;

@@ -32,7 +32,7 @@ class FrameModel : public ::testing::TestWithParam<ShadowBackend> {};
 TEST_P(FrameModel, ContinuousFramesMatchASingleFrame) {
     auto ctx = test::makeContext();
     if (GetParam() != ShadowBackend::Pcf) test::requireRayTracing(*ctx);
-    Scene scene = loadScene("builtin:default");
+    Scene scene = test::hardSunScene("builtin:default");
     DeferredPipeline single(*ctx, scene, settings(GetParam(), 120, 80));
     single.renderFrame();
     const Image8 expected = single.readFinal();
@@ -49,7 +49,7 @@ TEST_P(FrameModel, ContinuousFramesMatchASingleFrame) {
 TEST_P(FrameModel, ResizeGivesTheImageOfAPipelineMadeAtThatSize) {
     auto ctx = test::makeContext();
     if (GetParam() != ShadowBackend::Pcf) test::requireRayTracing(*ctx);
-    Scene scene = loadScene("builtin:default");
+    Scene scene = test::hardSunScene("builtin:default");
     RenderSettings rs = settings(GetParam(), 160, 90);
     rs.ssgi = true;  // its half-resolution images and descriptor sets are size-dependent too
     DeferredPipeline p(*ctx, scene, rs);
@@ -77,7 +77,7 @@ TEST_P(FrameModel, ResizeGivesTheImageOfAPipelineMadeAtThatSize) {
 TEST_P(FrameModel, CameraAndLightChangesApplyToTheNextFrame) {
     auto ctx = test::makeContext();
     if (GetParam() != ShadowBackend::Pcf) test::requireRayTracing(*ctx);
-    Scene scene = loadScene("builtin:default");
+    Scene scene = test::hardSunScene("builtin:default");
     DeferredPipeline p(*ctx, scene, settings(GetParam(), 120, 80));
     p.renderFrame();
     const Image8 before = p.readShadowFactor();
@@ -104,7 +104,7 @@ TEST_P(FrameModel, CameraAndLightChangesApplyToTheNextFrame) {
 TEST_P(FrameModel, HistoryHoldsThePreviousFrame) {
     auto ctx = test::makeContext();
     if (GetParam() != ShadowBackend::Pcf) test::requireRayTracing(*ctx);
-    Scene scene = loadScene("builtin:default");
+    Scene scene = test::hardSunScene("builtin:default");
     RenderSettings rs = settings(GetParam(), 120, 80);
     rs.history = true;
     DeferredPipeline p(*ctx, scene, rs);
@@ -179,7 +179,7 @@ INSTANTIATE_TEST_SUITE_P(RtBackends, MovedInstance, ::testing::Values(ShadowBack
 TEST(SyncValidation, EveryModeAndViewIsClean) {
     auto ctx = test::makeContext();
     test::requireRayTracing(*ctx);
-    Scene scene = loadScene("builtin:default");
+    Scene scene = test::hardSunScene("builtin:default");
     for (ShadowBackend b : {ShadowBackend::RayQuery, ShadowBackend::Pipeline, ShadowBackend::Pcf})
         for (bool extras : {true, false})
             for (uint32_t view : {0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u}) {
@@ -218,7 +218,7 @@ TEST(DeferredDestruction, RetiredObjectsOutliveTheirSubmissions) {
     ctx->retire(Buffer(*ctx, 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "idle"));
     EXPECT_EQ(ctx->retiredCount(), 0u);
 
-    Scene scene = loadScene("builtin:default");
+    Scene scene = test::hardSunScene("builtin:default");
     DeferredPipeline p(*ctx, scene, settings(ShadowBackend::Pcf, 64, 48));
     p.submitFrame();
     ctx->retire(Buffer(*ctx, 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "busy"));

@@ -95,7 +95,7 @@ TEST(Passes, DebugViewsWriteTheirBuffer) {
 TEST(RtAccel, BuildsOverKnownGeometryAndCompacts) {
     auto ctx = test::makeContext();
     test::requireRayTracing(*ctx);
-    Scene scene = makeBuiltinScene("default");
+    Scene scene = test::hardSunScene("builtin:default");
     GpuScene gpu(*ctx, scene);
     RtAccel accel(*ctx, gpu);
     const RtAccelStats& s = accel.stats();
