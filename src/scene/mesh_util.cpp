@@ -118,11 +118,12 @@ std::vector<uint32_t> triangulatePolygon(const std::vector<glm::vec3>& corners) 
     const glm::vec3 a = glm::abs(normal);
     if (!std::isfinite(a.x + a.y + a.z) || a.x + a.y + a.z == 0.0f) return fan(n);
     const int axis = a.x >= a.y && a.x >= a.z ? 0 : (a.y >= a.z ? 1 : 2);
-    // Cyclic (u, v) axes keep the projected orientation equal to the sign of normal[axis].
+    // Cyclic (u, v) axes keep the projected orientation equal to the sign of normal[axis]; a
+    // mirrored u makes every face counter-clockwise (negating both would only rotate it).
     const int u = (axis + 1) % 3, v = (axis + 2) % 3;
     const float orient = normal[axis] > 0.0f ? 1.0f : -1.0f;
     std::vector<glm::vec2> p(n);
-    for (size_t i = 0; i < n; ++i) p[i] = glm::vec2(corners[i][u], corners[i][v]) * orient;
+    for (size_t i = 0; i < n; ++i) p[i] = glm::vec2(corners[i][u] * orient, corners[i][v]);
 
     // Corners stay in a circular doubly linked list; clipping an ear unlinks its tip.
     std::vector<uint32_t> prev(n), next(n);
