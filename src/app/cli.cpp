@@ -16,6 +16,7 @@ namespace {
 // Indexed by VOLTEX_VIEW_*.
 constexpr std::string_view kViewModes[] = {"final", "albedo", "normal", "position", "depth", "shadow", "ssgi", "ao"};
 static_assert(std::size(kViewModes) == VOLTEX_VIEW_AO + 1);
+constexpr std::string_view kUpAxes[] = {"y", "z"};
 
 }  // namespace
 
@@ -30,6 +31,12 @@ Renders a scene with the Voltex deferred renderer and writes a PNG (headless).
   --shadows MODE              auto | rayquery | pipeline | pcf    [auto]
   --light-dir x,y,z           direction the sunlight travels      [the scene's]
   --camera ex,ey,ez,tx,ty,tz  camera eye and target               [the scene's]
+  --fov DEG                   vertical field of view, 1..179; an orthographic camera
+                              becomes perspective                 [the scene's, else 50]
+  --up y|z                    the scene's up axis; z rotates a Z-up model upright [y]
+  --auto-frame                ignore the file's camera, fit one to the scene's bounds
+  --ignore-required           load a glTF whose required extensions Voltex ignores
+                              (drawn without them) instead of refusing it
   --scale S, --translate x,y,z  transform the whole scene (and camera) first
   --ibl on|off, --ssgi on|off image-based lighting, screen-space GI   [on, on]
   --env PATH|sky|constant:R,G,B  HDR environment (EXR) for IBL     [sky]
@@ -71,6 +78,14 @@ DemoOptions parseDemoArgs(const std::vector<std::string>& args) {
         if (glm::length(eye - target) < 1e-9f) bad("--camera eye and target must differ");
         o.camera = std::make_pair(eye, target);
     });
+    cl.option("--fov", [&](const std::string& v) {
+        const float degrees = parseFloat("--fov", v);
+        if (!(degrees >= 1.0f && degrees <= 179.0f)) bad("--fov must be from 1 to 179 degrees, not '" + v + "'");
+        o.fov = glm::radians(degrees);
+    });
+    cl.option("--up", [&](const std::string& v) { o.zUp = parseChoice("--up", v, kUpAxes) == 1; });
+    cl.flag("--auto-frame", [&] { o.autoFrame = true; });
+    cl.flag("--ignore-required", [&] { o.ignoreRequired = true; });
     cl.option("--gpu", [&](const std::string& v) { o.gpu = v; });
     cl.flag("--validation", [&] { o.validation = true; });
     cl.option("--mask-features", [&](const std::string& v) { o.maskedFeatures = parseFeatureMask(v); });

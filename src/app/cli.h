@@ -20,6 +20,10 @@ struct DemoOptions {
     ShadowMode shadows = ShadowMode::Auto;
     std::optional<glm::vec3> lightDir;  // direction light travels
     std::optional<std::pair<glm::vec3, glm::vec3>> camera;  // eye, target
+    std::optional<float> fov;  // vertical, radians: makes the camera perspective
+    bool zUp = false;          // --up z: the file's +Z is up (rotated to the renderer's +Y)
+    bool autoFrame = false;    // ignore the file's camera and fit one to the bounds
+    bool ignoreRequired = false;  // load files whose required extensions Voltex ignores
     std::string gpu;
     bool validation = false;
     uint32_t maskedFeatures = 0;

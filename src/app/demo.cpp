@@ -21,9 +21,17 @@ namespace voltex {
 Scene prepareScene(const DemoOptions& o) {
     LoadLimits limits;
     limits.maxTriangles = o.maxTriangles;
+    limits.ignoreRequiredExtensions = o.ignoreRequired;
     Scene scene = loadScene(o.scene, limits);
     if (scene.instances.empty() || scene.triangleCount() == 0)
         throw SceneError(o.scene + ": the scene contains no triangles");
+    // Upright first, so that a fitted camera frames the model from its front-above.
+    if (o.zUp) rotateZUpToYUp(scene);
+    if (o.fov) {
+        scene.camera.projection = Projection::Perspective;
+        scene.camera.yfov = *o.fov;
+    }
+    if (o.autoFrame) scene.hasCamera = false;
     if (!scene.hasCamera) fitCameraToBounds(scene);
     if (o.scale != 1.0f || o.translate != glm::vec3(0.0f)) transformScene(scene, o.scale, o.translate);
     if (o.camera) {
@@ -175,7 +183,10 @@ void writeDump(const std::filesystem::path& dir, const DemoFrame& f, const GpuCo
     js << "  \"width\": " << o.width << ",\n  \"height\": " << o.height << ",\n";
     js << "  \"light_direction\": " << json(glm::normalize(p.light().direction)) << ",\n";
     js << "  \"camera\": {\"eye\": " << json(p.camera().eye) << ", \"target\": " << json(p.camera().target)
-       << ", \"up\": " << json(p.camera().up) << ", \"yfov_radians\": " << p.camera().yfov << "},\n";
+       << ", \"up\": " << json(p.camera().up) << ", \"yfov_radians\": " << p.camera().yfov
+       << ", \"projection\": "
+       << (p.camera().projection == Projection::Orthographic ? "\"orthographic\"" : "\"perspective\"")
+       << ", \"ymag\": " << p.camera().ymag << "},\n";
     js << "  \"triangles\": " << p.gpuScene().triangleCount() << ",\n";
     if (const RtAccelStats* a = p.accelStats()) {
         js << "  \"accel\": {\"blas_count\": " << a->blasCount << ", \"instances\": " << a->instanceCount

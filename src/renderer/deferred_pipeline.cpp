@@ -4,7 +4,6 @@
 #include <cstring>
 #include <limits>
 
-#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/packing.hpp>
 
 #include "gpu/vk_check.h"
@@ -153,9 +152,7 @@ glm::mat4 DeferredPipeline::viewProjection() const {
     const float zfar = dist + 2.0f * radius;
     const float znear = std::max(zfar * 1e-4f, std::max(dist - 1.5f * radius, 0.0f) * 0.5f);
     const float aspect = float(settings_.width) / float(settings_.height);
-    glm::mat4 proj = glm::perspectiveRH_ZO(camera_.yfov, aspect, znear, zfar);
-    proj[1][1] *= -1.0f;  // Vulkan's clip-space y points down
-    return proj * glm::lookAt(camera_.eye, camera_.target, camera_.up);
+    return camera_.projectionMatrix(aspect, znear, zfar) * camera_.view();
 }
 
 void DeferredPipeline::writeFrameUniform(uint32_t frame) {

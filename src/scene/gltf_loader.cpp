@@ -204,7 +204,7 @@ private:
         // Everything tinygltf does not check about the JSON, checked before it converts it.
         const std::string_view json = gltfJsonText(path_, bytes, binary);
         checkJsonDepth(path_, json);
-        checkGltfJson(path_, json);
+        checkGltfJson(path_, json, limits_.ignoreRequiredExtensions, [this](const std::string& m) { warn(m); });
 
         tinygltf::TinyGLTF ctx;
         ctx.SetImageLoader(&captureImage, &images_);
@@ -1013,8 +1013,12 @@ private:
             throw error(name + " refers to missing camera " + std::to_string(node.camera));
         }
         const tinygltf::Camera& cam = model_.cameras[size_t(node.camera)];
-        if (cam.type != "perspective") return;  // orthographic cameras are not supported
         const std::string camName = "camera " + std::to_string(node.camera);
+        if (cam.type != "perspective" && cam.type != "orthographic") {
+            warn(camName + " has type '" + cam.type + "', neither perspective nor orthographic; "
+                 "a camera is fitted to the scene instead");
+            return;
+        }
         glm::vec3 forward = glm::mat3(world) * glm::vec3(0.0f, 0.0f, -1.0f);
         glm::vec3 up = glm::mat3(world) * glm::vec3(0.0f, 1.0f, 0.0f);
         // A zero scale on the way to the camera leaves it no direction to look in.
@@ -1024,17 +1028,33 @@ private:
                  "view direction; a camera is fitted to the scene instead");
             return;
         }
-        Camera& out = scene_.camera;
+        Camera out;
         out.eye = glm::vec3(world[3]);
         out.target = out.eye + glm::normalize(forward);
         out.up = glm::normalize(up);
-        double yfov = cam.perspective.yfov;
-        if (std::isfinite(yfov) && yfov > 0.0 && yfov < glm::pi<double>()) {
-            out.yfov = float(yfov);
+        if (cam.type == "orthographic") {
+            // The view's half extents, in the camera's own units (a scale on its node is not
+            // applied, as for a perspective camera's field of view).
+            const double xmag = cam.orthographic.xmag, ymag = cam.orthographic.ymag;
+            if (!(std::isfinite(xmag) && std::isfinite(ymag) && xmag != 0.0 && ymag != 0.0)) {
+                warn(camName + " is orthographic with xmag " + std::to_string(xmag) + " and ymag " +
+                     std::to_string(ymag) + ", but both must be finite and non-zero; a camera is "
+                     "fitted to the scene instead");
+                return;
+            }
+            out.projection = Projection::Orthographic;
+            out.xmag = float(std::abs(xmag));
+            out.ymag = float(std::abs(ymag));
         } else {
-            warn(camName + " has yfov " + std::to_string(yfov) + ", outside (0, pi); using " +
-                 std::to_string(std::lround(glm::degrees(out.yfov))) + " degrees");
+            double yfov = cam.perspective.yfov;
+            if (std::isfinite(yfov) && yfov > 0.0 && yfov < glm::pi<double>()) {
+                out.yfov = float(yfov);
+            } else {
+                warn(camName + " has yfov " + std::to_string(yfov) + ", outside (0, pi); using " +
+                     std::to_string(std::lround(glm::degrees(out.yfov))) + " degrees");
+            }
         }
+        scene_.camera = out;
         scene_.hasCamera = true;
     }
 

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scene/gltf_extensions.h"
 #include "scene/mesh_util.h"
 
 namespace voltex {
@@ -13,29 +14,8 @@ namespace {
 
 using nlohmann::json;
 
-// Required extensions Voltex reads (KHR_mesh_quantization: normalised integer attributes;
-// KHR_lights_punctual: the directional light) or may ignore without drawing the wrong surface
-// (material and texture-transform extensions change shading only, and the fallback material is
-// the core one). glTF 2.0 section 3.12: a required extension not in this list is an error.
-const char* const kKnownRequiredExtensions[] = {
-    "KHR_mesh_quantization",
-    "KHR_lights_punctual",
-    "KHR_materials_unlit",
-    "KHR_materials_emissive_strength",
-    "KHR_materials_ior",
-    "KHR_materials_specular",
-    "KHR_materials_transmission",
-    "KHR_materials_volume",
-    "KHR_materials_clearcoat",
-    "KHR_materials_sheen",
-    "KHR_materials_iridescence",
-    "KHR_materials_anisotropy",
-    "KHR_materials_dispersion",
-    "KHR_materials_variants",
-    "KHR_materials_pbrSpecularGlossiness",
-    "KHR_texture_transform",
-    "KHR_xmp_json_ld",
-};
+constexpr const char* kGltf1Message =
+    "is a glTF 1.0 file; Voltex reads glTF 2.0 (convert it, e.g. with gltf-pipeline or Blender)";
 
 // Properties whose value is an index into a top-level array (glTF 2.0's glTFid) when it is a
 // number. "indices" is also the name of a sparse accessor's object, which is not a number.
@@ -81,40 +61,33 @@ void checkInteger(const std::filesystem::path& path, const std::string& where, c
     }
 }
 
+// glTF 1.0 keeps its top-level collections in objects keyed by name; 2.0 in arrays.
+bool hasGltf1Dictionaries(const json& root) {
+    for (const char* key : {"accessors", "bufferViews", "buffers", "meshes", "nodes", "materials", "scenes"}) {
+        auto it = root.find(key);
+        if (it != root.end() && it->is_object()) return true;
+    }
+    return false;
+}
+
 void checkVersion(const std::filesystem::path& path, const json& root) {
     auto asset = root.find("asset");
+    const bool hasVersion = asset != root.end() && asset->is_object() && asset->contains("version") &&
+                            (*asset)["version"].is_string();
+    const std::string text = hasVersion ? (*asset)["version"].get<std::string>() : "";
+    // 1.0 made the asset optional, so a file without one is 1.0 if it is shaped like it.
+    if (text.rfind("1.", 0) == 0 || text == "1" || (!hasVersion && hasGltf1Dictionaries(root)))
+        throw sceneError(path, kGltf1Message);
     if (asset == root.end() || !asset->is_object()) {
         throw sceneError(path, "has no \"asset\" object, so it is not a glTF 2.0 file");
     }
-    auto version = asset->find("version");
-    if (version == asset->end() || !version->is_string()) {
-        throw sceneError(path, "has no asset.version, so it is not a glTF 2.0 file");
-    }
-    const std::string text = version->get<std::string>();
-    if (text.rfind("1.", 0) == 0 || text == "1") {
-        throw sceneError(path, "is glTF " + text +
-                                   ", which is not supported (Voltex reads glTF 2.0 only)");
-    }
+    if (!hasVersion) throw sceneError(path, "has no asset.version, so it is not a glTF 2.0 file");
     // "2.0", "2.1", ...: minor versions are backwards compatible (glTF 2.0 section 3.2).
     bool twoPointX = text.size() > 2 && text.compare(0, 2, "2.") == 0 &&
                      text.find_first_not_of("0123456789", 2) == std::string::npos;
     if (!twoPointX) {
         throw sceneError(path, "has asset.version \"" + text +
                                    "\", but Voltex reads glTF 2.x only");
-    }
-}
-
-void checkRequiredExtensions(const std::filesystem::path& path, const json& root) {
-    auto required = root.find("extensionsRequired");
-    if (required == root.end()) return;
-    if (!required->is_array()) throw sceneError(path, "extensionsRequired is not an array");
-    for (const json& ext : *required) {
-        if (!ext.is_string()) throw sceneError(path, "extensionsRequired holds a non-string");
-        const std::string name = ext.get<std::string>();
-        if (!isOneOf(name, kKnownRequiredExtensions)) {
-            throw sceneError(path, "requires extension " + name +
-                                       ", which Voltex does not support");
-        }
     }
 }
 
@@ -181,6 +154,7 @@ std::string_view gltfJsonText(const std::filesystem::path& path, const std::vect
                                    " bytes, shorter than its 20-byte header");
     }
     const uint32_t version = readU32(bytes, 4);
+    if (version == 1) throw sceneError(path, kGltf1Message);  // binary glTF 1.0 (KHR_binary_glTF)
     if (version != 2) {
         throw sceneError(path, "is a GLB container of version " + std::to_string(version) +
                                    ", but Voltex reads version 2 only (glTF 2.0)");
@@ -231,12 +205,13 @@ void checkJsonDepth(const std::filesystem::path& path, std::string_view json, in
     }
 }
 
-void checkGltfJson(const std::filesystem::path& path, std::string_view text) {
+void checkGltfJson(const std::filesystem::path& path, std::string_view text, bool ignoreRequired,
+                   const std::function<void(const std::string&)>& warn) {
     json root = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
     if (root.is_discarded()) return;  // tinygltf reports malformed JSON with its position
     if (!root.is_object()) throw sceneError(path, "is not a glTF file (its JSON is not an object)");
     checkVersion(path, root);
-    checkRequiredExtensions(path, root);
+    checkGltfExtensions(path, root, ignoreRequired, warn);
     checkIndicesAndSizes(path, root);
 }
 

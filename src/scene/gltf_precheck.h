@@ -9,6 +9,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -29,9 +31,11 @@ void checkJsonDepth(const std::filesystem::path& path, std::string_view json,
                     int maxDepth = kMaxGltfJsonDepth);
 
 // Parses the (depth-checked) JSON and applies the glTF 2.0 rules tinygltf does not: asset.version
-// is 2.x, every extensionsRequired entry is one Voltex reads or may ignore, and every index or
-// byte size is a non-negative integer that fits in 32 bits (indices) or 53 bits (sizes).
-// Malformed JSON is left for tinygltf to report.
-void checkGltfJson(const std::filesystem::path& path, std::string_view json);
+// is 2.x (a glTF 1.0 file is named as such), the extensions are ones Voltex reads or may ignore
+// (gltf_extensions.h: `warn` gets one line per ignored one, `ignoreRequired` is --ignore-required),
+// and every index or byte size is a non-negative integer that fits in 32 bits (indices) or 53 bits
+// (sizes). Malformed JSON is left for tinygltf to report.
+void checkGltfJson(const std::filesystem::path& path, std::string_view json, bool ignoreRequired = false,
+                   const std::function<void(const std::string&)>& warn = [](const std::string&) {});
 
 }  // namespace voltex

@@ -113,11 +113,31 @@ void transformScene(Scene& scene, float scale, const glm::vec3& translate) {
     }
 }
 
+void rotateZUpToYUp(Scene& scene) {
+    // -90 degrees about X: (x, y, z) -> (x, z, -y), a rotation, so handedness and winding stay.
+    const glm::mat4 r = glm::rotate(glm::mat4(1.0f), -glm::half_pi<float>(), glm::vec3(1.0f, 0.0f, 0.0f));
+    const glm::mat3 r3(r);
+    for (Instance& inst : scene.instances) inst.transform = r * inst.transform;
+    scene.rootTransform = r * scene.rootTransform;  // animated poses and lights on nodes follow it
+    if (scene.hasCamera) {
+        scene.camera.eye = r3 * scene.camera.eye;
+        scene.camera.target = r3 * scene.camera.target;
+        scene.camera.up = r3 * scene.camera.up;
+    }
+    if (scene.hasLight && scene.lightNode < 0) scene.light.direction = r3 * scene.light.direction;
+    for (LocalLight& l : scene.localLights) {
+        if (l.node >= 0) continue;
+        l.position = r3 * l.position;
+        l.direction = r3 * l.direction;
+    }
+}
+
 void fitCameraToBounds(Scene& scene) {
     if (scene.hasCamera) return;
     // An animated scene is framed over its whole (first) animation, so it stays in view.
     Bounds b = scene.nodes.empty() ? scene.bounds() : animationBounds(scene, scene.animations.empty() ? -1 : 0);
-    Camera cam;  // keeps the default 50 degree field of view and +Y up
+    Camera cam;  // +Y up
+    cam.yfov = scene.camera.yfov;
     if (!b.empty()) {
         float radius = b.radius();
         if (!(radius > 0.0f) || !std::isfinite(radius)) radius = 1.0f;

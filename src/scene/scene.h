@@ -115,11 +115,24 @@ struct Animation {
     float duration = 0.0f;  // the last key time
 };
 
+enum class Projection { Perspective, Orthographic };
+
 struct Camera {
     glm::vec3 eye{0.0f, 2.0f, 5.0f};
     glm::vec3 target{0.0f};
-    glm::vec3 up{0.0f, 1.0f, 0.0f};
-    float yfov = glm::radians(50.0f);  // vertical field of view, radians
+    glm::vec3 up{0.0f, 1.0f, 0.0f};  // a hint: any vector, even one parallel to the view (view())
+    Projection projection = Projection::Perspective;
+    float yfov = glm::radians(50.0f);  // perspective: vertical field of view, radians
+    // Orthographic: half the view's width and height in world units (glTF's xmag, ymag). The
+    // height is kept and the width follows the image's aspect, as yfov does for perspective.
+    float xmag = 1.0f, ymag = 1.0f;
+
+    // World -> view (right-handed, looking down -Z). When `up` is parallel to the view
+    // direction (a camera looking straight down or up) another up is chosen, so the view is
+    // never degenerate: the one the camera would have had just short of vertical.
+    glm::mat4 view() const;
+    // View -> Vulkan clip space (depth 0..1, y down) for an image of `aspect` = width / height.
+    glm::mat4 projectionMatrix(float aspect, float znear, float zfar) const;
 };
 
 // The sun. intensity is the renderer's unitless scale (see gltf_loader's mapLightIntensity);
@@ -204,6 +217,9 @@ struct LoadLimits {
     uint64_t maxInstances = uint64_t(1) << 20;     // after the node hierarchy is expanded
     uint64_t maxTextureBytes = uint64_t(2) << 30;  // decoded RGBA8 over all textures
     uint32_t maxTextureDimension = 16384;          // texels per side (kMaxImageDimension)
+    // A glTF extension in extensionsRequired that Voltex ignores (one that changes how the
+    // file looks) refuses the file unless this is set; then it is drawn without it, warned.
+    bool ignoreRequiredExtensions = false;
 };
 
 // Loads .gltf, .glb or .obj by extension. Throws SceneError with one clear sentence.
@@ -225,7 +241,13 @@ Scene loadScene(const std::string& spec, const LoadLimits& limits = {});
 // (light direction is unchanged because a uniform scale plus translation keeps directions).
 void transformScene(Scene& scene, float scale, const glm::vec3& translate);
 
-// When the scene has no camera, places one that frames the bounds from the front-above.
+// Rotates a Z-up scene (CAD, 3D scans, Blender exports without +Y up) so that its +Z becomes
+// the renderer's +Y: instances, the node hierarchy's root, the file's camera and the file's
+// lights. What the file did not provide (the default sun, a fitted camera) stays as it is.
+void rotateZUpToYUp(Scene& scene);
+
+// When the scene has no camera, places one that frames the bounds from the front-above. It is
+// a perspective camera with the scene camera's yfov.
 void fitCameraToBounds(Scene& scene);
 
 }  // namespace voltex

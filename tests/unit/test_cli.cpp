@@ -1,13 +1,22 @@
-// deferred_demo CLI parsing (no GPU).
+// deferred_demo CLI parsing, and the scene preparation the flags drive (no GPU).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "app/cli.h"
+#include "app/demo.h"
 #include "gpu/gpu_context.h"
 #include "gpu/vk_check.h"
 #include "shaders/shared/frame.h"
 
 namespace voltex {
 namespace {
+
+void expectNear(const glm::vec3& a, const glm::vec3& b, float eps = 1e-4f) {
+    EXPECT_NEAR(a.x, b.x, eps);
+    EXPECT_NEAR(a.y, b.y, eps);
+    EXPECT_NEAR(a.z, b.z, eps);
+}
 
 TEST(DemoCli, Defaults) {
     DemoOptions o = parseDemoArgs({});
@@ -21,7 +30,25 @@ TEST(DemoCli, Defaults) {
     EXPECT_TRUE(o.ibl);
     EXPECT_TRUE(o.ssgi);
     EXPECT_EQ(o.frames, 1u);
+    EXPECT_FALSE(o.fov.has_value());
+    EXPECT_FALSE(o.zUp);
+    EXPECT_FALSE(o.autoFrame);
+    EXPECT_FALSE(o.ignoreRequired);
     EXPECT_FALSE(o.help);
+}
+
+TEST(DemoCli, CameraFlags) {
+    DemoOptions o = parseDemoArgs({"--fov", "30.5", "--up", "z", "--auto-frame", "--ignore-required"});
+    ASSERT_TRUE(o.fov);
+    EXPECT_FLOAT_EQ(*o.fov, glm::radians(30.5f));
+    EXPECT_TRUE(o.zUp);
+    EXPECT_TRUE(o.autoFrame);
+    EXPECT_TRUE(o.ignoreRequired);
+    EXPECT_FALSE(parseDemoArgs({"--up", "z", "--up=y"}).zUp);  // the last one wins
+    EXPECT_FLOAT_EQ(*parseDemoArgs({"--fov", "1"}).fov, glm::radians(1.0f));
+    EXPECT_FLOAT_EQ(*parseDemoArgs({"--fov", "179"}).fov, glm::radians(179.0f));
+    for (const char* flag : {"--fov DEG", "--up y|z", "--auto-frame", "--ignore-required"})
+        EXPECT_NE(demoUsage().find(flag), std::string::npos) << flag;
 }
 
 TEST(DemoCli, ParsesEveryFlag) {
@@ -71,6 +98,8 @@ TEST(DemoCli, BadValuesAreUsageErrors) {
         {"--frames", "100001"}, {"--width", "+64"}, {"--width", " 64"}, {"--width", "64px"},
         {"--light-dir", "1,2,3,"}, {"--translate", "1,,3"}, {"--scale", "inf"}, {"--scale", "1e999"},
         {"--scale", "-1"}, {"--scene", ""}, {"--out", ""}, {"--dump-dir", ""}, {"--validation=yes"},
+        {"--fov", "0"}, {"--fov", "0.99"}, {"--fov", "179.5"}, {"--fov", "180"}, {"--fov", "-30"},
+        {"--fov", "wide"}, {"--fov", "nan"}, {"--up", "x"}, {"--up", "Z"}, {"--up", ""}, {"--auto-frame=1"},
         {"--time", "-1"}, {"--fps", "0"}, {"--fps", "5000"}, {"--video", "x.mp4"}, {"--animation", ""},
         {"stray"}};
     for (const auto& args : bad) {
@@ -99,6 +128,25 @@ TEST(DemoCli, MessagesNameTheFlagAndTheValue) {
     EXPECT_EQ(message({"--frames", "0"}), "--frames expects an integer from 1 to 100000, got '0'");
     EXPECT_EQ(message({"--nope"}), "unknown option '--nope' (see --help)");
     EXPECT_EQ(message({"--width"}), "--width needs a value");
+    EXPECT_EQ(message({"--fov", "180"}), "--fov must be from 1 to 179 degrees, not '180'");
+    EXPECT_EQ(message({"--up", "x"}), "--up must be y or z, not 'x'");
+}
+
+// prepareScene applies the camera flags on the CPU: what the GPU tests then render.
+TEST(DemoScene, CameraFlagsReachTheScene) {
+    const Scene plain = prepareScene(parseDemoArgs({"--scene", "builtin:default"}));
+    ASSERT_TRUE(plain.hasCamera);
+    const Scene framed = prepareScene(parseDemoArgs({"--scene", "builtin:default", "--auto-frame", "--fov", "30"}));
+    EXPECT_NEAR(framed.camera.yfov, glm::radians(30.0f), 1e-6f);
+    EXPECT_GT(glm::length(framed.camera.eye - plain.camera.eye), 1e-3f) << "the file's camera was kept";
+    const Bounds b = framed.bounds();
+    expectNear(framed.camera.target, b.center());
+    EXPECT_NEAR(glm::length(framed.camera.eye - b.center()) * std::sin(glm::radians(15.0f)), b.radius(),
+                1e-3f * b.radius());
+    // Z up: the scene's extent along Z becomes its extent along Y.
+    const Scene upright = prepareScene(parseDemoArgs({"--scene", "builtin:default", "--up", "z"}));
+    EXPECT_NEAR(upright.bounds().extent().y, plain.bounds().extent().z, 1e-4f);
+    EXPECT_NEAR(upright.bounds().extent().z, plain.bounds().extent().y, 1e-4f);
 }
 
 TEST(FeatureMask, ParsesLists) {

@@ -114,14 +114,18 @@ TEST(GltfPrecheck, VersionsExtensionsAndIndices) {
     const fs::path p = "x.gltf";
     auto check = [&](const std::string& json) { return errorOf([&] { checkGltfJson(p, json); }); };
     EXPECT_EQ(check(triangleGltf()), "(no error)");
-    EXPECT_EQ(check(R"({"asset":{"version":"1.0"}})"),
-              "x.gltf: is glTF 1.0, which is not supported (Voltex reads glTF 2.0 only)");
+    const std::string gltf1 =
+        "x.gltf: is a glTF 1.0 file; Voltex reads glTF 2.0 (convert it, e.g. with gltf-pipeline or Blender)";
+    EXPECT_EQ(check(R"({"asset":{"version":"1.0"}})"), gltf1);
+    EXPECT_EQ(check(R"({"asset":{"version":"1.0.2"},"meshes":{"m":{}}})"), gltf1);
+    // 1.0 made "asset" optional: its named dictionaries where 2.0 has arrays tell it apart.
+    EXPECT_EQ(check(R"({"accessors":{"a":{}},"nodes":{}})"), gltf1);
+    EXPECT_EQ(check(R"({"accessors":[]})"), "x.gltf: has no \"asset\" object, so it is not a glTF 2.0 file");
     EXPECT_EQ(check(R"({"asset":{"version":"3.0"}})"),
               "x.gltf: has asset.version \"3.0\", but Voltex reads glTF 2.x only");
     EXPECT_EQ(check(triangleGltf(R"(,"extensionsRequired":["EXT_mystery"])")),
-              "x.gltf: requires extension EXT_mystery, which Voltex does not support");
-    EXPECT_EQ(check(triangleGltf(R"(,"extensionsRequired":["KHR_texture_transform"])")),
-              "(no error)");
+              "x.gltf: requires extension EXT_mystery, which Voltex does not know; pass --ignore-required to "
+              "draw the file without it");
     EXPECT_EQ(check(triangleGltf("", R"([{"mesh":-1}])")),
               "x.gltf: nodes[0].mesh is -1, but an index must not be negative");
     EXPECT_EQ(check(triangleGltf("", "", "[1099511627776]")),
@@ -143,7 +147,115 @@ TEST(GltfPrecheck, GlbContainerVersionMustBeTwo) {
     };
     EXPECT_EQ(gltfJsonText("a.glb", glb(2), true), json);
     EXPECT_EQ(errorOf([&] { gltfJsonText("a.glb", glb(1), true); }),
-              "a.glb: is a GLB container of version 1, but Voltex reads version 2 only (glTF 2.0)");
+              "a.glb: is a glTF 1.0 file; Voltex reads glTF 2.0 (convert it, e.g. with gltf-pipeline or Blender)");
+    EXPECT_EQ(errorOf([&] { gltfJsonText("a.glb", glb(3), true); }),
+              "a.glb: is a GLB container of version 3, but Voltex reads version 2 only (glTF 2.0)");
+}
+
+// ---- extensions: one table, a warning for each one ignored, refusals for required ones ----
+
+// What checkGltfJson says about a triangle using `used` and requiring `required`.
+struct ExtensionReport {
+    std::string error;
+    std::vector<std::string> warnings;
+};
+ExtensionReport extensionReport(const std::string& used, const std::string& required, bool ignoreRequired = false) {
+    ExtensionReport r;
+    const std::string json = triangleGltf(",\"extensionsUsed\":" + used + ",\"extensionsRequired\":" + required);
+    r.error = errorOf([&] {
+        checkGltfJson("x.gltf", json, ignoreRequired, [&](const std::string& w) { r.warnings.push_back(w); });
+    });
+    return r;
+}
+
+TEST(GltfExtensions, EachIgnoredExtensionIsWarnedOnce) {
+    ExtensionReport r = extensionReport(
+        R"(["KHR_mesh_quantization","KHR_lights_punctual","KHR_texture_transform","KHR_materials_clearcoat",)"
+        R"("EXT_mystery","KHR_draco_mesh_compression","KHR_texture_transform"])",
+        "[]");
+    EXPECT_EQ(r.error, "(no error)");
+    ASSERT_EQ(r.warnings.size(), 4u);  // read ones are silent, a repeated one is warned once
+    EXPECT_EQ(r.warnings[0], "uses extension KHR_texture_transform, which Voltex ignores: texture offsets, rotations "
+                             "and scales (textures are drawn untransformed)");
+    EXPECT_EQ(r.warnings[1], "uses extension KHR_materials_clearcoat, which Voltex ignores: the clear-coat layer");
+    EXPECT_EQ(r.warnings[2], "uses extension EXT_mystery, which Voltex ignores: whatever it adds (an extension "
+                             "Voltex does not know)");
+    // Used, not required: the file has an uncompressed fallback.
+    EXPECT_NE(r.warnings[3].find("KHR_draco_mesh_compression, which Voltex ignores: Draco-compressed geometry (the "
+                                 "uncompressed fallback is read)"),
+              std::string::npos);
+}
+
+TEST(GltfExtensions, RequiredOnesThatChangeTheLookNeedIgnoreRequired) {
+    for (const char* name : {"KHR_technique_webgl", "KHR_materials_pbrSpecularGlossiness", "KHR_texture_transform",
+                             "KHR_materials_emissive_strength", "EXT_mesh_gpu_instancing"}) {
+        SCOPED_TRACE(name);
+        const std::string list = std::string("[\"") + name + "\"]";
+        ExtensionReport refused = extensionReport(list, list);
+        EXPECT_EQ(refused.error.rfind(std::string("x.gltf: requires extension ") + name + ", which Voltex ignores: ", 0),
+                  0u) << refused.error;
+        EXPECT_NE(refused.error.find("; pass --ignore-required to draw the file without it"), std::string::npos);
+        ExtensionReport allowed = extensionReport(list, list, true);
+        EXPECT_EQ(allowed.error, "(no error)");
+        ASSERT_EQ(allowed.warnings.size(), 1u);
+        EXPECT_EQ(allowed.warnings[0].rfind(std::string("uses extension ") + name + ", which Voltex ignores: ", 0), 0u);
+    }
+    // Required but missing from extensionsUsed (invalid, yet seen): still one warning.
+    ExtensionReport sloppy = extensionReport("[]", R"(["KHR_materials_sheen"])", true);
+    EXPECT_EQ(sloppy.warnings.size(), 1u);
+}
+
+TEST(GltfExtensions, ReadAndInvisibleOnesLoadAndUndecodableOnesAreRefused) {
+    ExtensionReport read = extensionReport(R"(["KHR_mesh_quantization","KHR_lights_punctual","KHR_xmp_json_ld"])",
+                                           R"(["KHR_mesh_quantization","KHR_lights_punctual","KHR_xmp_json_ld"])");
+    EXPECT_EQ(read.error, "(no error)");
+    EXPECT_EQ(read.warnings, std::vector<std::string>{"uses extension KHR_xmp_json_ld, which Voltex ignores: XMP "
+                                                      "metadata (not shown)"});
+    // No fallback to draw: --ignore-required cannot help.
+    for (bool ignore : {false, true}) {
+        EXPECT_EQ(extensionReport(R"(["KHR_draco_mesh_compression"])", R"(["KHR_draco_mesh_compression"])", ignore).error,
+                  "x.gltf: requires extension KHR_draco_mesh_compression, which Voltex does not support (it cannot "
+                  "decode Draco-compressed geometry)");
+    }
+    EXPECT_EQ(extensionReport(R"("KHR_lights_punctual")", "[]").error, "x.gltf: extensionsUsed is not an array");
+    EXPECT_EQ(extensionReport("[1]", "[]").error, "x.gltf: extensionsUsed holds a non-string");
+}
+
+TEST(GltfExtensions, LoaderWarnsWithThePathAndIgnoreRequiredReachesIt) {
+    TempDir tmp;
+    const fs::path file = tmp.write("webgl.gltf", triangleGltf(R"(,"extensionsUsed":["KHR_technique_webgl"],)"
+                                                               R"("extensionsRequired":["KHR_technique_webgl"])"));
+    EXPECT_EQ(errorOf([&] { loadSceneFile(file); }),
+              file.string() + ": requires extension KHR_technique_webgl, which Voltex ignores: the file's own GLSL "
+                              "shading (its metallic-roughness materials are drawn); pass --ignore-required to draw "
+                              "the file without it");
+    LoadLimits limits;
+    limits.ignoreRequiredExtensions = true;
+    testing::internal::CaptureStderr();
+    const Scene scene = loadSceneFile(file, limits);
+    const std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_EQ(err, "warning: " + file.string() + ": uses extension KHR_technique_webgl, which Voltex ignores: the "
+                   "file's own GLSL shading (its metallic-roughness materials are drawn)\n");
+    EXPECT_EQ(scene.triangleCount(), 1u);
+}
+
+TEST(GltfExtensions, DebianModels) {
+    const fs::path assimp = "/usr/share/assimp/models";
+    for (const char* gltf1 : {"glTF/BoxTextured-glTF/BoxTextured.gltf", "glTF/BoxTextured-glTF-Binary/BoxTextured.glb",
+                              "glTF/IncorrectVertexArrays/Cube_v1.gltf", "glTF/CesiumMilkTruck/CesiumMilkTruck.gltf"}) {
+        const fs::path p = assimp / gltf1;
+        EXPECT_EQ(errorOf([&] { loadSceneFile(p); }),
+                  p.string() + ": is a glTF 1.0 file; Voltex reads glTF 2.0 (convert it, e.g. with gltf-pipeline or "
+                               "Blender)");
+    }
+    const fs::path webgl = assimp / "glTF2/BoxTextured-glTF-techniqueWebGL/BoxTextured.gltf";
+    EXPECT_NE(errorOf([&] { loadSceneFile(webgl); }).find("requires extension KHR_technique_webgl, which Voltex ignores"),
+              std::string::npos);
+    LoadLimits limits;
+    limits.ignoreRequiredExtensions = true;
+    testing::internal::CaptureStderr();
+    EXPECT_EQ(loadSceneFile(webgl, limits).triangleCount(), 12u);
+    EXPECT_NE(testing::internal::GetCapturedStderr().find("uses extension KHR_technique_webgl"), std::string::npos);
 }
 
 // ---- limits on what a file may make the loaders build --------------------------------------

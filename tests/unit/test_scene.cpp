@@ -1,4 +1,5 @@
-// Scene-level operations: bounds, triangle count, transformScene and fitCameraToBounds.
+// Scene-level operations: bounds, triangle count, transformScene, rotateZUpToYUp,
+// fitCameraToBounds, and the camera's view and projection matrices.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -103,6 +104,95 @@ TEST(Scene, FitCameraKeepsFileCamera) {
     scene.camera.eye = glm::vec3(7, 8, 9);
     fitCameraToBounds(scene);
     expectVec3Near(scene.camera.eye, glm::vec3(7, 8, 9));
+}
+
+TEST(Scene, FitCameraUsesTheScenesFieldOfView) {
+    Scene scene = cubeScene();
+    scene.instances.push_back(Instance{0, glm::mat4(1.0f)});
+    scene.camera.yfov = glm::radians(20.0f);
+    scene.camera.projection = Projection::Orthographic;
+    fitCameraToBounds(scene);
+    EXPECT_EQ(scene.camera.projection, Projection::Perspective);
+    EXPECT_NEAR(scene.camera.yfov, glm::radians(20.0f), 1e-6f);
+    const Bounds b = scene.bounds();
+    EXPECT_NEAR(glm::length(scene.camera.eye - b.center()) * std::sin(glm::radians(10.0f)), b.radius(), 1e-3f);
+}
+
+TEST(Scene, RotateZUpMakesPlusZPlusYAndKeepsWhatTheFileDidNotGive) {
+    Scene scene = cubeScene();
+    scene.instances.push_back(Instance{0, glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, 5))});
+    scene.hasCamera = true;
+    scene.camera.eye = glm::vec3(0, -10, 2);  // a Z-up file's camera, looking along +Y
+    scene.camera.target = glm::vec3(0, 0, 2);
+    scene.camera.up = glm::vec3(0, 0, 1);
+    scene.localLights.push_back(LocalLight{});
+    scene.localLights[0].position = glm::vec3(1, 2, 3);
+    scene.localLights[0].direction = glm::vec3(0, 0, -1);
+    const glm::vec3 defaultSun = scene.light.direction;  // hasLight false: the renderer's, Y-up
+    rotateZUpToYUp(scene);
+    const Bounds b = scene.bounds();  // cube [0,1]^3 at z 5..6 -> y 5..6, z -1..0
+    expectVec3Near(b.min, glm::vec3(0, 5, -1));
+    expectVec3Near(b.max, glm::vec3(1, 6, 0));
+    expectVec3Near(scene.camera.eye, glm::vec3(0, 2, 10));
+    expectVec3Near(scene.camera.target, glm::vec3(0, 2, 0));
+    expectVec3Near(scene.camera.up, glm::vec3(0, 1, 0));
+    expectVec3Near(scene.localLights[0].position, glm::vec3(1, 3, -2));
+    expectVec3Near(scene.localLights[0].direction, glm::vec3(0, -1, 0));
+    expectVec3Near(scene.light.direction, defaultSun);
+    expectVec3Near(glm::vec3(scene.rootTransform * glm::vec4(0, 0, 1, 0)), glm::vec3(0, 1, 0));
+    // The file's own sun turns with the file.
+    scene.hasLight = true;
+    scene.light.direction = glm::vec3(0, 0, -1);
+    rotateZUpToYUp(scene);
+    expectVec3Near(scene.light.direction, glm::vec3(0, -1, 0));
+}
+
+// Where `world` lands in the image: x, y in -1..1 (y down, Vulkan) and depth 0..1.
+glm::vec3 project(const Camera& c, const glm::vec3& world, float aspect = 1.0f) {
+    glm::vec4 clip = c.projectionMatrix(aspect, 0.1f, 100.0f) * c.view() * glm::vec4(world, 1.0f);
+    return glm::vec3(clip) / clip.w;
+}
+
+TEST(Camera, StraightDownAndUpViewsAreNotDegenerate) {
+    Camera down;
+    down.eye = glm::vec3(0, 150, 0);  // --camera 0,150,0,0,30,0
+    down.target = glm::vec3(0, 30, 0);
+    const glm::mat4 view = down.view();
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) ASSERT_TRUE(std::isfinite(view[c][r]));
+    const glm::vec3 centre = project(down, glm::vec3(0, 0, 0));
+    EXPECT_NEAR(centre.x, 0.0f, 1e-5f);
+    EXPECT_NEAR(centre.y, 0.0f, 1e-5f);
+    // Like a camera facing -Z that pitched down: -Z is the top of the image (y < 0), +X right.
+    EXPECT_LT(project(down, glm::vec3(0, 0, -10)).y, -0.01f);
+    EXPECT_GT(project(down, glm::vec3(10, 0, 0)).x, 0.01f);
+    Camera up = down;
+    up.eye = glm::vec3(0, -150, 0);
+    up.target = glm::vec3(0, 0, 0);
+    EXPECT_LT(project(up, glm::vec3(0, 10, 10)).y, -0.01f);  // +Z is the top when looking up
+    EXPECT_GT(project(up, glm::vec3(10, 10, 0)).x, 0.01f);
+    // Any other view keeps its up exactly as lookAt has it.
+    Camera tilted = down;
+    tilted.eye = glm::vec3(0.5f, 150, 0);
+    const glm::mat4 expected = glm::lookAt(tilted.eye, tilted.target, tilted.up);
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) EXPECT_FLOAT_EQ(tilted.view()[c][r], expected[c][r]);
+}
+
+TEST(Camera, OrthographicProjectionSpansYmagAndTheAspect) {
+    Camera c;
+    c.eye = glm::vec3(0, 0, 10);
+    c.target = glm::vec3(0);
+    c.projection = Projection::Orthographic;
+    c.ymag = 4.0f;
+    c.xmag = 99.0f;  // the width follows the image's aspect, not xmag
+    EXPECT_NEAR(project(c, glm::vec3(0, 4, 0), 2.0f).y, -1.0f, 1e-5f);
+    EXPECT_NEAR(project(c, glm::vec3(8, 0, 0), 2.0f).x, 1.0f, 1e-5f);
+    // Parallel rays: the same point nearer or farther lands on the same pixel.
+    EXPECT_NEAR(project(c, glm::vec3(2, 1, 5), 2.0f).x, project(c, glm::vec3(2, 1, -50), 2.0f).x, 1e-5f);
+    EXPECT_LT(project(c, glm::vec3(0, 0, 5), 2.0f).z, project(c, glm::vec3(0, 0, -5), 2.0f).z);
+    c.projection = Projection::Perspective;
+    EXPECT_GT(std::abs(project(c, glm::vec3(2, 1, 5), 2.0f).x - project(c, glm::vec3(2, 1, -50), 2.0f).x), 0.1f);
 }
 
 }  // namespace

@@ -18,6 +18,7 @@ import struct
 import zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+GLTF1 = "is a glTF 1.0 file; Voltex reads glTF 2.0 (convert it, e.g. with gltf-pipeline or Blender)"
 rows = []
 
 
@@ -318,17 +319,28 @@ def main():
         gltf(name, textured(uri), 0, "")
         rows[-1] = (rows[-1][0], "scene", "0", "1 triangles")
     # ---- 4. invalid per glTF 2.0 --------------------------------------------------------
-    for ext in ("EXT_unknown_thing", "KHR_draco_mesh_compression", "EXT_meshopt_compression",
-                "KHR_texture_basisu", "EXT_mesh_gpu_instancing"):
+    # Required, and carrying data Voltex cannot decode: refused even with --ignore-required.
+    for ext in ("KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_texture_basisu"):
         g = triangle(); g["extensionsUsed"] = [ext]; g["extensionsRequired"] = [ext]
         gltf("required_%s.gltf" % ext, g, 1, "requires extension %s, which Voltex does not support" % ext)
-    g = triangle(); g["extensionsUsed"] = g["extensionsRequired"] = ["KHR_texture_transform"]
+    g = triangle(); g["extensionsUsed"] = g["extensionsRequired"] = ["EXT_unknown_thing"]
+    gltf("required_EXT_unknown_thing.gltf", g, 1, "requires extension EXT_unknown_thing, which Voltex does not know")
+    g = triangle(); g["extensionsUsed"] = g["extensionsRequired"] = ["KHR_mesh_quantization"]
     gltf("required_known_ok.gltf", g, 0, "1 triangles")
+    # Required, ignored, and visible: refused unless --ignore-required (a deferred_demo flag).
+    for ext in ("KHR_technique_webgl", "KHR_texture_transform", "KHR_materials_pbrSpecularGlossiness",
+                "EXT_mesh_gpu_instancing"):
+        g = triangle(); g["extensionsUsed"] = g["extensionsRequired"] = [ext]
+        gltf("required_ignored_%s.gltf" % ext, g, 1,
+             "requires extension %s, which Voltex ignores: " % ext)
+    # Used, not required: drawn without it, one warning line each.
+    g = triangle(); g["extensionsUsed"] = ["KHR_materials_clearcoat", "KHR_lights_punctual"]
+    gltf("used_ignored_warns.gltf", g, 0, "uses extension KHR_materials_clearcoat, which Voltex ignores: ")
     g = triangle(); g["extensionsRequired"] = "KHR_texture_transform"
     gltf("required_not_array.gltf", g, 1, "extensionsRequired is not an array")
     g = triangle(); g["extensionsRequired"] = [5]
     gltf("required_not_string.gltf", g, 1, "non-string")
-    for version, frag in [("1.0", "is glTF 1.0, which is not supported"), ("1.1", "glTF 1.1"),
+    for version, frag in [("1.0", GLTF1), ("1.1", GLTF1),
                           ("3.0", 'asset.version "3.0"'), ("2", 'asset.version "2"'),
                           ("", 'asset.version ""'), ("2.0beta", '"2.0beta"'), ("two", '"two"')]:
         g = triangle(); g["asset"]["version"] = version
@@ -340,8 +352,8 @@ def main():
     g = triangle(); del g["asset"]
     gltf("no_asset.gltf", g, 1, 'has no "asset" object')
     # glTF 1.0 files have objects where 2.0 has arrays
-    raw("gltf1_style.gltf", json.dumps({"asset": {"version": "1.0"}, "accessors": {"a": {}}}), 1,
-        "glTF 1.0, which is not supported")
+    raw("gltf1_style.gltf", json.dumps({"asset": {"version": "1.0"}, "accessors": {"a": {}}}), 1, GLTF1)
+    raw("gltf1_no_asset.gltf", json.dumps({"accessors": {"a": {}}, "nodes": {"n": {}}}), 1, GLTF1)
     negatives = [
         ("accessors", 0, "bufferView"), ("accessors", 0, "byteOffset"), ("accessors", 0, "count"),
         ("bufferViews", 0, "buffer"), ("bufferViews", 0, "byteOffset"), ("bufferViews", 0, "byteLength"),
@@ -379,9 +391,10 @@ def main():
     g = triangle(); del g["buffers"][0]["uri"]
     blob = struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0) + struct.pack("<3H", 0, 1, 2) + b"\0\0"
     raw("glb_ok.glb", glb(g, blob), 0, "1 triangles")
-    for version in (0, 1, 3, 0xFFFFFFFF):
+    for version in (0, 3, 0xFFFFFFFF):
         raw("glb_version_%d.glb" % version, glb(g, blob, version=version), 1,
             "is a GLB container of version %d, but Voltex reads version 2 only" % version)
+    raw("glb_version_1.glb", glb(g, blob, version=1), 1, GLTF1)  # binary glTF 1.0
     raw("glb_length_past_file.glb", glb(g, blob, length=2**31), 1, "GLB header says 2147483648 bytes")
     raw("glb_length_5.glb", glb(g, blob, length=5), 1, "GLB header says 5 bytes, less than the 20-byte header")
     raw("glb_json_past_file.glb", glb(g, blob, json_len=2**31), 1, "runs past the end of the file")
