@@ -126,7 +126,10 @@ int run(const Options& o) {
     }
 
     // The same float transform the renderer applied (transformScene takes float arguments).
-    voltex::Scene scene = voltex::loadScene(*spec);
+    voltex::LoadLimits limits;
+    limits.ignoreRequiredExtensions = info.ignoreRequired.value_or(false);
+    voltex::Scene scene = voltex::loadScene(*spec, limits);
+    if (info.up.value_or("y") == "z") voltex::rotateZUpToYUp(scene);  // as prepareScene did
     voltex::transformScene(scene, float(scale), glm::vec3(translate));
     // An animated scene is traced as it was at the dump's time (the renderer's pose, on the CPU).
     scene = voltex::sceneAtTime(scene, info.animation.value_or(""), float(info.time.value_or(0.0)));

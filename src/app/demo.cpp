@@ -180,6 +180,8 @@ void writeDump(const std::filesystem::path& dir, const DemoFrame& f, const GpuCo
     js << "  \"scene\": " << quoted(o.scene) << ",\n";
     js << "  \"scale\": " << o.scale << ",\n";
     js << "  \"translate\": " << json(o.translate) << ",\n";
+    js << "  \"up\": " << (o.zUp ? "\"z\"" : "\"y\"") << ",\n";
+    js << "  \"ignore_required\": " << (o.ignoreRequired ? "true" : "false") << ",\n";
     js << "  \"width\": " << o.width << ",\n  \"height\": " << o.height << ",\n";
     js << "  \"light_direction\": " << json(glm::normalize(p.light().direction)) << ",\n";
     js << "  \"camera\": {\"eye\": " << json(p.camera().eye) << ", \"target\": " << json(p.camera().target)

@@ -362,6 +362,12 @@ DumpInfo parseDumpInfo(const std::string& jsonText, const std::string& source) {
     info.backend = readString("backend");
     info.scene = readString("scene");
     info.animation = readString("animation");
+    info.up = readString("up");
+    if (info.up && *info.up != "y" && *info.up != "z") badField(source, "up", "\"y\" or \"z\"");
+    if (const Json* f = field(root, "ignore_required")) {
+        if (!f->is_boolean()) badField(source, "ignore_required", "true or false");
+        info.ignoreRequired = f->get<bool>();
+    }
     if (const Json* f = field(root, "time")) {
         if (!f->is_number()) badField(source, "time", "a number");
         info.time = f->get<double>();

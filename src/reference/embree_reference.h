@@ -91,6 +91,8 @@ struct DumpInfo {
     std::optional<glm::dvec3> translate;      // "translate": [x, y, z]
     std::optional<double> time;               // "time": seconds into the animation (animated scenes)
     std::optional<std::string> animation;     // "animation": its name or index
+    std::optional<std::string> up;            // "up": "y" | "z" (--up z: rotateZUpToYUp first)
+    std::optional<bool> ignoreRequired;       // "ignore_required": loaded with --ignore-required
 };
 
 // Parses a JSON text (the whole grammar; only the fields above are kept). Throws

@@ -1014,11 +1014,6 @@ private:
         }
         const tinygltf::Camera& cam = model_.cameras[size_t(node.camera)];
         const std::string camName = "camera " + std::to_string(node.camera);
-        if (cam.type != "perspective" && cam.type != "orthographic") {
-            warn(camName + " has type '" + cam.type + "', neither perspective nor orthographic; "
-                 "a camera is fitted to the scene instead");
-            return;
-        }
         glm::vec3 forward = glm::mat3(world) * glm::vec3(0.0f, 0.0f, -1.0f);
         glm::vec3 up = glm::mat3(world) * glm::vec3(0.0f, 1.0f, 0.0f);
         // A zero scale on the way to the camera leaves it no direction to look in.
@@ -1032,7 +1027,7 @@ private:
         out.eye = glm::vec3(world[3]);
         out.target = out.eye + glm::normalize(forward);
         out.up = glm::normalize(up);
-        if (cam.type == "orthographic") {
+        if (cam.type == "orthographic") {  // tinygltf refuses any type but these two
             // The view's half extents, in the camera's own units (a scale on its node is not
             // applied, as for a perspective camera's field of view).
             const double xmag = cam.orthographic.xmag, ymag = cam.orthographic.ymag;

@@ -5,7 +5,7 @@
 
 namespace voltex {
 
-FlyCamera::FlyCamera(const Camera& c, float sceneSize) : eye_(c.eye), yfov_(c.yfov) {
+FlyCamera::FlyCamera(const Camera& c, float sceneSize) : eye_(c.eye), lens_(c) {
     up_ = glm::length(c.up) > 0.0f ? glm::normalize(c.up) : glm::vec3(0, 1, 0);
     // Horizontal basis: any vector not parallel to up.
     glm::vec3 ref = std::abs(up_.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, 1);
@@ -31,11 +31,10 @@ void FlyCamera::apply(const FlyInput& in, float dt) {
 }
 
 Camera FlyCamera::camera() const {
-    Camera c;
+    Camera c = lens_;
     c.eye = eye_;
     c.target = eye_ + forward();
     c.up = up_;
-    c.yfov = yfov_;
     return c;
 }
 

@@ -15,7 +15,7 @@ struct FlyInput {
 class FlyCamera {
 public:
     FlyCamera() = default;
-    // Takes position, orientation and field of view from `camera`; `sceneSize` (the bounds'
+    // Takes position, orientation and projection from `camera`; `sceneSize` (the bounds'
     // diagonal) sets the initial speed.
     FlyCamera(const Camera& camera, float sceneSize);
 
@@ -31,7 +31,7 @@ private:
     glm::vec3 eye_{0.0f};
     glm::vec3 up_{0.0f, 1.0f, 0.0f};
     float yaw_ = 0.0f, pitch_ = 0.0f;  // radians, about up_
-    float yfov_ = glm::radians(50.0f);
+    Camera lens_;  // the projection the camera started with (perspective or orthographic)
     float speed_ = 1.0f;
     glm::vec3 basisX_{1, 0, 0}, basisZ_{0, 0, 1};  // horizontal axes perpendicular to up_
 };

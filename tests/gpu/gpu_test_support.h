@@ -70,7 +70,10 @@ inline ReferenceResult checkAgainstReference(const DemoFrame& frame, const GpuCo
     ReferenceResult r;
     r.info = reference::readDumpInfo(dir);
     reference::DumpData dump = reference::readDump(dir);
-    Scene scene = loadScene(*r.info.scene);
+    LoadLimits limits;
+    limits.ignoreRequiredExtensions = r.info.ignoreRequired.value_or(false);
+    Scene scene = loadScene(*r.info.scene, limits);
+    if (r.info.up.value_or("y") == "z") rotateZUpToYUp(scene);
     if (!scene.hasCamera) fitCameraToBounds(scene);
     transformScene(scene, float(r.info.scale.value_or(1.0)), glm::vec3(r.info.translate.value_or(glm::dvec3(0))));
     scene = sceneAtTime(scene, r.info.animation.value_or(""), float(r.info.time.value_or(0.0)));

@@ -634,8 +634,10 @@ TEST(ReferenceDumpInfo, ParsesTheFieldsItNeeds) {
     const ref::DumpInfo info = ref::parseDumpInfo(R"({
         "backend": "rayquery", "scene": "builtin:default \u00e9", "scale": 100,
         "translate": [20000, 0, -2.5e4], "light_direction": [-0.4, -1.0, -0.3],
-        "extra": {"nested": [true, false, null, "x\"y"]}, "width": 1280
+        "extra": {"nested": [true, false, null, "x\"y"]}, "width": 1280, "up": "z", "ignore_required": true
     })");
+    EXPECT_EQ(info.up, "z");
+    EXPECT_EQ(info.ignoreRequired, true);
     ASSERT_TRUE(info.lightDirection);
     EXPECT_EQ(*info.lightDirection, glm::vec3(-0.4f, -1.0f, -0.3f));
     EXPECT_EQ(info.backend, "rayquery");
@@ -646,7 +648,7 @@ TEST(ReferenceDumpInfo, ParsesTheFieldsItNeeds) {
 
     const ref::DumpInfo empty = ref::parseDumpInfo("{}");
     EXPECT_FALSE(empty.lightDirection || empty.backend || empty.scene || empty.scale ||
-                 empty.translate);
+                 empty.translate || empty.up || empty.ignoreRequired);
 }
 
 TEST(ReferenceDumpInfo, RejectsMalformedJsonAndWrongTypes) {
@@ -656,6 +658,8 @@ TEST(ReferenceDumpInfo, RejectsMalformedJsonAndWrongTypes) {
     EXPECT_THROW(ref::parseDumpInfo("{\"scale\": \"big\"}"), std::runtime_error);
     EXPECT_THROW(ref::parseDumpInfo("{\"light_direction\": [1, 2]}"), std::runtime_error);
     EXPECT_THROW(ref::parseDumpInfo("{\"scene\": 3}"), std::runtime_error);
+    EXPECT_THROW(ref::parseDumpInfo("{\"up\": \"x\"}"), std::runtime_error);
+    EXPECT_THROW(ref::parseDumpInfo("{\"ignore_required\": 1}"), std::runtime_error);
     EXPECT_THROW(ref::parseDumpInfo("{} x"), std::runtime_error);
     try {
         ref::parseDumpInfo("{\n\"a\": tru}", "DIR/info.json");

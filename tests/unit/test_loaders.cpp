@@ -197,6 +197,18 @@ TEST(GltfLoader, ReadsCameraAndDirectionalLight) {
     EXPECT_FLOAT_EQ(scene.light.intensity, 2.5f);
 }
 
+TEST(GltfLoader, ReadsOrthographicCamera) {
+    Scene scene = loadSceneFile(kData / "gltf/ortho_camera.gltf");
+    ASSERT_TRUE(scene.hasCamera);
+    EXPECT_EQ(scene.camera.projection, Projection::Orthographic);
+    EXPECT_FLOAT_EQ(scene.camera.xmag, 1.5f);
+    EXPECT_FLOAT_EQ(scene.camera.ymag, 1.0f);
+    // Straight down from (0.3, 5, -0.3), its top towards -Z.
+    expectVec3Near(scene.camera.eye, glm::vec3(0.3f, 5, -0.3f));
+    expectVec3Near(scene.camera.target, glm::vec3(0.3f, 4, -0.3f));
+    expectVec3Near(scene.camera.up, glm::vec3(0, 0, -1));
+}
+
 TEST(GltfLoader, MapsLuxIntensityToRendererScale) {
     Scene scene = loadSceneFile(kData / "gltf/light_lux.gltf");
     ASSERT_TRUE(scene.hasLight);

@@ -70,6 +70,18 @@ TEST(FlyCamera, KeepsTheViewAndMovesAlongIt) {
     EXPECT_GT(glm::dot(f.forward(), glm::vec3(0, 1, 0)), 0.99f);
 }
 
+TEST(FlyCamera, KeepsAnOrthographicLens) {
+    Camera c;
+    c.eye = {0, 1, 5};
+    c.projection = Projection::Orthographic;
+    c.xmag = 3.0f;
+    c.ymag = 2.0f;
+    const Camera flown = FlyCamera(c, 4.0f).camera();
+    EXPECT_EQ(flown.projection, Projection::Orthographic);
+    EXPECT_FLOAT_EQ(flown.xmag, 3.0f);
+    EXPECT_FLOAT_EQ(flown.ymag, 2.0f);
+}
+
 TEST(FlyCamera, SunAnglesRoundTrip) {
     const glm::vec3 d = glm::normalize(glm::vec3(-0.4f, -1.0f, -0.3f));
     const glm::vec3 back = directionFromSun(sunFromDirection(d));

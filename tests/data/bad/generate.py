@@ -428,6 +428,14 @@ def main():
     gltf("camera_yfov_4.gltf", with_camera(4), 0, "outside (0, pi)")
     gltf("camera_zero_scale.gltf", with_camera(scale=[0, 0, 0]), 0, "with a zero-scale transform")
     gltf("camera_flat_scale.gltf", with_camera(scale=[1, 1, 0]), 0, "with a zero-scale transform")
+    def with_ortho(**mag):
+        g = with_camera(); g["cameras"][0] = {"type": "orthographic", "orthographic": dict(mag, znear=0, zfar=9)}
+        return g
+    gltf("camera_ortho_zero_mag.gltf", with_ortho(xmag=0, ymag=1), 0,
+         "camera 0 is orthographic with xmag 0.000000 and ymag 1.000000, but both must be finite and non-zero")
+    gltf("camera_ortho_missing_mag.gltf", with_ortho(), 1, "'xmag' property is missing")  # tinygltf's check
+    g = with_camera(); g["cameras"][0] = {"type": "fisheye"}
+    gltf("camera_unknown_type.gltf", g, 1, 'Invalid camera type: "fisheye"')
     g = triangle(); g["extensionsUsed"] = ["KHR_lights_punctual"]
     g["extensions"] = {"KHR_lights_punctual": {"lights": [{"type": "directional"}]}}
     g["nodes"].append({"scale": [0, 0, 0], "extensions": {"KHR_lights_punctual": {"light": 0}}})

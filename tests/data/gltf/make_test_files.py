@@ -86,6 +86,18 @@ def main():
     g["scenes"] = [{"nodes": [0, 1, 3, 4]}]
     write("camera_light.gltf", g)
 
+    # An orthographic camera 5 above the triangle laid flat (facing +Y), looking straight down:
+    # node rotations of -90 degrees about X turn the mesh's +Z and the camera's -Z to -Y and +Y.
+    g = triangle()
+    g["cameras"] = [{"type": "orthographic",
+                     "orthographic": {"xmag": 1.5, "ymag": 1.0, "znear": 0.01, "zfar": 20}}]
+    g["nodes"] = [
+        {"name": "flat", "mesh": 0, "rotation": [-s, 0, 0, s]},
+        {"name": "camera", "camera": 0, "translation": [0.3, 5, -0.3], "rotation": [-s, 0, 0, s]},
+    ]
+    g["scenes"] = [{"nodes": [0, 1]}]
+    write("ortho_camera.gltf", g)
+
     # A sun given in lux, as physically based exporters write it.
     g = triangle()
     g["extensionsUsed"] = ["KHR_lights_punctual"]
