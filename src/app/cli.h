@@ -24,6 +24,10 @@ struct DemoOptions {
     std::optional<float> lightRadius;   // every point and spot light's radius, world units
     uint32_t shadowRays = 1;            // per light per pixel per frame
     std::optional<std::pair<glm::vec3, glm::vec3>> camera;  // eye, target
+    std::optional<float> fov;  // vertical, radians: makes the camera perspective
+    bool zUp = false;          // --up z: the file's +Z is up (rotated to the renderer's +Y)
+    bool autoFrame = false;    // ignore the file's camera and fit one to the bounds
+    bool ignoreRequired = false;  // load files whose required extensions Voltex ignores
     std::string gpu;
     bool validation = false;
     uint32_t maskedFeatures = 0;

@@ -137,6 +137,8 @@ struct DumpInfo {
     // spot); the rest default as DumpLight does.
     std::optional<std::vector<DumpLight>> lights;
     std::optional<uint32_t> shadowRays;       // "shadow_rays": the renderer's rays per light per pixel per frame
+    std::optional<std::string> up;            // "up": "y" | "z" (--up z: rotateZUpToYUp first)
+    std::optional<bool> ignoreRequired;       // "ignore_required": loaded with --ignore-required
 };
 
 // Parses a JSON text (the whole grammar; only the fields above are kept). Throws
