@@ -30,6 +30,16 @@ bool hardLight(uint index) {
     return light.params.x == VOLTEX_LIGHT_DIRECTIONAL ? light.directionAngle.w == 0.0 : light.positionRadius.w == 0.0;
 }
 
+// False where a local light's range or spot cone ends before P: there visibility is 0 by
+// rule, not by occlusion, and the spatial filter must not blur that cut into the lit side.
+bool withinReach(uint index, vec3 P) {
+    if (light.params.x == VOLTEX_LIGHT_DIRECTIONAL) return true;
+    vec3 fromLight = P - light.positionRadius.xyz;
+    float d = length(fromLight);
+    if (light.colorRange.w > 0.0 && d >= light.colorRange.w) return false;
+    return light.params.x != VOLTEX_LIGHT_SPOT || dot(fromLight / d, light.directionAngle.xyz) >= uintBitsToFloat(light.params.z);
+}
+
 // Penumbra width in pixels at P for an occluder meanHit away (toward the light): the light's
 // angular size seen past the occluder. Sun: hit * 2 tan(half-angle); sphere light at distance
 // D: 2 r hit / (D - hit), similar triangles.

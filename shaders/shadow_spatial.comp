@@ -19,21 +19,28 @@ layout(push_constant) uniform SpatialPush {
 const int kTaps = 8;            // per side
 const float kMaxRadius = 32.0;  // pixels
 
-float chooseRadius(ivec2 px, int layer, float historyLength) {
+// The footprint: half the penumbra's width (its ramp, no wider: more would widen the
+// penumbra itself), but no wider than the noise needs -- about 8 px for one sample per pixel,
+// shrinking as 1/sqrt(history) as frames accumulate. A penumbra narrower than a pixel (a
+// near-point light) is left unfiltered: blurring it would only widen the edge. The width comes
+// from the pixel's own mean hit distance where it has seen occluders, else from the widest
+// penumbra among the 3x3 tiles around it (a lit pixel at a penumbra's outer edge). Returns 0
+// where no tile nearby holds a penumbra.
+float chooseRadius(ivec2 px, uint layer, vec4 acc, vec3 P) {
     ivec2 tile = px / VOLTEX_DENOISE_TILE;
     ivec2 tilesSize = (ivec2(shadowLights.viewport.xy) + VOLTEX_DENOISE_TILE - 1) / VOLTEX_DENOISE_TILE;
-    float radius = -1.0;  // no penumbra near
+    float widest = -1.0;  // no penumbra near
     for (int y = -1; y <= 1; ++y)
         for (int x = -1; x <= 1; ++x) {
             ivec2 t = tile + ivec2(x, y);
             if (any(lessThan(t, ivec2(0))) || any(greaterThanEqual(t, tilesSize))) continue;
-            vec2 info = texelFetch(stageAux, ivec3(t, layer), 0).xy;
-            if (info.y > 0.0) radius = max(radius, info.x);
+            vec2 info = texelFetch(stageAux, ivec3(t, int(layer)), 0).xy;
+            if (info.y > 0.0) widest = max(widest, info.x);
         }
-    if (radius < 0.0) return 0.0;
-    // Half the penumbra's width covers its ramp; at least 1.5 px so thin penumbrae are smoothed.
-    radius = clamp(0.5 * radius * max(0.5, inversesqrt(historyLength)), 1.5, kMaxRadius);
-    return radius;
+    if (widest < 0.0) return 0.0;
+    float width = acc.z > 0.05 ? penumbraPixels(layer, P, acc.y / acc.z) : widest;
+    float radius = min(min(0.5 * width, 8.0 * inversesqrt(acc.w)), kMaxRadius);
+    return radius < 0.5 ? 0.0 : radius;
 }
 
 void main() {
@@ -43,7 +50,8 @@ void main() {
     vec4 position = texelFetch(gPosition, id.xy, 0);
     float radius = pc.vertical != 0u ? center.y : 0.0;
     if (position.w != 0.0 && pc.vertical == 0u && !hardLight(id.z))
-        radius = chooseRadius(id.xy, id.z, center.w);
+        radius = chooseRadius(id.xy, uint(id.z), center, position.xyz);
+    if (position.w != 0.0 && !withinReach(uint(id.z), position.xyz)) radius = 0.0;
     if (radius == 0.0) {
         imageStore(filtered, id, vec4(center.x, 0.0, 0.0, 0.0));
         return;
@@ -61,7 +69,7 @@ void main() {
         ivec2 q = id.xy + axis * int(round(offset));
         if (!insideViewport(q)) continue;
         vec4 Pq = texelFetch(gPosition, q, 0);
-        if (Pq.w == 0.0) continue;
+        if (Pq.w == 0.0 || !withinReach(uint(id.z), Pq.xyz)) continue;
         vec3 nq = normalize(texelFetch(gNormal, q, 0).xyz);
         float plane = abs(dot(n, Pq.xyz - P));
         float w = exp(-0.5 * offset * offset / (sigma * sigma)) *

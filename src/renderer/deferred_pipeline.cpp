@@ -29,6 +29,19 @@ Image makeConstantImage(const GpuContext& ctx, VkFormat format, const void* texe
 }
 }  // namespace
 
+namespace {
+// Channel x of an RG16F array's layer as 8-bit visibility, 255 = 1 (visibility_<i>.png).
+Image8 readVisibilityLayer(const GpuContext& ctx, const Image& image, uint32_t layer) {
+    std::vector<uint8_t> raw = readbackImage(ctx, image, layer);
+    const uint16_t* h = reinterpret_cast<const uint16_t*>(raw.data());
+    Image8 img{image.width(), image.height(), 1, {}};
+    img.pixels.resize(size_t(img.width) * img.height);
+    for (size_t i = 0; i < img.pixels.size(); ++i)
+        img.pixels[i] = uint8_t(std::lround(std::clamp(glm::unpackHalf1x16(h[2 * i]), 0.0f, 1.0f) * 255.0f));
+    return img;
+}
+}  // namespace
+
 DeferredPipeline::DeferredPipeline(const GpuContext& ctx, const Scene& scene,
                                    const RenderSettings& settings)
     : ctx_(ctx), settings_(settings), camera_(scene.camera), light_(scene.light),
@@ -333,13 +346,15 @@ Image8 DeferredPipeline::readVisibility(uint32_t index) const {
                                 std::to_string(lightCount()));
     // Hard shadows from the sun alone: the visibility is the shadow factor.
     if (!softWasActive_) return readShadowFactor();
-    std::vector<uint8_t> raw = readbackImage(ctx_, denoisePass_->output(), index);
-    const uint16_t* h = reinterpret_cast<const uint16_t*>(raw.data());
-    Image8 img{settings_.width, settings_.height, 1, {}};
-    img.pixels.resize(size_t(img.width) * img.height);
-    for (size_t i = 0; i < img.pixels.size(); ++i)
-        img.pixels[i] = uint8_t(std::lround(std::clamp(glm::unpackHalf1x16(h[2 * i]), 0.0f, 1.0f) * 255.0f));
-    return img;
+    return readVisibilityLayer(ctx_, denoisePass_->output(), index);
+}
+
+Image8 DeferredPipeline::readRawVisibility(uint32_t index) const {
+    if (index >= lightCount())
+        throw std::out_of_range("readRawVisibility: light " + std::to_string(index) + " of " +
+                                std::to_string(lightCount()));
+    if (!softWasActive_) return readShadowFactor();
+    return readVisibilityLayer(ctx_, softPass_->rawVisibility(), index);
 }
 
 Image8 DeferredPipeline::readPreviousShadowFactor() const {

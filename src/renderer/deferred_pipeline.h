@@ -128,6 +128,9 @@ public:
     Image8 readShadowFactor() const;   // what lighting applied, 255 lit
     // The visibility lighting used for light `index` of the dump's order, 255 = fully visible.
     Image8 readVisibility(uint32_t index) const;
+    // The soft path's raw visibility of light `index` in the last frame, before the denoiser
+    // (docs images; the shadow factor when the soft path did not run).
+    Image8 readRawVisibility(uint32_t index) const;
     ImageRgb32f readPositions() const; // NaN where background
     ImageRgb32f readNormals() const;   // geometric normals the shadow pass used; NaN background
     std::vector<glm::vec4> readHdr() const;  // lighting's linear HDR RGBA (before tonemap)

@@ -15,6 +15,8 @@
 #include "app/demo.h"
 #include "gpu/gpu_context.h"
 #include "reference/embree_reference.h"
+#include "reference/soft_compare.h"
+#include "reference/soft_reference.h"
 #include "scene/animation.h"
 
 namespace voltex::test {
@@ -92,6 +94,44 @@ inline ReferenceResult checkAgainstReference(const DemoFrame& frame, const GpuCo
     r.agreement = reference::compareMasks(dump.shadow, mask);
     r.allPixels = reference::compareMasks(dump.shadow, mask, 0);
     reference::writeDiffImage(dir / "diff.png", dump.shadow, mask);
+    return r;
+}
+
+// Soft shadows against the converged Embree reference (docs/soft_shadows.md), per light of
+// the dump: writes DIR with writeDump, rebuilds the scene from info.json, integrates every
+// light's visibility with `samples` stratified rays per pixel and compares it with
+// visibility_<i>.png away from geometric edges. Leaves reference_<i>.png, error_<i>.png and
+// side_by_side_<i>.png (raw 1-frame visibility, denoised, reference, error) in DIR.
+struct SoftResult {
+    std::vector<reference::SoftMetrics> lights;
+    reference::DumpInfo info;
+};
+
+inline SoftResult checkSoftAgainstReference(const DemoFrame& frame, const GpuContext& ctx, const DemoOptions& o,
+                                            const std::string& name, uint32_t samples = 512) {
+    std::filesystem::path dir = outputDir(name);
+    writeDump(dir, frame, ctx, o);
+    SoftResult r;
+    r.info = reference::readDumpInfo(dir);
+    reference::DumpData dump = reference::readDump(dir);
+    Scene scene = loadScene(*r.info.scene);
+    if (r.info.up.value_or("y") == "z") rotateZUpToYUp(scene);
+    transformScene(scene, float(r.info.scale.value_or(1.0)), glm::vec3(r.info.translate.value_or(glm::dvec3(0))));
+    scene = sceneAtTime(scene, r.info.animation.value_or(""), float(r.info.time.value_or(0.0)));
+    reference::EmbreeScene embree(scene);
+    const std::vector<uint8_t> edges = reference::geometricEdges(dump);
+    const std::vector<reference::DumpLight>& lights = r.info.lights.value();
+    for (size_t i = 0; i < lights.size(); ++i) {
+        const reference::SoftReference ref = reference::traceSoftReference(embree, dump, lights[i], samples);
+        const Image8 gpu = reference::readVisibility(dir, i, dump.width, dump.height);
+        r.lights.push_back(reference::compareSoft(gpu, ref, edges));
+        const std::string n = std::to_string(i);
+        const Image8 images[] = {frame.pipeline->readRawVisibility(uint32_t(i)), gpu, reference::makeReferenceImage(ref),
+                                 reference::makeErrorImage(gpu, ref, edges)};
+        writePng(dir / ("reference_" + n + ".png"), images[2]);
+        writePng(dir / ("error_" + n + ".png"), images[3]);
+        writePng(dir / ("side_by_side_" + n + ".png"), reference::sideBySide(images));
+    }
     return r;
 }
 

@@ -84,7 +84,8 @@ TEST(DemoCli, DumpContract) {
     EXPECT_NEAR(glm::length(*info.lightDirection), 1.0f, 1e-5f);
     std::ifstream js(dir / "info.json");
     std::string text((std::istreambuf_iterator<char>(js)), {});
-    for (const char* key : {"\"device\"", "\"camera\"", "\"gpu_ms\"", "\"rt_shadow\"", "\"gbuffer\""})
+    // The default sun is sized (0.53 deg): soft shadows and their denoiser ran.
+    for (const char* key : {"\"device\"", "\"camera\"", "\"gpu_ms\"", "\"rt_soft_shadow\"", "\"shadow_denoise\"", "\"gbuffer\"", "\"lights\""})
         EXPECT_NE(text.find(key), std::string::npos) << key;
 }
 

@@ -1,0 +1,171 @@
+// Soft ray-traced shadows (issue 10) against the converged Embree reference, per light.
+//
+// Every scene renders with 1 shadow ray per light per pixel per frame (ray queries; the
+// pipeline variant traces the same rays, checked below), is dumped, and each light's
+// denoised visibility is compared with 512 stratified reference samples per pixel away from
+// geometric edges. The issue's targets: penumbra RMSE <= 0.15 after 1 frame, <= 0.05 after
+// 16 static frames, <= 0.10 after 16 frames of a camera orbiting 1 degree per frame; leaks
+// (umbra shown above 0.2) and false shadow (lit shown below 0.8) <= 0.1% of their pixels.
+// The figures go to build/test-output/soft_shadows.tsv (docs/soft_shadows.md).
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "gpu_test_support.h"
+
+namespace voltex {
+namespace {
+
+struct SoftScene {
+    const char* name;
+    const char* scene;
+    float sunAngle;  // degrees
+    float scale = 1.0f;
+    glm::vec3 translate{0.0f};
+    uint32_t width = 320, height = 180;
+};
+
+const SoftScene kScenes[] = {
+    {"default_sun_0_53", "builtin:default", 0.53f},
+    {"default_sun_5", "builtin:default", 5.0f},
+    {"contact_sun_5", "builtin:contact", 5.0f},
+    {"room_lights", "builtin:room", 0.53f, 1.0f, {0, 0, 0}, 256, 144},
+    {"instances_sun_3", "builtin:instances", 3.0f},
+    {"diorama_0_01_sun_5", "builtin:default", 5.0f, 0.01f},
+    {"city_x100_20km_sun_2", "builtin:default", 2.0f, 100.0f, {20000.0f, 0.0f, 0.0f}},
+    {"terrain_sun_2", "builtin:terrain", 2.0f},
+    {"thin_sun_1", "builtin:thin", 1.0f, 1.0f, {0, 0, 0}, 640, 360},
+};
+void PrintTo(const SoftScene& s, std::ostream* os) { *os << s.name; }
+
+enum class Motion { Static, Orbit };
+
+DemoOptions softOptions(const SoftScene& s, uint32_t frames) {
+    DemoOptions o = test::options(s.scene, ShadowMode::RayQuery, s.width, s.height);
+    o.sunAngle = s.sunAngle;
+    o.scale = s.scale;
+    o.translate = s.translate;
+    o.frames = frames;
+    return o;
+}
+
+// Renders `frames` frames (orbiting the camera 1 degree per frame about the vertical through
+// its target if asked) and checks every light against the reference.
+test::SoftResult renderAndCheck(const GpuContext& ctx, const SoftScene& s, uint32_t frames, Motion motion,
+                                const std::string& tag) {
+    DemoOptions o = softOptions(s, motion == Motion::Static ? frames : 1);
+    DemoFrame f = renderDemoFrame(ctx, o);
+    for (uint32_t i = 1; motion == Motion::Orbit && i < frames; ++i) {
+        Camera c = f.pipeline->camera();
+        const glm::mat4 turn = glm::rotate(glm::mat4(1.0f), glm::radians(1.0f), glm::vec3(0, 1, 0));
+        c.eye = c.target + glm::vec3(turn * glm::vec4(c.eye - c.target, 0.0f));
+        f.pipeline->update({.camera = c});
+        f.pipeline->submitFrame();
+    }
+    f.pipeline->finish();
+    test::SoftResult r = test::checkSoftAgainstReference(f, ctx, o, std::string(s.name) + "_" + tag);
+    std::ofstream tsv(std::filesystem::path(VOLTEX_TEST_OUTPUT_DIR) / "soft_shadows.tsv", std::ios::app);
+    for (size_t i = 0; i < r.lights.size(); ++i) {
+        const reference::SoftMetrics& m = r.lights[i];
+        tsv << s.name << '\t' << tag << '\t' << i << '\t' << std::fixed << std::setprecision(4) << m.rmse << '\t'
+            << m.penumbraRmse << '\t' << m.penumbra << '\t' << 100.0 * m.leakShare() << '\t'
+            << 100.0 * m.falseShadowShare() << '\n';
+        std::cout << "[soft] " << s.name << " " << tag << " light " << i << ": rmse " << m.rmse << ", penumbra rmse "
+                  << m.penumbraRmse << " (" << m.penumbra << " px), leaks " << 100.0 * m.leakShare() << "% of "
+                  << m.umbra << ", false shadow " << 100.0 * m.falseShadowShare() << "% of " << m.lit << "\n";
+    }
+    return r;
+}
+
+void expectTargets(const test::SoftResult& r, double maxPenumbraRmse, const std::string& what) {
+    ASSERT_FALSE(r.lights.empty());
+    for (size_t i = 0; i < r.lights.size(); ++i) {
+        const reference::SoftMetrics& m = r.lights[i];
+        EXPECT_LE(m.penumbraRmse, maxPenumbraRmse) << what << " light " << i;
+        EXPECT_LE(m.leakShare(), 0.001) << what << " light " << i << ": " << m.leaks << " of " << m.umbra;
+        EXPECT_LE(m.falseShadowShare(), 0.001) << what << " light " << i << ": " << m.falseShadow << " of " << m.lit;
+    }
+}
+
+class SoftShadows : public ::testing::TestWithParam<SoftScene> {};
+
+TEST_P(SoftShadows, ConvergeToTheReference) {
+    const SoftScene& s = GetParam();
+    auto ctx = test::makeContext();
+    test::requireRayTracing(*ctx);
+    expectTargets(renderAndCheck(*ctx, s, 1, Motion::Static, "1_frame"), 0.15, "1 frame");
+    const test::SoftResult r16 = renderAndCheck(*ctx, s, 16, Motion::Static, "16_frames");
+    expectTargets(r16, 0.05, "16 static frames");
+    // The scene must test something: penumbra pixels on some light, and umbra somewhere.
+    size_t penumbra = 0, umbra = 0;
+    for (const reference::SoftMetrics& m : r16.lights) {
+        penumbra += m.penumbra;
+        umbra += m.umbra;
+    }
+    EXPECT_GT(penumbra, 50u);
+    EXPECT_GT(umbra, 200u);
+    expectTargets(renderAndCheck(*ctx, s, 16, Motion::Orbit, "16_frames_orbit"), 0.10, "16 orbiting frames");
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, SoftShadows, ::testing::ValuesIn(kScenes),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+// The soft path with a hard sun traces exactly the spec's mask: the same rays, bit for bit.
+TEST(SoftShadowPath, HardSunIsTheHardMaskBitForBit) {
+    auto ctx = test::makeContext();
+    test::requireRayTracing(*ctx);
+    for (RtShadowVariant variant : {RtShadowVariant::RayQuery, RtShadowVariant::Pipeline}) {
+        RenderSettings rs;
+        rs.width = 240;
+        rs.height = 135;
+        rs.backend = variant == RtShadowVariant::RayQuery ? ShadowBackend::RayQuery : ShadowBackend::Pipeline;
+        rs.ibl.enabled = false;
+        Scene scene = test::hardSunScene("builtin:default");
+        DeferredPipeline hard(*ctx, scene, rs);
+        hard.renderFrame();
+        const Image8 mask = hard.readShadowFactor();
+        // A point light far outside the scene, out of its own range: it forces the soft path
+        // and lights nothing.
+        LocalLight far;
+        far.position = {1000.0f, 1000.0f, 1000.0f};
+        far.range = 1.0f;
+        scene.localLights.push_back(far);
+        DeferredPipeline soft(*ctx, scene, rs);
+        const FrameTimings t = soft.renderFrame();
+        ASSERT_GT(t.get("rt_soft_shadow"), 0.0) << "the soft path did not run";
+        const Image8 visibility = soft.readVisibility(0);
+        ASSERT_EQ(mask.pixels.size(), visibility.pixels.size());
+        size_t differing = 0;
+        for (size_t i = 0; i < mask.pixels.size(); ++i) differing += mask.pixels[i] != visibility.pixels[i];
+        EXPECT_EQ(differing, 0u);
+        EXPECT_EQ(soft.readShadowFactor().pixels, mask.pixels);
+    }
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
+// Both RT variants trace the same sample sequence: their raw visibility is identical.
+TEST(SoftShadowPath, BothVariantsTraceTheSameSamples) {
+    auto ctx = test::makeContext();
+    test::requireRayTracing(*ctx);
+    Image8 raw[2][3];
+    for (int v = 0; v < 2; ++v) {
+        DemoOptions o = test::options("builtin:room", v == 0 ? ShadowMode::RayQuery : ShadowMode::Pipeline, 160, 90);
+        o.frames = 3;
+        DemoFrame f = renderDemoFrame(*ctx, o);
+        ASSERT_GE(f.pipeline->lightCount(), 3u);
+        for (uint32_t i = 0; i < 3; ++i) raw[v][i] = f.pipeline->readRawVisibility(i);
+    }
+    for (uint32_t i = 0; i < 3; ++i) {
+        EXPECT_EQ(raw[0][i].pixels, raw[1][i].pixels) << "light " << i;
+        // Some of each light's pixels are partly visible: the lights are sized, and sampled.
+        EXPECT_TRUE(std::any_of(raw[0][i].pixels.begin(), raw[0][i].pixels.end(), [](uint8_t x) { return x == 0; }));
+        EXPECT_TRUE(std::any_of(raw[0][i].pixels.begin(), raw[0][i].pixels.end(), [](uint8_t x) { return x == 255; }));
+    }
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
+}  // namespace
+}  // namespace voltex
