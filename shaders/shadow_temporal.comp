@@ -14,16 +14,37 @@ layout(set = 0, binding = VOLTEX_BINDING_DENOISE_OUTPUT, rgba16f) uniform writeo
 
 const float kMaxHistory = 32.0;
 
-bool historyUsable(ivec2 px, vec3 P, vec3 n, out ivec2 prev) {
-    vec2 motion = texelFetch(gMotion, px, 0).xy;
-    prev = ivec2(floor(vec2(px) + 0.5 + motion));
-    if (!insideViewport(prev)) return false;
-    vec4 prevP = texelFetch(gPrevPosition, prev, 0);
+// Whether last frame's surface at pixel q is this pixel's surface: on its plane (the
+// tolerance grows with distance: reprojection lands within a pixel of it) with a similar normal.
+bool sameSurface(ivec2 q, vec3 P, vec3 n) {
+    if (!insideViewport(q)) return false;
+    vec4 prevP = texelFetch(gPrevPosition, q, 0);
     if (prevP.w == 0.0) return false;
-    vec3 prevN = normalize(texelFetch(gPrevNormal, prev, 0).xyz);
-    // The tolerance grows with distance: reprojection lands within a pixel of the surface.
+    vec3 prevN = normalize(texelFetch(gPrevNormal, q, 0).xyz);
     float tolerance = 2.0 * pixelFootprint(P) + 1e-4 * length(P - shadowLights.camera.xyz);
     return abs(dot(n, P - prevP.xyz)) < tolerance && dot(n, prevN) > 0.9;
+}
+
+// Last frame's accumulation where this pixel's surface was, resampled bilinearly over the
+// taps that pass sameSurface() (nearest-pixel reuse would drift: a history that moves less
+// than half a pixel per frame never moves at all). False when too little of it is usable.
+bool reprojectHistory(ivec2 px, vec3 P, vec3 n, uint layer, out vec4 history) {
+    vec2 prevPos = vec2(px) + texelFetch(gMotion, px, 0).xy;  // in texel-centre coordinates
+    ivec2 base = ivec2(floor(prevPos));
+    vec2 f = prevPos - vec2(base);
+    history = vec4(0.0);
+    float weights = 0.0;
+    for (int y = 0; y <= 1; ++y)
+        for (int x = 0; x <= 1; ++x) {
+            ivec2 q = base + ivec2(x, y);
+            float w = (x == 1 ? f.x : 1.0 - f.x) * (y == 1 ? f.y : 1.0 - f.y);
+            if (w <= 0.0 || !sameSurface(q, P, n)) continue;
+            history += w * texelFetch(stageAux, ivec3(q, int(layer)), 0);
+            weights += w;
+        }
+    if (weights < 0.25) return false;
+    history /= weights;
+    return true;
 }
 
 void main() {
@@ -39,11 +60,11 @@ void main() {
         return;
     }
     vec3 n = normalize(texelFetch(gNormal, id.xy, 0).xyz);
-    ivec2 prev;
-    bool reuse = (shadowLights.lights[id.z].params.y & VOLTEX_LIGHT_FLAG_RESET_HISTORY) == 0u && historyUsable(id.xy, position.xyz, n, prev);
+    vec4 history;
+    bool reuse = (shadowLights.lights[id.z].params.y & VOLTEX_LIGHT_FLAG_RESET_HISTORY) == 0u &&
+                 reprojectHistory(id.xy, position.xyz, n, uint(id.z), history);
     if (reuse) {
-        vec4 history = texelFetch(stageAux, ivec3(prev, id.z), 0);
-        float length = min(history.w + 1.0, kMaxHistory);
+        float length = min(floor(history.w + 0.5) + 1.0, kMaxHistory);
         current = vec4(mix(history.xyz, current.xyz, 1.0 / length), length);
     }
     imageStore(accumulation, id, current);
