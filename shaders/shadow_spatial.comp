@@ -39,7 +39,7 @@ float chooseRadius(ivec2 px, uint layer, vec4 acc, vec3 P) {
         }
     if (widest < 0.0) return 0.0;
     float width = acc.z > 0.05 ? penumbraPixels(layer, P, acc.y / acc.z) : widest;
-    float radius = min(min(0.5 * width, 8.0 * inversesqrt(acc.w)), kMaxRadius);
+    float radius = min(min(0.3 * width, 6.0 * inversesqrt(acc.w)), kMaxRadius);
     return radius < 0.5 ? 0.0 : radius;
 }
 

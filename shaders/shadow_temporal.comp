@@ -13,6 +13,7 @@ layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_OUTPUT, rgba16f) uniform writeonly image2DArray accumulation;
 
 const float kMaxHistory = 32.0;
+const float kMovingHistory = 6.0;
 
 // Whether last frame's surface at pixel q is this pixel's surface: on its plane (the
 // tolerance grows with distance: reprojection lands within a pixel of it) with a similar normal.
@@ -28,8 +29,12 @@ bool sameSurface(ivec2 q, vec3 P, vec3 n) {
 // Last frame's accumulation where this pixel's surface was, resampled bilinearly over the
 // taps that pass sameSurface() (nearest-pixel reuse would drift: a history that moves less
 // than half a pixel per frame never moves at all). False when too little of it is usable.
-bool reprojectHistory(ivec2 px, vec3 P, vec3 n, uint layer, out vec4 history) {
-    vec2 prevPos = vec2(px) + texelFetch(gMotion, px, 0).xy;  // in texel-centre coordinates
+bool reprojectHistory(ivec2 px, vec3 P, vec3 n, uint layer, out vec4 history, out float maxHistory) {
+    vec2 motion = texelFetch(gMotion, px, 0).xy;
+    // Every bilinear resample blurs the history a little; while the view moves, keep it
+    // short enough that this blur cannot build up (a still view accumulates the full length).
+    maxHistory = mix(kMaxHistory, kMovingHistory, clamp(length(motion) * 4.0, 0.0, 1.0));
+    vec2 prevPos = vec2(px) + motion;  // in texel-centre coordinates
     ivec2 base = ivec2(floor(prevPos));
     vec2 f = prevPos - vec2(base);
     history = vec4(0.0);
@@ -61,10 +66,25 @@ void main() {
     }
     vec3 n = normalize(texelFetch(gNormal, id.xy, 0).xyz);
     vec4 history;
+    float maxHistory;
     bool reuse = (shadowLights.lights[id.z].params.y & VOLTEX_LIGHT_FLAG_RESET_HISTORY) == 0u &&
-                 reprojectHistory(id.xy, position.xyz, n, uint(id.z), history);
+                 reprojectHistory(id.xy, position.xyz, n, uint(id.z), history, maxHistory);
     if (reuse) {
-        float length = min(floor(history.w + 0.5) + 1.0, kMaxHistory);
+        // Where this frame's 5x5 neighbourhood is uniform -- all rays blocked (an umbra) or
+        // none (lit) -- the history must agree: resampling drift and disocclusions the surface
+        // test missed cannot leak light or shadow there. Inside a penumbra (both seen) it is
+        // left alone; 5x5 rather than 3x3, so that a penumbra's dark end, whose few lit rays a
+        // small window often misses, is not clamped to black.
+        float lo = raw.x, hi = raw.x;
+        for (int y = -2; y <= 2; ++y)
+            for (int x = -2; x <= 2; ++x) {
+                ivec2 q = clamp(id.xy + ivec2(x, y), ivec2(0), ivec2(shadowLights.viewport.xy) - 1);
+                float v = texelFetch(stageInput, ivec3(q, id.z), 0).x;
+                lo = min(lo, v);
+                hi = max(hi, v);
+            }
+        history.x = clamp(history.x, lo, hi);
+        float length = min(floor(history.w + 0.5) + 1.0, maxHistory);
         current = vec4(mix(history.xyz, current.xyz, 1.0 / length), length);
     }
     imageStore(accumulation, id, current);
