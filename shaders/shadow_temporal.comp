@@ -26,29 +26,46 @@ bool sameSurface(ivec2 q, vec3 P, vec3 n) {
     return abs(dot(n, P - prevP.xyz)) < tolerance && dot(n, prevN) > 0.9;
 }
 
-// Last frame's accumulation where this pixel's surface was, resampled bilinearly over the
-// taps that pass sameSurface() (nearest-pixel reuse would drift: a history that moves less
-// than half a pixel per frame never moves at all). False when too little of it is usable.
+// Catmull-Rom weights of the taps at -1, 0, 1, 2 for a sample t in [0, 1) past tap 0.
+vec4 catmullRom(float t) {
+    return vec4(t * (-0.5 + t * (1.0 - 0.5 * t)), 1.0 + t * t * (-2.5 + 1.5 * t), t * (0.5 + t * (2.0 - 1.5 * t)),
+                t * t * (-0.5 + 0.5 * t));
+}
+
+// Last frame's accumulation where this pixel's surface was, resampled over the 4x4 taps
+// around it that pass sameSurface(), Catmull-Rom weighted as TAA resolves do: a bilinear
+// resample blurs the history a little every frame, which under a slow orbit smears thin
+// shadows within a few frames, and nearest-pixel reuse drifts (a history that moves less than
+// half a pixel per frame never moves). False when too little of it is usable.
 bool reprojectHistory(ivec2 px, vec3 P, vec3 n, uint layer, out vec4 history, out float maxHistory) {
     vec2 motion = texelFetch(gMotion, px, 0).xy;
-    // Every bilinear resample blurs the history a little; while the view moves, keep it
-    // short enough that this blur cannot build up (a still view accumulates the full length).
+    // Resampling still softens a little; while the view moves keep the history short enough
+    // that this cannot build up (a still view accumulates the full length).
     maxHistory = mix(kMaxHistory, kMovingHistory, clamp(length(motion) * 4.0, 0.0, 1.0));
     vec2 prevPos = vec2(px) + motion;  // in texel-centre coordinates
     ivec2 base = ivec2(floor(prevPos));
     vec2 f = prevPos - vec2(base);
+    if (f == vec2(0.0)) {  // a still view: the same pixel, no resampling at all
+        if (!sameSurface(px, P, n)) return false;
+        history = texelFetch(stageAux, ivec3(px, int(layer)), 0);
+        return true;
+    }
+    vec4 wx = catmullRom(f.x), wy = catmullRom(f.y);
     history = vec4(0.0);
-    float weights = 0.0;
-    for (int y = 0; y <= 1; ++y)
-        for (int x = 0; x <= 1; ++x) {
-            ivec2 q = base + ivec2(x, y);
-            float w = (x == 1 ? f.x : 1.0 - f.x) * (y == 1 ? f.y : 1.0 - f.y);
-            if (w <= 0.0 || !sameSurface(q, P, n)) continue;
+    float weights = 0.0, coverage = 0.0;
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x) {
+            ivec2 q = base + ivec2(x - 1, y - 1);
+            float w = wx[x] * wy[y];
+            if (w == 0.0 || !sameSurface(q, P, n)) continue;
             history += w * texelFetch(stageAux, ivec3(q, int(layer)), 0);
             weights += w;
+            if (x >= 1 && x <= 2 && y >= 1 && y <= 2) coverage += abs(w);
         }
-    if (weights < 0.25) return false;
+    if (coverage < 0.25 || weights < 0.25) return false;
     history /= weights;
+    history.xyz = clamp(history.xyz, vec3(0.0), vec3(1.0e4, 1.0e4, 1.0));
+    history.x = min(history.x, 1.0);
     return true;
 }
 
