@@ -10,7 +10,7 @@ target_link_libraries(voltex_bench_common PUBLIC voltex_scene)
 
 add_library(voltex_bench_lib STATIC
   ${bench_dir}/bench.cpp ${bench_dir}/options.cpp ${bench_dir}/bare_kernel.cpp ${bench_dir}/dynamic.cpp
-  ${bench_dir}/report.cpp)
+  ${bench_dir}/format.cpp ${bench_dir}/report.cpp ${bench_dir}/soft.cpp ${bench_dir}/soft_report.cpp)
 target_link_libraries(voltex_bench_lib PUBLIC voltex_app voltex_bench_common)
 # Same flags as voltex, so its precompiled header (Vulkan, glm, the standard headers) serves.
 target_precompile_headers(voltex_bench_lib REUSE_FROM voltex_gpu)
@@ -38,6 +38,11 @@ set_tests_properties(bench_ci PROPERTIES TIMEOUT 600)
 # under synchronization validation (exit 3 on any message). No timing asserts.
 add_test(NAME bench_dynamic_ci COMMAND voltex_bench --dynamic --preset ci --validation)
 set_tests_properties(bench_dynamic_ci PROPERTIES TIMEOUT 300)
+# The soft-shadow configurations (issue 10): hard and sized sun, 1/8/32 local lights at 1 and
+# 4 rays, under validation (exit 3 on any message). No timing asserts; it fails (exit 1) where
+# a configuration's frames lack the passes its lights must run.
+add_test(NAME bench_soft_ci COMMAND voltex_bench --soft --preset ci --validation)
+set_tests_properties(bench_soft_ci PROPERTIES TIMEOUT 600)
 # Usage errors are one line and exit code 2.
 add_test(NAME bench_bad_flag
   COMMAND sh -c "$<TARGET_FILE:voltex_bench> --resolutions 1280 2>&1; test $? -eq 2")

@@ -18,6 +18,7 @@
 #include "bench/embree_tool.h"
 #include "bench/options.h"
 #include "bench/report.h"
+#include "bench/soft.h"
 #include "gpu/vk_check.h"
 #include "renderer/deferred_pipeline.h"
 #include "scene/image_io.h"
@@ -248,6 +249,26 @@ int benchMain(const std::vector<std::string>& args, std::ostream& out, std::ostr
             if (!o.dynamicInstances.empty()) d.instanceCounts = o.dynamicInstances;
             if (!o.dynamicTriangles.empty()) d.skinnedTriangles = o.dynamicTriangles;
             runDynamicBench(ctx, d, out);
+            return validationExitCode(ctx, err);
+        }
+        if (o.soft) {
+            std::vector<ShadowBackend> rt;
+            for (ShadowBackend b : backends)
+                if (b != ShadowBackend::Pcf) rt.push_back(b);
+            if (rt.empty()) throw UserError("--soft needs ray tracing: " + ctx.featureReport());
+            SoftReport report;
+            report.device = ctx.deviceName();
+            report.driver = ctx.driverInfo();
+            report.date = utcNow();
+            report.command = "voltex_bench " + o.commandLine;
+            report.warmup = o.warmup;
+            report.frames = o.frames;
+            report.validation = o.validation;
+            report.loadBefore = loadAverage();
+            report.rows = runSoftBench(ctx, o, rt, err);
+            report.loadAfter = loadAverage();
+            printSoftReport(report, out);
+            if (!o.jsonPath.empty()) writeSoftJson(report, o.jsonPath);
             return validationExitCode(ctx, err);
         }
 

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <optional>
+#include <utility>
 
 #include "common/cli_parse.h"
 #include "gpu/gpu_context.h"
@@ -107,6 +108,11 @@ BenchOptions parseBenchArgs(const std::vector<std::string>& args) {
     };
     cl.option("--instances", [&](const std::string& v) { o.dynamicInstances = counts("--instances", v, 1000000); });
     cl.option("--skinned", [&](const std::string& v) { o.dynamicTriangles = counts("--skinned", v, 10000000); });
+    cl.flag("--soft", [&] { o.soft = true; });
+    // The renderer's own limit on --shadow-rays; room32 has 32 lights.
+    std::optional<std::vector<uint32_t>> softRays, softLights;
+    cl.option("--rays", [&](const std::string& v) { softRays = counts("--rays", v, 64); });
+    cl.option("--lights", [&](const std::string& v) { softLights = counts("--lights", v, 32); });
     cl.flag("--validation", [&] { o.validation = true; });
     cl.option("--gpu", [&](const std::string& v) { o.gpu = v; });
     cl.option("--mask-features", [&](const std::string& v) { o.maskedFeatures = parseFeatureMask(v); });
@@ -120,8 +126,27 @@ BenchOptions parseBenchArgs(const std::vector<std::string>& args) {
     cl.option("--from-json", [&](const std::string& v) { o.fromJson = parsePath("--from-json", v); });
     cl.parse(args);
 
+    if (softRays || softLights) {
+        if (!o.soft) bad(std::string(softRays ? "--rays" : "--lights") + " belongs to --soft, which is not given");
+        if (softRays) o.softRays = *softRays;
+        if (softLights) o.softLights = *softLights;
+    }
+    if (o.soft) {
+        // Flags that would do nothing in --soft mode: refused, so that no one reads a run as
+        // having done what it did not.
+        const std::pair<bool, const char*> unused[] = {
+            {o.dynamic, "--dynamic"}, {!o.fromJson.empty(), "--from-json"}, {!o.plotPath.empty(), "--plot"},
+            {!o.imagesDir.empty(), "--images"}};
+        for (const auto& [given, flag] : unused)
+            if (given) bad(std::string(flag) + " does not go with --soft");
+        for (ShadowBackend b : o.backends)
+            if (b == ShadowBackend::Pcf) bad("--backends pcf does not go with --soft: the soft path is ray traced");
+    }
+
     if (preset) o.preset = preset->name;
-    o.scenes = scenes ? *scenes : parseScenes(preset ? preset->scenes : "default");
+    // A preset's scene list is the hard-shadow series; --soft's sun rows are the default
+    // scene's unless --scenes says otherwise.
+    o.scenes = scenes ? *scenes : parseScenes(preset && !o.soft ? preset->scenes : "default");
     o.resolutions = resolutions ? *resolutions : parseResolutions(preset ? preset->resolutions : "1280x720");
     o.warmup = warmup.value_or(preset ? preset->warmup : o.warmup);
     o.frames = frames.value_or(preset ? preset->frames : o.frames);
@@ -149,6 +174,13 @@ backends also rays/s, a bare shadow-ray kernel on the same rays, and Embree on t
                               (1k/10k/100k instances), skinned BLAS refit vs rebuild
                               (100k/1M triangles), RT pass after 100 refits (--preset ci: small)
   --instances N,.. --skinned T,..  with --dynamic: the instance counts and skinned triangle counts
+  --soft                      the soft-shadow path instead (RT backends only): per --scenes
+                              scene the hard sun (the one-ray mask) and the 0.53 deg sun, and
+                              room32's first N local lights (no sun), each at every --rays
+                              count; rt_soft_shadow, shadow_denoise (also per light), lighting,
+                              frame, and the ratios of issue 10's targets
+  --rays N,.. --lights N,..   with --soft: rays per light per pixel (1-64)   [1,4]
+                              and local-light counts (1-32)                   [1,8,32]
   --no-embree                 skip the Embree CPU comparison (it is skipped anyway, with a
                               note, where lib/libvoltex_bench_embree.so or Embree is missing)
   --model FILE.obj            the model the tri* series instances

@@ -31,6 +31,11 @@ struct BenchOptions {
     bool embree = true;  // --no-embree turns the CPU comparison off
     bool dynamic = false;  // --dynamic: the moving-scene costs (bench/dynamic.h) instead
     std::vector<uint32_t> dynamicInstances, dynamicTriangles;  // empty: bench/dynamic.h's defaults
+    // --soft: the soft-shadow configurations (bench/soft.h) instead: the sun of each --scenes
+    // scene hard and sized, and room32's first N local lights, at each ray count.
+    bool soft = false;
+    std::vector<uint32_t> softRays{1, 4};        // --rays: per light per pixel per frame
+    std::vector<uint32_t> softLights{1, 8, 32};  // --lights: how many of room32's lights
     bool validation = false;
     std::string gpu;
     uint32_t maskedFeatures = 0;

@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench/format.h"
 #include "common/json_read.h"
 #include "gpu/vk_check.h"
 
@@ -86,67 +87,6 @@ std::vector<ShadowComparison> compareShadowPaths(const BenchReport& r) {
 // ---------------------------------------------------------------------------------------
 
 namespace {
-
-std::string fmt(const char* format, double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, format, v);
-    return buf;
-}
-
-// Three significant digits or so, whatever the magnitude (lavapipe's 800 ms and an H100's
-// 0.05 ms in the same column).
-std::string ms(double v) {
-    const double a = std::fabs(v);
-    if (a >= 100) return fmt("%.0f", v);
-    if (a >= 10) return fmt("%.1f", v);
-    if (a >= 1) return fmt("%.2f", v);
-    return fmt("%.3f", v);
-}
-
-std::string count(double v) {
-    if (v >= 1e9) return fmt("%.2fG", v / 1e9);
-    if (v >= 1e6) return fmt("%.2fM", v / 1e6);
-    if (v >= 1e3) return fmt("%.1fk", v / 1e3);
-    return fmt("%.0f", v);
-}
-
-// Bytes in the unit that keeps three significant digits (a 3 KiB TLAS and a 600 MiB BLAS).
-std::string bytes(uint64_t b) {
-    const double v = double(b);
-    if (v >= 1024.0 * 1024.0 * 1024.0) return ms(v / (1024.0 * 1024.0 * 1024.0)) + " GiB";
-    if (v >= 1024.0 * 1024.0) return ms(v / (1024.0 * 1024.0)) + " MiB";
-    if (v >= 1024.0) return ms(v / 1024.0) + " KiB";
-    return std::to_string(b) + " B";
-}
-std::string res(uint32_t w, uint32_t h) { return std::to_string(w) + "x" + std::to_string(h); }
-
-class Table {
-public:
-    explicit Table(std::vector<std::string> header, size_t textColumns)
-        : rows_{std::move(header)}, text_(textColumns) {}
-    void add(std::vector<std::string> row) { rows_.push_back(std::move(row)); }
-    bool empty() const { return rows_.size() <= 1; }
-    void print(std::ostream& out) const {
-        std::vector<size_t> width(rows_[0].size(), 0);
-        for (const auto& r : rows_)
-            for (size_t c = 0; c < r.size(); ++c) width[c] = std::max(width[c], r[c].size());
-        for (size_t i = 0; i < rows_.size(); ++i) {
-            std::string line;
-            for (size_t c = 0; c < rows_[i].size(); ++c) {
-                const std::string& cell = rows_[i][c];
-                const std::string pad(width[c] - cell.size(), ' ');
-                line += (c ? "  " : "") + (c < text_ ? cell + pad : pad + cell);
-            }
-            while (!line.empty() && line.back() == ' ') line.pop_back();
-            out << line << "\n";
-            if (i == 0) out << std::string(line.size(), '-') << "\n";
-        }
-    }
-
-private:
-    std::vector<std::vector<std::string>> rows_;
-    size_t text_;
-};
 
 const char* kPassOrder[] = {"gbuffer", "shadow_map", "ssgi", "rt_shadow", "lighting", "tonemap"};
 
@@ -254,38 +194,6 @@ void printReport(const BenchReport& r, std::ostream& out) {
 // JSON out
 // ---------------------------------------------------------------------------------------
 
-namespace {
-
-std::string quoted(const std::string& text) {
-    std::string out = "\"";
-    for (char c : text) {
-        if (c == '"' || c == '\\') {
-            out += '\\';
-            out += c;
-        } else if (static_cast<unsigned char>(c) < 0x20) {
-            out += fmt("\\u%04x", double(static_cast<unsigned char>(c)));
-        } else {
-            out += c;
-        }
-    }
-    return out + "\"";
-}
-
-std::string num(double v) {
-    if (!std::isfinite(v)) return "null";
-    std::ostringstream s;
-    s.precision(9);
-    s << v;
-    return s.str();
-}
-
-std::string stat(const Stat& s) {
-    return "{\"median_ms\": " + num(s.median) + ", \"p95_ms\": " + num(s.p95) + ", \"min_ms\": " + num(s.min) +
-           ", \"max_ms\": " + num(s.max) + ", \"samples\": " + std::to_string(s.samples) + "}";
-}
-
-}  // namespace
-
 void writeJson(const BenchReport& r, const std::string& path) {
     std::ostringstream js;
     js << "{\n  \"schema\": \"voltex_bench/1\",\n";
@@ -340,12 +248,7 @@ void writeJson(const BenchReport& r, const std::string& path) {
     }
     js << "\n  ]\n}\n";
 
-    fs::path p(path);
-    std::error_code ec;
-    if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
-    std::ofstream f(p);
-    f << js.str();
-    if (!f) throw UserError(path + ": cannot write the JSON report");
+    writeTextFile(path, js.str());
 }
 
 // ---------------------------------------------------------------------------------------
