@@ -1,10 +1,10 @@
 #include "bench/soft.h"
 
 #include <chrono>
-#include <iomanip>
 #include <map>
 #include <stdexcept>
 
+#include "bench/format.h"
 #include "gpu/vk_check.h"
 #include "renderer/deferred_pipeline.h"
 
@@ -56,8 +56,10 @@ SoftRow measure(const GpuContext& ctx, const Scene& scene, const SoftCase& c, Re
     row.setupMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - setup).count();
 
     // The continuous path, frames in flight; GPU timestamps bracket the passes only. The
-    // warm-up also fills the denoiser's history, as a running game has it (its cost does not
-    // depend on the history's length: the same passes, taps and tiles run either way).
+    // warm-up also fills the denoiser's history, and that changes its cost: the spatial
+    // footprint narrows as 1/sqrt(history) (shadow_spatial.comp), so fewer taps run until the
+    // history saturates at 32 frames. A run with fewer warm-up frames measures the denoiser
+    // of a young history, an upper bound of the steady state's.
     for (uint32_t i = 0; i < o.warmup; ++i) pipeline.renderFrame();
     for (uint32_t i = 0; i < o.frames; ++i) pipeline.submitFrame();
     pipeline.finish();
@@ -122,9 +124,8 @@ std::vector<SoftRow> runSoftBench(const GpuContext& ctx, const BenchOptions& o,
             for (ShadowBackend b : backends) {
                 SoftRow row = measure(ctx, scene, c, r, b, o);
                 err << "[" << rows.size() + 1 << "/" << total << "] " << row.label() << " " << r.width << "x"
-                    << r.height << " " << row.backend << ": frame " << std::setprecision(3) << row.frame.median
-                    << " ms, shadows " << row.shadows.median << " ms (setup " << std::setprecision(2)
-                    << row.setupMs / 1e3 << " s)\n";
+                    << r.height << " " << row.backend << ": frame " << ms(row.frame.median) << " ms, shadows "
+                    << ms(row.shadows.median) << " ms (setup " << ms(row.setupMs / 1e3) << " s)\n";
                 rows.push_back(std::move(row));
             }
     }
