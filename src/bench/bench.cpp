@@ -304,7 +304,12 @@ int benchMain(const std::vector<std::string>& args, std::ostream& out, std::ostr
         size_t done = 0;
         for (const WorkloadSpec& spec : o.scenes) {
             const Clock::time_point built = Clock::now();
-            const Scene scene = makeWorkload(spec, model);
+            Scene scene = makeWorkload(spec, model);
+            // These tables are of the spec's one-ray mask (rt_shadow, the bare kernels and Embree
+            // trace its rays): the sun is pinned hard, soft shadows being the default since issue
+            // 10 (--soft measures those).
+            scene.light.angularDiameter = 0.0f;
+            scene.localLights.clear();
             err << "scene " << spec.name << ": " << scene.triangleCount() << " triangles, " << scene.instances.size()
                 << " instances (made in " << std::fixed << std::setprecision(2) << msSince(built) / 1e3 << " s)\n";
             std::vector<PendingEmbree> pending;

@@ -96,6 +96,7 @@ std::vector<SoftCase> softCases(const BenchOptions& o) {
     std::vector<SoftCase> cases;
     for (const WorkloadSpec& scene : o.scenes) {
         cases.push_back({scene, true, 0.0, 1, 1});
+        // The real sun's 0.53 deg, the renderer's default (DirectionalLight::kSunAngularDiameter).
         for (uint32_t rays : o.softRays) cases.push_back({scene, true, 0.53, 1, rays});
     }
     const WorkloadSpec room = parseWorkload(kLightsScene);
