@@ -18,6 +18,7 @@
 #include "bench/embree_tool.h"
 #include "bench/options.h"
 #include "bench/report.h"
+#include "bench/soft.h"
 #include "gpu/vk_check.h"
 #include "renderer/deferred_pipeline.h"
 #include "scene/image_io.h"
@@ -250,6 +251,26 @@ int benchMain(const std::vector<std::string>& args, std::ostream& out, std::ostr
             runDynamicBench(ctx, d, out);
             return validationExitCode(ctx, err);
         }
+        if (o.soft) {
+            std::vector<ShadowBackend> rt;
+            for (ShadowBackend b : backends)
+                if (b != ShadowBackend::Pcf) rt.push_back(b);
+            if (rt.empty()) throw UserError("--soft needs ray tracing: " + ctx.featureReport());
+            SoftReport report;
+            report.device = ctx.deviceName();
+            report.driver = ctx.driverInfo();
+            report.date = utcNow();
+            report.command = "voltex_bench " + o.commandLine;
+            report.warmup = o.warmup;
+            report.frames = o.frames;
+            report.validation = o.validation;
+            report.loadBefore = loadAverage();
+            report.rows = runSoftBench(ctx, o, rt, err);
+            report.loadAfter = loadAverage();
+            printSoftReport(report, out);
+            if (!o.jsonPath.empty()) writeSoftJson(report, o.jsonPath);
+            return validationExitCode(ctx, err);
+        }
 
         BenchReport report;
         std::unique_ptr<EmbreeTool> embree;
@@ -283,7 +304,12 @@ int benchMain(const std::vector<std::string>& args, std::ostream& out, std::ostr
         size_t done = 0;
         for (const WorkloadSpec& spec : o.scenes) {
             const Clock::time_point built = Clock::now();
-            const Scene scene = makeWorkload(spec, model);
+            Scene scene = makeWorkload(spec, model);
+            // These tables are of the spec's one-ray mask (rt_shadow, the bare kernels and Embree
+            // trace its rays): the sun is pinned hard, soft shadows being the default since issue
+            // 10 (--soft measures those).
+            scene.light.angularDiameter = 0.0f;
+            scene.localLights.clear();
             err << "scene " << spec.name << ": " << scene.triangleCount() << " triangles, " << scene.instances.size()
                 << " instances (made in " << std::fixed << std::setprecision(2) << msSince(built) / 1e3 << " s)\n";
             std::vector<PendingEmbree> pending;
