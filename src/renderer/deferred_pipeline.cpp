@@ -30,6 +30,16 @@ Image makeConstantImage(const GpuContext& ctx, VkFormat format, const void* texe
 }  // namespace
 
 namespace {
+// Every mode shades the lights from one uniform list: refuse what does not fit before any
+// frame is recorded (a file's light count is otherwise only limited by LoadLimits).
+void checkLightCount(const DirectionalLight& sun, const std::vector<LocalLight>& locals) {
+    const size_t count = locals.size() + (sun.enabled() ? 1 : 0);
+    if (count > VOLTEX_MAX_SHADOW_LIGHTS)
+        throw UserError("the scene has " + std::to_string(count) + " lights; Voltex renders at most " +
+                        std::to_string(VOLTEX_MAX_SHADOW_LIGHTS) + " (the sun and " +
+                        std::to_string(VOLTEX_MAX_SHADOW_LIGHTS - 1) + " point or spot lights)", 2);
+}
+
 // Channel x of an RG16F array's layer as 8-bit visibility, 255 = 1 (visibility_<i>.png).
 Image8 readVisibilityLayer(const GpuContext& ctx, const Image& image, uint32_t layer) {
     std::vector<uint8_t> raw = readbackImage(ctx, image, layer);
@@ -46,6 +56,7 @@ DeferredPipeline::DeferredPipeline(const GpuContext& ctx, const Scene& scene,
                                    const RenderSettings& settings)
     : ctx_(ctx), settings_(settings), camera_(scene.camera), light_(scene.light),
       localLights_(scene.localLights), frames_(ctx, 16) {
+    checkLightCount(scene.light, scene.localLights);
     const uint32_t w = settings.width, h = settings.height;
     scene_ = std::make_unique<GpuScene>(ctx, scene);
     const bool animated = !scene.nodes.empty();
@@ -153,7 +164,10 @@ void DeferredPipeline::resize(uint32_t width, uint32_t height) {
 void DeferredPipeline::update(const SceneUpdate& change) {
     if (change.camera) camera_ = *change.camera;
     if (change.light) light_ = *change.light;
-    if (change.localLights) localLights_ = *change.localLights;
+    if (change.localLights) {
+        checkLightCount(light_, *change.localLights);
+        localLights_ = *change.localLights;
+    }
     for (const auto& [instance, transform] : change.instanceTransforms) {
         scene_->setInstanceTransform(instance, transform);
         tlasDirty_ = true;

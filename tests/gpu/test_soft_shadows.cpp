@@ -13,6 +13,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "common/errors.h"
 #include "gpu_test_support.h"
 
 namespace voltex {
@@ -177,6 +178,27 @@ TEST(SoftShadowPath, BothVariantsTraceTheSameSamples) {
         EXPECT_TRUE(std::any_of(raw[0][i].pixels.begin(), raw[0][i].pixels.end(), [](uint8_t x) { return x == 0; }));
         EXPECT_TRUE(std::any_of(raw[0][i].pixels.begin(), raw[0][i].pixels.end(), [](uint8_t x) { return x == 255; }));
     }
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
+// A file may bring more lights than the frame's list holds: one sentence before any frame.
+TEST(SoftShadowPath, TooManyLightsIsOneClearError) {
+    auto ctx = test::makeContext();
+    Scene scene = loadScene("builtin:default");
+    scene.localLights.resize(VOLTEX_MAX_SHADOW_LIGHTS);  // plus the sun: one too many
+    RenderSettings rs;
+    rs.width = 64;
+    rs.height = 48;
+    rs.ibl.enabled = false;
+    try {
+        DeferredPipeline p(*ctx, scene, rs);
+        FAIL() << "expected a UserError";
+    } catch (const UserError& e) {
+        EXPECT_NE(std::string(e.what()).find("at most 64"), std::string::npos) << e.what();
+    }
+    scene.localLights.pop_back();
+    DeferredPipeline fits(*ctx, scene, rs);
+    EXPECT_THROW(fits.update({.localLights = std::vector<LocalLight>(VOLTEX_MAX_SHADOW_LIGHTS)}), UserError);
     EXPECT_VALIDATION_CLEAN(*ctx);
 }
 
