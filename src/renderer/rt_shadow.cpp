@@ -26,6 +26,21 @@ void RtShadowResources::resize(const GpuContext& ctx, uint32_t w, uint32_t h) {
         uniform_buffer = PerFrameUniform(ctx, sizeof(gpu::RtShadowUniform), kFramesInFlight, "rt shadow uniform");
 }
 
+UniqueDescriptorSetLayout createRtGBufferLayout(const GpuContext& ctx, VkShaderStageFlags stage, const char* name) {
+    return createSetLayout(ctx,
+                           {{VOLTEX_BINDING_RT_POSITION, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, stage},
+                            {VOLTEX_BINDING_RT_NORMAL, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, stage}},
+                           name);
+}
+
+void writeRtGBufferSet(VkDevice device, VkDescriptorSet set, const GBuffer& g) {
+    const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+    DescriptorWriter()
+        .image(VOLTEX_BINDING_RT_POSITION, g.position.view(), ro)
+        .image(VOLTEX_BINDING_RT_NORMAL, g.normal.view(), ro)
+        .update(device, set);
+}
+
 RtShadowPass::RtShadowPass(const GpuContext& ctx, RtShadowVariant variant)
     : ctx_(ctx), variant_(variant) {
     const GpuFeatures& f = ctx.features();
@@ -37,10 +52,7 @@ RtShadowPass::RtShadowPass(const GpuContext& ctx, RtShadowVariant variant)
     bindPoint_ = variant == RtShadowVariant::RayQuery ? VK_PIPELINE_BIND_POINT_COMPUTE
                                                       : VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR;
 
-    gbufferLayout_ = createSetLayout(ctx,
-                                     {{VOLTEX_BINDING_RT_POSITION, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, stage_},
-                                      {VOLTEX_BINDING_RT_NORMAL, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, stage_}},
-                                     "rt shadow gbuffer");
+    gbufferLayout_ = createRtGBufferLayout(ctx, stage_, "rt shadow gbuffer");
     dataLayout_ = createSetLayout(ctx,
                                   {{VOLTEX_BINDING_RT_TLAS, VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, stage_},
                                    {VOLTEX_BINDING_RT_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, stage_},
@@ -61,11 +73,7 @@ void RtShadowPass::setInputs(const GBuffer& g, const RtAccel& accel, const RtSha
     pool_ = DescriptorPool(ctx_, 2);
     sets_[0] = pool_.allocate(gbufferLayout_);
     sets_[1] = pool_.allocate(dataLayout_);
-    const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
-    DescriptorWriter()
-        .image(VOLTEX_BINDING_RT_POSITION, g.position.view(), ro)
-        .image(VOLTEX_BINDING_RT_NORMAL, g.normal.view(), ro)
-        .update(ctx_.device(), sets_[0]);
+    writeRtGBufferSet(ctx_.device(), sets_[0], g);
     DescriptorWriter()
         .accelerationStructure(VOLTEX_BINDING_RT_TLAS, accel.tlas())
         .image(VOLTEX_BINDING_RT_OUTPUT, r.shadow_view(), VK_IMAGE_LAYOUT_GENERAL, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)

@@ -33,6 +33,10 @@ struct RtShadowResources {
 
 enum class RtShadowVariant { RayQuery, Pipeline };
 
+// Set 0 of both RT shadow passes (hard and soft): the G-buffer's position and geometric normal.
+UniqueDescriptorSetLayout createRtGBufferLayout(const GpuContext& ctx, VkShaderStageFlags stage, const char* name);
+void writeRtGBufferSet(VkDevice device, VkDescriptorSet set, const GBuffer& gbuffer);
+
 class RtShadowPass {
 public:
     RtShadowPass(const GpuContext& ctx, RtShadowVariant variant);

@@ -8,10 +8,7 @@ RtSoftShadowPass::RtSoftShadowPass(const GpuContext& ctx, RtShadowVariant varian
     const bool rq = variant == RtShadowVariant::RayQuery;
     stage_ = rq ? VK_SHADER_STAGE_COMPUTE_BIT : VK_SHADER_STAGE_RAYGEN_BIT_KHR;
     bindPoint_ = rq ? VK_PIPELINE_BIND_POINT_COMPUTE : VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR;
-    gbufferLayout_ = createSetLayout(ctx,
-                                     {{VOLTEX_BINDING_RT_POSITION, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, stage_},
-                                      {VOLTEX_BINDING_RT_NORMAL, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, stage_}},
-                                     "soft shadow gbuffer");
+    gbufferLayout_ = createRtGBufferLayout(ctx, stage_, "soft shadow gbuffer");
     dataLayout_ = createSetLayout(ctx,
                                   {{VOLTEX_BINDING_SOFT_TLAS, VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, stage_},
                                    {VOLTEX_BINDING_SOFT_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, stage_},
@@ -39,11 +36,7 @@ void RtSoftShadowPass::setInputs(const GBuffer& g, const RtAccel& accel, const P
     pool_ = DescriptorPool(ctx_, 2);
     sets_[0] = pool_.allocate(gbufferLayout_);
     sets_[1] = pool_.allocate(dataLayout_);
-    const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
-    DescriptorWriter()
-        .image(VOLTEX_BINDING_RT_POSITION, g.position.view(), ro)
-        .image(VOLTEX_BINDING_RT_NORMAL, g.normal.view(), ro)
-        .update(ctx_.device(), sets_[0]);
+    writeRtGBufferSet(ctx_.device(), sets_[0], g);
     DescriptorWriter()
         .accelerationStructure(VOLTEX_BINDING_SOFT_TLAS, accel.tlas())
         .image(VOLTEX_BINDING_SOFT_OUTPUT, raw_.view(), VK_IMAGE_LAYOUT_GENERAL, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)
