@@ -34,6 +34,19 @@ private:
     size_t text_;
 };
 
+// The lines both reports open with: the tool, device, driver, date, command, frame counts,
+// whether validation skewed the timings and the host's load. R is BenchReport or SoftReport.
+template <typename R>
+void printRunHeader(std::ostream& out, const char* title, const R& r) {
+    out << title << ": " << r.device << " [" << r.driver << "], " << r.date << "\n";
+    out << "command: " << r.command << "\n";
+    out << r.warmup << " warm-up + " << r.frames << " measured frames per configuration; GPU timestamps, ms as median/p95"
+        << (r.validation ? "; validation ON (timings are not representative)" : "") << "\n";
+    if (r.loadBefore >= 0)
+        out << "host load average (1 min): " << fmt("%.2f", r.loadBefore) << " before, " << fmt("%.2f", r.loadAfter)
+            << " after\n";
+}
+
 // JSON.
 std::string quoted(const std::string& text);  // a JSON string literal
 std::string num(double v);                    // "null" where not finite

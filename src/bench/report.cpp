@@ -93,14 +93,7 @@ const char* kPassOrder[] = {"gbuffer", "shadow_map", "ssgi", "rt_shadow", "light
 }  // namespace
 
 void printReport(const BenchReport& r, std::ostream& out) {
-    out << "voltex_bench: " << r.device << " [" << r.driver << "], " << r.date << "\n";
-    out << "command: " << r.command << "\n";
-    out << r.warmup << " warm-up + " << r.frames
-        << " measured frames per configuration; GPU timestamps, ms as median/p95"
-        << (r.validation ? "; validation ON (timings are not representative)" : "") << "\n";
-    if (r.loadBefore >= 0)
-        out << "host load average (1 min): " << fmt("%.2f", r.loadBefore) << " before, " << fmt("%.2f", r.loadAfter)
-            << " after\n";
+    printRunHeader(out, "voltex_bench", r);
     out << "\n";
 
     // Which passes ran anywhere: SSGI only appears when it was on.

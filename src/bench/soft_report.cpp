@@ -76,14 +76,7 @@ std::vector<SoftFigure> softFigures(const SoftReport& r) {
 }
 
 void printSoftReport(const SoftReport& r, std::ostream& out) {
-    out << "voltex_bench --soft: " << r.device << " [" << r.driver << "], " << r.date << "\n";
-    out << "command: " << r.command << "\n";
-    out << r.warmup << " warm-up + " << r.frames
-        << " measured frames per configuration; GPU timestamps, ms as median/p95"
-        << (r.validation ? "; validation ON (timings are not representative)" : "") << "\n";
-    if (r.loadBefore >= 0)
-        out << "host load average (1 min): " << fmt("%.2f", r.loadBefore) << " before, " << fmt("%.2f", r.loadAfter)
-            << " after\n";
+    printRunHeader(out, "voltex_bench --soft", r);
     out << "\nSoft shadows per pass, GPU ms (median/p95). per light = shadow_denoise / lights; history = the\n"
            "G-buffer copy the denoiser reprojects against; shadows = rays + denoise, per frame\n";
     Table t({"scene", "lights", "rays", "resolution", "backend", "rt_shadow", "rt_soft_shadow", "shadow_denoise",

@@ -356,18 +356,14 @@ Image8 DeferredPipeline::readShadowFactor() const {
 
 Image8 DeferredPipeline::readVisibility(uint32_t index) const {
     if (index >= lightCount())
-        throw std::out_of_range("readVisibility: light " + std::to_string(index) + " of " +
-                                std::to_string(lightCount()));
+        throw std::out_of_range("light " + std::to_string(index) + " of " + std::to_string(lightCount()));
     // Hard shadows from the sun alone: the visibility is the shadow factor.
     if (!softWasActive_) return readShadowFactor();
     return readVisibilityLayer(ctx_, denoisePass_->output(), index);
 }
 
 Image8 DeferredPipeline::readRawVisibility(uint32_t index) const {
-    if (index >= lightCount())
-        throw std::out_of_range("readRawVisibility: light " + std::to_string(index) + " of " +
-                                std::to_string(lightCount()));
-    if (!softWasActive_) return readShadowFactor();
+    if (!softWasActive_ || index >= lightCount()) return readVisibility(index);  // the same answer or error
     return readVisibilityLayer(ctx_, softPass_->rawVisibility(), index);
 }
 
