@@ -136,7 +136,7 @@ void GBufferPass::record(CommandRecorder& rec, const GBuffer& g) const {
         gpu::DrawPushConstants pc;
         pc.model = inst.transform;
         pc.baseColor = mat.baseColorFactor;
-        pc.material = {mat.metallic, mat.roughness, mat.baseColorTexture >= 0 ? 1.0f : 0.0f, 0.0f};
+        pc.material = {mat.metallic, mat.roughness, mat.baseColorTexture.valid() ? 1.0f : 0.0f, 0.0f};
         pc.geometry = {r.firstIndex, r.vertexOffset,
                        rec.frame() * uint32_t(s.instances.size()) + uint32_t(&inst - s.instances.data()), 0};
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, VOLTEX_SET_MATERIAL, 1,

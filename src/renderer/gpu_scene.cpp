@@ -134,7 +134,7 @@ void GpuScene::setFixedBounds(const Bounds& bounds) {
 
 VkImageView GpuScene::baseColorView(uint32_t material) const {
     if (material < scene_.materials.size()) {
-        int32_t t = scene_.materials[material].baseColorTexture;
+        int32_t t = scene_.materials[material].baseColorTexture.texture;
         if (t >= 0 && size_t(t) < textures_.size()) return textures_[t].view();
     }
     return white_.view();

@@ -422,7 +422,7 @@ private:
             m.roughness = std::isfinite(pbr.roughnessFactor)
                               ? std::clamp(float(pbr.roughnessFactor), 0.0f, 1.0f)
                               : 1.0f;
-            m.baseColorTexture = baseColorTexture(pbr.baseColorTexture, i);
+            m.baseColorTexture.texture = baseColorTexture(pbr.baseColorTexture, i);
             scene_.materials.push_back(m);
         }
     }

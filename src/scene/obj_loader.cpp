@@ -263,7 +263,7 @@ private:
             // Blinn-Phong exponent to GGX roughness, the usual alpha = sqrt(2 / (Ns + 2)).
             float ns = std::isfinite(m.shininess) ? std::max(float(m.shininess), 0.0f) : 0.0f;
             out.roughness = std::clamp(std::sqrt(2.0f / (ns + 2.0f)), 0.05f, 1.0f);
-            if (!m.diffuse_texname.empty()) out.baseColorTexture = loadTexture(m.diffuse_texname);
+            if (!m.diffuse_texname.empty()) out.baseColorTexture.texture = loadTexture(m.diffuse_texname);
             scene_.materials.push_back(out);
         }
     }

@@ -33,6 +33,19 @@ struct Vertex {
 };
 static_assert(sizeof(Vertex) == 32, "Vertex is uploaded as-is to the GPU");
 
+// The per-vertex attributes only surface shading reads (normal mapping, a second UV set,
+// vertex colours), kept out of Vertex so that what the acceleration-structure builds, the
+// skinning pass and the depth-only passes stream stays 32 bytes. A mesh either has none
+// (Mesh::attributes empty: the defaults below for every vertex) or one per vertex.
+struct VertexAttributes {
+    // xyz: object-space tangent (unit, orthogonal to the normal); w: +1 or -1, the bitangent's
+    // sign (bitangent = cross(normal, tangent.xyz) * w), as glTF's TANGENT.
+    glm::vec4 tangent{1.0f, 0.0f, 0.0f, 1.0f};
+    glm::vec2 uv1{0.0f};                 // TEXCOORD_1
+    glm::u16vec4 color{65535};           // COLOR_0: linear RGBA, unorm16
+};
+static_assert(sizeof(VertexAttributes) == 32, "VertexAttributes is uploaded as-is to the GPU");
+
 // How a mesh deforms (glTF skins and morph targets). Empty = rigid.
 struct MeshDeformation {
     std::vector<glm::u16vec4> joints;  // per vertex: indices into the instance's Skin::joints
@@ -52,19 +65,87 @@ struct Mesh {
     std::vector<uint32_t> indices;  // triangle list, counter-clockwise front faces
     uint32_t material = 0;          // index into Scene::materials
     MeshDeformation deformation;
+    // Empty, or one per vertex. Loaders fill it when the file has tangents, TEXCOORD_1 or
+    // COLOR_0, and generate tangents (generateTangents, mesh_util.h) where a normal-mapped
+    // material needs them and the file has none.
+    std::vector<VertexAttributes> attributes;
+    bool hasTangents = false;  // attributes hold real tangents (from the file or generated)
+    bool hasColors = false;    // attributes hold COLOR_0 (else every colour is white)
 };
+
+// How texels are decoded: colour textures (base colour, emissive) are sRGB-encoded, data
+// textures (metallic-roughness, normal, occlusion) are linear. A file image used both ways
+// becomes two Textures.
+enum class ColorSpace : uint8_t { Srgb, Linear };
 
 struct Texture {
     uint32_t width = 0;
     uint32_t height = 0;
-    std::vector<uint8_t> rgba;  // width*height*4 bytes, sRGB-encoded colour
+    std::vector<uint8_t> rgba;  // width*height*4 bytes
+    ColorSpace colorSpace = ColorSpace::Srgb;
 };
 
+// A glTF sampler. The GPU generates a full mip chain for every texture; `mipmaps` false
+// (a minFilter of NEAREST or LINEAR) samples only level 0.
+enum class TextureFilter : uint8_t { Nearest, Linear };
+enum class TextureWrap : uint8_t { Repeat, ClampToEdge, MirroredRepeat };
+struct SamplerDesc {
+    TextureFilter magFilter = TextureFilter::Linear;
+    TextureFilter minFilter = TextureFilter::Linear;
+    TextureFilter mipFilter = TextureFilter::Linear;
+    bool mipmaps = true;
+    TextureWrap wrapS = TextureWrap::Repeat;
+    TextureWrap wrapT = TextureWrap::Repeat;
+    bool operator==(const SamplerDesc&) const = default;
+};
+
+// KHR_texture_transform: uv' = T * R * S * uv (offset, then rotation counter-clockwise in
+// radians, then scale), as the extension defines it.
+struct TextureTransform {
+    glm::vec2 offset{0.0f};
+    float rotation = 0.0f;
+    glm::vec2 scale{1.0f};
+    bool identity() const { return offset == glm::vec2(0.0f) && rotation == 0.0f && scale == glm::vec2(1.0f); }
+    // The 3x3 affine matrix (column-major, as GLSL) that takes (u, v, 1) to the sampled uv.
+    glm::mat3 matrix() const;
+};
+
+// One texture slot of a material.
+struct TextureRef {
+    int32_t texture = -1;  // index into Scene::textures, -1 = none
+    uint32_t texCoord = 0;  // 0 (Vertex::uv) or 1 (VertexAttributes::uv1)
+    TextureTransform transform;
+    SamplerDesc sampler;
+    bool valid() const { return texture >= 0; }
+};
+
+enum class AlphaMode : uint8_t { Opaque, Mask, Blend };
+
+// glTF 2.0 metallic-roughness, complete. Factors multiply their textures, as in glTF.
 struct Material {
+    std::string name;
     glm::vec4 baseColorFactor{1.0f};  // linear RGBA
-    int32_t baseColorTexture = -1;    // index into Scene::textures, -1 = none
+    TextureRef baseColorTexture;      // sRGB; rgb colour, a alpha
     float metallic = 0.0f;
     float roughness = 0.5f;
+    TextureRef metallicRoughnessTexture;  // linear; g roughness, b metallic
+    TextureRef normalTexture;             // linear; tangent-space normal
+    float normalScale = 1.0f;
+    TextureRef occlusionTexture;          // linear; r
+    float occlusionStrength = 1.0f;
+    glm::vec3 emissiveFactor{0.0f};       // linear
+    TextureRef emissiveTexture;           // sRGB
+    float emissiveStrength = 1.0f;        // KHR_materials_emissive_strength
+    AlphaMode alphaMode = AlphaMode::Opaque;
+    float alphaCutoff = 0.5f;             // Mask: alpha below it is not there (surface or shadow)
+    // Back faces are drawn (their normals flipped). glTF's default is single-sided, so its
+    // loader sets this from the file; OBJ and built-in content is drawn from both sides.
+    bool doubleSided = true;
+    // Whether shadow rays must test this material's alpha (any-hit / candidate loop): Mask,
+    // and Blend (shadows by thresholded coverage, alpha < 0.5 lets light through).
+    bool alphaTested() const { return alphaMode != AlphaMode::Opaque; }
+    // The alpha below which a shadow ray passes: alphaCutoff for Mask, 0.5 for Blend.
+    float shadowAlphaCutoff() const { return alphaMode == AlphaMode::Mask ? alphaCutoff : 0.5f; }
 };
 
 struct Instance {

@@ -45,7 +45,7 @@ void expectRenderable(const Scene& scene) {
     }
     for (const Instance& inst : scene.instances) EXPECT_LT(inst.mesh, scene.meshes.size());
     for (const Material& m : scene.materials) {
-        EXPECT_LT(m.baseColorTexture, int32_t(scene.textures.size()));
+        EXPECT_LT(m.baseColorTexture.texture, int32_t(scene.textures.size()));
     }
     for (const Texture& t : scene.textures) {
         EXPECT_GT(t.width, 0u);
@@ -110,7 +110,7 @@ TEST(GltfLoader, DecodesBaseColorTexture) {
     Image8 png = readPng(path.parent_path() / "CesiumLogoFlat.png");
     EXPECT_EQ(scene.textures[0].width, png.width);
     EXPECT_EQ(scene.textures[0].height, png.height);
-    EXPECT_EQ(scene.materials.at(scene.meshes[0].material).baseColorTexture, 0);
+    EXPECT_EQ(scene.materials.at(scene.meshes[0].material).baseColorTexture.texture, 0);
 }
 
 TEST(GltfLoader, DecodesTextureFromGlbBufferView) {
@@ -160,7 +160,7 @@ TEST(ObjLoader, LoadsSweetHome3dFurnitureWithTexture) {
     expectRenderable(scene);
     ASSERT_EQ(scene.textures.size(), 1u);
     ASSERT_EQ(scene.materials.size(), 1u);
-    EXPECT_EQ(scene.materials[0].baseColorTexture, 0);
+    EXPECT_EQ(scene.materials[0].baseColorTexture.texture, 0);
     expectVec3Near(glm::vec3(scene.materials[0].baseColorFactor), glm::vec3(0.8f));
 }
 
@@ -328,7 +328,7 @@ TEST(GltfLoader, GeneratesIndicesAndNormals) {
     for (const Vertex& v : scene.meshes[0].vertices) expectVec3Near(v.normal, glm::vec3(0, 0, 1));
     // No material in the file: a default one is added.
     ASSERT_EQ(scene.materials.size(), 1u);
-    EXPECT_EQ(scene.materials[0].baseColorTexture, -1);
+    EXPECT_EQ(scene.materials[0].baseColorTexture.texture, -1);
 }
 
 TEST(GltfLoader, ReadsStridedAndSparseAccessors) {
@@ -392,8 +392,8 @@ TEST(ObjLoader, ReadsMaterialsTexturesAndSplitsByMaterial) {
     ASSERT_EQ(scene.textures.size(), 1u);  // the missing texture is a warning
     EXPECT_EQ(scene.materials[0].baseColorFactor, glm::vec4(1, 0, 0, 1));
     EXPECT_NEAR(scene.materials[0].roughness, std::sqrt(2.0f / 12.0f), 1e-6f);
-    EXPECT_EQ(scene.materials[1].baseColorTexture, 0);
-    EXPECT_EQ(scene.materials[2].baseColorTexture, -1);
+    EXPECT_EQ(scene.materials[1].baseColorTexture.texture, 0);
+    EXPECT_EQ(scene.materials[2].baseColorTexture.texture, -1);
     EXPECT_EQ(scene.textures[0].width, 2u);
     EXPECT_EQ(scene.textures[0].rgba[0], 255);  // red top-left, alpha added
     EXPECT_EQ(scene.textures[0].rgba[3], 255);
