@@ -29,6 +29,7 @@ layout(set = VOLTEX_SET_GBUFFER, binding = VOLTEX_BINDING_GBUFFER_NORMAL) unifor
 layout(set = VOLTEX_SET_GBUFFER, binding = VOLTEX_BINDING_GBUFFER_SHADING_NORMAL) uniform texture2D gShadingNormal;
 layout(set = VOLTEX_SET_GBUFFER, binding = VOLTEX_BINDING_GBUFFER_ALBEDO) uniform texture2D gAlbedo;
 layout(set = VOLTEX_SET_GBUFFER, binding = VOLTEX_BINDING_GBUFFER_MATERIAL) uniform texture2D gMaterial;
+layout(set = VOLTEX_SET_GBUFFER, binding = VOLTEX_BINDING_GBUFFER_EMISSIVE) uniform texture2D gEmissive;
 
 layout(set = VOLTEX_SET_LIGHTING, binding = VOLTEX_BINDING_SHADOW_MAP) uniform texture2D t_shadow;
 layout(set = VOLTEX_SET_LIGHTING, binding = VOLTEX_BINDING_SHADOW_SAMPLER) uniform samplerShadow s_shadow;
@@ -165,9 +166,10 @@ void main() {
     vec3 ng = normalize(texelFetch(gNormal, px, 0).xyz);
     vec3 N = normalize(texelFetch(gShadingNormal, px, 0).xyz);
     vec3 albedo = texelFetch(gAlbedo, px, 0).rgb;
-    vec2 mr = texelFetch(gMaterial, px, 0).xy;
-    float metallic = mr.x;
-    float roughness = clamp(mr.y, 0.04, 1.0);
+    vec3 mro = texelFetch(gMaterial, px, 0).xyz;
+    float metallic = mro.x;
+    float roughness = clamp(mro.y, 0.04, 1.0);
+    float materialAo = mro.z;  // the occlusion texture: scales indirect light only (glTF)
     vec3 V = normalize(frame.cameraPos.xyz - P);
     vec3 L = -normalize(frame.lightDir.xyz);
 
@@ -187,7 +189,8 @@ void main() {
 
     // SSGI: rgb indirect diffuse irradiance / pi, a ambient occlusion (1 = open).
     vec4 ssgi = frame.options.w != 0u ? textureLod(t_ssgi, uv, 0.0) : vec4(0.0, 0.0, 0.0, 1.0);
-    float ao = ssgi.a;
+    float ssao = ssgi.a;
+    float ao = ssao * materialAo;
 
     vec3 F0 = mix(vec3(0.04), albedo, metallic);
     float NdotV = max(dot(N, V), 1e-4);
@@ -251,7 +254,7 @@ void main() {
     // Specular occlusion from AO (Lagarde and de Rousiers 2014); exactly 1 where ao = 1.
     float specularAo = clamp(pow(NdotV + ao, exp2(-16.0 * roughness - 1.0)) - 1.0 + ao, 0.0, 1.0);
     vec3 ambient = ambientDiffuse * ao + ambientSpecular * specularAo;
-    vec3 color = direct + ambient + ssgi.rgb * diffuseResponse;
+    vec3 color = direct + ambient + ssgi.rgb * diffuseResponse * materialAo + texelFetch(gEmissive, px, 0).rgb;
 
     switch (viewMode) {
         case VOLTEX_VIEW_ALBEDO: color = albedo; break;

@@ -11,18 +11,19 @@
 #define VOLTEX_BINDING_SCENE_PREV_VERTICES 3  // Vertex[] as floats: last frame's (motion vectors)
 #define VOLTEX_BINDING_SCENE_PREV_MODELS 4    // mat4[]: last frame's instance transforms, per frame slice
 
-// ---- G-buffer pass set 1: one set per material.
-#define VOLTEX_SET_MATERIAL 1
-#define VOLTEX_BINDING_BASE_COLOR_TEXTURE 0  // combined image sampler, sRGB
+// ---- G-buffer pass set 1: the scene set (materials, geometry, bindless textures), whose
+// bindings shared/material.h defines.
+#define VOLTEX_SET_SCENE 1
 
 // ---- G-buffer targets (colour attachment index = location in gbuffer.frag).
 #define VOLTEX_GBUFFER_POSITION 0        // RGBA32F: world position, w = 1 where covered
 #define VOLTEX_GBUFFER_NORMAL 1          // RGBA16F: geometric normal (shadow rays), camera-facing
 #define VOLTEX_GBUFFER_SHADING_NORMAL 2  // RGBA16F: interpolated normal (lighting)
-#define VOLTEX_GBUFFER_ALBEDO 3          // RGBA8 sRGB: base colour
-#define VOLTEX_GBUFFER_MATERIAL 4        // RGBA8: x metallic, y roughness
+#define VOLTEX_GBUFFER_ALBEDO 3          // RGBA8 sRGB: base colour (times COLOR_0)
+#define VOLTEX_GBUFFER_MATERIAL 4        // RGBA8: x metallic, y roughness, z occlusion (1 = open)
 #define VOLTEX_GBUFFER_MOTION 5          // RG16F: pixels from here to where the surface was last frame
-#define VOLTEX_GBUFFER_COUNT 6
+#define VOLTEX_GBUFFER_EMISSIVE 6        // RGBA16F: rgb emitted radiance (factor * strength * texture)
+#define VOLTEX_GBUFFER_COUNT 7
 
 // ---- Lighting pass set 1: the G-buffer as sampled images (texelFetch, no sampler).
 #define VOLTEX_SET_GBUFFER 1
@@ -31,6 +32,7 @@
 #define VOLTEX_BINDING_GBUFFER_SHADING_NORMAL 2
 #define VOLTEX_BINDING_GBUFFER_ALBEDO 3
 #define VOLTEX_BINDING_GBUFFER_MATERIAL 4
+#define VOLTEX_BINDING_GBUFFER_EMISSIVE 5
 
 // ---- Lighting pass set 2 ("group 2" of the spec): shadow + IBL + SSGI in 0-6, RT in 7-8.
 #define VOLTEX_SET_LIGHTING 2

@@ -35,15 +35,14 @@ struct FrameUniform {
 };
 VOLTEX_ASSERT_SIZE(FrameUniform, 304);
 
-// G-buffer draw: one per instance. 112 bytes, within the 128 every device guarantees.
+// G-buffer draw: one per instance. 80 bytes, within the 128 every device guarantees.
 struct DrawPushConstants {
     mat4 model;           // object -> world
-    vec4 baseColor;       // linear RGBA factor
-    vec4 material;        // x metallic, y roughness, z 1 if a base colour texture is bound
     uvec4 geometry;       // x first index, y vertex offset (into the packed scene buffers),
-                          // z this instance's entry in the previous-transform buffer
+                          // z this instance's entry in the previous-transform buffer,
+                          // w its material (MaterialGpu index, shared/material.h)
 };
-VOLTEX_ASSERT_SIZE(DrawPushConstants, 112);
+VOLTEX_ASSERT_SIZE(DrawPushConstants, 80);
 
 VOLTEX_END_NAMESPACE
 #endif

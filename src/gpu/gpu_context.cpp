@@ -285,6 +285,12 @@ GpuContext::GpuContext(const GpuContextOptions& options) : validation_(options.v
 
     if (!v12.timelineSemaphore)
         throw UserError(std::string(properties_.deviceName) + " lacks timeline semaphores, which Voltex needs");
+    // Materials sample one bindless texture array (renderer/gpu_scene.h): from the G-buffer,
+    // and from shadow rays that test alpha wherever they land.
+    if (!v12.runtimeDescriptorArray || !v12.descriptorBindingPartiallyBound ||
+        !v12.descriptorBindingVariableDescriptorCount || !v12.shaderSampledImageArrayNonUniformIndexing)
+        throw UserError(std::string(properties_.deviceName) +
+                        " lacks descriptor indexing (runtime arrays of textures), which Voltex needs");
     supported_.bufferDeviceAddress = v12.bufferDeviceAddress;
     supported_.accelerationStructure = hasAs && asF.accelerationStructure && v12.bufferDeviceAddress;
     supported_.rayQuery = supported_.accelerationStructure && hasRq && rqF.rayQuery;
@@ -328,6 +334,10 @@ GpuContext::GpuContext(const GpuContextOptions& options) : validation_(options.v
     e12.scalarBlockLayout = v12.scalarBlockLayout;
     e12.hostQueryReset = v12.hostQueryReset;
     e12.timelineSemaphore = VK_TRUE;
+    e12.runtimeDescriptorArray = VK_TRUE;
+    e12.descriptorBindingPartiallyBound = VK_TRUE;
+    e12.descriptorBindingVariableDescriptorCount = VK_TRUE;
+    e12.shaderSampledImageArrayNonUniformIndexing = VK_TRUE;
     e12.pNext = &e13;
     void** tail = &e13.pNext;
     if (features_.accelerationStructure) {

@@ -6,11 +6,24 @@
 namespace voltex {
 
 UniqueDescriptorSetLayout createSetLayout(const GpuContext& ctx,
-                                          std::initializer_list<DescriptorBinding> bindings,
+                                          std::span<const DescriptorBinding> bindings,
                                           const char* name) {
     std::vector<VkDescriptorSetLayoutBinding> list;
-    for (const DescriptorBinding& b : bindings) list.push_back({b.binding, b.type, 1, b.stages, nullptr});
+    std::vector<VkDescriptorBindingFlags> flags;
+    bool anyFlags = false;
+    for (const DescriptorBinding& b : bindings) {
+        list.push_back({b.binding, b.type, b.count, b.stages, nullptr});
+        flags.push_back(b.variableCount ? VK_DESCRIPTOR_BINDING_PARTIALLY_BOUND_BIT |
+                                              VK_DESCRIPTOR_BINDING_VARIABLE_DESCRIPTOR_COUNT_BIT
+                                        : 0);
+        anyFlags |= b.variableCount;
+    }
+    VkDescriptorSetLayoutBindingFlagsCreateInfo flagInfo{
+        VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_BINDING_FLAGS_CREATE_INFO};
+    flagInfo.bindingCount = uint32_t(flags.size());
+    flagInfo.pBindingFlags = flags.data();
     VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    if (anyFlags) ci.pNext = &flagInfo;
     ci.bindingCount = uint32_t(list.size());
     ci.pBindings = list.data();
     VkDescriptorSetLayout raw;
@@ -19,12 +32,13 @@ UniqueDescriptorSetLayout createSetLayout(const GpuContext& ctx,
     return {ctx.device(), raw};
 }
 
-DescriptorPool::DescriptorPool(const GpuContext& ctx, uint32_t maxSets) : device_(ctx.device()) {
+DescriptorPool::DescriptorPool(const GpuContext& ctx, uint32_t maxSets, uint32_t textureArray)
+    : device_(ctx.device()) {
     // Generous per-type counts: a pass has at most a dozen bindings per set.
     std::vector<VkDescriptorPoolSize> sizes = {
         {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, 16 * maxSets},
         {VK_DESCRIPTOR_TYPE_SAMPLER, 8 * maxSets},
-        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 16 * maxSets},
+        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 16 * maxSets + textureArray},
         {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 8 * maxSets},
         {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 8 * maxSets},
         {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, 4 * maxSets},
@@ -41,8 +55,13 @@ DescriptorPool::DescriptorPool(const GpuContext& ctx, uint32_t maxSets) : device
     pool_ = UniqueDescriptorPool(device_, raw);
 }
 
-VkDescriptorSet DescriptorPool::allocate(VkDescriptorSetLayout layout) const {
+VkDescriptorSet DescriptorPool::allocate(VkDescriptorSetLayout layout, uint32_t variableCount) const {
+    VkDescriptorSetVariableDescriptorCountAllocateInfo vc{
+        VK_STRUCTURE_TYPE_DESCRIPTOR_SET_VARIABLE_DESCRIPTOR_COUNT_ALLOCATE_INFO};
+    vc.descriptorSetCount = 1;
+    vc.pDescriptorCounts = &variableCount;
     VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    if (variableCount) ai.pNext = &vc;
     ai.descriptorPool = pool_;
     ai.descriptorSetCount = 1;
     ai.pSetLayouts = &layout;
@@ -61,6 +80,14 @@ DescriptorWriter& DescriptorWriter::image(uint32_t binding, VkImageView view, Vk
 DescriptorWriter& DescriptorWriter::sampler(uint32_t binding, VkSampler sampler) {
     pending_.push_back({binding, VK_DESCRIPTOR_TYPE_SAMPLER, images_.size()});
     images_.push_back({sampler, VK_NULL_HANDLE, VK_IMAGE_LAYOUT_UNDEFINED});
+    return *this;
+}
+
+DescriptorWriter& DescriptorWriter::imageArray(uint32_t binding, std::span<const VkImageView> views,
+                                               std::span<const VkSampler> samplers, VkImageLayout layout) {
+    if (views.empty()) return *this;
+    pending_.push_back({binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, images_.size(), uint32_t(views.size())});
+    for (size_t i = 0; i < views.size(); ++i) images_.push_back({samplers[i], views[i], layout});
     return *this;
 }
 
@@ -86,7 +113,7 @@ void DescriptorWriter::update(VkDevice device, VkDescriptorSet set) {
         VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
         w.dstSet = set;
         w.dstBinding = p.binding;
-        w.descriptorCount = 1;
+        w.descriptorCount = p.count;
         w.descriptorType = p.type;
         switch (p.type) {
             case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER:
@@ -164,18 +191,27 @@ UniquePipeline createGraphicsPipeline(const GpuContext& ctx, VkPipelineLayout la
     stage.module = vs;
     stage.pName = "main";
     stages.push_back(stage);
+    std::vector<VkSpecializationMapEntry> constants;
+    for (uint32_t i = 0; i < desc.fragmentConstants.size(); ++i)
+        constants.push_back({i, uint32_t(i * sizeof(uint32_t)), sizeof(uint32_t)});
+    VkSpecializationInfo specialization{uint32_t(constants.size()), constants.data(),
+                                        desc.fragmentConstants.size() * sizeof(uint32_t),
+                                        desc.fragmentConstants.data()};
     if (!desc.fragmentShader.empty()) {
         fs = createShaderModule(ctx, desc.fragmentShader);
         stage.stage = VK_SHADER_STAGE_FRAGMENT_BIT;
         stage.module = fs;
+        if (!constants.empty()) stage.pSpecializationInfo = &specialization;
         stages.push_back(stage);
     }
 
-    VkVertexInputBindingDescription vbinding{0, desc.vertexStride, VK_VERTEX_INPUT_RATE_VERTEX};
+    std::vector<VkVertexInputBindingDescription> vbindings;
+    for (uint32_t i = 0; i < desc.vertexStrides.size(); ++i)
+        vbindings.push_back({i, desc.vertexStrides[i], VK_VERTEX_INPUT_RATE_VERTEX});
     VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
     if (!desc.vertexAttributes.empty()) {
-        vi.vertexBindingDescriptionCount = 1;
-        vi.pVertexBindingDescriptions = &vbinding;
+        vi.vertexBindingDescriptionCount = uint32_t(vbindings.size());
+        vi.pVertexBindingDescriptions = vbindings.data();
         vi.vertexAttributeDescriptionCount = uint32_t(desc.vertexAttributes.size());
         vi.pVertexAttributeDescriptions = desc.vertexAttributes.data();
     }
@@ -203,6 +239,10 @@ UniquePipeline createGraphicsPipeline(const GpuContext& ctx, VkPipelineLayout la
     cb.pAttachments = blends.data();
     std::vector<VkDynamicState> dynamic = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
     if (desc.depthBias) dynamic.push_back(VK_DYNAMIC_STATE_DEPTH_BIAS);
+    if (desc.dynamicCulling) {
+        dynamic.push_back(VK_DYNAMIC_STATE_CULL_MODE);
+        dynamic.push_back(VK_DYNAMIC_STATE_FRONT_FACE);
+    }
     VkPipelineDynamicStateCreateInfo dyn{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
     dyn.dynamicStateCount = uint32_t(dynamic.size());
     dyn.pDynamicStates = dynamic.data();

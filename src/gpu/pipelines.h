@@ -16,18 +16,29 @@ struct DescriptorBinding {
     uint32_t binding;
     VkDescriptorType type;
     VkShaderStageFlags stages;
+    // > 1: an array. With `variableCount` the binding must be the set's last: its size is then
+    // chosen per set at allocation (up to `count`) and it may be partially bound (bindless).
+    uint32_t count = 1;
+    bool variableCount = false;
 };
 
 UniqueDescriptorSetLayout createSetLayout(const GpuContext& ctx,
-                                          std::initializer_list<DescriptorBinding> bindings,
+                                          std::span<const DescriptorBinding> bindings,
                                           const char* name);
+inline UniqueDescriptorSetLayout createSetLayout(const GpuContext& ctx,
+                                                 std::initializer_list<DescriptorBinding> bindings,
+                                                 const char* name) {
+    return createSetLayout(ctx, std::span(bindings.begin(), bindings.size()), name);
+}
 
 // A pool for one pass's sets; sized for its few sets, never freed individually.
 class DescriptorPool {
 public:
     DescriptorPool() = default;
-    DescriptorPool(const GpuContext& ctx, uint32_t maxSets);
-    VkDescriptorSet allocate(VkDescriptorSetLayout layout) const;
+    // `textureArray`: room for that many more combined image samplers (a bindless array).
+    DescriptorPool(const GpuContext& ctx, uint32_t maxSets, uint32_t textureArray = 0);
+    // `variableCount`: the size of the layout's variable-count binding in this set.
+    VkDescriptorSet allocate(VkDescriptorSetLayout layout, uint32_t variableCount = 0) const;
 
 private:
     VkDevice device_ = VK_NULL_HANDLE;
@@ -41,6 +52,9 @@ public:
                             VkDescriptorType type = VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE,
                             VkSampler sampler = VK_NULL_HANDLE);
     DescriptorWriter& sampler(uint32_t binding, VkSampler sampler);
+    // Elements [0, n) of an array of combined image samplers, all in `layout`.
+    DescriptorWriter& imageArray(uint32_t binding, std::span<const VkImageView> views,
+                                 std::span<const VkSampler> samplers, VkImageLayout layout);
     DescriptorWriter& buffer(uint32_t binding, VkBuffer buffer, VkDescriptorType type,
                              VkDeviceSize size = VK_WHOLE_SIZE);
     DescriptorWriter& accelerationStructure(uint32_t binding, VkAccelerationStructureKHR as);
@@ -55,6 +69,7 @@ private:
         uint32_t binding;
         VkDescriptorType type;
         size_t info;  // index into the matching info vector
+        uint32_t count = 1;
     };
     std::vector<Pending> pending_;
     std::vector<VkDescriptorImageInfo> images_;
@@ -77,11 +92,17 @@ struct GraphicsPipelineDesc {
     std::string fragmentShader;  // empty: depth-only
     std::vector<VkFormat> colorFormats;
     VkFormat depthFormat = VK_FORMAT_UNDEFINED;
-    // One interleaved vertex buffer at binding 0 (the renderer's sceneVertexInput()); none = no
-    // vertex input. Only attributes the vertex shader reads (the validation layer warns).
-    uint32_t vertexStride = 0;
+    // Interleaved vertex buffers, binding i of stride vertexStrides[i] (the renderer's
+    // setSceneVertexInput()); none = no vertex input. Only attributes the vertex shader reads
+    // (the validation layer warns).
+    std::vector<uint32_t> vertexStrides;
     std::vector<VkVertexInputAttributeDescription> vertexAttributes;
     VkCullModeFlags cullMode = VK_CULL_MODE_NONE;
+    // Cull mode and front face set per draw (vkCmdSetCullMode / vkCmdSetFrontFace): one
+    // pipeline draws single- and double-sided materials, mirrored instances included.
+    bool dynamicCulling = false;
+    // Fragment-shader specialization constants, constant_id = index.
+    std::vector<uint32_t> fragmentConstants;
     bool depthTest = false;
     bool depthWrite = false;
     bool depthBias = false;  // dynamic depth bias (shadow map)

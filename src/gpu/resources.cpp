@@ -1,8 +1,10 @@
 #include "gpu/resources.h"
 
+#include <algorithm>
 #include <cstring>
 #include <string>
 
+#include "common/errors.h"
 #include "gpu/vk_check.h"
 
 namespace voltex {
@@ -165,6 +167,52 @@ void uploadImage(const GpuContext& ctx, const Image& image, const void* pixels, 
         region.imageExtent = {image.width(), image.height(), 1};
         vkCmdCopyBufferToImage(rec, staging, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
         // Its consumers are not known here: leave it readable by any shader.
+        rec.require({read(image, access::kAnyShaderSampledRead)});
+    });
+}
+
+uint32_t fullMipCount(uint32_t width, uint32_t height) {
+    uint32_t levels = 1;
+    for (uint32_t side = std::max(width, height); side > 1; side /= 2) ++levels;
+    return levels;
+}
+
+void uploadImageWithMips(const GpuContext& ctx, const Image& image, const void* pixels, size_t bytes) {
+    VkFormatProperties fp;
+    vkGetPhysicalDeviceFormatProperties(ctx.physicalDevice(), image.format(), &fp);
+    constexpr VkFormatFeatureFlags kNeed = VK_FORMAT_FEATURE_BLIT_SRC_BIT | VK_FORMAT_FEATURE_BLIT_DST_BIT |
+                                           VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT;
+    if (image.mipLevels() > 1 && (fp.optimalTilingFeatures & kNeed) != kNeed)
+        throw UserError(ctx.deviceName() + " cannot generate mipmaps for texture format " +
+                        std::to_string(int(image.format())) + " (no linear blit)");
+    Buffer staging(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                   VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
+                   "texture staging");
+    memcpy(staging.data(), pixels, bytes);
+    ctx.submitAndWait([&](CommandRecorder& rec) {
+        rec.require({write(image, access::kTransferWrite, true)});
+        VkBufferImageCopy region{};
+        region.imageSubresource = {image.aspect(), 0, 0, 1};
+        region.imageExtent = {image.width(), image.height(), 1};
+        vkCmdCopyBufferToImage(rec, staging, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+        // Each blit reads mip m-1 and writes mip m of the same image. State is tracked per image
+        // (resource_state.h), so both mips sit in GENERAL, which blits accept on either side,
+        // and every blit is ordered after the last by the same declared read-write use.
+        const Access blit{VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                          VK_IMAGE_LAYOUT_GENERAL};
+        int32_t w = int32_t(image.width()), h = int32_t(image.height());
+        for (uint32_t m = 1; m < image.mipLevels(); ++m) {
+            rec.require({write(image, blit)});
+            const int32_t nw = std::max(w / 2, 1), nh = std::max(h / 2, 1);
+            VkImageBlit b{};
+            b.srcSubresource = {image.aspect(), m - 1, 0, 1};
+            b.srcOffsets[1] = {w, h, 1};
+            b.dstSubresource = {image.aspect(), m, 0, 1};
+            b.dstOffsets[1] = {nw, nh, 1};
+            vkCmdBlitImage(rec, image, VK_IMAGE_LAYOUT_GENERAL, image, VK_IMAGE_LAYOUT_GENERAL, 1, &b, VK_FILTER_LINEAR);
+            w = nw;
+            h = nh;
+        }
         rec.require({read(image, access::kAnyShaderSampledRead)});
     });
 }

@@ -128,6 +128,7 @@ public:
     VkFormat format() const { return desc_.format; }
     uint32_t width() const { return desc_.width; }
     uint32_t height() const { return desc_.height; }
+    uint32_t mipLevels() const { return desc_.mipLevels; }
     VkExtent2D extent() const { return {desc_.width, desc_.height}; }
     VkImageAspectFlags aspect() const;
     explicit operator bool() const { return bool(image_); }
@@ -150,6 +151,15 @@ uint32_t formatBytesPerPixel(VkFormat format);
 
 // Uploads tightly packed pixels into mip 0 / layer 0, ready to be sampled from any shader.
 void uploadImage(const GpuContext& ctx, const Image& image, const void* pixels, size_t bytes);
+
+// The number of mips down to 1x1 for an image of this size.
+uint32_t fullMipCount(uint32_t width, uint32_t height);
+
+// Uploads mip 0 like uploadImage, then fills every further mip on the GPU, each a linear
+// (box) 2x2 reduction of the one above (vkCmdBlitImage; sRGB formats filter in linear space).
+// The image needs TRANSFER_SRC and TRANSFER_DST usage and a format that blits with linear
+// filtering (every RGBA8 format on every desktop driver); a format that cannot is a UserError.
+void uploadImageWithMips(const GpuContext& ctx, const Image& image, const void* pixels, size_t bytes);
 
 // Copies mip 0 of one layer (colour or depth aspect) back to the host, tightly packed, after
 // whatever was submitted before (the image's tracked state says what to wait for).

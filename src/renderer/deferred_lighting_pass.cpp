@@ -26,7 +26,8 @@ DeferredLightingPass::DeferredLightingPass(const GpuContext& ctx, uint32_t width
                                       {VOLTEX_BINDING_GBUFFER_NORMAL, img, fs},
                                       {VOLTEX_BINDING_GBUFFER_SHADING_NORMAL, img, fs},
                                       {VOLTEX_BINDING_GBUFFER_ALBEDO, img, fs},
-                                      {VOLTEX_BINDING_GBUFFER_MATERIAL, img, fs}},
+                                      {VOLTEX_BINDING_GBUFFER_MATERIAL, img, fs},
+                                      {VOLTEX_BINDING_GBUFFER_EMISSIVE, img, fs}},
                                      "lighting gbuffer");
     lightingLayout_ = createSetLayout(
         ctx,
@@ -76,6 +77,7 @@ void DeferredLightingPass::setInputs(const Inputs& in) {
         .image(VOLTEX_BINDING_GBUFFER_SHADING_NORMAL, in.gbuffer->shadingNormal.view(), ro)
         .image(VOLTEX_BINDING_GBUFFER_ALBEDO, in.gbuffer->albedo.view(), ro)
         .image(VOLTEX_BINDING_GBUFFER_MATERIAL, in.gbuffer->material.view(), ro)
+        .image(VOLTEX_BINDING_GBUFFER_EMISSIVE, in.gbuffer->emissive.view(), ro)
         .update(ctx_.device(), sets_[1]);
     DescriptorWriter()
         .image(VOLTEX_BINDING_SHADOW_MAP, in.shadowMap->view(), ro)
@@ -102,7 +104,7 @@ void DeferredLightingPass::record(CommandRecorder& rec) const {
     const Access sampled = sampledRead(kCompute);
     const GBuffer& g = *in_.gbuffer;
     rec.require({read(g.position, sampled), read(g.normal, sampled), read(g.shadingNormal, sampled),
-                 read(g.albedo, sampled), read(g.material, sampled), read(*in_.shadowMap, sampled),
+                 read(g.albedo, sampled), read(g.material, sampled), read(g.emissive, sampled), read(*in_.shadowMap, sampled),
                  read(*in_.irradiance, sampled), read(*in_.prefiltered, sampled), read(*in_.brdfLut, sampled),
                  read(*in_.ssgi, sampled), read(*in_.rtShadow, sampled), read(*in_.visibility, sampled),
                  write(hdr_, storageWrite(kCompute), true), write(shadowFactor_, storageWrite(kCompute), true)});

@@ -2,6 +2,7 @@
 
 #include "shaders/shared/bindings.h"
 #include "shaders/shared/frame.h"
+#include "shaders/shared/material.h"
 
 namespace voltex {
 
@@ -11,7 +12,7 @@ constexpr VkImageUsageFlags kTargetUsage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT |
                                            VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
 constexpr VkFormat kFormats[VOLTEX_GBUFFER_COUNT] = {
     VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
-    VK_FORMAT_R8G8B8A8_SRGB, VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_R16G16_SFLOAT};
+    VK_FORMAT_R8G8B8A8_SRGB, VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_R16G16_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT};
 }  // namespace
 
 GBuffer::GBuffer(const GpuContext& ctx, uint32_t w, uint32_t h)
@@ -24,6 +25,7 @@ GBuffer::GBuffer(const GpuContext& ctx, uint32_t w, uint32_t h)
       albedo(ctx, {kFormats[VOLTEX_GBUFFER_ALBEDO], w, h, 1, 1, false, kTargetUsage, "gbuffer albedo"}),
       material(ctx, {kFormats[VOLTEX_GBUFFER_MATERIAL], w, h, 1, 1, false, kTargetUsage, "gbuffer material"}),
       motion(ctx, {kFormats[VOLTEX_GBUFFER_MOTION], w, h, 1, 1, false, kTargetUsage, "gbuffer motion"}),
+      emissive(ctx, {kFormats[VOLTEX_GBUFFER_EMISSIVE], w, h, 1, 1, false, kTargetUsage, "gbuffer emissive"}),
       depth(ctx, {VK_FORMAT_D32_SFLOAT, w, h, 1, 1, false,
                   VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
                       VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
@@ -40,27 +42,23 @@ GBufferPass::GBufferPass(const GpuContext& ctx, const GpuScene& scene, const Per
          {VOLTEX_BINDING_SCENE_PREV_VERTICES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT},
          {VOLTEX_BINDING_SCENE_PREV_MODELS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT}},
         "gbuffer frame");
-    materialLayout_ = createSetLayout(
-        ctx,
-        {{VOLTEX_BINDING_BASE_COLOR_TEXTURE, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-          VK_SHADER_STAGE_FRAGMENT_BIT}},
-        "gbuffer material");
-    layout_ = createPipelineLayout(ctx, {frameLayout_, materialLayout_}, sizeof(gpu::DrawPushConstants),
-                                   vf);
+    layout_ = createPipelineLayout(ctx, {frameLayout_, scene.sceneSetLayout()}, sizeof(gpu::DrawPushConstants), vf);
 
     GraphicsPipelineDesc desc;
     desc.vertexShader = "gbuffer.vert";
     desc.fragmentShader = "gbuffer.frag";
     desc.colorFormats.assign(std::begin(kFormats), std::end(kFormats));
     desc.depthFormat = VK_FORMAT_D32_SFLOAT;
-    setSceneVertexInput(desc);
-    desc.cullMode = VK_CULL_MODE_NONE;  // glTF content is often single-sided: draw both faces
+    setSceneVertexInput(desc, false, true);
+    desc.dynamicCulling = true;  // per material: double-sided or not; per instance: mirrored or not
     desc.depthTest = true;
     desc.depthWrite = true;
-    pipeline_ = createGraphicsPipeline(ctx, layout_, desc);
+    for (uint32_t mode = 0; mode < 3; ++mode) {
+        desc.fragmentConstants = {mode};
+        pipelines_[mode] = createGraphicsPipeline(ctx, layout_, desc);
+    }
 
-    size_t materialCount = std::max<size_t>(scene.scene().materials.size(), 1);
-    pool_ = DescriptorPool(ctx, uint32_t(materialCount + 1));
+    pool_ = DescriptorPool(ctx, 1);
     frameSet_ = pool_.allocate(frameLayout_);
     DescriptorWriter()
         .perFrame(VOLTEX_BINDING_FRAME_UNIFORM, frameUniform)
@@ -69,20 +67,11 @@ GBufferPass::GBufferPass(const GpuContext& ctx, const GpuScene& scene, const Per
         .buffer(VOLTEX_BINDING_SCENE_PREV_VERTICES, scene.previousVertexBuffer(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
         .buffer(VOLTEX_BINDING_SCENE_PREV_MODELS, scene.previousTransformBuffer(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
         .update(ctx.device(), frameSet_);
-    for (size_t m = 0; m < materialCount; ++m) {
-        VkDescriptorSet set = pool_.allocate(materialLayout_);
-        DescriptorWriter()
-            .image(VOLTEX_BINDING_BASE_COLOR_TEXTURE, scene.baseColorView(uint32_t(m)),
-                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-                   scene.textureSampler())
-            .update(ctx.device(), set);
-        materialSets_.push_back(set);
-    }
 }
 
 void GBufferPass::record(CommandRecorder& rec, const GBuffer& g) const {
-    const Image* targets[VOLTEX_GBUFFER_COUNT] = {&g.position, &g.normal, &g.shadingNormal,
-                                                  &g.albedo, &g.material, &g.motion};
+    const Image* targets[VOLTEX_GBUFFER_COUNT] = {&g.position, &g.normal, &g.shadingNormal, &g.albedo,
+                                                  &g.material, &g.motion, &g.emissive};
     // Every target is cleared and redrawn: last frame's contents are not needed.
     std::vector<ResourceUse> uses;
     for (const Image* t : targets) uses.push_back(write(*t, access::kColorAttachmentWrite, true));
@@ -91,7 +80,9 @@ void GBufferPass::record(CommandRecorder& rec, const GBuffer& g) const {
                                                VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT}));
     uses.push_back(read(scene_.indexBuffer(), {VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT | access::kFragment,
                                               VK_ACCESS_2_INDEX_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT}));
-    for (const Image* texture : scene_.textures()) uses.push_back(read(*texture, access::sampledRead(access::kFragment)));
+    uses.push_back(read(scene_.attributeBuffer(), {VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT,
+                                                  VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT}));
+    scene_.declareSceneSetReads(uses, access::kFragment);
     uses.push_back(read(scene_.previousVertexBuffer(), access::bufferRead(access::kVertex)));
     uses.push_back(read(scene_.previousTransformBuffer(), access::bufferRead(access::kVertex)));
     rec.require(uses);
@@ -120,27 +111,34 @@ void GBufferPass::record(CommandRecorder& rec, const GBuffer& g) const {
     vkCmdBeginRendering(cmd, &ri);
 
     setViewportAndScissor(cmd, g.width, g.height);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
     const uint32_t frameOffset = frameUniform_.offset(rec.frame());
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, VOLTEX_SET_FRAME, 1,
                             &frameSet_, 1, &frameOffset);
-    VkDeviceSize offset = 0;
-    VkBuffer vb = scene_.vertexBuffer();
-    vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
+    const VkDescriptorSet sceneSet = scene_.sceneSet();
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, VOLTEX_SET_SCENE, 1, &sceneSet, 0, nullptr);
+    const VkDeviceSize offsets[2] = {0, 0};
+    const VkBuffer vbs[2] = {scene_.vertexBuffer(), scene_.attributeBuffer()};
+    vkCmdBindVertexBuffers(cmd, 0, 2, vbs, offsets);
     vkCmdBindIndexBuffer(cmd, scene_.indexBuffer(), 0, VK_INDEX_TYPE_UINT32);
 
     const Scene& s = scene_.scene();
+    int bound = -1;
     for (const Instance& inst : s.instances) {
         const GpuMeshRange& r = scene_.meshes()[inst.mesh];
-        const Material& mat = s.materials[r.material];
+        const Material mat = r.material < s.materials.size() ? s.materials[r.material] : Material{};
+        const int mode = int(mat.alphaMode);
+        if (mode != bound) {
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_[mode]);
+            bound = mode;
+        }
+        // glTF's front faces wind counter-clockwise; a mirroring transform reverses that.
+        vkCmdSetCullMode(cmd, mat.doubleSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
+        vkCmdSetFrontFace(cmd, glm::determinant(glm::mat3(inst.transform)) < 0.0f ? VK_FRONT_FACE_CLOCKWISE
+                                                                                  : VK_FRONT_FACE_COUNTER_CLOCKWISE);
         gpu::DrawPushConstants pc;
         pc.model = inst.transform;
-        pc.baseColor = mat.baseColorFactor;
-        pc.material = {mat.metallic, mat.roughness, mat.baseColorTexture.valid() ? 1.0f : 0.0f, 0.0f};
         pc.geometry = {r.firstIndex, r.vertexOffset,
-                       rec.frame() * uint32_t(s.instances.size()) + uint32_t(&inst - s.instances.data()), 0};
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, VOLTEX_SET_MATERIAL, 1,
-                                &materialSets_[r.material], 0, nullptr);
+                       rec.frame() * uint32_t(s.instances.size()) + uint32_t(&inst - s.instances.data()), r.material};
         vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                            sizeof pc, &pc);
         vkCmdDrawIndexed(cmd, r.indexCount, 1, r.firstIndex, int32_t(r.vertexOffset), 0);

@@ -6,16 +6,61 @@
 
 #include "gpu/pipelines.h"
 #include "gpu/vk_check.h"
+#include "renderer/scene_materials.h"
+#include "shaders/shared/material.h"
 
 namespace voltex {
 
-void setSceneVertexInput(GraphicsPipelineDesc& desc, bool positionOnly) {
-    desc.vertexStride = sizeof(Vertex);
+void setSceneVertexInput(GraphicsPipelineDesc& desc, bool positionOnly, bool withAttributes) {
+    desc.vertexStrides = {sizeof(Vertex)};
     desc.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)}};
     if (positionOnly) return;
     desc.vertexAttributes.push_back({1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)});
     desc.vertexAttributes.push_back({2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)});
+    if (!withAttributes) return;
+    desc.vertexStrides.push_back(sizeof(VertexAttributes));
+    desc.vertexAttributes.push_back({3, 1, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(VertexAttributes, tangent)});
+    desc.vertexAttributes.push_back({4, 1, VK_FORMAT_R32G32_SFLOAT, offsetof(VertexAttributes, uv1)});
+    desc.vertexAttributes.push_back({5, 1, VK_FORMAT_R16G16B16A16_UNORM, offsetof(VertexAttributes, color)});
 }
+
+namespace {
+
+VkFilter toVk(TextureFilter f) { return f == TextureFilter::Nearest ? VK_FILTER_NEAREST : VK_FILTER_LINEAR; }
+
+VkSamplerAddressMode toVk(TextureWrap w) {
+    switch (w) {
+        case TextureWrap::ClampToEdge: return VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+        case TextureWrap::MirroredRepeat: return VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT;
+        default: return VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    }
+}
+
+UniqueSampler createMaterialSampler(const GpuContext& ctx, const SamplerDesc& d) {
+    VkSamplerCreateInfo ci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    ci.magFilter = toVk(d.magFilter);
+    ci.minFilter = toVk(d.minFilter);
+    ci.mipmapMode = d.mipFilter == TextureFilter::Nearest ? VK_SAMPLER_MIPMAP_MODE_NEAREST
+                                                          : VK_SAMPLER_MIPMAP_MODE_LINEAR;
+    ci.addressModeU = toVk(d.wrapS);
+    ci.addressModeV = toVk(d.wrapT);
+    ci.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    // glTF's NEAREST / LINEAR minification filters sample level 0 only.
+    ci.maxLod = d.mipmaps ? VK_LOD_CLAMP_NONE : 0.0f;
+    VkSampler raw;
+    VK_CHECK(vkCreateSampler(ctx.device(), &ci, nullptr, &raw));
+    return {ctx.device(), raw};
+}
+
+VkShaderStageFlags sceneSetStages(const GpuContext& ctx) {
+    VkShaderStageFlags stages = VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
+    if (ctx.features().rayTracingPipeline)
+        stages |= VK_SHADER_STAGE_RAYGEN_BIT_KHR | VK_SHADER_STAGE_ANY_HIT_BIT_KHR |
+                  VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR;
+    return stages;
+}
+
+}  // namespace
 
 GpuScene::GpuScene(const GpuContext& ctx, const Scene& scene) : scene_(scene) {
     // The loader caps textures at a size any desktop GPU has; this device may have less.
@@ -70,18 +115,87 @@ GpuScene::GpuScene(const GpuContext& ctx, const Scene& scene) : scene_(scene) {
                                  VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
                                  "previous instance transforms");
 
+    // Attributes parallel to the vertices: the file's, or the defaults (white, +X tangent).
+    std::vector<VertexAttributes> attributes;
+    attributes.reserve(vertices.size());
+    for (const Mesh& mesh : scene.meshes) {
+        if (mesh.attributes.size() == mesh.vertices.size())
+            attributes.insert(attributes.end(), mesh.attributes.begin(), mesh.attributes.end());
+        else
+            attributes.resize(attributes.size() + mesh.vertices.size());
+    }
+    attributes.resize(vertices.size());
+    attributes_ = createDeviceBuffer(ctx, std::span<const VertexAttributes>(attributes),
+                                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                                     "scene vertex attributes");
+
+    // Textures: mipmapped on the GPU; colour textures sRGB, data textures linear.
     for (const Texture& t : scene.textures) {
-        Image image(ctx, {VK_FORMAT_R8G8B8A8_SRGB, t.width, t.height, 1, 1, false,
-                          VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
-                          "base colour texture"});
-        uploadImage(ctx, image, t.rgba.data(), t.rgba.size());
+        const VkFormat format =
+            t.colorSpace == ColorSpace::Srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM;
+        Image image(ctx, {format, t.width, t.height, fullMipCount(t.width, t.height), 1, false,
+                          VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                          "material texture"});
+        uploadImageWithMips(ctx, image, t.rgba.data(), t.rgba.size());
         textures_.push_back(std::move(image));
     }
-    white_ = Image(ctx, {VK_FORMAT_R8G8B8A8_SRGB, 1, 1, 1, 1, false,
+    white_ = Image(ctx, {VK_FORMAT_R8G8B8A8_UNORM, 1, 1, 1, 1, false,
                          VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, "white"});
     const uint8_t white[4] = {255, 255, 255, 255};
     uploadImage(ctx, white_, white, 4);
-    sampler_ = createSampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_REPEAT);
+
+    // Materials and the bindless table they index (renderer/scene_materials.h).
+    const PackedMaterials packed = packMaterials(scene);
+    materials_ = createDeviceBuffer(ctx, std::span<const gpu::MaterialGpu>(packed.materials),
+                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "scene materials");
+    std::vector<VkImageView> views;
+    std::vector<VkSampler> samplers;
+    for (const BindlessTexture& t : packed.textures) {
+        views.push_back(t.texture >= 0 ? textures_[size_t(t.texture)].view() : white_.view());
+        auto it = std::find_if(samplers_.begin(), samplers_.end(), [&](const auto& s) { return s.first == t.sampler; });
+        if (it == samplers_.end()) {
+            samplers_.emplace_back(t.sampler, createMaterialSampler(ctx, t.sampler));
+            it = samplers_.end() - 1;
+        }
+        samplers.push_back(it->second);
+    }
+
+    // Per scene instance (the TLAS custom index): where its triangles are, which material.
+    std::vector<gpu::InstanceGpu> instances;
+    for (const Instance& inst : scene.instances) {
+        const GpuMeshRange& r = meshes_[inst.mesh];
+        const Material m = r.material < scene.materials.size() ? scene.materials[r.material] : Material{};
+        uint32_t flags = 0;
+        if (m.alphaTested()) flags |= VOLTEX_INSTANCE_ALPHA_TESTED;
+        if (scene.meshes[inst.mesh].hasColors) flags |= VOLTEX_INSTANCE_HAS_COLORS;
+        instances.push_back({r.firstIndex, r.vertexOffset, r.material, flags});
+    }
+    if (instances.empty()) instances.push_back({});
+    instances_ = createDeviceBuffer(ctx, std::span<const gpu::InstanceGpu>(instances),
+                                    VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "scene instances");
+    for (uint32_t m = 0; m < meshes_.size(); ++m) anyAlphaTested_ |= meshAlphaTested(m);
+
+    const VkShaderStageFlags stages = sceneSetStages(ctx);
+    const DescriptorBinding bindings[] = {
+        {VOLTEX_BINDING_SCENE_MATERIALS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stages},
+        {VOLTEX_BINDING_SCENE_INSTANCES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stages},
+        {VOLTEX_BINDING_SCENE_GEOMETRY, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stages},
+        {VOLTEX_BINDING_SCENE_TRIANGLES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stages},
+        {VOLTEX_BINDING_SCENE_ATTRIBUTES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stages},
+        {VOLTEX_BINDING_SCENE_TEXTURES, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, stages,
+         uint32_t(views.size()), true},
+    };
+    sceneSetLayout_ = createSetLayout(ctx, bindings, "scene set");
+    pool_ = DescriptorPool(ctx, 1, uint32_t(views.size()));
+    sceneSet_ = pool_.allocate(sceneSetLayout_, uint32_t(views.size()));
+    DescriptorWriter()
+        .buffer(VOLTEX_BINDING_SCENE_MATERIALS, materials_, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
+        .buffer(VOLTEX_BINDING_SCENE_INSTANCES, instances_, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
+        .buffer(VOLTEX_BINDING_SCENE_GEOMETRY, vertexBuffer(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
+        .buffer(VOLTEX_BINDING_SCENE_TRIANGLES, indices_, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
+        .buffer(VOLTEX_BINDING_SCENE_ATTRIBUTES, attributes_, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
+        .imageArray(VOLTEX_BINDING_SCENE_TEXTURES, views, samplers, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL)
+        .update(ctx.device(), sceneSet_);
 
     bounds_ = scene.bounds();
     if (bounds_.empty()) bounds_.grow(glm::vec3(0.0f));
@@ -132,12 +246,15 @@ void GpuScene::setFixedBounds(const Bounds& bounds) {
     }
 }
 
-VkImageView GpuScene::baseColorView(uint32_t material) const {
-    if (material < scene_.materials.size()) {
-        int32_t t = scene_.materials[material].baseColorTexture.texture;
-        if (t >= 0 && size_t(t) < textures_.size()) return textures_[t].view();
-    }
-    return white_.view();
+bool GpuScene::meshAlphaTested(uint32_t mesh) const {
+    if (mesh >= meshes_.size() || meshes_[mesh].material >= scene_.materials.size()) return false;
+    return scene_.materials[meshes_[mesh].material].alphaTested();
+}
+
+void GpuScene::declareSceneSetReads(std::vector<ResourceUse>& uses, VkPipelineStageFlags2 stages) const {
+    for (const Buffer* b : {&materials_, &instances_, &vertexBuffer(), &indices_, &attributes_})
+        uses.push_back(read(*b, access::bufferRead(stages)));
+    for (const Image* t : textures()) uses.push_back(read(*t, access::sampledRead(stages)));
 }
 
 }  // namespace voltex

@@ -22,9 +22,10 @@ struct GpuMeshRange {
     uint32_t material = 0;
 };
 
-// The scene's Vertex as vertex input: position (location 0), then normal and uv (1, 2)
-// unless `positionOnly` (depth-only passes).
-void setSceneVertexInput(GraphicsPipelineDesc& desc, bool positionOnly = false);
+// The scene's Vertex as vertex input binding 0: position (location 0), then normal and uv
+// (1, 2) unless `positionOnly` (depth-only passes). `withAttributes`: binding 1 too, the
+// VertexAttributes stream (GpuScene::attributeBuffer): tangent (3), uv1 (4), colour (5).
+void setSceneVertexInput(GraphicsPipelineDesc& desc, bool positionOnly = false, bool withAttributes = false);
 
 class GpuScene {
 public:
@@ -49,11 +50,22 @@ public:
     void recordPreviousVertices(CommandRecorder& rec) const;
     const Buffer& indexBuffer() const { return indices_; }
     const std::vector<GpuMeshRange>& meshes() const { return meshes_; }
-    // Base colour texture view per material (a 1x1 white one where none is set).
-    VkImageView baseColorView(uint32_t material) const;
-    // Every texture a material can bind (the white one included), for declaring their use.
+    // Per vertex, parallel to vertexBuffer(): VertexAttributes (defaults where a mesh has none).
+    const Buffer& attributeBuffer() const { return attributes_; }
+
+    // The scene set (shaders/shared/material.h): materials, per-instance geometry, vertices,
+    // indices, attributes and the bindless textures (mipmapped, each with its own sampler).
+    // Written once at load; bound by the G-buffer and by the RT passes that test alpha.
+    VkDescriptorSetLayout sceneSetLayout() const { return sceneSetLayout_; }
+    VkDescriptorSet sceneSet() const { return sceneSet_; }
+    // The reads a pass that binds the scene set from `stages` declares (CommandRecorder).
+    void declareSceneSetReads(std::vector<ResourceUse>& uses, VkPipelineStageFlags2 stages) const;
+    // Every texture image (the white one included).
     std::vector<const Image*> textures() const;
-    VkSampler textureSampler() const { return sampler_; }
+    // Whether a mesh's material is alpha-tested (Mask or Blend): its BLAS geometry is then
+    // built non-opaque, so shadow rays run the alpha test on it. Any mesh at all?
+    bool meshAlphaTested(uint32_t mesh) const;
+    bool anyAlphaTested() const { return anyAlphaTested_; }
     // Recomputed on first use after instances moved (once per frame, not once per instance).
     Bounds bounds() const;
     size_t triangleCount() const { return triangles_; }
@@ -73,10 +85,17 @@ private:
     bool deforms_ = false;
     bool fixedBounds_ = false;
     Buffer indices_;
+    Buffer attributes_;
     std::vector<GpuMeshRange> meshes_;
     std::vector<Image> textures_;
     Image white_;
-    UniqueSampler sampler_;
+    std::vector<std::pair<SamplerDesc, UniqueSampler>> samplers_;  // one per distinct glTF sampler
+    Buffer materials_;   // MaterialGpu[]
+    Buffer instances_;   // InstanceGpu[]
+    bool anyAlphaTested_ = false;
+    UniqueDescriptorSetLayout sceneSetLayout_;
+    DescriptorPool pool_;
+    VkDescriptorSet sceneSet_ = VK_NULL_HANDLE;
     mutable Bounds bounds_;
     mutable bool boundsDirty_ = false;
     size_t triangles_ = 0;
