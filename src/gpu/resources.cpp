@@ -189,29 +189,51 @@ void uploadImageWithMips(const GpuContext& ctx, const Image& image, const void* 
                    VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
                    "texture staging");
     memcpy(staging.data(), pixels, bytes);
+    // Each level is reduced into a scratch image of its own, then all are copied into the
+    // texture's mips. State is tracked per image (resource_state.h), so a blit from mip m-1 to
+    // mip m of ONE image would need two layouts at once; separate images keep every blit and
+    // copy in its optimal layout and every barrier derived. The scratch lives for the upload.
+    constexpr VkImageUsageFlags kScratch =
+        VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;  // (every Image has a view)
+    std::vector<Image> levels;
+    uint32_t w = image.width(), h = image.height();
+    for (uint32_t m = 0; m < image.mipLevels(); ++m) {
+        levels.emplace_back(ctx, ImageDesc{image.format(), w, h, 1, 1, false, kScratch, "mip scratch"});
+        w = std::max(w / 2, 1u);
+        h = std::max(h / 2, 1u);
+    }
     ctx.submitAndWait([&](CommandRecorder& rec) {
-        rec.require({write(image, access::kTransferWrite, true)});
+        rec.require({write(levels[0], access::kTransferWrite, true)});
         VkBufferImageCopy region{};
         region.imageSubresource = {image.aspect(), 0, 0, 1};
         region.imageExtent = {image.width(), image.height(), 1};
-        vkCmdCopyBufferToImage(rec, staging, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
-        // Each blit reads mip m-1 and writes mip m of the same image. State is tracked per image
-        // (resource_state.h), so both mips sit in GENERAL, which blits accept on either side,
-        // and every blit is ordered after the last by the same declared read-write use.
-        const Access blit{VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_READ_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                          VK_IMAGE_LAYOUT_GENERAL};
-        int32_t w = int32_t(image.width()), h = int32_t(image.height());
-        for (uint32_t m = 1; m < image.mipLevels(); ++m) {
-            rec.require({write(image, blit)});
-            const int32_t nw = std::max(w / 2, 1), nh = std::max(h / 2, 1);
+        vkCmdCopyBufferToImage(rec, staging, levels[0], VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+        constexpr Access kBlitRead{VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                                   VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL};
+        constexpr Access kBlitWrite{VK_PIPELINE_STAGE_2_BLIT_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL};
+        for (size_t m = 1; m < levels.size(); ++m) {
+            const Image& src = levels[m - 1];
+            const Image& dst = levels[m];
+            rec.require({read(src, kBlitRead), write(dst, kBlitWrite, true)});
             VkImageBlit b{};
-            b.srcSubresource = {image.aspect(), m - 1, 0, 1};
-            b.srcOffsets[1] = {w, h, 1};
-            b.dstSubresource = {image.aspect(), m, 0, 1};
-            b.dstOffsets[1] = {nw, nh, 1};
-            vkCmdBlitImage(rec, image, VK_IMAGE_LAYOUT_GENERAL, image, VK_IMAGE_LAYOUT_GENERAL, 1, &b, VK_FILTER_LINEAR);
-            w = nw;
-            h = nh;
+            b.srcSubresource = {image.aspect(), 0, 0, 1};
+            b.srcOffsets[1] = {int32_t(src.width()), int32_t(src.height()), 1};
+            b.dstSubresource = {image.aspect(), 0, 0, 1};
+            b.dstOffsets[1] = {int32_t(dst.width()), int32_t(dst.height()), 1};
+            vkCmdBlitImage(rec, src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, dst, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                           1, &b, VK_FILTER_LINEAR);
+        }
+        std::vector<ResourceUse> uses{write(image, access::kTransferWrite, true)};
+        for (const Image& level : levels) uses.push_back(read(level, access::kTransferRead));
+        rec.require(uses);
+        for (uint32_t m = 0; m < levels.size(); ++m) {
+            VkImageCopy copy{};
+            copy.srcSubresource = {image.aspect(), 0, 0, 1};
+            copy.dstSubresource = {image.aspect(), m, 0, 1};
+            copy.extent = {levels[m].width(), levels[m].height(), 1};
+            vkCmdCopyImage(rec, levels[m], VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, image,
+                           VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
         }
         rec.require({read(image, access::kAnyShaderSampledRead)});
     });

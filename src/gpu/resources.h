@@ -157,7 +157,7 @@ uint32_t fullMipCount(uint32_t width, uint32_t height);
 
 // Uploads mip 0 like uploadImage, then fills every further mip on the GPU, each a linear
 // (box) 2x2 reduction of the one above (vkCmdBlitImage; sRGB formats filter in linear space).
-// The image needs TRANSFER_SRC and TRANSFER_DST usage and a format that blits with linear
+// The image needs TRANSFER_DST usage and a format that blits with linear
 // filtering (every RGBA8 format on every desktop driver); a format that cannot is a UserError.
 void uploadImageWithMips(const GpuContext& ctx, const Image& image, const void* pixels, size_t bytes);
 

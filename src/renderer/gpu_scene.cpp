@@ -40,13 +40,15 @@ UniqueSampler createMaterialSampler(const GpuContext& ctx, const SamplerDesc& d)
     VkSamplerCreateInfo ci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
     ci.magFilter = toVk(d.magFilter);
     ci.minFilter = toVk(d.minFilter);
-    ci.mipmapMode = d.mipFilter == TextureFilter::Nearest ? VK_SAMPLER_MIPMAP_MODE_NEAREST
-                                                          : VK_SAMPLER_MIPMAP_MODE_LINEAR;
+    ci.mipmapMode = d.mipFilter == TextureFilter::Nearest || !d.mipmaps ? VK_SAMPLER_MIPMAP_MODE_NEAREST
+                                                                        : VK_SAMPLER_MIPMAP_MODE_LINEAR;
     ci.addressModeU = toVk(d.wrapS);
     ci.addressModeV = toVk(d.wrapT);
     ci.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
-    // glTF's NEAREST / LINEAR minification filters sample level 0 only.
-    ci.maxLod = d.mipmaps ? VK_LOD_CLAMP_NONE : 0.0f;
+    // glTF's NEAREST / LINEAR minification filters sample level 0 only. Not maxLod 0: Vulkan
+    // picks the filter from the clamped LOD, so 0 would magnify (magFilter) everywhere; 0.25
+    // keeps minification with minFilter while nearest-mip selection stays on level 0.
+    ci.maxLod = d.mipmaps ? VK_LOD_CLAMP_NONE : 0.25f;
     VkSampler raw;
     VK_CHECK(vkCreateSampler(ctx.device(), &ci, nullptr, &raw));
     return {ctx.device(), raw};
@@ -134,7 +136,7 @@ GpuScene::GpuScene(const GpuContext& ctx, const Scene& scene) : scene_(scene) {
         const VkFormat format =
             t.colorSpace == ColorSpace::Srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM;
         Image image(ctx, {format, t.width, t.height, fullMipCount(t.width, t.height), 1, false,
-                          VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                          VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
                           "material texture"});
         uploadImageWithMips(ctx, image, t.rgba.data(), t.rgba.size());
         textures_.push_back(std::move(image));
