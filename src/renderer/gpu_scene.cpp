@@ -150,6 +150,14 @@ GpuScene::GpuScene(const GpuContext& ctx, const Scene& scene) : scene_(scene) {
     const PackedMaterials packed = packMaterials(scene);
     materials_ = createDeviceBuffer(ctx, std::span<const gpu::MaterialGpu>(packed.materials),
                                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "scene materials");
+    // Every (texture, sampler) pair is one descriptor of one array: the device caps its size.
+    const VkPhysicalDeviceLimits& lim = ctx.properties().limits;
+    const uint32_t maxTextures = std::min({lim.maxPerStageDescriptorSamplers, lim.maxPerStageDescriptorSampledImages,
+                                           lim.maxDescriptorSetSamplers, lim.maxDescriptorSetSampledImages}) - 16;
+    if (packed.textures.size() > maxTextures)
+        throw UserError(scene.name + ": its materials use " + std::to_string(packed.textures.size()) +
+                        " texture and sampler pairs, above " + ctx.deviceName() + "'s limit of " +
+                        std::to_string(maxTextures));
     std::vector<VkImageView> views;
     std::vector<VkSampler> samplers;
     for (const BindlessTexture& t : packed.textures) {
