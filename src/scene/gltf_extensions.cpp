@@ -22,14 +22,17 @@ struct KnownExtension {
 // Every extension Voltex knows. When a feature lands, its row becomes Read: this table is
 // the only place that says what the loaders implement.
 constexpr KnownExtension kExtensions[] = {
-    // Read: normalised integer attributes (gltf_loader's readComponentAsFloat) and the lights.
+    // Read: normalised integer attributes (gltf_loader's readComponentAsFloat), the lights,
+    // texture transforms (TextureRef::transform, with their texCoord override) and emissive
+    // strength (Material::emissiveStrength).
     {"KHR_mesh_quantization", ExtensionSupport::Read, ""},
     {"KHR_lights_punctual", ExtensionSupport::Read, ""},
+    {"KHR_texture_transform", ExtensionSupport::Read, ""},
+    {"KHR_materials_emissive_strength", ExtensionSupport::Read, ""},
     // Ignored, invisible.
     {"KHR_xmp_json_ld", ExtensionSupport::Cosmetic, "XMP metadata (not shown)"},
     {"KHR_materials_variants", ExtensionSupport::Cosmetic, "the alternative material sets (the default ones are drawn)"},
     // Ignored, visible: each is drawn with the core metallic-roughness material.
-    {"KHR_materials_emissive_strength", ExtensionSupport::Appearance, "emissive strength"},
     {"KHR_materials_unlit", ExtensionSupport::Appearance, "unlit shading (the surfaces are lit)"},
     {"KHR_materials_ior", ExtensionSupport::Appearance, "the index of refraction (1.5 is used)"},
     {"KHR_materials_specular", ExtensionSupport::Appearance, "specular strength and colour"},
@@ -42,8 +45,6 @@ constexpr KnownExtension kExtensions[] = {
     {"KHR_materials_dispersion", ExtensionSupport::Appearance, "dispersion"},
     {"KHR_materials_pbrSpecularGlossiness", ExtensionSupport::Appearance,
      "specular-glossiness materials (the metallic-roughness fallback, if any, is drawn)"},
-    {"KHR_texture_transform", ExtensionSupport::Appearance,
-     "texture offsets, rotations and scales (textures are drawn untransformed)"},
     {"KHR_technique_webgl", ExtensionSupport::Appearance,
      "the file's own GLSL shading (its metallic-roughness materials are drawn)"},
     {"KHR_animation_pointer", ExtensionSupport::Appearance,

@@ -406,7 +406,9 @@ private:
         for (size_t i = 0; i < model_.materials.size(); ++i) {
             const tinygltf::Material& gm = model_.materials[i];
             const tinygltf::PbrMetallicRoughness& pbr = gm.pbrMetallicRoughness;
+            const std::string user = "material " + std::to_string(i);
             Material m;
+            m.name = gm.name;
             if (pbr.baseColorFactor.size() == 4) {
                 m.baseColorFactor =
                     glm::vec4(float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]),
@@ -422,36 +424,223 @@ private:
             m.roughness = std::isfinite(pbr.roughnessFactor)
                               ? std::clamp(float(pbr.roughnessFactor), 0.0f, 1.0f)
                               : 1.0f;
-            m.baseColorTexture.texture = baseColorTexture(pbr.baseColorTexture, i);
+            m.baseColorTexture = textureRef(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
+                                            pbr.baseColorTexture.extensions, ColorSpace::Srgb, user,
+                                            "base colour");
+            m.metallicRoughnessTexture =
+                textureRef(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
+                           pbr.metallicRoughnessTexture.extensions, ColorSpace::Linear, user,
+                           "metallic-roughness");
+            m.normalTexture = textureRef(gm.normalTexture.index, gm.normalTexture.texCoord,
+                                         gm.normalTexture.extensions, ColorSpace::Linear, user, "normal");
+            m.normalScale = finiteOr(gm.normalTexture.scale, 1.0, user + "'s normalTexture.scale");
+            m.occlusionTexture = textureRef(gm.occlusionTexture.index, gm.occlusionTexture.texCoord,
+                                            gm.occlusionTexture.extensions, ColorSpace::Linear, user,
+                                            "occlusion");
+            m.occlusionStrength = std::clamp(
+                finiteOr(gm.occlusionTexture.strength, 1.0, user + "'s occlusionTexture.strength"), 0.0f, 1.0f);
+            if (gm.emissiveFactor.size() == 3) {
+                const glm::vec3 e(float(gm.emissiveFactor[0]), float(gm.emissiveFactor[1]),
+                                  float(gm.emissiveFactor[2]));
+                if (std::isfinite(e.x + e.y + e.z)) {
+                    m.emissiveFactor = glm::max(e, glm::vec3(0.0f));
+                } else {
+                    warn(user + "'s emissiveFactor is not finite; it is drawn without emission");
+                }
+            }
+            m.emissiveTexture = textureRef(gm.emissiveTexture.index, gm.emissiveTexture.texCoord,
+                                           gm.emissiveTexture.extensions, ColorSpace::Srgb, user, "emissive");
+            m.emissiveStrength = emissiveStrength(gm, user);
+            if (gm.alphaMode == "MASK") {
+                m.alphaMode = AlphaMode::Mask;
+            } else if (gm.alphaMode == "BLEND") {
+                m.alphaMode = AlphaMode::Blend;
+            } else if (gm.alphaMode != "OPAQUE") {
+                warn(user + " has alphaMode '" + gm.alphaMode + "', not OPAQUE, MASK or BLEND; it is drawn opaque");
+            }
+            m.alphaCutoff = finiteOr(gm.alphaCutoff, 0.5, user + "'s alphaCutoff");
+            if (m.alphaCutoff < 0.0f) {
+                warn(user + " has alphaCutoff " + std::to_string(m.alphaCutoff) + ", below 0; using 0.5");
+                m.alphaCutoff = 0.5f;
+            }
+            m.doubleSided = gm.doubleSided;  // glTF's default is false (tinygltf's too)
             scene_.materials.push_back(m);
         }
     }
 
-    int32_t baseColorTexture(const tinygltf::TextureInfo& info, size_t materialIndex) {
-        if (info.index < 0) return -1;
-        const std::string user = "material " + std::to_string(materialIndex);
-        if (size_t(info.index) >= model_.textures.size()) {
-            throw error(user + " refers to missing texture " + std::to_string(info.index));
+    // `value` as a float, or `fallback` with a warning when it is not finite (a JSON number
+    // such as 1e999 parses as infinity).
+    float finiteOr(double value, double fallback, const std::string& what) const {
+        if (std::isfinite(value) && std::isfinite(float(value))) return float(value);
+        warn(what + " is " + std::to_string(value) + ", not a finite number; using " + std::to_string(fallback));
+        return float(fallback);
+    }
+
+    // KHR_materials_emissive_strength: a non-negative multiplier of the emissive colour.
+    float emissiveStrength(const tinygltf::Material& gm, const std::string& user) const {
+        auto ext = gm.extensions.find("KHR_materials_emissive_strength");
+        if (ext == gm.extensions.end()) return 1.0f;
+        const tinygltf::Value& v = ext->second;
+        if (!v.IsObject() || !v.Has("emissiveStrength")) return 1.0f;  // the extension's default
+        const tinygltf::Value& strength = v.Get("emissiveStrength");
+        const double value = strength.IsNumber() ? strength.GetNumberAsDouble() : -1.0;
+        if (!(value >= 0.0) || !std::isfinite(float(value))) {
+            warn(user + "'s KHR_materials_emissive_strength has an emissiveStrength that is not a "
+                 "finite number >= 0; using 1");
+            return 1.0f;
         }
-        if (info.texCoord != 0) {
-            warn(user + " samples its base colour with TEXCOORD_" + std::to_string(info.texCoord) +
-                 "; Voltex uses TEXCOORD_0");
+        return float(value);
+    }
+
+    // KHR_texture_transform on a textureInfo; its texCoord, when given, replaces `texCoord`.
+    TextureTransform textureTransform(const tinygltf::ExtensionMap& extensions, const std::string& where,
+                                      int& texCoord) const {
+        TextureTransform t;
+        auto ext = extensions.find("KHR_texture_transform");
+        if (ext == extensions.end()) return t;
+        const tinygltf::Value& v = ext->second;
+        if (!v.IsObject()) {
+            warn(where + " has a KHR_texture_transform that is not an object; it is drawn untransformed");
+            return t;
         }
-        int source = model_.textures[size_t(info.index)].source;
+        bool ok = true;
+        auto number = [&](const tinygltf::Value& x, float& out) {
+            if (!x.IsNumber()) return false;
+            out = float(x.GetNumberAsDouble());  // a double above 3.4e38 becomes inf here
+            return std::isfinite(out);
+        };
+        auto pair = [&](const char* key, glm::vec2& out) {
+            if (!v.Has(key)) return;
+            const tinygltf::Value& a = v.Get(key);
+            if (!a.IsArray() || a.ArrayLen() != 2 || !number(a.Get(0), out.x) || !number(a.Get(1), out.y))
+                ok = false;
+        };
+        pair("offset", t.offset);
+        pair("scale", t.scale);
+        if (v.Has("rotation") && !number(v.Get("rotation"), t.rotation)) ok = false;
+        if (!ok) {
+            warn(where + " has a KHR_texture_transform whose offset, rotation or scale is not finite "
+                 "numbers (offset and scale take two); it is drawn untransformed");
+            t = TextureTransform{};
+        }
+        if (v.Has("texCoord")) {
+            const tinygltf::Value& c = v.Get("texCoord");
+            if (c.IsNumber()) texCoord = c.GetNumberAsInt();  // gltf_precheck: an integer >= 0
+        }
+        return t;
+    }
+
+    // One texture slot of a material: the texture decoded in `colorSpace`, its set, transform
+    // and sampler.
+    TextureRef textureRef(int index, int texCoord, const tinygltf::ExtensionMap& extensions,
+                          ColorSpace colorSpace, const std::string& user, const std::string& slot) {
+        TextureRef ref;
+        if (index < 0) return ref;
+        const std::string where = user + "'s " + slot + " texture";
+        ref.transform = textureTransform(extensions, where, texCoord);
+        if (texCoord < 0 || texCoord > 1) {
+            warn(where + " samples TEXCOORD_" + std::to_string(texCoord) +
+                 "; Voltex reads sets 0 and 1, so it samples TEXCOORD_0");
+            texCoord = 0;
+        }
+        ref.texCoord = uint32_t(texCoord);
+        const std::string without = slot == "base colour" ? user + " is drawn untextured"
+                                                          : user + " is drawn without its " + slot + " texture";
+        ref.texture = textureFor(index, colorSpace, user, without);
+        ref.sampler = samplerOf(index);
+        return ref;
+    }
+
+    // The sampler of texture `index` (checked by textureFor); absent: repeat, linear, mipmapped.
+    SamplerDesc samplerOf(int index) {
+        const int sampler = model_.textures[size_t(index)].sampler;
+        if (sampler < 0) return SamplerDesc{};
+        if (size_t(sampler) >= model_.samplers.size()) {
+            throw error("texture " + std::to_string(index) + " refers to missing sampler " + std::to_string(sampler));
+        }
+        if (auto known = samplers_.find(sampler); known != samplers_.end()) return known->second;
+        const tinygltf::Sampler& gs = model_.samplers[size_t(sampler)];
+        const std::string name = "sampler " + std::to_string(sampler);
+        SamplerDesc d;
+        switch (gs.magFilter) {
+            case -1: break;  // absent: the implementation's choice
+            case TINYGLTF_TEXTURE_FILTER_NEAREST: d.magFilter = TextureFilter::Nearest; break;
+            case TINYGLTF_TEXTURE_FILTER_LINEAR: d.magFilter = TextureFilter::Linear; break;
+            default: warn(name + " has unknown magFilter " + std::to_string(gs.magFilter) + "; using LINEAR");
+        }
+        switch (gs.minFilter) {
+            case -1: break;
+            case TINYGLTF_TEXTURE_FILTER_NEAREST:
+                d.minFilter = TextureFilter::Nearest, d.mipFilter = TextureFilter::Nearest, d.mipmaps = false;
+                break;
+            case TINYGLTF_TEXTURE_FILTER_LINEAR:
+                d.minFilter = TextureFilter::Linear, d.mipFilter = TextureFilter::Nearest, d.mipmaps = false;
+                break;
+            case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST:
+                d.minFilter = TextureFilter::Nearest, d.mipFilter = TextureFilter::Nearest;
+                break;
+            case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_NEAREST:
+                d.minFilter = TextureFilter::Linear, d.mipFilter = TextureFilter::Nearest;
+                break;
+            case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_LINEAR:
+                d.minFilter = TextureFilter::Nearest, d.mipFilter = TextureFilter::Linear;
+                break;
+            case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR:
+                d.minFilter = TextureFilter::Linear, d.mipFilter = TextureFilter::Linear;
+                break;
+            default:
+                warn(name + " has unknown minFilter " + std::to_string(gs.minFilter) +
+                     "; using LINEAR_MIPMAP_LINEAR");
+        }
+        auto wrap = [&](int mode, const char* axis) {
+            switch (mode) {
+                case TINYGLTF_TEXTURE_WRAP_REPEAT: return TextureWrap::Repeat;
+                case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: return TextureWrap::ClampToEdge;
+                case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return TextureWrap::MirroredRepeat;
+                default:
+                    warn(name + " has unknown " + axis + " " + std::to_string(mode) + "; using REPEAT");
+                    return TextureWrap::Repeat;
+            }
+        };
+        d.wrapS = wrap(gs.wrapS, "wrapS");
+        d.wrapT = wrap(gs.wrapT, "wrapT");
+        samplers_[sampler] = d;
+        return d;
+    }
+
+    // Texture `index` decoded in `colorSpace`, -1 (warned) when it cannot be. Each image is
+    // decoded once; one used both as colour and as data becomes two Textures, both counted in
+    // the texture budget.
+    int32_t textureFor(int index, ColorSpace colorSpace, const std::string& user, const std::string& without) {
+        if (size_t(index) >= model_.textures.size()) {
+            throw error(user + " refers to missing texture " + std::to_string(index));
+        }
+        int source = model_.textures[size_t(index)].source;
         if (source < 0) {
-            warn("texture " + std::to_string(info.index) + " has no image Voltex can decode; " +
-                 user + " is drawn untextured");
+            warn("texture " + std::to_string(index) + " has no image Voltex can decode; " + without);
             return -1;
         }
         if (size_t(source) >= model_.images.size()) {
-            throw error("texture " + std::to_string(info.index) + " refers to missing image " +
+            throw error("texture " + std::to_string(index) + " refers to missing image " +
                         std::to_string(source));
         }
-        auto known = textureOfImage_.find(source);
-        if (known != textureOfImage_.end()) return known->second;
+        const auto key = std::make_pair(source, colorSpace);
+        if (auto known = textureOfImage_.find(key); known != textureOfImage_.end()) return known->second;
+        const std::string imageName = "image " + std::to_string(source);
+        auto budget = [&](const std::string& why) { return error(imageName + " " + why); };
+        const ColorSpace other = colorSpace == ColorSpace::Srgb ? ColorSpace::Linear : ColorSpace::Srgb;
+        if (auto decoded = textureOfImage_.find(std::make_pair(source, other)); decoded != textureOfImage_.end()) {
+            int32_t result = -1;
+            if (decoded->second >= 0) {  // the same texels, sampled the other way
+                Texture copy = scene_.textures[size_t(decoded->second)];
+                copy.colorSpace = colorSpace;
+                result = addDerivedTexture(scene_, textureBytes_, std::move(copy), limits_, budget);
+            }
+            textureOfImage_[key] = result;
+            return result;
+        }
 
         const tinygltf::Image& image = model_.images[size_t(source)];
-        const std::string imageName = "image " + std::to_string(source);
         const uint8_t* bytes = nullptr;
         size_t size = 0;
         if (image.bufferView >= 0) {
@@ -463,19 +652,17 @@ private:
         }
         int32_t result = -1;
         if (!bytes || size == 0) {
-            warn(imageName + " ('" + image.uri + "') could not be loaded; " + user +
-                 " is drawn untextured");
+            warn(imageName + " ('" + image.uri + "') could not be loaded; " + without);
         } else {
             try {
-                result = addTexture(scene_, textureBytes_, bytes, size, limits_,
-                                    [&](const std::string& why) { return error(imageName + " " + why); });
+                result = addTexture(scene_, textureBytes_, bytes, size, limits_, budget, colorSpace);
             } catch (const SceneError&) {
                 throw;  // over the scene's texture budget: the scene is too large, not the image
             } catch (const std::runtime_error& e) {
-                warn(imageName + ": " + e.what() + "; " + user + " is drawn untextured");
+                warn(imageName + ": " + e.what() + "; " + without);
             }
         }
-        textureOfImage_[source] = result;
+        textureOfImage_[key] = result;
         return result;
     }
 
@@ -561,6 +748,7 @@ private:
             }
         }
 
+        const ShadingAttributes shading = readShadingAttributes(prim, label, vertexCount, perVertex);
         readDeformation(gmesh, prim, label, vertexCount, perVertex, mesh.deformation);
 
         std::vector<uint32_t> order;
@@ -588,7 +776,123 @@ private:
         mesh.material = materialIndex(prim.material, label);
         if (!hasNormals) generateSmoothNormals(mesh);
         validateMesh(path_, mesh);
+        attachShadingAttributes(mesh, shading, label);
         return mesh;
+    }
+
+    // TANGENT, TEXCOORD_1 and COLOR_0, read into VertexAttributes (empty when it has none).
+    struct ShadingAttributes {
+        std::vector<VertexAttributes> values;
+        bool tangents = false, uv1 = false, colors = false;
+    };
+
+    ShadingAttributes readShadingAttributes(const tinygltf::Primitive& prim, const std::string& label,
+                                            size_t vertexCount, const std::string& perVertex) const {
+        ShadingAttributes out;
+        auto allocate = [&] {
+            if (out.values.empty()) out.values.resize(vertexCount);
+        };
+        if (auto it = prim.attributes.find("TANGENT"); it != prim.attributes.end()) {
+            accessorCount(it->second, vertexCount, label + " TANGENT", perVertex);
+            std::vector<float> t = readFloats(it->second, 4, label + " TANGENT");
+            requireCount(t.size() / 4, vertexCount, label, "TANGENT");
+            allocate();
+            for (size_t i = 0; i < vertexCount; ++i) out.values[i].tangent = glm::make_vec4(&t[i * 4]);
+            out.tangents = true;
+        }
+        if (auto it = prim.attributes.find("TEXCOORD_1"); it != prim.attributes.end()) {
+            accessorCount(it->second, vertexCount, label + " TEXCOORD_1", perVertex);
+            std::vector<float> uv = readFloats(it->second, 2, label + " TEXCOORD_1");
+            requireCount(uv.size() / 2, vertexCount, label, "TEXCOORD_1");
+            allocate();
+            for (size_t i = 0; i < vertexCount; ++i) {
+                const glm::vec2 v = glm::make_vec2(&uv[i * 2]);
+                out.values[i].uv1 = std::isfinite(v.x) && std::isfinite(v.y) ? v : glm::vec2(0.0f);
+            }
+            out.uv1 = true;
+        }
+        if (auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end()) {
+            accessorCount(it->second, vertexCount, label + " COLOR_0", perVertex);
+            const tinygltf::Accessor& acc = model_.accessors[size_t(it->second)];
+            const int components = tinygltf::GetNumComponentsInType(uint32_t(acc.type));
+            const std::string name = "accessor " + std::to_string(it->second) + " (" + label + " COLOR_0)";
+            if (components != 3 && components != 4) {
+                throw error(name + " has " + std::to_string(components) +
+                            " components per element, expected 3 (RGB) or 4 (RGBA)");
+            }
+            if (acc.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT &&
+                acc.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+                acc.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
+                throw error(name + " has component type " + std::to_string(acc.componentType) +
+                            ", but colours are float, unsigned byte or unsigned short");
+            }
+            // Integer colours are unsigned normalised whether or not the file says so.
+            std::vector<float> c = readAccessor<float>(it->second, components, label + " COLOR_0", false,
+                                                       [](const uint8_t* p, int type, bool) {
+                                                           return readComponentAsFloat(p, type, true);
+                                                       });
+            requireCount(c.size() / size_t(components), vertexCount, label, "COLOR_0");
+            allocate();
+            for (size_t i = 0; i < vertexCount; ++i) {
+                glm::u16vec4 q(65535);
+                for (int k = 0; k < components; ++k) {
+                    const float v = c[i * size_t(components) + size_t(k)];
+                    // NaN becomes 0 (std::clamp keeps NaN; the comparison below does not).
+                    const float clamped = v > 0.0f ? std::min(v, 1.0f) : 0.0f;
+                    q[k] = uint16_t(std::lround(clamped * 65535.0f));
+                }
+                out.values[i].color = q;
+            }
+            out.colors = true;
+        }
+        return out;
+    }
+
+    // After validateMesh (valid indices and unit normals): the file's tangents made unit and
+    // orthogonal to the normal, TEXCOORD_1 where the material needs a set the primitive lacks
+    // (TEXCOORD_0's, warned), and generated tangents where the material is normal-mapped and
+    // the file has none.
+    void attachShadingAttributes(Mesh& mesh, const ShadingAttributes& shading, const std::string& label) {
+        mesh.attributes = shading.values;
+        mesh.hasTangents = shading.tangents;
+        mesh.hasColors = shading.colors;
+        const size_t count = mesh.vertices.size();
+        if (shading.tangents) {
+            size_t bad = 0;
+            for (size_t i = 0; i < count; ++i) {
+                glm::vec4& t = mesh.attributes[i].tangent;
+                const glm::vec3& n = mesh.vertices[i].normal;
+                glm::vec3 xyz(t);
+                xyz -= n * glm::dot(n, xyz);
+                const float len = glm::length(xyz);
+                if (len > 1e-6f && std::isfinite(len)) {
+                    xyz /= len;
+                } else {
+                    xyz = anyOrthogonal(n);
+                    ++bad;
+                }
+                t = glm::vec4(xyz, t.w < 0.0f ? -1.0f : 1.0f);
+            }
+            if (bad > 0) {
+                warn(label + " has " + std::to_string(bad) + " TANGENT value(s) that are zero, not finite "
+                     "or parallel to the normal; each is replaced by a vector orthogonal to the normal");
+            }
+        }
+        const Material& m = scene_.materials[mesh.material];
+        const TextureRef* slots[] = {&m.baseColorTexture, &m.metallicRoughnessTexture, &m.normalTexture,
+                                     &m.occlusionTexture, &m.emissiveTexture};
+        const bool usesSet1 = std::any_of(std::begin(slots), std::end(slots), [](const TextureRef* r) {
+            return r->valid() && r->texCoord == 1;
+        });
+        if (usesSet1 && !shading.uv1) {
+            warn(label + " has no TEXCOORD_1, which its material (" + std::to_string(mesh.material) +
+                 ") samples; TEXCOORD_0 is used instead");
+            if (mesh.attributes.empty()) mesh.attributes.resize(count);
+            for (size_t i = 0; i < count; ++i) mesh.attributes[i].uv1 = mesh.vertices[i].uv;
+        }
+        if (m.normalTexture.valid() && !shading.tangents) {
+            vertices_ += generateTangents(mesh, m.normalTexture.texCoord);
+        }
     }
 
     // JOINTS_0 / WEIGHTS_0 (skinning) and morph targets (POSITION / NORMAL deltas).
@@ -1188,7 +1492,8 @@ private:
     CapturedImages images_;
     Scene scene_;
     std::map<std::pair<int, int>, int> meshOfPrimitive_;
-    std::map<int, int32_t> textureOfImage_;
+    std::map<std::pair<int, ColorSpace>, int32_t> textureOfImage_;  // (image, colour space)
+    std::map<int, SamplerDesc> samplers_;
     int defaultMaterial_ = -1;
     std::vector<int32_t> firstVisit_;     // file node -> its first Scene::nodes entry
     std::set<uint32_t> deformingUsed_;    // deforming meshes already instanced

@@ -318,7 +318,7 @@ ImageInfo probeImage(const uint8_t* data, size_t size) {
     if (looksLikeJpeg(data, size)) checkJpegHuffmanTables(data, size);
     if (!stbi_info_from_memory(data, int(size), &w, &h, &c)) throw std::runtime_error(stbReason());
     if (w <= 0 || h <= 0) throw std::runtime_error("cannot decode image (empty size)");
-    return ImageInfo{uint32_t(w), uint32_t(h)};
+    return ImageInfo{uint32_t(w), uint32_t(h), uint32_t(std::clamp(c, 0, 4))};
 }
 
 Image8 decodeImageRgba8(const uint8_t* data, size_t size, uint32_t maxDimension) {
@@ -337,6 +337,40 @@ Image8 decodeImageRgba8(const uint8_t* data, size_t size, uint32_t maxDimension)
     image.pixels.assign(pixels, pixels + size_t(w) * size_t(h) * 4);
     stbi_image_free(pixels);
     return image;
+}
+
+bool looksLikeNormalMap(const Image8& rgba) {
+    const size_t texels = size_t(rgba.width) * rgba.height;
+    if (texels == 0 || rgba.pixels.size() < texels * 4) return false;
+    double sum[3] = {0.0, 0.0, 0.0};
+    for (size_t i = 0; i < texels; ++i)
+        for (int c = 0; c < 3; ++c) sum[c] += rgba.pixels[i * 4 + size_t(c)];
+    const double r = sum[0] / (double(texels) * 255.0), g = sum[1] / (double(texels) * 255.0),
+                 b = sum[2] / (double(texels) * 255.0);
+    return b > 0.7 && std::abs(r - 0.5) < 0.15 && std::abs(g - 0.5) < 0.15;
+}
+
+Image8 heightToNormalMap(const Image8& rgba, float multiplier) {
+    const int64_t w = rgba.width, h = rgba.height;
+    Image8 out{rgba.width, rgba.height, 4, std::vector<uint8_t>(size_t(w * h) * 4, 255)};
+    if (w == 0 || h == 0 || rgba.pixels.size() < size_t(w * h) * 4) return out;
+    auto at = [&](int64_t x, int64_t y) {
+        x = (x % w + w) % w;
+        y = (y % h + h) % h;
+        const uint8_t* p = &rgba.pixels[size_t(y * w + x) * 4];
+        return (float(p[0]) + float(p[1]) + float(p[2])) / (3.0f * 255.0f);
+    };
+    const float k = 0.05f * (std::isfinite(multiplier) ? multiplier : 1.0f);
+    for (int64_t y = 0; y < h; ++y) {
+        for (int64_t x = 0; x < w; ++x) {
+            const float dhdu = (at(x + 1, y) - at(x - 1, y)) * 0.5f * float(w);
+            const float dhdup = (at(x, y - 1) - at(x, y + 1)) * 0.5f * float(h);
+            const glm::vec3 n = glm::normalize(glm::vec3(-k * dhdu, -k * dhdup, 1.0f));
+            uint8_t* o = &out.pixels[size_t(y * w + x) * 4];
+            for (int c = 0; c < 3; ++c) o[c] = uint8_t(std::lround((n[c] * 0.5f + 0.5f) * 255.0f));
+        }
+    }
+    return out;
 }
 
 }  // namespace voltex

@@ -37,6 +37,7 @@ ImageRgb32f readPfm(const std::filesystem::path& path);
 
 struct ImageInfo {
     uint32_t width = 0, height = 0;
+    uint32_t channels = 0;  // as stored in the file: 1 grey, 2 grey + alpha, 3 RGB, 4 RGBA
 };
 
 // Reads only the header of encoded PNG/JPEG/TGA/BMP bytes, so a caller can check the size
@@ -47,5 +48,17 @@ ImageInfo probeImage(const uint8_t* data, size_t size);
 // above maxDimension before decoding. Throws std::runtime_error (one sentence) on failure.
 Image8 decodeImageRgba8(const uint8_t* data, size_t size,
                         uint32_t maxDimension = kMaxImageDimension);
+
+// Whether an RGBA8 image looks like a tangent-space normal map rather than a height map: mostly
+// blue, i.e. mean blue above 0.7 with mean red and green within 0.15 of 0.5 (an OBJ "bump" may
+// be either).
+bool looksLikeNormalMap(const Image8& rgba);
+
+// A height map (RGBA8; its grey level, the mean of r, g and b, 0 low to 1 high) as an RGBA8
+// tangent-space normal map (rgb = n * 0.5 + 0.5, a = 255, linear), by central differences that
+// wrap at the edges. A height of 1 stands 5% of the texture's width (along u) or height (along
+// v) high, times `multiplier` (MTL's -bm): n = normalize(-dh/du, -dh/dup, 1), where "up" is the
+// image's up, the bitangent's direction in glTF's (and generateTangents') convention.
+Image8 heightToNormalMap(const Image8& rgba, float multiplier);
 
 }  // namespace voltex

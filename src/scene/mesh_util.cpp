@@ -1,7 +1,11 @@
 #include "scene/mesh_util.h"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
+#include <cstring>
+#include <unordered_map>
 
 #include "scene/file_io.h"
 #include "scene/image_io.h"
@@ -214,9 +218,22 @@ void checkLoadedScene(const std::filesystem::path& path, const Scene& scene,
     }
 }
 
-int32_t addTexture(Scene& scene, uint64_t& usedBytes, const uint8_t* bytes, size_t size,
-                   const LoadLimits& limits,
-                   const std::function<SceneError(const std::string&)>& overBudget) {
+namespace {
+
+void checkTextureBudget(uint64_t decoded, uint64_t usedBytes, const LoadLimits& limits,
+                        const std::function<SceneError(const std::string&)>& overBudget) {
+    if (decoded > limits.maxTextureBytes - std::min(usedBytes, limits.maxTextureBytes)) {
+        throw overBudget("decodes to " + std::to_string(decoded) + " bytes, which takes the "
+                         "scene's textures past the limit of " +
+                         describeBytes(limits.maxTextureBytes));
+    }
+}
+
+}  // namespace
+
+Image8 decodeTexture(const uint8_t* bytes, size_t size, uint64_t usedBytes, const LoadLimits& limits,
+                     const std::function<SceneError(const std::string&)>& overBudget,
+                     uint32_t* fileChannels) {
     const ImageInfo info = probeImage(bytes, size);
     const uint32_t maxSide = std::min(limits.maxTextureDimension, kMaxImageDimension);
     if (info.width > maxSide || info.height > maxSide) {
@@ -224,20 +241,186 @@ int32_t addTexture(Scene& scene, uint64_t& usedBytes, const uint8_t* bytes, size
                                  std::to_string(info.height) + ", above the limit of " +
                                  std::to_string(maxSide) + " texels per side");
     }
-    const uint64_t decoded = uint64_t(info.width) * info.height * 4;
-    if (decoded > limits.maxTextureBytes - std::min(usedBytes, limits.maxTextureBytes)) {
-        throw overBudget("decodes to " + std::to_string(decoded) + " bytes, which takes the "
-                         "scene's textures past the limit of " +
-                         describeBytes(limits.maxTextureBytes));
-    }
-    Image8 image = decodeImageRgba8(bytes, size, maxSide);
+    checkTextureBudget(uint64_t(info.width) * info.height * 4, usedBytes, limits, overBudget);
+    if (fileChannels) *fileChannels = info.channels;
+    return decodeImageRgba8(bytes, size, maxSide);
+}
+
+int32_t addDerivedTexture(Scene& scene, uint64_t& usedBytes, Texture texture, const LoadLimits& limits,
+                          const std::function<SceneError(const std::string&)>& overBudget) {
+    checkTextureBudget(texture.rgba.size(), usedBytes, limits, overBudget);
+    usedBytes += texture.rgba.size();
+    scene.textures.push_back(std::move(texture));
+    return int32_t(scene.textures.size() - 1);
+}
+
+int32_t addTexture(Scene& scene, uint64_t& usedBytes, const uint8_t* bytes, size_t size,
+                   const LoadLimits& limits,
+                   const std::function<SceneError(const std::string&)>& overBudget,
+                   ColorSpace colorSpace) {
+    Image8 image = decodeTexture(bytes, size, usedBytes, limits, overBudget);
     Texture tex;
     tex.width = image.width;
     tex.height = image.height;
     tex.rgba = std::move(image.pixels);
-    usedBytes += tex.rgba.size();
-    scene.textures.push_back(std::move(tex));
-    return int32_t(scene.textures.size() - 1);
+    tex.colorSpace = colorSpace;
+    return addDerivedTexture(scene, usedBytes, std::move(tex), limits, overBudget);
+}
+
+}  // namespace voltex
+
+namespace voltex {
+namespace {
+
+// A vertex's position, normal and texture coordinate, bit for bit (tangent welding).
+struct WeldKey {
+    std::array<uint32_t, 8> bits;
+    bool operator==(const WeldKey&) const = default;
+};
+
+struct WeldKeyHash {
+    size_t operator()(const WeldKey& k) const {
+        uint64_t h = 0xcbf29ce484222325ull;
+        for (uint32_t b : k.bits) h = (h ^ b) * 0x100000001b3ull;
+        return size_t(h ^ (h >> 29));
+    }
+};
+
+WeldKey weldKey(const Vertex& v, const glm::vec2& uv) {
+    // +0 and -0 weld (as they compare equal); every value here is finite (validateMesh).
+    auto bitsOf = [](float f) { return std::bit_cast<uint32_t>(f == 0.0f ? 0.0f : f); };
+    return WeldKey{{bitsOf(v.position.x), bitsOf(v.position.y), bitsOf(v.position.z),
+                    bitsOf(v.normal.x), bitsOf(v.normal.y), bitsOf(v.normal.z), bitsOf(uv.x),
+                    bitsOf(uv.y)}};
+}
+
+// `v` without its component along the unit vector `n`, normalised; zero when nothing is left.
+glm::vec3 projectedUnit(const glm::vec3& v, const glm::vec3& n) {
+    const glm::vec3 p = v - n * glm::dot(n, v);
+    const float len = glm::length(p);
+    return len > 1e-20f && std::isfinite(len) ? p / len : glm::vec3(0.0f);
+}
+
+}  // namespace
+
+glm::vec3 anyOrthogonal(const glm::vec3& n) {
+    const glm::vec3 a = glm::abs(n);
+    const glm::vec3 axis = a.x <= a.y && a.x <= a.z ? glm::vec3(1, 0, 0)
+                           : a.y <= a.z             ? glm::vec3(0, 1, 0)
+                                                    : glm::vec3(0, 0, 1);
+    return glm::normalize(axis - n * glm::dot(n, axis));
+}
+
+size_t generateTangents(Mesh& mesh, uint32_t texCoord) {
+    const size_t count = mesh.vertices.size();
+    if (mesh.attributes.size() != count) mesh.attributes.resize(count);
+    auto uvOf = [&](uint32_t i) { return texCoord == 1 ? mesh.attributes[i].uv1 : mesh.vertices[i].uv; };
+
+    // 1. Weld identical vertices.
+    std::vector<uint32_t> weld(count);
+    {
+        std::unordered_map<WeldKey, uint32_t, WeldKeyHash> first;
+        first.reserve(count);
+        for (uint32_t i = 0; i < count; ++i)
+            weld[i] = first.try_emplace(weldKey(mesh.vertices[i], uvOf(i)), i).first->second;
+    }
+
+    // 2. Per triangle: unit dP/du and the handedness (0: w = -1, 1: w = +1; -1: degenerate).
+    const size_t triangles = mesh.indices.size() / 3;
+    std::vector<glm::vec3> triTangent(triangles, glm::vec3(0.0f));
+    std::vector<int8_t> triSide(triangles, -1);
+    for (size_t t = 0; t < triangles; ++t) {
+        const uint32_t i0 = mesh.indices[3 * t], i1 = mesh.indices[3 * t + 1], i2 = mesh.indices[3 * t + 2];
+        const glm::vec3 e1 = mesh.vertices[i1].position - mesh.vertices[i0].position;
+        const glm::vec3 e2 = mesh.vertices[i2].position - mesh.vertices[i0].position;
+        const glm::vec2 d1 = uvOf(i1) - uvOf(i0), d2 = uvOf(i2) - uvOf(i0);
+        const float area = d1.x * d2.y - d2.x * d1.y;  // twice the signed UV area (v down)
+        if (!(std::abs(area) > 1e-30f)) continue;
+        // e1 = T du1 + B dv1, e2 = T du2 + B dv2, solved for T = dP/du.
+        const glm::vec3 tangent = (e1 * d2.y - e2 * d1.y) / area;
+        const float len = glm::length(tangent);
+        if (!(len > 1e-30f) || !std::isfinite(len)) continue;
+        triTangent[t] = tangent / len;
+        // With v running down the image, a counter-clockwise UV triangle has area < 0 and is
+        // the unmirrored case (bitangent cross(N, T) = -dP/dv, the image's up): w = +1.
+        triSide[t] = area < 0.0f ? 1 : 0;
+    }
+
+    // 3. Sums per welded vertex and handedness, angle-weighted in the normal's plane.
+    std::vector<std::array<glm::vec3, 2>> sum(count, {glm::vec3(0.0f), glm::vec3(0.0f)});
+    std::vector<std::array<bool, 2>> seen(count, {false, false});
+    for (size_t t = 0; t < triangles; ++t) {
+        if (triSide[t] < 0) continue;
+        for (int k = 0; k < 3; ++k) {
+            const uint32_t i = mesh.indices[3 * t + size_t(k)];
+            const uint32_t prev = mesh.indices[3 * t + size_t((k + 2) % 3)];
+            const uint32_t next = mesh.indices[3 * t + size_t((k + 1) % 3)];
+            const glm::vec3& n = mesh.vertices[i].normal;
+            const glm::vec3& p = mesh.vertices[i].position;
+            const glm::vec3 a = projectedUnit(mesh.vertices[prev].position - p, n);
+            const glm::vec3 b = projectedUnit(mesh.vertices[next].position - p, n);
+            const float angle = std::acos(std::clamp(glm::dot(a, b), -1.0f, 1.0f));
+            const uint32_t w = weld[i];
+            sum[w][size_t(triSide[t])] += projectedUnit(triTangent[t], n) * angle;
+            seen[w][size_t(triSide[t])] = true;
+        }
+    }
+
+    // 4. Corners to output vertices: a vertex keeps the handedness of its first corner; a
+    // corner of the other handedness gets a copy. Degenerate triangles follow their vertex.
+    std::vector<int8_t> sideOf(count, -1);  // the handedness vertex i was given
+    std::vector<uint32_t> copyOf(count, UINT32_MAX);
+    const size_t before = count;
+    auto tangentFor = [&](uint32_t i, int side) {
+        const glm::vec3& n = mesh.vertices[i].normal;
+        const glm::vec3 s = sum[weld[i]][size_t(side)];
+        glm::vec3 t = s - n * glm::dot(n, s);
+        const float len = glm::length(t);
+        t = len > 1e-12f && std::isfinite(len) ? t / len : anyOrthogonal(n);
+        return glm::vec4(t, side == 1 ? 1.0f : -1.0f);
+    };
+    auto duplicate = [&](uint32_t i) {
+        const uint32_t copy = uint32_t(mesh.vertices.size());
+        mesh.vertices.push_back(mesh.vertices[i]);
+        mesh.attributes.push_back(mesh.attributes[i]);
+        MeshDeformation& d = mesh.deformation;
+        if (!d.joints.empty()) d.joints.push_back(d.joints[i]);
+        if (!d.weights.empty()) d.weights.push_back(d.weights[i]);
+        for (auto& target : d.targetPositions)
+            if (!target.empty()) target.push_back(target[i]);
+        for (auto& target : d.targetNormals)
+            if (!target.empty()) target.push_back(target[i]);
+        return copy;
+    };
+    for (int pass = 0; pass < 2; ++pass) {  // the degenerate triangles' corners second
+        for (size_t t = 0; t < triangles; ++t) {
+            if ((triSide[t] < 0) != (pass == 1)) continue;
+            for (size_t k = 0; k < 3; ++k) {
+                uint32_t& index = mesh.indices[3 * t + k];
+                const uint32_t i = index;
+                int side = triSide[t];
+                if (side < 0) {
+                    const auto& s = seen[weld[i]];
+                    side = sideOf[i] >= 0 ? sideOf[i] : (s[1] || !s[0] ? 1 : 0);
+                }
+                if (sideOf[i] < 0) {
+                    sideOf[i] = int8_t(side);
+                    mesh.attributes[i].tangent = tangentFor(i, side);
+                } else if (sideOf[i] != side) {
+                    if (copyOf[i] == UINT32_MAX) {
+                        copyOf[i] = duplicate(i);
+                        mesh.attributes[copyOf[i]].tangent = tangentFor(i, side);
+                    }
+                    index = copyOf[i];
+                }
+            }
+        }
+    }
+    // Vertices no triangle uses still get a valid tangent.
+    for (uint32_t i = 0; i < before; ++i)
+        if (sideOf[i] < 0) mesh.attributes[i].tangent = tangentFor(i, 1);
+    mesh.hasTangents = true;
+    return mesh.vertices.size() - before;
 }
 
 }  // namespace voltex

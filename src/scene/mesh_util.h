@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "scene/image_io.h"
 #include "scene/scene.h"
 
 namespace voltex {
@@ -24,6 +25,37 @@ void generateSmoothNormals(Mesh& mesh);
 // out of range, the index count is not a multiple of 3 or a position is not finite; replaces
 // non-finite texture coordinates with 0 and zero or non-finite normals with generated ones.
 void validateMesh(const std::filesystem::path& path, Mesh& mesh);
+
+// Per-vertex tangents for normal mapping (VertexAttributes::tangent, Mesh::hasTangents), in the
+// MikkTSpace convention glTF specifies, from the positions, the normals and texture coordinate
+// set `texCoord` (0: Vertex::uv, 1: VertexAttributes::uv1). Written from the algorithm (Morten
+// Mikkelsen's thesis and the glTF 2.0 specification), not from mikktspace.c:
+//  1. Vertices with bit-identical position, normal and UV are welded (so an unindexed mesh
+//     still gets smooth tangents), as the reference does.
+//  2. Per triangle: the tangent dP/du from the UV derivatives, and the orientation of the
+//     triangle in UV space (glTF's v runs down the image, so the bitangent -dP/dv makes
+//     w = +1 for an unmirrored mapping). A triangle whose UVs (or positions) have no area is
+//     degenerate: it adds no direction and takes whichever handedness its vertex already has.
+//  3. Per welded vertex and handedness: the triangles' tangents, each projected into the plane
+//     of the vertex normal and weighted by the triangle's corner angle in that plane, summed;
+//     the sum is made orthogonal to the normal (Gram-Schmidt) and normalised. Where nothing is
+//     left (every incident triangle degenerate) any unit vector orthogonal to the normal is used.
+//  4. A vertex whose triangles disagree in handedness (a mirrored UV seam) is split: the
+//     triangles of the second handedness get a copy of it (vertex, attributes, skin weights and
+//     morph deltas), so the index buffer changes. w holds the handedness, +1 or -1.
+// How it differs from mikktspace.c: the reference groups a vertex's triangles by edge
+// connectivity (two fans of the same handedness that meet only at the vertex get separate
+// tangents there) and this groups them by handedness alone; the reference also copies
+// tangents onto triangles that are degenerate in position from identical vertices, where this
+// gives their corners whatever their vertex has; and all sums here are in float. On meshes
+// whose UV charts are connected (what normal-map bakers produce) the results
+// should agree closely, but this has not been compared with the reference itself (which may
+// not be copied or linked into Voltex). Indices must be in range and normals unit length
+// (validateMesh). Returns the number of vertices added by splits.
+size_t generateTangents(Mesh& mesh, uint32_t texCoord = 0);
+
+// Any unit vector orthogonal to the unit vector `n`.
+glm::vec3 anyOrthogonal(const glm::vec3& n);
 
 }  // namespace voltex
 
@@ -52,8 +84,24 @@ void checkLoadedScene(const std::filesystem::path& path, const Scene& scene,
 // warns and draws untextured, as for any undecodable image); a decoded size that would take
 // `usedBytes` (the running total, updated) past limits.maxTextureBytes is the SceneError
 // `overBudget(reason)`, because then the scene as a whole is too large.
+// `colorSpace` is how its texels are decoded (sRGB for colour slots, linear for data).
 int32_t addTexture(Scene& scene, uint64_t& usedBytes, const uint8_t* bytes, size_t size,
                    const LoadLimits& limits,
-                   const std::function<SceneError(const std::string&)>& overBudget);
+                   const std::function<SceneError(const std::string&)>& overBudget,
+                   ColorSpace colorSpace = ColorSpace::Srgb);
+
+// Adds a texture the loader made itself (a copy of another in the other colour space, OBJ's
+// diffuse + alpha combination, a normal map converted from a height map): the same budget
+// check as addTexture, on `texture.rgba`'s size. Returns its index.
+int32_t addDerivedTexture(Scene& scene, uint64_t& usedBytes, Texture texture, const LoadLimits& limits,
+                          const std::function<SceneError(const std::string&)>& overBudget);
+
+// Decodes encoded image bytes to RGBA8 with addTexture's checks (a side above the limit is a
+// std::runtime_error; decoded bytes past the budget, counted as if added, the SceneError
+// `overBudget(reason)`), without adding it to a scene or counting it. `fileChannels` gets the
+// channel count stored in the file (1 to 4). For loaders that transform an image first.
+Image8 decodeTexture(const uint8_t* bytes, size_t size, uint64_t usedBytes, const LoadLimits& limits,
+                     const std::function<SceneError(const std::string&)>& overBudget,
+                     uint32_t* fileChannels = nullptr);
 
 }  // namespace voltex

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string_view>
 #include <unordered_map>
@@ -203,6 +204,7 @@ struct MeshBuilder {
     std::unordered_map<VertexKey, uint32_t, VertexKeyHash> remap;
     std::vector<int> positionOf;  // OBJ position index of each output vertex
     std::vector<bool> hadNormal;  // whether the file gave that vertex a normal
+    std::vector<glm::u16vec4> colors;  // per output vertex, when the file has vertex colours
 };
 
 class ObjLoader {
@@ -252,6 +254,8 @@ private:
     void convertMaterials() {
         for (const tinyobj::material_t& m : materials_) {
             Material out;
+            out.name = m.name;
+            // d (or Tr = 1 - d, which tinyobjloader folds into dissolve) is the alpha.
             out.baseColorFactor = glm::vec4(float(m.diffuse[0]), float(m.diffuse[1]),
                                             float(m.diffuse[2]), float(m.dissolve));
             out.baseColorFactor = glm::clamp(out.baseColorFactor, glm::vec4(0.0f), glm::vec4(1.0f));
@@ -263,34 +267,157 @@ private:
             // Blinn-Phong exponent to GGX roughness, the usual alpha = sqrt(2 / (Ns + 2)).
             float ns = std::isfinite(m.shininess) ? std::max(float(m.shininess), 0.0f) : 0.0f;
             out.roughness = std::clamp(std::sqrt(2.0f / (ns + 2.0f)), 0.05f, 1.0f);
-            if (!m.diffuse_texname.empty()) out.baseColorTexture.texture = loadTexture(m.diffuse_texname);
+            const std::string user = "material '" + m.name + "'";
+            if (!m.alpha_texname.empty()) {
+                // map_d: a cut-out (leaves, fences), tested at 0.5; with d < 1 too, blended.
+                out.baseColorTexture.texture = diffuseWithAlpha(m.diffuse_texname, m.alpha_texname);
+                if (out.baseColorTexture.valid()) out.alphaMode = AlphaMode::Mask;
+            } else if (!m.diffuse_texname.empty()) {
+                out.baseColorTexture.texture = loadTexture(m.diffuse_texname, ColorSpace::Srgb, "untextured");
+            }
+            if (out.baseColorFactor.a < 1.0f) out.alphaMode = AlphaMode::Blend;
+            out.alphaCutoff = 0.5f;
+            // norm is a tangent-space normal map; bump / map_Bump is a height map in the MTL
+            // specification, but exporters write normal maps there too (see bumpTexture).
+            if (!m.normal_texname.empty()) {
+                out.normalTexture.texture =
+                    loadTexture(m.normal_texname, ColorSpace::Linear, "without its normal map");
+                out.normalScale = bumpMultiplier(m.normal_texopt, user);
+            } else if (!m.bump_texname.empty()) {
+                out.normalTexture.texture = bumpTexture(m.bump_texname, bumpMultiplier(m.bump_texopt, user),
+                                                        out.normalScale);
+            }
+            // Ke / map_Ke: emission. A map_Ke under Ke 0 0 0 (or no Ke) would be black, which is
+            // never what the file means: the map is drawn as it is (factor 1).
+            glm::vec3 ke(float(m.emission[0]), float(m.emission[1]), float(m.emission[2]));
+            out.emissiveFactor = std::isfinite(ke.x + ke.y + ke.z) ? glm::max(ke, glm::vec3(0.0f)) : glm::vec3(0.0f);
+            if (!m.emissive_texname.empty()) {
+                out.emissiveTexture.texture =
+                    loadTexture(m.emissive_texname, ColorSpace::Srgb, "without its emission map");
+                if (out.emissiveTexture.valid() && out.emissiveFactor == glm::vec3(0.0f))
+                    out.emissiveFactor = glm::vec3(1.0f);
+            }
             scene_.materials.push_back(out);
         }
     }
 
-    int32_t loadTexture(std::string name) {
+    // -bm on a bump or normal map: finite, else 1.
+    float bumpMultiplier(const tinyobj::texture_option_t& option, const std::string& user) const {
+        const float bm = float(option.bump_multiplier);
+        if (std::isfinite(bm)) return bm;
+        warn(user + " has a -bm that is not a finite number; using 1");
+        return 1.0f;
+    }
+
+    fs::path texturePath(std::string name) const {
         std::replace(name.begin(), name.end(), '\\', '/');  // files exported on Windows
-        fs::path file = fs::path(name).is_absolute() ? fs::path(name) : path_.parent_path() / name;
-        auto known = textureOfFile_.find(file.string());
-        if (known != textureOfFile_.end()) return known->second;
-        int32_t result = -1;
+        return fs::path(name).is_absolute() ? fs::path(name) : path_.parent_path() / name;
+    }
+
+    std::function<SceneError(const std::string&)> overBudget(const fs::path& file) const {
+        return [this, file](const std::string& why) { return error("texture '" + file.string() + "' " + why); };
+    }
+
+    // The image `name` decoded to RGBA8 (`channels` gets the file's channel count), or nothing
+    // (warned: "its material is drawn WITHOUT") when it cannot be read or decoded.
+    std::optional<Image8> decodeFile(const std::string& name, const std::string& without, uint32_t* channels) {
+        const fs::path file = texturePath(name);
         FileContents image = readRegularFile(file, kMaxImageFileBytes);
         if (!image.ok()) {
-            warn("texture '" + file.string() + "': " + image.problem +
-                 "; its material is drawn untextured");
-        } else {
-            try {
-                result = addTexture(scene_, textureBytes_, image.bytes.data(), image.bytes.size(),
-                                    limits_, [&](const std::string& why) {
-                                        return error("texture '" + file.string() + "' " + why);
-                                    });
-            } catch (const SceneError&) {
-                throw;  // over the scene's texture budget
-            } catch (const std::runtime_error& e) {
-                warn("texture '" + name + "': " + e.what() + "; its material is drawn untextured");
-            }
+            warn("texture '" + file.string() + "': " + image.problem + "; its material is drawn " + without);
+            return std::nullopt;
         }
-        textureOfFile_[file.string()] = result;
+        try {
+            return decodeTexture(image.bytes.data(), image.bytes.size(), textureBytes_, limits_,
+                                 overBudget(file), channels);
+        } catch (const SceneError&) {
+            throw;  // over the scene's texture budget
+        } catch (const std::runtime_error& e) {
+            warn("texture '" + name + "': " + e.what() + "; its material is drawn " + without);
+            return std::nullopt;
+        }
+    }
+
+    int32_t addImage(Image8 image, ColorSpace colorSpace, const std::string& name) {
+        Texture tex;
+        tex.width = image.width;
+        tex.height = image.height;
+        tex.rgba = std::move(image.pixels);
+        tex.colorSpace = colorSpace;
+        return addDerivedTexture(scene_, textureBytes_, std::move(tex), limits_, overBudget(texturePath(name)));
+    }
+
+    // A texture file as it is, decoded once per colour space.
+    int32_t loadTexture(const std::string& name, ColorSpace colorSpace, const std::string& without) {
+        const std::string key = std::string(colorSpace == ColorSpace::Srgb ? "srgb:" : "linear:") +
+                                texturePath(name).string();
+        auto known = textureOfFile_.find(key);
+        if (known != textureOfFile_.end()) return known->second;
+        int32_t result = -1;
+        if (std::optional<Image8> image = decodeFile(name, without, nullptr))
+            result = addImage(std::move(*image), colorSpace, name);
+        textureOfFile_[key] = result;
+        return result;
+    }
+
+    // map_Kd's rgb with map_d's alpha in one sRGB texture (alpha is linear in either case). The
+    // alpha comes from map_d's alpha channel when the file has one, else from its grey (red)
+    // channel, resampled (nearest) to map_Kd's size; without a map_Kd the rgb is white (Kd
+    // still tints it through the factor).
+    int32_t diffuseWithAlpha(const std::string& diffuse, const std::string& alpha) {
+        const std::string key = "rgb+a:" + (diffuse.empty() ? std::string() : texturePath(diffuse).string()) +
+                                "|" + texturePath(alpha).string();
+        auto known = textureOfFile_.find(key);
+        if (known != textureOfFile_.end()) return known->second;
+        uint32_t alphaChannels = 0;
+        std::optional<Image8> a = decodeFile(alpha, "without its alpha map (opaque)", &alphaChannels);
+        std::optional<Image8> rgb;
+        if (!diffuse.empty()) rgb = decodeFile(diffuse, "untextured", nullptr);
+        int32_t result = -1;
+        if (!a) {
+            if (rgb) result = addImage(std::move(*rgb), ColorSpace::Srgb, diffuse);
+        } else {
+            if (!rgb) {
+                rgb = Image8{a->width, a->height, 4, std::vector<uint8_t>(size_t(a->width) * a->height * 4, 255)};
+            }
+            const size_t channel = alphaChannels == 2 || alphaChannels == 4 ? 3 : 0;
+            for (uint32_t y = 0; y < rgb->height; ++y) {
+                const uint32_t ay = uint32_t(uint64_t(y) * a->height / rgb->height);
+                for (uint32_t x = 0; x < rgb->width; ++x) {
+                    const uint32_t ax = uint32_t(uint64_t(x) * a->width / rgb->width);
+                    rgb->pixels[(size_t(y) * rgb->width + x) * 4 + 3] =
+                        a->pixels[(size_t(ay) * a->width + ax) * 4 + channel];
+                }
+            }
+            result = addImage(std::move(*rgb), ColorSpace::Srgb, alpha);
+        }
+        textureOfFile_[key] = result;
+        return result;
+    }
+
+    // A bump / map_Bump texture as a tangent-space normal map. Exporters write both kinds
+    // there: an image that looks like a normal map (mostly blue; looksLikeNormalMap, image_io.h)
+    // is used as one, `-bm` becoming its normal scale; anything else is a height map, which
+    // heightToNormalMap converts here, on the CPU, into a normal map (-bm scaling the heights).
+    int32_t bumpTexture(const std::string& name, float multiplier, float& normalScale) {
+        const std::string key = "bump:" + texturePath(name).string() + "|" + std::to_string(multiplier);
+        auto known = textureOfFile_.find(key);
+        if (known != textureOfFile_.end()) {
+            normalScale = bumpScale_[key];
+            return known->second;
+        }
+        int32_t result = -1;
+        normalScale = 1.0f;
+        if (std::optional<Image8> image = decodeFile(name, "without its bump map", nullptr)) {
+            if (looksLikeNormalMap(*image)) {
+                normalScale = multiplier;
+            } else {
+                *image = heightToNormalMap(*image, multiplier);
+            }
+            result = addImage(std::move(*image), ColorSpace::Linear, name);
+        }
+        textureOfFile_[key] = result;
+        bumpScale_[key] = normalScale;
         return result;
     }
 
@@ -336,10 +463,21 @@ private:
             v.uv = glm::vec2(t[0], 1.0f - t[1]);  // OBJ's v runs up, our images start at the top
         }
         b.mesh.vertices.push_back(v);
+        if (hasVertexColors()) {
+            // "v x y z r g b": taken as linear, like Kd; clamped to [0, 1] (the pre-scan has
+            // checked that every number is finite).
+            const float* c = &attrib_.colors[size_t(idx.vertex_index) * 3];
+            glm::u16vec4 q(65535);
+            for (int k = 0; k < 3; ++k) q[k] = uint16_t(std::lround(std::clamp(c[k], 0.0f, 1.0f) * 65535.0f));
+            b.colors.push_back(q);
+        }
         b.positionOf.push_back(idx.vertex_index);
         b.hadNormal.push_back(idx.normal_index >= 0);
         return it->second;
     }
+
+    // tinyobjloader keeps colours only when every "v" line has them.
+    bool hasVertexColors() const { return !attrib_.colors.empty() && attrib_.colors.size() == attrib_.vertices.size(); }
 
     // Smooth normals for the vertices the file gave none, accumulated per OBJ position so that
     // vertices split only by their texture coordinate still shade as one surface.
@@ -410,6 +548,12 @@ private:
                 }
                 fillMissingNormals(b);
                 validateMesh(path_, b.mesh);
+                if (!b.colors.empty()) {
+                    b.mesh.attributes.resize(b.mesh.vertices.size());
+                    for (size_t v = 0; v < b.colors.size(); ++v) b.mesh.attributes[v].color = b.colors[v];
+                    b.mesh.hasColors = true;
+                }
+                if (scene_.materials[b.mesh.material].normalTexture.valid()) generateTangents(b.mesh);
                 scene_.instances.push_back(
                     Instance{uint32_t(scene_.meshes.size()), glm::mat4(1.0f)});
                 scene_.meshes.push_back(std::move(b.mesh));
@@ -422,7 +566,8 @@ private:
     std::vector<tinyobj::shape_t> shapes_;
     std::vector<tinyobj::material_t> materials_;
     Scene scene_;
-    std::map<std::string, int32_t> textureOfFile_;
+    std::map<std::string, int32_t> textureOfFile_;  // by kind and file(s)
+    std::map<std::string, float> bumpScale_;        // bump textures used as normal maps: -bm
     int defaultMaterial_ = -1;
     LoadLimits limits_;
     uint64_t textureBytes_ = 0;  // decoded, over the textures so far

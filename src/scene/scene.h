@@ -99,8 +99,9 @@ struct SamplerDesc {
     bool operator==(const SamplerDesc&) const = default;
 };
 
-// KHR_texture_transform: uv' = T * R * S * uv (offset, then rotation counter-clockwise in
-// radians, then scale), as the extension defines it.
+// KHR_texture_transform: uv' = T * R * S * uv (scale, then rotation, then offset), as the
+// extension defines it. A positive rotation turns the UVs counter-clockwise as seen in UV space
+// with v pointing down (the image rotates clockwise on the surface); see matrix().
 struct TextureTransform {
     glm::vec2 offset{0.0f};
     float rotation = 0.0f;

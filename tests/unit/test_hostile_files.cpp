@@ -171,24 +171,22 @@ ExtensionReport extensionReport(const std::string& used, const std::string& requ
 TEST(GltfExtensions, EachIgnoredExtensionIsWarnedOnce) {
     ExtensionReport r = extensionReport(
         R"(["KHR_mesh_quantization","KHR_lights_punctual","KHR_texture_transform","KHR_materials_clearcoat",)"
-        R"("EXT_mystery","KHR_draco_mesh_compression","KHR_texture_transform"])",
+        R"("EXT_mystery","KHR_draco_mesh_compression","KHR_materials_emissive_strength","KHR_materials_clearcoat"])",
         "[]");
     EXPECT_EQ(r.error, "(no error)");
-    ASSERT_EQ(r.warnings.size(), 4u);  // read ones are silent, a repeated one is warned once
-    EXPECT_EQ(r.warnings[0], "uses extension KHR_texture_transform, which Voltex ignores: texture offsets, rotations "
-                             "and scales (textures are drawn untransformed)");
-    EXPECT_EQ(r.warnings[1], "uses extension KHR_materials_clearcoat, which Voltex ignores: the clear-coat layer");
-    EXPECT_EQ(r.warnings[2], "uses extension EXT_mystery, which Voltex ignores: whatever it adds (an extension "
+    ASSERT_EQ(r.warnings.size(), 3u);  // read ones are silent, a repeated one is warned once
+    EXPECT_EQ(r.warnings[0], "uses extension KHR_materials_clearcoat, which Voltex ignores: the clear-coat layer");
+    EXPECT_EQ(r.warnings[1], "uses extension EXT_mystery, which Voltex ignores: whatever it adds (an extension "
                              "Voltex does not know)");
     // Used, not required: the file has an uncompressed fallback.
-    EXPECT_NE(r.warnings[3].find("KHR_draco_mesh_compression, which Voltex ignores: Draco-compressed geometry (the "
+    EXPECT_NE(r.warnings[2].find("KHR_draco_mesh_compression, which Voltex ignores: Draco-compressed geometry (the "
                                  "uncompressed fallback is read)"),
               std::string::npos);
 }
 
 TEST(GltfExtensions, RequiredOnesThatChangeTheLookNeedIgnoreRequired) {
-    for (const char* name : {"KHR_technique_webgl", "KHR_materials_pbrSpecularGlossiness", "KHR_texture_transform",
-                             "KHR_materials_emissive_strength", "EXT_mesh_gpu_instancing"}) {
+    for (const char* name : {"KHR_technique_webgl", "KHR_materials_pbrSpecularGlossiness", "KHR_materials_unlit",
+                             "EXT_mesh_gpu_instancing"}) {
         SCOPED_TRACE(name);
         const std::string list = std::string("[\"") + name + "\"]";
         ExtensionReport refused = extensionReport(list, list);
@@ -206,8 +204,11 @@ TEST(GltfExtensions, RequiredOnesThatChangeTheLookNeedIgnoreRequired) {
 }
 
 TEST(GltfExtensions, ReadAndInvisibleOnesLoadAndUndecodableOnesAreRefused) {
-    ExtensionReport read = extensionReport(R"(["KHR_mesh_quantization","KHR_lights_punctual","KHR_xmp_json_ld"])",
-                                           R"(["KHR_mesh_quantization","KHR_lights_punctual","KHR_xmp_json_ld"])");
+    ExtensionReport read = extensionReport(
+        R"(["KHR_mesh_quantization","KHR_lights_punctual","KHR_texture_transform","KHR_materials_emissive_strength",)"
+        R"("KHR_xmp_json_ld"])",
+        R"(["KHR_mesh_quantization","KHR_lights_punctual","KHR_texture_transform","KHR_materials_emissive_strength",)"
+        R"("KHR_xmp_json_ld"])");
     EXPECT_EQ(read.error, "(no error)");
     EXPECT_EQ(read.warnings, std::vector<std::string>{"uses extension KHR_xmp_json_ld, which Voltex ignores: XMP "
                                                       "metadata (not shown)"});

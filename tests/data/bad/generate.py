@@ -327,9 +327,12 @@ def main():
     gltf("required_EXT_unknown_thing.gltf", g, 1, "requires extension EXT_unknown_thing, which Voltex does not know")
     g = triangle(); g["extensionsUsed"] = g["extensionsRequired"] = ["KHR_mesh_quantization"]
     gltf("required_known_ok.gltf", g, 0, "1 triangles")
+    # Read since issue 11: required is fine.
+    g = triangle(); g["extensionsUsed"] = g["extensionsRequired"] = ["KHR_texture_transform",
+                                                                     "KHR_materials_emissive_strength"]
+    gltf("required_read_texture_transform_ok.gltf", g, 0, "1 triangles")
     # Required, ignored, and visible: refused unless --ignore-required (a deferred_demo flag).
-    for ext in ("KHR_technique_webgl", "KHR_texture_transform", "KHR_materials_pbrSpecularGlossiness",
-                "EXT_mesh_gpu_instancing"):
+    for ext in ("KHR_technique_webgl", "KHR_materials_pbrSpecularGlossiness", "EXT_mesh_gpu_instancing"):
         g = triangle(); g["extensionsUsed"] = g["extensionsRequired"] = [ext]
         gltf("required_ignored_%s.gltf" % ext, g, 1,
              "requires extension %s, which Voltex ignores: " % ext)
