@@ -102,6 +102,33 @@ def textured(image_uri):
     return g
 
 
+def with_attribute(g, semantic, blob, component_type, type_, count, normalized=False):
+    """Appends `blob` to buffer 0 of `g` and makes it the primitive's attribute `semantic`."""
+    uri = g["buffers"][0]["uri"]
+    data = base64.b64decode(uri.split(",", 1)[1])
+    data += b"\0" * (-len(data) % 4)
+    offset = len(data)
+    data += blob
+    g["buffers"][0] = {"byteLength": len(data), "uri": data_uri(data)}
+    g["bufferViews"].append({"buffer": 0, "byteOffset": offset, "byteLength": len(blob)})
+    acc = {"bufferView": len(g["bufferViews"]) - 1, "componentType": component_type, "count": count,
+           "type": type_}
+    if normalized:
+        acc["normalized"] = True
+    g["accessors"].append(acc)
+    g["meshes"][0]["primitives"][0]["attributes"][semantic] = len(g["accessors"]) - 1
+    return g
+
+
+def textured_transform(transform_json):
+    """A textured triangle (a valid 1x1 PNG) whose base colour texture carries `transform_json`
+    (text spliced in as the KHR_texture_transform object, so it may hold what JSON cannot)."""
+    g = textured(data_uri(png(1, 1), "image/png"))
+    g["extensionsUsed"] = ["KHR_texture_transform"]
+    g["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["extensions"] = {"KHR_texture_transform": "@T@"}
+    return json.dumps(g, separators=(",", ":")).replace('"@T@"', transform_json)
+
+
 def symlink(name, target, code, fragment):
     path = out(name)
     if os.path.lexists(path):
@@ -575,6 +602,54 @@ def main():
             ("pfm_only_magic", b"PF", "width and height must be positive"),
             ("pfm_gray_truncated", b"Pf\n4 4\n1.0\n" + b"\0" * 8, "raster is truncated")]:
         raw(name + ".pfm", header, 1, frag, "pfm")
+
+    # ---- 5. material attributes and textures (issue 11) ---------------------------------------
+    uv = struct.pack("<6f", 0, 0, 1, 0, 0, 1)
+    g = with_attribute(triangle(), "TANGENT", struct.pack("<9f", 1, 0, 0, 1, 0, 0, 1, 0, 0), 5126, "VEC3", 3)
+    gltf("tangent_vec3.gltf", g, 1, "TANGENT) has 3 components per element, expected 4")
+    g = with_attribute(triangle(), "TANGENT", struct.pack("<12f", *([0, 0, 0, 1] * 3)), 5126, "VEC4", 3)
+    gltf("tangent_zero.gltf", g, 0, "TANGENT value(s) that are zero, not finite or parallel to the normal")
+    g = with_attribute(triangle(), "COLOR_0", struct.pack("<6f", 1, 0, 0, 0, 1, 0), 5126, "VEC3", 2)
+    gltf("color_0_count_mismatch.gltf", g, 1, "has 2 COLOR_0 values for 3 positions")
+    g = with_attribute(triangle(), "COLOR_0", struct.pack("<12f", *([1, 0, 0, 1] * 3)), 5126, "VEC4", 2**30)
+    gltf("color_0_count_2e30.gltf", g, 1, "above its 3 positions")
+    g = with_attribute(triangle(), "COLOR_0", struct.pack("<6f", 1, 0, 0, 0, 1, 0), 5126, "VEC2", 3)
+    gltf("color_0_vec2.gltf", g, 1, "expected 3 (RGB) or 4 (RGBA)")
+    g = with_attribute(triangle(), "COLOR_0", bytes(12), 5120, "VEC4", 3, normalized=True)
+    gltf("color_0_signed_byte.gltf", g, 1, "but colours are float, unsigned byte or unsigned short")
+    g = with_attribute(triangle(), "TEXCOORD_1", uv[:16], 5126, "VEC2", 3)
+    gltf("texcoord_1_short.gltf", g, 1, "accessor 2 reads past the end of buffer view 2")
+    # JSON has no NaN: a bare NaN and an overflowing 1e999 are parse errors; 1e300 is a double
+    # but an infinite float; a string is the wrong type.
+    raw("texture_transform_nan.gltf", textured_transform('{"rotation":NaN}'), 1, "invalid literal")
+    raw("texture_transform_1e999.gltf", textured_transform('{"offset":[0,1e999]}'), 1,
+        "number overflow parsing '1e999'")
+    raw("texture_transform_1e300.gltf", textured_transform('{"offset":[0,1e300],"scale":[2,2]}'), 0,
+        "KHR_texture_transform whose offset, rotation or scale is not finite numbers")
+    raw("texture_transform_string.gltf", textured_transform('{"rotation":"NaN"}'), 0,
+        "KHR_texture_transform whose offset, rotation or scale is not finite numbers")
+    raw("texture_transform_scale_3.gltf", textured_transform('{"scale":[1,2,3]}'), 0,
+        "(offset and scale take two)")
+    raw("texture_transform_texcoord_5.gltf", textured_transform('{"texCoord":5}'), 0,
+        "samples TEXCOORD_5; Voltex reads sets 0 and 1, so it samples TEXCOORD_0")
+    raw("texture_transform_texcoord_neg.gltf", textured_transform('{"texCoord":-1}'), 1, "must not be negative")
+    g = textured(data_uri(png(1, 1), "image/png"))
+    g["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["texCoord"] = 1
+    gltf("texcoord_1_missing.gltf", g, 0, "has no TEXCOORD_1, which its material (0) samples; TEXCOORD_0 is used")
+    g = textured(data_uri(png(1, 1), "image/png")); g["textures"][0]["sampler"] = 3
+    gltf("sampler_missing.gltf", g, 1, "texture 0 refers to missing sampler 3")
+    g = textured(data_uri(png(1, 1), "image/png")); g["textures"][0]["sampler"] = 0
+    g["samplers"] = [{"wrapS": 1234, "minFilter": 7, "magFilter": 9987}]
+    gltf("sampler_bad_enums.gltf", g, 0, "sampler 0 has unknown wrapS 1234; using REPEAT")
+    g = triangle(); g["materials"] = [{"alphaMode": "CUTOUT", "alphaCutoff": -1,
+                                       "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": -3}}}]
+    g["meshes"][0]["primitives"][0]["material"] = 0
+    gltf("material_bad_alpha.gltf", g, 0, "has alphaMode 'CUTOUT', not OPAQUE, MASK or BLEND")
+    g = textured(data_uri(png(1, 1), "image/png"))
+    g["materials"][0]["normalTexture"] = {"index": 0, "scale": 1}
+    g["meshes"][0]["primitives"][0]["material"] = 0
+    g = with_attribute(g, "TEXCOORD_0", uv, 5126, "VEC2", 3)
+    gltf("normal_map_generated_tangents_ok.gltf", g, 0, "1 triangles")
 
     with open(out("manifest.tsv"), "w") as f:
         f.write("# file\tmode\texit\tfragment  (written by generate.py; see its docstring)\n")
