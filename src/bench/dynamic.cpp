@@ -1,6 +1,7 @@
 #include "bench/dynamic.h"
 
 #include <algorithm>
+#include <stdexcept>
 #include <cmath>
 #include <iomanip>
 
@@ -50,6 +51,9 @@ Mesh ground(float half) {
 Scene instanceScene(uint32_t count) {
     Scene s;
     s.name = "instances" + std::to_string(count);
+    // The hard sun: the spec's one-ray pass (rt_shadow) is what the refit-quality and
+    // TLAS columns time; the default 0.53-degree sun would run the soft pass instead.
+    s.light.angularDiameter = 0.0f;
     s.materials.push_back({});
     const uint32_t side = uint32_t(std::ceil(std::sqrt(double(count))));
     const float spacing = 2.0f, half = side * spacing * 0.5f + 2.0f;
@@ -70,6 +74,7 @@ Scene instanceScene(uint32_t count) {
 Scene skinnedScene(uint32_t triangles) {
     Scene s;
     s.name = "skinned" + std::to_string(triangles);
+    s.light.angularDiameter = 0.0f;  // the hard pass, as in instanceScene
     s.materials.push_back({});
     s.meshes.push_back(ground(6.0f));
     s.instances.push_back({0, glm::mat4(1.0f)});
@@ -133,6 +138,13 @@ struct Measured {
     }
 };
 
+// A pass the table needs but the frame did not run is a bench bug, not a 0 ms result.
+double requirePass(const Measured& m, const std::string& name) {
+    const double ms = m.get(name);
+    if (ms <= 0.0) throw std::logic_error("voltex_bench --dynamic: the frame ran no " + name + " pass");
+    return ms;
+}
+
 RenderSettings settingsFor(const DynamicOptions& o) {
     RenderSettings rs;
     rs.width = o.width;
@@ -171,7 +183,7 @@ void runDynamicBench(const GpuContext& ctx, const DynamicOptions& o, std::ostrea
             p.finish();
             for (const FrameTimings& t : p.takeCompletedTimings()) m.add(t);
             ms[update] = m.get(update ? "tlas_update" : "tlas_build");
-            rt[update] = m.get("rt_shadow");
+            rt[update] = requirePass(m, "rt_shadow");
         }
         out << "           " << std::setw(9) << count << std::setw(10) << ms[0] << std::setw(9) << ms[1] << std::setw(20)
             << rt[0] << std::setw(19) << rt[1] << std::endl;  // each row as soon as it is measured
@@ -203,9 +215,13 @@ void runDynamicBench(const GpuContext& ctx, const DynamicOptions& o, std::ostrea
                 refit = m.get("blas_refit");
                 skinning = m.get("skinning");
                 // The trace after the last refit, then the same pose right after a rebuild.
-                rtRefit = p.renderFrame().get("rt_shadow");
+                Measured last;
+                last.add(p.renderFrame());
+                rtRefit = requirePass(last, "rt_shadow");
                 p.requestBlasRebuild();
-                rtRebuilt = p.renderFrame().get("rt_shadow");
+                Measured rebuilt;
+                rebuilt.add(p.renderFrame());
+                rtRebuilt = requirePass(rebuilt, "rt_shadow");
             } else {
                 rebuild = m.get("blas_rebuild");
             }

@@ -131,14 +131,15 @@ TEST(Materials, TextureTransformAndSecondUvSet) {
         expectColor(r, 0.25f, 0.25f, {0, 1, 0}, 0.02f, "offset top-left");
         expectColor(r, 0.75f, 0.25f, {1, 0, 0}, 0.02f, "offset top-right");
     }
-    // rotation 90 degrees counter-clockwise: uv' = (-v, u); the top-left quarter (u, v small)
-    // samples u' < 0 (wrapped to the right column), v' small (top row): green.
+    // rotation 90 degrees (TextureTransform::matrix: uv' = (v, -u)): the top-left quarter
+    // (u, v = 0.25) samples u' = 0.25 (left column), v' = -0.25 wrapped to 0.75 (bottom row):
+    // blue; the bottom-left one (0.25, 0.75) samples (0.75, 0.75): white.
     s.materials[0].baseColorTexture.transform = {};
     s.materials[0].baseColorTexture.transform.rotation = glm::half_pi<float>();
     {
         const Render r = render(*ctx, s, VOLTEX_VIEW_ALBEDO);
-        expectColor(r, 0.25f, 0.25f, {0, 1, 0}, 0.02f, "rotated top-left");
-        expectColor(r, 0.25f, 0.75f, {1, 0, 0}, 0.02f, "rotated bottom-left");
+        expectColor(r, 0.25f, 0.25f, {0, 0, 1}, 0.02f, "rotated top-left");
+        expectColor(r, 0.25f, 0.75f, {1, 1, 1}, 0.02f, "rotated bottom-left");
     }
     // TEXCOORD_1: uv0 all zero (would be red everywhere), uv1 the real layout.
     s.materials[0].baseColorTexture.transform = {};

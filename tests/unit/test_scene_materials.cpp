@@ -86,11 +86,11 @@ TEST(SceneMaterials, TextureTransformRowsMatchTheExtension) {
     m.baseColorTexture.transform.scale = {2.0f, 3.0f};
     s.materials.push_back(m);
     const gpu::MaterialGpu g = packMaterials(s).materials[0];
-    // KHR_texture_transform: uv' = T R S uv, R = [c -s; s c] for a counter-clockwise rotation.
-    // At 90 degrees: S(1, 1) = (2, 3); R(2, 3) = (-3, 2); + offset = (-2.5, 2.25).
+    // uv' = T R S uv with R = [c s; -s c] in glTF's v-down uv space (TextureTransform::matrix).
+    // At 90 degrees: S(1, 1) = (2, 3); R(2, 3) = (3, -2); + offset = (3.5, -1.75).
     const glm::vec3 uv(1.0f, 1.0f, 1.0f);
-    EXPECT_NEAR(glm::dot(glm::vec3(g.uvTransform[0]), uv), -2.5f, 1e-5f);
-    EXPECT_NEAR(glm::dot(glm::vec3(g.uvTransform[1]), uv), 2.25f, 1e-5f);
+    EXPECT_NEAR(glm::dot(glm::vec3(g.uvTransform[0]), uv), 3.5f, 1e-5f);
+    EXPECT_NEAR(glm::dot(glm::vec3(g.uvTransform[1]), uv), -1.75f, 1e-5f);
     // Empty slots keep the identity.
     EXPECT_EQ(glm::vec3(g.uvTransform[2 * VOLTEX_SLOT_NORMAL]), glm::vec3(1, 0, 0));
     EXPECT_EQ(glm::vec3(g.uvTransform[2 * VOLTEX_SLOT_NORMAL + 1]), glm::vec3(0, 1, 0));
