@@ -85,6 +85,15 @@
 #define VOLTEX_BINDING_DENOISE_OUTPUT 8         // image2DArray: the stage's output
 #define VOLTEX_DENOISE_TILE 8                   // tile side in pixels (the tiles stage's workgroup)
 
+// ---- History copy set 0 (the frame before, for temporal filters): this frame's images
+// sampled, the history's as storage images.
+#define VOLTEX_BINDING_HISTORY_SHADOW_IN 0     // texture2D r8: the shadow factor lighting applied
+#define VOLTEX_BINDING_HISTORY_POSITION_IN 1   // texture2D rgba32f: G-buffer position
+#define VOLTEX_BINDING_HISTORY_NORMAL_IN 2     // texture2D rgba16f: G-buffer geometric normal
+#define VOLTEX_BINDING_HISTORY_SHADOW_OUT 3    // image2D r8
+#define VOLTEX_BINDING_HISTORY_POSITION_OUT 4  // image2D rgba32f
+#define VOLTEX_BINDING_HISTORY_NORMAL_OUT 5    // image2D rgba16f
+
 // ---- Tonemap set 0.
 #define VOLTEX_BINDING_TONEMAP_HDR 0       // texture2D, lighting output
 #define VOLTEX_BINDING_TONEMAP_UNIFORM 1   // FrameUniform

@@ -102,14 +102,6 @@ DeferredPipeline::~DeferredPipeline() {
     frames_.waitIdle();
 }
 
-DeferredPipeline::History::History(const GpuContext& ctx, uint32_t w, uint32_t h) {
-    const VkImageUsageFlags usage =
-        VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-    shadowFactor = Image(ctx, {VK_FORMAT_R8_UNORM, w, h, 1, 1, false, usage, "history shadow factor"});
-    position = Image(ctx, {VK_FORMAT_R32G32B32A32_SFLOAT, w, h, 1, 1, false, usage, "history position"});
-    normal = Image(ctx, {VK_FORMAT_R16G16B16A16_SFLOAT, w, h, 1, 1, false, usage, "history normal"});
-}
-
 void DeferredPipeline::createSizeDependent() {
     const uint32_t w = settings_.width, h = settings_.height;
     ctx_.retire(std::move(gbuffer_));
@@ -147,6 +139,10 @@ void DeferredPipeline::bindPasses() {
     in.shadowLights = &shadowLights_;
     lightingPass_->setInputs(in);
     tonemapPass_->setInputs(lightingPass_->hdr(), frameUniform_);
+    if (history_) {
+        if (!historyPass_) historyPass_ = std::make_unique<HistoryPass>(ctx_);
+        historyPass_->setInputs({&lightingPass_->shadowFactor(), &gbuffer_->position, &gbuffer_->normal}, *history_);
+    }
 }
 
 void DeferredPipeline::resize(uint32_t width, uint32_t height) {
@@ -218,18 +214,6 @@ void DeferredPipeline::writeFrameUniform(uint32_t frame) {
     frameUniform_.write(frame, u);
 }
 
-namespace {
-void copyWholeImage(CommandRecorder& rec, const Image& from, const Image& to) {
-    rec.require({read(from, access::kTransferRead), write(to, access::kTransferWrite, true)});
-    VkImageCopy region{};
-    region.srcSubresource = {from.aspect(), 0, 0, 1};
-    region.dstSubresource = {to.aspect(), 0, 0, 1};
-    region.extent = {from.width(), from.height(), 1};
-    vkCmdCopyImage(rec, from, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, to, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
-                   &region);
-}
-}  // namespace
-
 void DeferredPipeline::prepareSoftShadows() {
     const bool soft = softPass_ && needsSoftShadows(light_, localLights_);
     const bool layersChanged = soft && softPass_->layers() != std::max(lightCount(), 1u);
@@ -277,9 +261,7 @@ void DeferredPipeline::submitFrame() {
 
     if (history_ && historyValid_)
         pass("history", [&] {  // before this frame overwrites what the last one left
-            copyWholeImage(rec, lightingPass_->shadowFactor(), history_->shadowFactor);
-            copyWholeImage(rec, gbuffer_->position, history_->position);
-            copyWholeImage(rec, gbuffer_->normal, history_->normal);
+            historyPass_->record(rec);
         });
     if (scene_->deforms()) pass("previous_vertices", [&] { scene_->recordPreviousVertices(rec); });
     if (skinningPass_ && deformDirty_) {

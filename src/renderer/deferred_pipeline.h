@@ -33,6 +33,7 @@
 #include "renderer/deferred_lighting_pass.h"
 #include "renderer/gbuffer_pass.h"
 #include "renderer/gpu_scene.h"
+#include "renderer/history_pass.h"
 #include "renderer/ibl.h"
 #include "renderer/rt_accel.h"
 #include "renderer/rt_shadow.h"
@@ -151,10 +152,6 @@ public:
     const Ibl& ibl() const { return *ibl_; }
 
 private:
-    struct History {
-        History(const GpuContext& ctx, uint32_t width, uint32_t height);
-        Image shadowFactor, position, normal;  // copies of the frame before
-    };
     void createSizeDependent();  // G-buffer, RT mask, history, and every pass's bindings
     void bindPasses();
     void writeFrameUniform(uint32_t frame);
@@ -195,7 +192,8 @@ private:
     Image litVisibility_;          // 1x1x1 RG16F = 1, bound at binding 9 when soft is off
     std::unique_ptr<DeferredLightingPass> lightingPass_;
     std::unique_ptr<TonemapPass> tonemapPass_;
-    std::unique_ptr<History> history_;
+    std::unique_ptr<History> history_;  // the frame before (renderer/history_pass.h)
+    std::unique_ptr<HistoryPass> historyPass_;
     Image neutralSsgi_;   // rgb 0, a 1 (no indirect, no occlusion) when SSGI is off
     Image litMask_;       // 1x1 R8 = 1, bound at binding 7 when RT is not the source
     UniqueSampler clampSampler_;
