@@ -1,6 +1,6 @@
 voltex_add_shaders(TARGET voltex_shaders SOURCES
   gbuffer.vert gbuffer.frag shadow_map.vert
-  deferred_lighting.comp tonemap.comp skinning.comp
+  deferred_lighting.comp tonemap.comp skinning.comp exposure.comp fxaa.comp
   rt_shadow.comp rt_shadow.rgen rt_shadow.rmiss
   rt_soft_shadow.comp rt_soft_shadow.rgen rt_soft_shadow.rmiss rt_soft_shadow.rchit
   shadow_temporal.comp shadow_tiles.comp shadow_spatial.comp

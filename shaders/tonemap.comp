@@ -1,17 +1,25 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_samplerless_texture_functions : require
-// Pass 5, tonemap: ACES (Narkowicz fit) and sRGB encoding into an RGBA8 UNORM image. Debug
-// views pass through unchanged so their values can be read off the PNG. Compute, like
-// lighting, for the same reason.
+// Pass 5, tonemap: exposure (manual, or exposure.comp's automatic one: shared/exposure.h),
+// ACES (Narkowicz fit) and sRGB encoding into an RGBA8 UNORM image. Debug views pass through
+// unchanged, unexposed, so their values can be read off the PNG. Compute, like lighting, for
+// the same reason.
 #include "shared/bindings.h"
 #include "shared/frame.h"
+#include "shared/exposure.h"
 
 layout(local_size_x = VOLTEX_SCREEN_WORKGROUP, local_size_y = VOLTEX_SCREEN_WORKGROUP) in;
 layout(set = 0, binding = VOLTEX_BINDING_TONEMAP_OUTPUT, rgba8) uniform writeonly image2D outLdr;
 layout(set = 0, binding = VOLTEX_BINDING_TONEMAP_HDR) uniform texture2D hdr;
 layout(std140, set = 0, binding = VOLTEX_BINDING_TONEMAP_UNIFORM) uniform FrameBlock {
     FrameUniform frame;
+};
+layout(std430, set = 0, binding = VOLTEX_BINDING_TONEMAP_EXPOSURE) readonly buffer Exposure {
+    ExposureResult meter;
+};
+layout(push_constant) uniform Push {
+    TonemapPush pc;
 };
 
 vec3 aces(vec3 x) {
@@ -26,7 +34,10 @@ void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);
     if (px.x >= int(frame.viewport.x) || px.y >= int(frame.viewport.y)) return;
     vec3 c = texelFetch(hdr, px, 0).rgb;
-    if (frame.options.y == VOLTEX_VIEW_FINAL) c = srgbEncode(aces(c));
+    if (frame.options.y == VOLTEX_VIEW_FINAL) {
+        float scale = pc.exposure.y != 0.0 ? meter.scale : pc.exposure.x;
+        c = srgbEncode(aces(c * scale));
+    }
     else c = clamp(c, 0.0, 1.0);
     imageStore(outLdr, px, vec4(c, 1.0));
 }

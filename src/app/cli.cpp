@@ -18,6 +18,8 @@ constexpr std::string_view kViewModes[] = {"final", "albedo", "normal", "positio
 static_assert(std::size(kViewModes) == VOLTEX_VIEW_AO + 1);
 static_assert(DirectionalLight::kMaxAngularDiameterDegrees == 20.0f, "--sun-angle's usage and message say 20");
 constexpr std::string_view kUpAxes[] = {"y", "z"};
+constexpr std::string_view kGroundModes[] = {"auto", "off", "on"};
+constexpr std::string_view kAaModes[] = {"fxaa", "off"};
 
 }  // namespace
 
@@ -45,6 +47,13 @@ Renders a scene with the Voltex deferred renderer and writes a PNG (headless).
   --scale S, --translate x,y,z  transform the whole scene (and camera) first
   --ibl on|off, --ssgi on|off image-based lighting, screen-space GI   [on, on]
   --env PATH|sky|constant:R,G,B  HDR environment (EXR) for IBL     [sky]
+  --ground auto|off|on        a shadow-catcher plane under the scene: auto = only when it
+                              has no floor of its own                 [auto]
+  --exposure EV               manual exposure, EV100 (-10 to 30); default: automatic from
+                              the frame's average log luminance
+  --sun-intensity LUX         the sun's illuminance in lux, 0 to 1000000 (0 = no sun)
+                              [the file's, else 100000]
+  --aa fxaa|off               anti-aliasing of the final image (FXAA) [fxaa]
   --view MODE                 final | albedo | normal | position | depth | shadow | ssgi | ao
   --shadow-map-size N         PCF shadow map resolution           [2048]
   --frames N                  render N frames, write the last     [1]
@@ -134,6 +143,20 @@ DemoOptions parseDemoArgs(const std::vector<std::string>& args) {
     });
     cl.option("--out-dir", [&](const std::string& v) { o.outDir = parsePath("--out-dir", v); });
     cl.option("--video", [&](const std::string& v) { o.video = parsePath("--video", v); });
+    cl.option("--ground", [&](const std::string& v) {
+        o.ground = DemoOptions::Ground(parseChoice("--ground", v, kGroundModes));
+    });
+    cl.option("--exposure", [&](const std::string& v) {
+        const float ev = parseFloat("--exposure", v);
+        if (!(ev >= -10.0f && ev <= 30.0f)) bad("--exposure must be an EV100 from -10 to 30, not '" + v + "'");
+        o.exposureEv100 = ev;
+    });
+    cl.option("--sun-intensity", [&](const std::string& v) {
+        const float lux = parseFloat("--sun-intensity", v);
+        if (!(lux >= 0.0f && lux <= 1.0e6f)) bad("--sun-intensity must be from 0 to 1000000 lux, not '" + v + "'");
+        o.sunIntensity = lux;
+    });
+    cl.option("--aa", [&](const std::string& v) { o.fxaa = parseChoice("--aa", v, kAaModes) == 0; });
     cl.parse(args);
     if (!o.video.empty() && o.outDir.empty()) bad("--video needs --out-dir (the frames it encodes)");
     return o;

@@ -47,6 +47,12 @@ struct DemoOptions {
     std::string outDir;       // every frame as frame_%05d.png
     std::string video;        // ffmpeg-encoded --out-dir frames
     bool help = false;
+    // Images where the shadows show (docs/images.md).
+    // --ground auto|off|on: a shadow-catcher plane if the scene has no floor / never / always.
+    enum class Ground { Auto, Off, On } ground = Ground::Auto;
+    std::optional<float> exposureEv100;   // --exposure EV: manual EV100; empty = automatic
+    std::optional<float> sunIntensity;    // --sun-intensity LUX: replaces the scene's sun
+    bool fxaa = true;                     // --aa fxaa|off
 };
 
 // Throws UserError with exit code 2 and one sentence for an unknown flag or a bad value

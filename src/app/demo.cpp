@@ -18,7 +18,7 @@
 
 namespace voltex {
 
-Scene prepareScene(const DemoOptions& o) {
+Scene prepareScene(const DemoOptions& o, std::optional<GroundPlane>* groundOut) {
     LoadLimits limits;
     limits.maxTriangles = o.maxTriangles;
     limits.ignoreRequiredExtensions = o.ignoreRequired;
@@ -42,6 +42,12 @@ Scene prepareScene(const DemoOptions& o) {
     if (o.sunAngle) scene.light.angularDiameter = glm::radians(*o.sunAngle);
     if (o.lightRadius)
         for (LocalLight& l : scene.localLights) l.radius = *o.lightRadius;
+    if (o.sunIntensity) scene.light.intensity = *o.sunIntensity;
+    std::optional<GroundPlane> ground;
+    if (o.ground == DemoOptions::Ground::Auto) ground = autoGround(scene);
+    if (o.ground == DemoOptions::Ground::On) ground = groundUnder(scene.bounds());
+    if (ground) addGroundPlane(scene, *ground);
+    if (groundOut) *groundOut = ground;
     return scene;
 }
 
@@ -68,7 +74,7 @@ void encodeVideo(const DemoOptions& o) {
 
 DemoFrame renderDemoFrame(const GpuContext& ctx, const DemoOptions& o) {
     DemoFrame f;
-    f.scene = prepareScene(o);
+    f.scene = prepareScene(o, &f.ground);
     f.choice = chooseShadowBackend(o.shadows, ctx);
     const bool animated = !f.scene.nodes.empty();
     if (!o.animation.empty() && f.scene.animations.empty())
@@ -85,6 +91,8 @@ DemoFrame renderDemoFrame(const GpuContext& ctx, const DemoOptions& o) {
     rs.ssgi = o.ssgi;
     rs.shadowMapResolution = o.shadowMapSize;
     rs.shadowRays = o.shadowRays;
+    rs.exposureEv100 = o.exposureEv100;
+    rs.fxaa = o.fxaa;
     if (animated) {
         f.animation = findAnimation(f.scene, o.animation);
         rs.animation = f.animation;
@@ -215,6 +223,19 @@ void writeDump(const std::filesystem::path& dir, const DemoFrame& f, const GpuCo
     js << "  \"translate\": " << json(o.translate) << ",\n";
     js << "  \"up\": " << (o.zUp ? "\"z\"" : "\"y\"") << ",\n";
     js << "  \"ignore_required\": " << (o.ignoreRequired ? "true" : "false") << ",\n";
+    // The plane --ground auto added, in world space after scale/translate (the reference adds
+    // the same one: scene/ground.h's addGroundPlane); null when none was.
+    if (f.ground)
+        js << "  \"ground\": {\"center\": " << json(f.ground->center) << ", \"half_size\": " << f.ground->halfSize
+           << "},\n";
+    else
+        js << "  \"ground\": null,\n";
+    {
+        const ExposureInfo e = p.readExposure();
+        js << "  \"exposure\": {\"mode\": " << (e.automatic ? "\"auto\"" : "\"manual\"") << ", \"ev100\": " << e.ev100
+           << ", \"average_luminance_nits\": " << e.averageLuminanceNits << "},\n";
+    }
+    js << "  \"aa\": " << (p.settings().fxaa ? "\"fxaa\"" : "\"off\"") << ",\n";
     js << "  \"width\": " << o.width << ",\n  \"height\": " << o.height << ",\n";
     js << "  \"light_direction\": " << json(glm::normalize(p.light().direction)) << ",\n";
     js << "  \"lights\": " << lightsJson(p) << ",\n";

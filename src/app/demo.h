@@ -9,15 +9,19 @@
 
 #include "app/cli.h"
 #include "renderer/deferred_pipeline.h"
+#include "scene/ground.h"
 
 namespace voltex {
 
 // Loads the scene named by the options and applies --scale/--translate, then the camera and
-// light overrides (in the transformed space). Throws SceneError.
-Scene prepareScene(const DemoOptions& options);
+// light overrides (in the transformed space), then --ground auto's plane (scene/ground.h; after
+// the camera is fitted, so a fitted camera frames the model, not the plane; `ground` gets it, or
+// nothing when none was added). Throws SceneError.
+Scene prepareScene(const DemoOptions& options, std::optional<GroundPlane>* ground = nullptr);
 
 struct DemoFrame {
     Scene scene;
+    std::optional<GroundPlane> ground;  // the plane --ground auto added (info.json "ground")
     BackendChoice choice;
     std::unique_ptr<DeferredPipeline> pipeline;
     FrameTimings timings;          // the last frame's

@@ -487,6 +487,15 @@ DumpInfo parseDumpInfo(const std::string& jsonText, const std::string& source) {
         if (!f->is_boolean()) badField(source, "ignore_required", "true or false");
         info.ignoreRequired = f->get<bool>();
     }
+    if (const Json* f = field(root, "ground"); f && !f->is_null()) {
+        if (!f->is_object()) badField(source, "ground", "an object or null");
+        const auto center = readVec3(*f, "center", source, "ground.center");
+        const Json* half = field(*f, "half_size");
+        if (!center) badField(source, "ground.center", "[x, y, z]");
+        if (!half || !half->is_number() || !(half->get<double>() > 0.0) || !std::isfinite(half->get<double>()))
+            badField(source, "ground.half_size", "a positive number");
+        info.ground = voltex::GroundPlane{glm::vec3(*center), float(half->get<double>())};
+    }
     if (const Json* f = field(root, "time")) {
         if (!f->is_number()) badField(source, "time", "a number");
         info.time = f->get<double>();

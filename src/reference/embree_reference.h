@@ -26,6 +26,7 @@
 #include <glm/glm.hpp>
 
 #include "scene/image_io.h"
+#include "scene/ground.h"
 #include "scene/scene.h"
 
 struct RTCDeviceTy;
@@ -139,6 +140,9 @@ struct DumpInfo {
     std::optional<uint32_t> shadowRays;       // "shadow_rays": the renderer's rays per light per pixel per frame
     std::optional<std::string> up;            // "up": "y" | "z" (--up z: rotateZUpToYUp first)
     std::optional<bool> ignoreRequired;       // "ignore_required": loaded with --ignore-required
+    // "ground": {"center": [x, y, z], "half_size": s}, the plane deferred_demo --ground auto
+    // added (world space); absent or null = none. The reference adds it with addGroundPlane.
+    std::optional<voltex::GroundPlane> ground;
 };
 
 // Parses a JSON text (the whole grammar; only the fields above are kept). Throws

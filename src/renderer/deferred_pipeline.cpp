@@ -9,6 +9,7 @@
 
 #include "gpu/vk_check.h"
 #include "renderer/ssgi_pass.h"
+#include "shaders/shared/exposure.h"
 #include "shaders/shared/frame.h"
 
 namespace voltex {
@@ -88,7 +89,11 @@ DeferredPipeline::DeferredPipeline(const GpuContext& ctx, const Scene& scene,
     litMask_ = makeConstantImage(ctx, VK_FORMAT_R8_UNORM, &lit, 1, "lit mask");
     clampSampler_ = createSampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
     lightingPass_ = std::make_unique<DeferredLightingPass>(ctx, w, h);
+    exposurePass_ = std::make_unique<ExposurePass>(ctx);
     tonemapPass_ = std::make_unique<TonemapPass>(ctx, w, h);
+    tonemapPass_->setExposure(!settings.exposureEv100,
+                              settings.exposureEv100 ? ExposurePass::scaleForEv100(*settings.exposureEv100) : 1.0f);
+    if (settings.fxaa) fxaaPass_ = std::make_unique<FxaaPass>(ctx, w, h);
     createSizeDependent();
     if (animated) {
         SceneUpdate first;
@@ -146,7 +151,9 @@ void DeferredPipeline::bindPasses() {
     in.visibility = softActive_ ? &denoisePass_->output() : &litVisibility_;
     in.shadowLights = &shadowLights_;
     lightingPass_->setInputs(in);
-    tonemapPass_->setInputs(lightingPass_->hdr(), frameUniform_);
+    exposurePass_->setInputs(lightingPass_->hdr());
+    tonemapPass_->setInputs(lightingPass_->hdr(), frameUniform_, exposurePass_->result());
+    if (fxaaPass_) fxaaPass_->setInputs(tonemapPass_->output());
 }
 
 void DeferredPipeline::resize(uint32_t width, uint32_t height) {
@@ -158,6 +165,7 @@ void DeferredPipeline::resize(uint32_t width, uint32_t height) {
     if (rtResources_) rtResources_->resize(ctx_, width, height);
     lightingPass_->resize(width, height);
     tonemapPass_->resize(width, height);
+    if (fxaaPass_) fxaaPass_->resize(width, height);
     createSizeDependent();
 }
 
@@ -204,7 +212,8 @@ void DeferredPipeline::writeFrameUniform(uint32_t frame) {
     u.invViewProj = glm::inverse(u.viewProj);
     u.cameraPos = glm::vec4(camera_.eye, 1.0f);
     u.lightDir = glm::vec4(glm::normalize(light_.direction), 0.0f);
-    u.lightColor = glm::vec4(light_.color * light_.intensity, 0.0f);
+    // The sun's illuminance in lux, in the renderer's units (shaders/shared/exposure.h).
+    u.lightColor = glm::vec4(light_.color * light_.intensity / float(VOLTEX_NITS_PER_UNIT), 0.0f);
     u.ambient = glm::vec4(0.30f, 0.34f, 0.40f, 1.0f);
     uint32_t source = settings_.backend == ShadowBackend::Pcf ? VOLTEX_SHADOW_SOURCE_PCF
                       : softActive_                           ? VOLTEX_SHADOW_SOURCE_SOFT
@@ -306,7 +315,9 @@ void DeferredPipeline::submitFrame() {
         pass("rt_shadow", [&] { rtPass_->record(rec, *rtResources_, light_.direction); });
     }
     pass("lighting", [&] { lightingPass_->record(rec); });
+    if (!settings_.exposureEv100) pass("exposure", [&] { exposurePass_->record(rec); });
     pass("tonemap", [&] { tonemapPass_->record(rec); });
+    if (fxaaActive()) pass("fxaa", [&] { fxaaPass_->record(rec); });
     frames_.submit();
     historyValid_ = history_ != nullptr;
     softWasActive_ = softActive_;
@@ -344,8 +355,23 @@ FrameTimings DeferredPipeline::renderFrame() {
 
 Image8 DeferredPipeline::readFinal() const {
     Image8 img{settings_.width, settings_.height, 4, {}};
-    img.pixels = readbackImage(ctx_, tonemapPass_->output());
+    img.pixels = readbackImage(ctx_, finalImage());
     return img;
+}
+
+ExposureInfo DeferredPipeline::readExposure() const {
+    ExposureInfo e;
+    e.automatic = !settings_.exposureEv100;
+    if (!e.automatic) {
+        e.ev100 = *settings_.exposureEv100;
+        e.scale = ExposurePass::scaleForEv100(e.ev100);
+        return e;
+    }
+    const gpu::ExposureResult r = exposurePass_->readResult();
+    e.ev100 = r.ev100;
+    e.averageLuminanceNits = std::exp2(r.averageLog2Nits);
+    e.scale = r.scale;
+    return e;
 }
 
 Image8 DeferredPipeline::readShadowFactor() const {

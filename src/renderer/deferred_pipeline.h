@@ -5,7 +5,10 @@
 //      ─ G-buffer ─┬─ shadow map (pcf only) ─────────────────────┐
 //                  ├─ SSGI (if on) ──────────────────────────────┤
 //                  ├─ RT shadow (rt, hard sun alone) ────────────┤
-//                  └─ RT soft shadow ─ shadow denoise (rt, else) ┴─ lighting ─ tonemap
+//                  └─ RT soft shadow ─ shadow denoise (rt, else) ┴─ lighting ─ exposure ─ tonemap ─ fxaa
+//
+// Exposure runs when it is automatic, FXAA when it is on and the view is the final image
+// (docs/images.md: units, exposure and anti-aliasing).
 //
 // The soft path (docs/soft_shadows.md) runs whenever a light has a size or there are point
 // and spot lights; the spec's one-ray mask traces the hard sun alone, bit-identical to it.
@@ -31,6 +34,8 @@
 
 #include "gpu/frame_ring.h"
 #include "renderer/deferred_lighting_pass.h"
+#include "renderer/exposure_pass.h"
+#include "renderer/fxaa_pass.h"
 #include "renderer/gbuffer_pass.h"
 #include "renderer/gpu_scene.h"
 #include "renderer/ibl.h"
@@ -44,6 +49,7 @@
 #include "renderer/skinning_pass.h"
 #include "renderer/tonemap_pass.h"
 #include "scene/image_io.h"
+#include "shaders/shared/frame.h"
 
 namespace voltex {
 
@@ -66,6 +72,18 @@ struct RenderSettings {
     bool tlasUpdates = false;           // moved instances refit the TLAS instead of rebuilding it
     // Soft shadows (docs/soft_shadows.md): samples per light per pixel per frame.
     uint32_t shadowRays = 1;
+    // docs/images.md: a manual exposure (EV100), else automatic from the frame's luminance;
+    // FXAA on the final view.
+    std::optional<float> exposureEv100;
+    bool fxaa = true;
+};
+
+// The exposure the last frame was tonemapped with.
+struct ExposureInfo {
+    bool automatic = true;
+    float ev100 = 0.0f;
+    float averageLuminanceNits = 0.0f;  // the meter's geometric mean (automatic only, else 0)
+    float scale = 1.0f;                 // what HDR values were multiplied by before ACES
 };
 
 struct FrameTimings {
@@ -121,7 +139,9 @@ public:
     glm::mat4 viewProjection() const;
 
     // The tonemapped frame (RGBA8 UNORM holding sRGB-encoded values), for presenting it.
-    const Image& finalImage() const { return tonemapPass_->output(); }
+    const Image& finalImage() const { return fxaaActive() ? fxaaPass_->output() : tonemapPass_->output(); }
+    // The exposure of the last submitted frame (waits for it).
+    ExposureInfo readExposure() const;
 
     // Readbacks of the last submitted frame (they wait for it; top row first).
     Image8 readFinal() const;
@@ -194,7 +214,10 @@ private:
     bool softWasActive_ = false;   // the last frame did (its accumulation is usable)
     Image litVisibility_;          // 1x1x1 RG16F = 1, bound at binding 9 when soft is off
     std::unique_ptr<DeferredLightingPass> lightingPass_;
+    std::unique_ptr<ExposurePass> exposurePass_;
     std::unique_ptr<TonemapPass> tonemapPass_;
+    std::unique_ptr<FxaaPass> fxaaPass_;
+    bool fxaaActive() const { return fxaaPass_ && settings_.viewMode == VOLTEX_VIEW_FINAL; }
     std::unique_ptr<History> history_;
     Image neutralSsgi_;   // rgb 0, a 1 (no indirect, no occlusion) when SSGI is off
     Image litMask_;       // 1x1 R8 = 1, bound at binding 7 when RT is not the source

@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "common/errors.h"
+#include "shaders/shared/exposure.h"
 
 namespace voltex {
 
@@ -44,7 +45,8 @@ gpu::ShadowLightsUniform packShadowLights(const DirectionalLight& sun, const std
         // Normalised here and again in the shader, exactly as the hard pass does: a hard sun
         // traces the very rays of the spec's mask.
         l.directionAngle = glm::vec4(glm::normalize(sun.direction), 0.5f * sun.angularDiameter);
-        l.colorRange = glm::vec4(sun.color * sun.intensity, 0.0f);
+        // Lux and candela in the renderer's units (shaders/shared/exposure.h).
+        l.colorRange = glm::vec4(sun.color * sun.intensity / float(VOLTEX_NITS_PER_UNIT), 0.0f);
         l.params = {VOLTEX_LIGHT_DIRECTIONAL, 0u, 0u, 0u};
         add(l);
     }
@@ -53,7 +55,7 @@ gpu::ShadowLightsUniform packShadowLights(const DirectionalLight& sun, const std
         l.positionRadius = glm::vec4(local.position, std::max(local.radius, 0.0f));
         glm::vec3 axis = glm::length(local.direction) > 0.0f ? glm::normalize(local.direction) : glm::vec3(0, -1, 0);
         l.directionAngle = glm::vec4(axis, 0.0f);
-        l.colorRange = glm::vec4(local.color * local.intensity, std::max(local.range, 0.0f));
+        l.colorRange = glm::vec4(local.color * local.intensity / float(VOLTEX_NITS_PER_UNIT), std::max(local.range, 0.0f));
         const bool spot = local.type == LocalLightType::Spot;
         l.params = {spot ? VOLTEX_LIGHT_SPOT : VOLTEX_LIGHT_POINT, 0u,
                     floatBits(spot ? std::cos(local.outerConeAngle) : -1.0f),

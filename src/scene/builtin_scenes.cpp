@@ -173,7 +173,7 @@ Scene makeDefault() {
     // Afternoon sun from the right (about 37 degrees up): long shadows that fall toward the
     // viewer's left, the slab's covering the world origin.
     s.light.direction = glm::normalize(glm::vec3(-0.75f, -0.6f, 0.25f));
-    s.light.intensity = 2.5f;
+    s.light.intensity = DirectionalLight::kDefaultIlluminanceLux;
     s.hasLight = true;
     return s;
 }
@@ -332,12 +332,14 @@ void addRoomGeometry(Scene& s) {
     s.hasLight = true;
 }
 
+constexpr float kCandelaScale = 10000.0f;
+
 LocalLight pointLight(glm::vec3 position, glm::vec3 color, float candela, float range, float radius) {
     LocalLight l;
     l.type = LocalLightType::Point;
     l.position = position;
     l.color = color;
-    l.intensity = candela;
+    l.intensity = candela * kCandelaScale;
     l.range = range;
     l.radius = radius;
     return l;
@@ -353,9 +355,11 @@ LocalLight spotLight(glm::vec3 position, glm::vec3 target, glm::vec3 color, floa
     return l;
 }
 
-// Candela are chosen so that the floor receives, on average, about what the default scene's
-// sun gives it (intensity 2.5, i.e. 1.5 at its 37 degrees): a point light adds
-// color * intensity * cos / d^2, so a few candela 2-3 m away compare with the sun.
+// Candela are chosen so that the floor receives, on average, about what a 25 000 lux sun
+// (2.5 in the renderer's units of 10^4 lux, i.e. 1.5 at 37 degrees) gives it: a point light
+// adds color * intensity * cos / d^2, so a few "candela" 2-3 m away compare with that sun. The
+// values below are in units of 10^4 cd (kCandelaScale), the renderer's unit
+// (shaders/shared/exposure.h), so the rooms' HDR images are what they were before the units.
 Scene makeRoom() {
     Scene s;
     s.name = "room";

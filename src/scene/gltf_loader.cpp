@@ -164,13 +164,11 @@ bool isIndexComponent(int componentType) {
            componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
 }
 
-// Maps a KHR_lights_punctual intensity to the renderer's unitless scale (default 3). The
-// extension specifies lux for directional lights, so exporters write e.g. 1000-100000 for a
-// sun; Voltex has no exposure, so anything above 100 is taken as physical and mapped to 3.
-// Values up to 100 are used as they are (many exporters write 1-10 for a sun).
+// A KHR_lights_punctual directional light's intensity is an illuminance in lux, and so is
+// DirectionalLight::intensity (docs/images.md): taken as written. Only a value that is not a
+// finite non-negative number falls back to the default sun.
 float mapLightIntensity(double intensity) {
-    if (!std::isfinite(intensity) || intensity < 0.0) return 3.0f;
-    if (intensity > 100.0) return 3.0f;
+    if (!std::isfinite(intensity) || intensity < 0.0) return DirectionalLight::kDefaultIlluminanceLux;
     return float(intensity);
 }
 

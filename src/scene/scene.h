@@ -135,12 +135,19 @@ struct Camera {
     glm::mat4 projectionMatrix(float aspect, float znear, float zfar) const;
 };
 
-// The sun. intensity is the renderer's unitless scale (see gltf_loader's mapLightIntensity);
-// intensity 0 means the scene has no sun (a glTF that brings only point and spot lights).
+// The sun. intensity is its illuminance in lux on a surface facing it, as KHR_lights_punctual
+// specifies (docs/images.md: photometric units and exposure); intensity 0 means the scene has
+// no sun (a glTF that brings only point and spot lights).
 struct DirectionalLight {
-    glm::vec3 direction{-0.4f, -1.0f, -0.3f};  // the direction light TRAVELS (sun -> scene)
+    // The direction light TRAVELS (sun -> scene). The default sun (files without one) stands
+    // about 50 degrees high to the left of fitCameraToBounds' camera, so a model's shadow
+    // falls to its right onto the ground in view (docs/images.md).
+    glm::vec3 direction{1.0f, -1.3f, -0.35f};
     glm::vec3 color{1.0f};
-    float intensity = 2.5f;
+    // A clear-sky noon sun is about 100 000 lux; with the default sky (shaders/sky.glsl, about
+    // 17 000 lux on the ground) a white surface's shadow is about 1/6 of its sunlit value.
+    static constexpr float kDefaultIlluminanceLux = 100000.0f;
+    float intensity = kDefaultIlluminanceLux;
     // Full apex angle of the sun's cone of directions, radians (the real sun: 0.53 degrees).
     // 0 = a point at infinity: hard shadows, traced by the spec's one-ray mask.
     float angularDiameter = kSunAngularDiameter;

@@ -392,6 +392,8 @@ void Viewer::rebuildPipeline(const Wanted& w) {
     rs.ibl.environment = options_.env;
     rs.ssgi = w.ssgi;
     rs.shadowMapResolution = options_.shadowMapSize;
+    rs.exposureEv100 = options_.exposureEv100;
+    rs.fxaa = options_.fxaa;
     rs.animation = animation_;  // the fixed bounds (shadow-map fit, depth range) cover its poses
     rs.time = animTime_;
     try {

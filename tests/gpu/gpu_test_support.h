@@ -89,6 +89,7 @@ inline ReferenceResult checkAgainstReference(const DemoFrame& frame, const GpuCo
     if (!scene.hasCamera) fitCameraToBounds(scene);
     transformScene(scene, float(r.info.scale.value_or(1.0)), glm::vec3(r.info.translate.value_or(glm::dvec3(0))));
     scene = sceneAtTime(scene, r.info.animation.value_or(""), float(r.info.time.value_or(0.0)));
+    if (r.info.ground) addGroundPlane(scene, *r.info.ground);  // as voltex_reference does
     reference::EmbreeScene embree(scene);
     reference::ReferenceMask mask = reference::traceReference(embree, dump, *r.info.lightDirection, embree.radius());
     r.agreement = reference::compareMasks(dump.shadow, mask);
@@ -118,6 +119,7 @@ inline SoftResult checkSoftAgainstReference(const DemoFrame& frame, const GpuCon
     if (r.info.up.value_or("y") == "z") rotateZUpToYUp(scene);
     transformScene(scene, float(r.info.scale.value_or(1.0)), glm::vec3(r.info.translate.value_or(glm::dvec3(0))));
     scene = sceneAtTime(scene, r.info.animation.value_or(""), float(r.info.time.value_or(0.0)));
+    if (r.info.ground) addGroundPlane(scene, *r.info.ground);  // as voltex_reference does
     reference::EmbreeScene embree(scene);
     const std::vector<uint8_t> edges = reference::geometricEdges(dump);
     const std::vector<reference::DumpLight>& lights = r.info.lights.value();

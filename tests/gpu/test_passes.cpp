@@ -54,7 +54,9 @@ TEST_P(DefaultScenePasses, ShadowedGroundIsDarkerThanLitGround) {
     if (o.ssgi) expected.push_back("ssgi");
     if (f.choice.backend != ShadowBackend::Pcf) expected.push_back("rt_shadow");
     expected.push_back("lighting");
+    expected.push_back("exposure");  // automatic by default (docs/images.md)
     expected.push_back("tonemap");
+    expected.push_back("fxaa");      // on by default
     std::vector<std::string> names;
     double sum = 0.0;
     for (const auto& [name, ms] : f.timings.passes) {

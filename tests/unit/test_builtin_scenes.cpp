@@ -112,13 +112,13 @@ TEST(BuiltinScenes, RoomsAreLitByLocalLightsClearOfTheGeometry) {
         EXPECT_GT(spots, 2u);
         EXPECT_LE(minRadius, 0.02f);
         EXPECT_GE(maxRadius, 0.3f);
-        // The floor inside the walls gets on average about what the default sun gives a floor
-        // (2.5 * sin(37 degrees) = 1.5), and nowhere is it dark.
+        // The floor inside the walls gets on average about what a 25 000 lux sun gives a floor
+        // (2.5 * sin(37 degrees) = 1.5 in the renderer's 10^4 lux), and nowhere is it dark.
         float sum = 0.0f, darkest = 1e9f;
         int n = 0;
         for (float x = -3.5f; x <= 3.5f; x += 0.5f)
             for (float z = -2.5f; z <= 2.5f; z += 0.5f) {
-                const float e = floorIlluminance(s.localLights, {x, 0.0f, z});
+                const float e = floorIlluminance(s.localLights, {x, 0.0f, z}) / 10000.0f;
                 sum += e;
                 darkest = std::min(darkest, e);
                 ++n;

@@ -38,6 +38,28 @@ TEST(DemoCli, Defaults) {
     EXPECT_FALSE(o.autoFrame);
     EXPECT_FALSE(o.ignoreRequired);
     EXPECT_FALSE(o.help);
+    EXPECT_EQ(o.ground, DemoOptions::Ground::Auto);
+    EXPECT_FALSE(o.exposureEv100.has_value());  // automatic
+    EXPECT_FALSE(o.sunIntensity.has_value());   // the scene's
+    EXPECT_TRUE(o.fxaa);
+}
+
+TEST(DemoCli, ParsesGroundExposureSunIntensityAndAa) {
+    DemoOptions o = parseDemoArgs({"--ground", "off", "--exposure", "14.5", "--sun-intensity", "50000", "--aa", "off"});
+    EXPECT_EQ(o.ground, DemoOptions::Ground::Off);
+    ASSERT_TRUE(o.exposureEv100);
+    EXPECT_FLOAT_EQ(*o.exposureEv100, 14.5f);
+    ASSERT_TRUE(o.sunIntensity);
+    EXPECT_FLOAT_EQ(*o.sunIntensity, 50000.0f);
+    EXPECT_FALSE(o.fxaa);
+    o = parseDemoArgs({"--ground", "auto", "--exposure", "-10", "--sun-intensity", "0", "--aa", "fxaa"});
+    EXPECT_EQ(o.ground, DemoOptions::Ground::Auto);
+    EXPECT_EQ(parseDemoArgs({"--ground", "on"}).ground, DemoOptions::Ground::On);
+    EXPECT_FLOAT_EQ(*o.exposureEv100, -10.0f);
+    EXPECT_FLOAT_EQ(*o.sunIntensity, 0.0f);
+    EXPECT_TRUE(o.fxaa);
+    for (const char* flag : {"--ground auto|off|on", "--exposure EV", "--sun-intensity LUX", "--aa fxaa|off"})
+        EXPECT_NE(demoUsage().find(flag), std::string::npos) << flag;
 }
 
 TEST(DemoCli, ParsesLightSizesAndShadowRays) {
@@ -123,6 +145,9 @@ TEST(DemoCli, BadValuesAreUsageErrors) {
         {"--fov", "0"}, {"--fov", "0.99"}, {"--fov", "179.5"}, {"--fov", "180"}, {"--fov", "-30"},
         {"--fov", "wide"}, {"--fov", "nan"}, {"--up", "x"}, {"--up", "Z"}, {"--up", ""}, {"--auto-frame=1"},
         {"--time", "-1"}, {"--fps", "0"}, {"--fps", "5000"}, {"--video", "x.mp4"}, {"--animation", ""},
+        {"--ground", "yes"}, {"--ground", ""}, {"--exposure", "31"}, {"--exposure", "-11"}, {"--exposure", "nan"},
+        {"--exposure", "auto"}, {"--sun-intensity", "-1"}, {"--sun-intensity", "1e7"}, {"--sun-intensity", "inf"},
+        {"--sun-intensity", "100klux"}, {"--aa", "smaa"}, {"--aa", "on"},
         {"stray"}};
     for (const auto& args : bad) {
         try {
@@ -155,6 +180,10 @@ TEST(DemoCli, MessagesNameTheFlagAndTheValue) {
     EXPECT_EQ(message({"--width"}), "--width needs a value");
     EXPECT_EQ(message({"--fov", "180"}), "--fov must be from 1 to 179 degrees, not '180'");
     EXPECT_EQ(message({"--up", "x"}), "--up must be y or z, not 'x'");
+    EXPECT_EQ(message({"--ground", "yes"}), "--ground must be auto, off or on, not 'yes'");
+    EXPECT_EQ(message({"--exposure", "40"}), "--exposure must be an EV100 from -10 to 30, not '40'");
+    EXPECT_EQ(message({"--sun-intensity", "-5"}), "--sun-intensity must be from 0 to 1000000 lux, not '-5'");
+    EXPECT_EQ(message({"--aa", "msaa"}), "--aa must be fxaa or off, not 'msaa'");
 }
 
 // prepareScene applies the camera flags on the CPU: what the GPU tests then render.
@@ -169,7 +198,8 @@ TEST(DemoScene, CameraFlagsReachTheScene) {
     EXPECT_NEAR(glm::length(framed.camera.eye - b.center()) * std::sin(glm::radians(15.0f)), b.radius(),
                 1e-3f * b.radius());
     // Z up: the scene's extent along Z becomes its extent along Y.
-    const Scene upright = prepareScene(parseDemoArgs({"--scene", "builtin:default", "--up", "z"}));
+    // (--ground off: upright, the default scene's floor is a wall and auto would add a ground.)
+    const Scene upright = prepareScene(parseDemoArgs({"--scene", "builtin:default", "--up", "z", "--ground", "off"}));
     EXPECT_NEAR(upright.bounds().extent().y, plain.bounds().extent().z, 1e-4f);
     EXPECT_NEAR(upright.bounds().extent().z, plain.bounds().extent().y, 1e-4f);
 }

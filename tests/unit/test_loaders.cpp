@@ -310,11 +310,11 @@ TEST(GltfLoader, ReadsOrthographicCamera) {
     expectVec3Near(scene.camera.up, glm::vec3(0, 0, -1));
 }
 
-TEST(GltfLoader, MapsLuxIntensityToRendererScale) {
+TEST(GltfLoader, TakesTheSunsIntensityAsLux) {
     Scene scene = loadSceneFile(kData / "gltf/light_lux.gltf");
     ASSERT_TRUE(scene.hasLight);
     expectVec3Near(scene.light.direction, glm::vec3(0, 0, -1));
-    EXPECT_FLOAT_EQ(scene.light.intensity, 3.0f);
+    EXPECT_FLOAT_EQ(scene.light.intensity, 50000.0f);  // lux, as KHR_lights_punctual says
     // No camera in the file: one is fitted to the bounds.
     EXPECT_FALSE(scene.hasCamera);
     expectVec3Near(scene.camera.target, scene.bounds().center());

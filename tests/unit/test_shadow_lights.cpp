@@ -52,7 +52,7 @@ TEST(ShadowLights, SunFirstThenLocalLightsInOrder) {
     EXPECT_EQ(glm::vec3(u.lights[1].positionRadius), spot.position);
     EXPECT_FLOAT_EQ(u.lights[1].positionRadius.w, 0.1f);
     EXPECT_EQ(glm::vec3(u.lights[1].directionAngle), glm::vec3(0, 0, -1));
-    EXPECT_FLOAT_EQ(u.lights[1].colorRange.x, 10.0f);
+    EXPECT_FLOAT_EQ(u.lights[1].colorRange.x, 10.0f / 10000.0f);  // candela in the renderer's 10^4 units
     EXPECT_FLOAT_EQ(u.lights[1].colorRange.w, 4.0f);
     EXPECT_FLOAT_EQ(bitsToFloat(u.lights[1].params.z), std::cos(0.5f));
     EXPECT_FLOAT_EQ(bitsToFloat(u.lights[1].params.w), std::cos(0.2f));
