@@ -4,10 +4,12 @@
 //
 // The darkness criterion: on ground pixels (G-buffer y at the plane, normal up) away from
 // shadow edges, the mean linear luminance (sRGB-decoded final.png) of fully shadowed pixels
-// is at most kMaxShadowRatio of the fully lit ones'. Measured on lavapipe: 0.15-0.17 for the
-// box and the couch (docs/images.md); before this work the couch showed no ground at all, and
-// the built-in default scene's ratio was about 0.55. 0.35 leaves room for driver and SSGI
-// differences while still failing a washed-out balance.
+// is at most kMaxShadowRatio of the fully lit ones'. Measured on lavapipe (480x270): 0.074
+// for the box, 0.047 for the couch (docs/images.md): a 100 000 lux sun against a sky giving
+// about 17 000 lux, half of which the model hides from its own shadow. Before this work the
+// couch had no ground, and the old balance (a sun of "2.5" under the same sky) gives a
+// shadow/lit ratio of about 0.4 on open ground. 0.35 leaves room for drivers, SSGI and other
+// models while failing that washed-out balance.
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -154,16 +156,21 @@ TEST(Images, ExposureIsDeterministicAndManualStopsScaleByTwo) {
     // A sunlit outdoor scene meters near the photographer's "sunny 16" EV100 of 15.
     EXPECT_GT(ea.ev100, 12.0f);
     EXPECT_LT(ea.ev100, 17.0f);
-    o.exposureEv100 = 12.0f;
+    // (m12, m13: EV100 15 and 16, a stop either side of what the meter picks.)
+    o.exposureEv100 = 15.0f;
     DemoFrame m12 = renderDemoFrame(*ctx, o);
-    o.exposureEv100 = 13.0f;
+    o.exposureEv100 = 16.0f;
     DemoFrame m13 = renderDemoFrame(*ctx, o);
     EXPECT_FALSE(m12.pipeline->readExposure().automatic);
     EXPECT_NEAR(m12.pipeline->readExposure().scale / m13.pipeline->readExposure().scale, 2.0, 1e-5);
     EXPECT_EQ(m12.pipeline->readShadowFactor().pixels, m13.pipeline->readShadowFactor().pixels);
     double sum12 = 0, sum13 = 0;
-    for (uint8_t v : m12.pipeline->readFinal().pixels) sum12 += v;
-    for (uint8_t v : m13.pipeline->readFinal().pixels) sum13 += v;
+    const Image8 f12 = m12.pipeline->readFinal(), f13 = m13.pipeline->readFinal();
+    for (size_t i = 0; i < f12.pixels.size(); ++i)
+        if (i % 4 != 3) {  // colour, not alpha
+            sum12 += f12.pixels[i];
+            sum13 += f13.pixels[i];
+        }
     EXPECT_GT(sum12, sum13 * 1.1) << "one stop less EV100 must brighten the image";
     EXPECT_VALIDATION_CLEAN(*ctx);
 }
