@@ -7,9 +7,9 @@
 // is at most kMaxShadowRatio of the fully lit ones'. Measured on lavapipe (480x270): 0.074
 // for the box, 0.047 for the couch (docs/images.md): a 100 000 lux sun against a sky giving
 // about 17 000 lux, half of which the model hides from its own shadow. Before this work the
-// couch had no ground, and the old balance (a sun of "2.5" under the same sky) gives a
-// shadow/lit ratio of about 0.4 on open ground. 0.35 leaves room for drivers, SSGI and other
-// models while failing that washed-out balance.
+// couch had no ground, and the old balance (a sun of "2.5" under the same sky) gives 0.63 on
+// the same box and ground (TheOldSunSkyBalanceFailsTheCriterion). 0.35 leaves room for
+// drivers, SSGI and other models while failing that washed-out balance.
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -34,8 +34,10 @@ fs::path writeBoxObj() {
     obj << "# a white unit box, bottom at y = 0\n";
     for (int i = 0; i < 8; ++i)
         obj << "v " << ((i & 1) ? 0.5 : -0.5) << " " << ((i & 2) ? 1.0 : 0.0) << " " << ((i & 4) ? 0.5 : -0.5) << "\n";
-    // Faces counter-clockwise from outside (vertex index = 1 + x + 2y + 4z).
-    obj << "f 1 3 4 2\nf 5 6 8 7\nf 1 5 7 3\nf 2 4 8 6\nf 1 2 6 5\nf 3 7 8 4\n";
+    // Flat faces (one normal each), counter-clockwise from outside (vertex = 1 + x + 2y + 4z).
+    obj << "vn 0 0 -1\nvn 0 0 1\nvn -1 0 0\nvn 1 0 0\nvn 0 -1 0\nvn 0 1 0\n";
+    obj << "f 1//1 3//1 4//1 2//1\nf 5//2 6//2 8//2 7//2\nf 1//3 5//3 7//3 3//3\n"
+           "f 2//4 4//4 8//4 6//4\nf 1//5 2//5 6//5 5//5\nf 3//6 7//6 8//6 4//6\n";
     return path;
 }
 
@@ -110,6 +112,24 @@ void expectVisibleShadowOnGround(const std::string& scene, const std::string& na
 
 TEST(Images, AWhiteBoxOnNothingShowsItsShadowOnTheGround) {
     expectVisibleShadowOnGround(writeBoxObj().string(), "white_box");
+}
+
+// The criterion tells the balances apart: the old one (a 25 000 lux sun -- the old "2.5" --
+// under the same sky, HDR straight into ACES: scale-1 exposure, no FXAA), on the same box and
+// ground seen the same way, is washed out (measured 0.63).
+TEST(Images, TheOldSunSkyBalanceFailsTheCriterion) {
+    auto ctx = test::makeContext();
+    DemoOptions o = parseDemoArgs({"--scene", writeBoxObj().string(), "--width", "480", "--height", "270",
+                                   "--sun-intensity", "25000", "--exposure", "13.0246780", "--aa", "off"});
+    DemoFrame f = renderDemoFrame(*ctx, o);
+    ASSERT_TRUE(f.ground);
+    EXPECT_NEAR(f.pipeline->readExposure().scale, 1.0f, 1e-5f);
+    const GroundContrast g = measureGround(*f.pipeline, f.ground->center.y, f.scene.bounds().radius());
+    std::cout << "[images] white box, old balance: ratio " << g.ratio() << " (lit " << g.lit << ", shadowed "
+              << g.shadowed << ")\n";
+    EXPECT_GT(g.shadowedCount, 200u);
+    EXPECT_GT(g.ratio(), kMaxShadowRatio);
+    EXPECT_VALIDATION_CLEAN(*ctx);
 }
 
 TEST(Images, TheSweetHomeCouchShowsItsShadowOnTheGround) {

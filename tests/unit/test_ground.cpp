@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -50,6 +51,7 @@ TEST(Ground, EveryBuiltinSceneHasAFloorSoAutoAddsNothing) {
     for (const std::string& name : builtinSceneNames()) {
         const Scene s = makeBuiltinScene(name);
         const FloorCoverage c = detectFloor(s);
+        std::cout << "[ground] " << name << ": floored share " << c.flooredShare << "\n";
         EXPECT_TRUE(c.hasFloor()) << name << ": floored share " << c.flooredShare;
         EXPECT_FALSE(autoGround(s).has_value()) << name;
         const Scene prepared = prepareScene(parseDemoArgs({"--scene", "builtin:" + name}));
@@ -124,6 +126,7 @@ TEST(Ground, TheSweetHomeCouchGetsAGround) {
     if (std::system(cmd.c_str()) != 0 || !fs::exists(obj)) GTEST_SKIP() << "cannot unzip";
     const Scene couch = loadScene(obj.string());
     const FloorCoverage c = detectFloor(couch);
+    std::cout << "[ground] couch2: floored share " << c.flooredShare << "\n";
     EXPECT_FALSE(c.hasFloor()) << c.flooredShare;
     std::optional<GroundPlane> g;
     const Scene prepared = prepareScene(parseDemoArgs({"--scene", obj.string()}), &g);
