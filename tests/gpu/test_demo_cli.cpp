@@ -150,7 +150,7 @@ TEST(DemoCli, SunIsLightZeroWithItsAngularDiameter) {
     const nlohmann::json& sun = info.at("lights")[0];
     EXPECT_EQ(sun.at("type"), "directional");
     EXPECT_NEAR(sun.at("angular_diameter_degrees").get<float>(), 5.0f, 1e-4f);
-    EXPECT_NEAR(sun.at("intensity").get<float>(), 2.5f, 1e-6f);
+    EXPECT_NEAR(sun.at("intensity").get<float>(), DirectionalLight::kDefaultIlluminanceLux, 1e-3f);  // lux
     for (int k = 0; k < 3; ++k)
         EXPECT_NEAR(sun.at("direction")[k].get<float>(), info.at("light_direction")[k].get<float>(), 1e-6f);
     EXPECT_TRUE(std::filesystem::exists(dir / "visibility_0.png"));

@@ -50,7 +50,7 @@ Scene makeCornerScene() {
     s.camera.target = {1.8f, 0.3f, 1.8f};
     s.hasCamera = true;
     s.light.direction = glm::normalize(glm::vec3(-1.0f, -0.8f, -0.25f));  // lights the x = 0 wall
-    s.light.intensity = 3.0f;
+    s.light.intensity = 30000.0f;  // lux: 3 in the renderer's units (shaders/shared/exposure.h)
     s.hasLight = true;
     return s;
 }
