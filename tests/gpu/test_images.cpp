@@ -159,6 +159,22 @@ TEST(Images, RtMaskWithTheGroundMatchesEmbree) {
               << r.agreement.compared << " px (occluded " << r.agreement.refOccluded << ")\n";
     EXPECT_GT(r.agreement.refOccluded, 1000u) << "the box must shadow the ground";
     EXPECT_GE(r.agreement.fraction(), 0.999);
+
+    // A sun just below the horizon: only the ground can shadow the box's sunward faces, so
+    // this frame tells a reference that traces the ground from one that does not.
+    o.lightDir = glm::normalize(glm::vec3(-1.0f, 0.3f, -0.3f));
+    DemoFrame low = renderDemoFrame(*ctx, o);
+    const std::string name = "images_box_reference_low_sun";
+    test::ReferenceResult withGround = test::checkAgainstReference(low, *ctx, o, name);
+    EXPECT_GE(withGround.agreement.fraction(), 0.999);
+    const reference::DumpData dump = reference::readDump(test::outputDir(name));
+    const reference::EmbreeScene bare(loadScene(o.scene));  // the file alone, no ground
+    const reference::Agreement without =
+        reference::compareMasks(dump.shadow, reference::traceReference(bare, dump, *withGround.info.lightDirection,
+                                                                       bare.radius()));
+    std::cout << "[images] sun below the horizon vs Embree: " << 100.0 * withGround.agreement.fraction()
+              << "% with the ground, " << 100.0 * without.fraction() << "% without it\n";
+    EXPECT_LT(without.fraction(), 0.9) << "the ground made no difference to the reference";
     EXPECT_VALIDATION_CLEAN(*ctx);
 }
 
