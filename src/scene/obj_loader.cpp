@@ -361,8 +361,8 @@ private:
     }
 
     // map_Kd's rgb with map_d's alpha in one sRGB texture (alpha is linear in either case). The
-    // alpha comes from map_d's alpha channel when the file has one, else from its grey (red)
-    // channel, resampled (nearest) to map_Kd's size; without a map_Kd the rgb is white (Kd
+    // alpha comes from map_d's alpha channel when the file has one that is not all opaque, else
+    // from its grey (red) channel, resampled (nearest) to map_Kd's size; without a map_Kd the rgb is white (Kd
     // still tints it through the factor).
     int32_t diffuseWithAlpha(const std::string& diffuse, const std::string& alpha) {
         const std::string key = "rgb+a:" + (diffuse.empty() ? std::string() : texturePath(diffuse).string()) +
@@ -380,7 +380,12 @@ private:
             if (!rgb) {
                 rgb = Image8{a->width, a->height, 4, std::vector<uint8_t>(size_t(a->width) * a->height * 4, 255)};
             }
-            const size_t channel = alphaChannels == 2 || alphaChannels == 4 ? 3 : 0;
+            // A file with an alpha channel that is not all opaque gives its alpha; otherwise
+            // (grey, RGB, or RGBA with alpha 255 throughout) its grey level, the red channel.
+            bool hasAlpha = false;
+            if (alphaChannels == 2 || alphaChannels == 4)
+                for (size_t i = 3; i < a->pixels.size() && !hasAlpha; i += 4) hasAlpha = a->pixels[i] != 255;
+            const size_t channel = hasAlpha ? 3 : 0;
             for (uint32_t y = 0; y < rgb->height; ++y) {
                 const uint32_t ay = uint32_t(uint64_t(y) * a->height / rgb->height);
                 for (uint32_t x = 0; x < rgb->width; ++x) {

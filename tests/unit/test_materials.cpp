@@ -1,0 +1,649 @@
+// The material model as the loaders read it (issue 11): every glTF material field, texture
+// slot, sampler and transform from the files in tests/data/gltf/materials (written by its
+// generate.py), the shading attributes (TANGENT, TEXCOORD_1, COLOR_0), generated tangents, and
+// the OBJ/MTL material statements, with Debian's real models where installed.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "scene/image_io.h"
+#include "scene/mesh_util.h"
+#include "scene/scene.h"
+#include "temp_dir.h"
+
+namespace voltex {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kMaterials = fs::path(VOLTEX_TEST_DATA_DIR) / "gltf/materials";
+
+Scene load(const std::string& name) {
+    SCOPED_TRACE(name);
+    return loadSceneFile(kMaterials / name);
+}
+
+// The material of the mesh named `mesh`.
+const Material& materialOf(const Scene& scene, const std::string& mesh) {
+    for (const Mesh& m : scene.meshes)
+        if (m.name == mesh) return scene.materials.at(m.material);
+    ADD_FAILURE() << "no mesh " << mesh;
+    static Material none;
+    return none;
+}
+
+const Mesh& meshNamed(const Scene& scene, const std::string& mesh) {
+    for (const Mesh& m : scene.meshes)
+        if (m.name == mesh) return m;
+    ADD_FAILURE() << "no mesh " << mesh;
+    return scene.meshes.at(0);
+}
+
+void expectNear(const glm::vec4& a, const glm::vec4& b, float eps = 1e-5f) {
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(a[i], b[i], eps) << "component " << i;
+}
+
+void expectNear(const glm::vec3& a, const glm::vec3& b, float eps = 1e-5f) {
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(a[i], b[i], eps) << "component " << i;
+}
+
+glm::vec2 apply(const TextureTransform& t, glm::vec2 uv) { return glm::vec2(t.matrix() * glm::vec3(uv, 1.0f)); }
+
+// Every mesh's attributes are empty or one per vertex, tangents unit, orthogonal, w = +-1.
+void expectConsistentAttributes(const Scene& scene) {
+    for (const Mesh& mesh : scene.meshes) {
+        SCOPED_TRACE(mesh.name);
+        ASSERT_TRUE(mesh.attributes.empty() || mesh.attributes.size() == mesh.vertices.size());
+        for (uint32_t i : mesh.indices) ASSERT_LT(i, mesh.vertices.size());
+        if (!mesh.hasTangents) continue;
+        for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+            const glm::vec4& t = mesh.attributes[v].tangent;
+            EXPECT_NEAR(glm::length(glm::vec3(t)), 1.0f, 1e-4f);
+            EXPECT_NEAR(glm::dot(glm::vec3(t), mesh.vertices[v].normal), 0.0f, 1e-4f);
+            EXPECT_TRUE(t.w == 1.0f || t.w == -1.0f);
+        }
+    }
+}
+
+// ---- glTF: one file per feature ---------------------------------------------------------------
+
+TEST(GltfMaterials, NormalMapWithTangentsFromTheFile) {
+    Scene scene = load("normal_map_tangents.gltf");
+    expectConsistentAttributes(scene);
+    ASSERT_EQ(scene.meshes.size(), 1u);
+    const Mesh& mesh = scene.meshes[0];
+    const Material& m = scene.materials.at(mesh.material);
+    ASSERT_TRUE(m.normalTexture.valid());
+    EXPECT_EQ(scene.textures.at(size_t(m.normalTexture.texture)).colorSpace, ColorSpace::Linear);
+    EXPECT_FLOAT_EQ(m.normalScale, 1.0f);
+    EXPECT_FALSE(m.baseColorTexture.valid());
+    EXPECT_FALSE(m.doubleSided);  // glTF's default
+    EXPECT_EQ(m.alphaMode, AlphaMode::Opaque);
+    ASSERT_TRUE(mesh.hasTangents);
+    EXPECT_FALSE(mesh.hasColors);
+    ASSERT_EQ(mesh.attributes.size(), 4u);
+    for (const VertexAttributes& a : mesh.attributes) expectNear(a.tangent, glm::vec4(1, 0, 0, 1));
+}
+
+TEST(GltfMaterials, GeneratedTangentsMatchTheFilesOnAnUnmirroredQuad) {
+    Scene scene = load("normal_map_generated.gltf");
+    expectConsistentAttributes(scene);
+    const Mesh& mesh = scene.meshes.at(0);
+    ASSERT_TRUE(mesh.hasTangents);
+    EXPECT_EQ(mesh.vertices.size(), 4u);  // nothing to split
+    for (const VertexAttributes& a : mesh.attributes) expectNear(a.tangent, glm::vec4(1, 0, 0, 1));
+}
+
+TEST(GltfMaterials, MirroredUvsSplitTheSeamAndFlipHandedness) {
+    Scene scene = load("normal_map_mirrored.gltf");
+    expectConsistentAttributes(scene);
+    const Mesh& mesh = scene.meshes.at(0);
+    ASSERT_TRUE(mesh.hasTangents);
+    // The middle column (2 vertices) is shared by a mirrored and an unmirrored half: split.
+    ASSERT_EQ(mesh.vertices.size(), 8u);
+    ASSERT_EQ(mesh.indices.size(), 12u);
+    for (size_t t = 0; t < 4; ++t) {
+        glm::vec3 centre(0.0f);
+        for (size_t k = 0; k < 3; ++k) centre += mesh.vertices[mesh.indices[t * 3 + k]].position / 3.0f;
+        const bool right = centre.x > 0.0f;  // u runs right to left there
+        for (size_t k = 0; k < 3; ++k) {
+            SCOPED_TRACE("triangle " + std::to_string(t));
+            expectNear(mesh.attributes[mesh.indices[t * 3 + k]].tangent,
+                       right ? glm::vec4(-1, 0, 0, -1) : glm::vec4(1, 0, 0, 1));
+        }
+    }
+    // Either way the bitangent cross(N, T) * w is the image's up, +Y here.
+    for (const VertexAttributes& a : mesh.attributes)
+        expectNear(glm::cross(glm::vec3(0, 0, 1), glm::vec3(a.tangent)) * a.tangent.w, glm::vec3(0, 1, 0));
+}
+
+TEST(GltfMaterials, OcclusionTextureAndStrength) {
+    Scene scene = load("occlusion.gltf");
+    const Material& full = materialOf(scene, "strength 1");
+    const Material& half = materialOf(scene, "strength 0.5");
+    ASSERT_TRUE(full.occlusionTexture.valid());
+    EXPECT_EQ(full.occlusionTexture.texture, half.occlusionTexture.texture);  // one image, one texture
+    EXPECT_EQ(scene.textures.at(size_t(full.occlusionTexture.texture)).colorSpace, ColorSpace::Linear);
+    EXPECT_FLOAT_EQ(full.occlusionStrength, 1.0f);
+    EXPECT_FLOAT_EQ(half.occlusionStrength, 0.5f);
+    const Texture& tex = scene.textures.at(size_t(full.occlusionTexture.texture));
+    EXPECT_EQ(tex.rgba[0], 51);                   // left half dark
+    EXPECT_EQ(tex.rgba[(tex.width - 1) * 4], 255);  // right half white
+}
+
+TEST(GltfMaterials, EmissiveFactorTextureAndStrength) {
+    Scene scene = load("emissive.gltf");
+    const Material& plain = materialOf(scene, "emissive factor");
+    expectNear(plain.emissiveFactor, glm::vec3(1.0f, 0.5f, 0.0f));
+    EXPECT_FLOAT_EQ(plain.emissiveStrength, 1.0f);
+    EXPECT_FALSE(plain.emissiveTexture.valid());
+    expectNear(plain.baseColorFactor, glm::vec4(0, 0, 0, 1));
+    const Material& strong = materialOf(scene, "emissive texture, strength 4");
+    expectNear(strong.emissiveFactor, glm::vec3(0.25f, 0.5f, 1.0f));
+    EXPECT_FLOAT_EQ(strong.emissiveStrength, 4.0f);
+    ASSERT_TRUE(strong.emissiveTexture.valid());
+    EXPECT_EQ(scene.textures.at(size_t(strong.emissiveTexture.texture)).colorSpace, ColorSpace::Srgb);
+}
+
+TEST(GltfMaterials, MetallicRoughnessTextureAndItsSampler) {
+    Scene scene = load("metallic_roughness.gltf");
+    const Material& m = scene.materials.at(scene.meshes.at(0).material);
+    EXPECT_FLOAT_EQ(m.metallic, 1.0f);
+    EXPECT_FLOAT_EQ(m.roughness, 1.0f);
+    expectNear(m.baseColorFactor, glm::vec4(0.9f, 0.6f, 0.2f, 1.0f));
+    ASSERT_TRUE(m.metallicRoughnessTexture.valid());
+    const Texture& tex = scene.textures.at(size_t(m.metallicRoughnessTexture.texture));
+    EXPECT_EQ(tex.colorSpace, ColorSpace::Linear);
+    EXPECT_EQ(tex.rgba[1], 20);                            // top-left: smooth (g)
+    EXPECT_EQ(tex.rgba[2], 0);                             // dielectric (b)
+    EXPECT_EQ(tex.rgba[((tex.height - 1) * tex.width + tex.width - 1) * 4 + 2], 255);  // metal
+    EXPECT_EQ(m.metallicRoughnessTexture.sampler.magFilter, TextureFilter::Nearest);
+    EXPECT_EQ(m.metallicRoughnessTexture.sampler.minFilter, TextureFilter::Nearest);
+    EXPECT_FALSE(m.metallicRoughnessTexture.sampler.mipmaps);  // NEAREST: level 0 only
+}
+
+TEST(GltfMaterials, TextureTransformsAndTheTexCoordOverride) {
+    Scene scene = load("texture_transform.gltf");
+    const TextureRef& identity = materialOf(scene, "identity").baseColorTexture;
+    EXPECT_TRUE(identity.transform.identity());
+    EXPECT_EQ(identity.texCoord, 0u);
+    const TextureRef& offset = materialOf(scene, "offset (0.5, 0)").baseColorTexture;
+    EXPECT_EQ(offset.transform.offset, glm::vec2(0.5f, 0.0f));
+    const TextureRef& rotation = materialOf(scene, "rotation pi/2").baseColorTexture;
+    EXPECT_NEAR(rotation.transform.rotation, glm::half_pi<float>(), 1e-6f);
+    const TextureRef& scale = materialOf(scene, "scale 2").baseColorTexture;
+    EXPECT_EQ(scale.transform.scale, glm::vec2(2.0f));
+    const TextureRef& override1 = materialOf(scene, "texCoord override").baseColorTexture;
+    EXPECT_EQ(override1.texCoord, 1u);  // the extension's texCoord replaces the textureInfo's 0
+    EXPECT_TRUE(override1.transform.identity());
+    const Mesh& overridden = meshNamed(scene, "texCoord override");
+    ASSERT_EQ(overridden.attributes.size(), 4u);
+    EXPECT_EQ(overridden.attributes[0].uv1, glm::vec2(0, 1));
+    const TextureRef& all = materialOf(scene, "all three").baseColorTexture;
+    EXPECT_EQ(all.transform.offset, glm::vec2(0.5f));
+    EXPECT_NEAR(all.transform.rotation, glm::pi<float>(), 1e-6f);
+    EXPECT_EQ(all.transform.scale, glm::vec2(0.5f));
+    // Nearest, repeating.
+    EXPECT_EQ(identity.sampler.magFilter, TextureFilter::Nearest);
+    EXPECT_EQ(identity.sampler.wrapS, TextureWrap::Repeat);
+    // The textures are one texture.
+    EXPECT_EQ(scene.textures.size(), 1u);
+}
+
+TEST(TextureTransform, MatrixFollowsTheExtensionsExampleAndSampleModels) {
+    // KHR_texture_transform's example: offset (0, 1), rotation pi/2, scale 0.5 "utilizes only
+    // the lower left quadrant of the source image, rotated clockwise 90 degrees".
+    TextureTransform t;
+    t.offset = glm::vec2(0.0f, 1.0f);
+    t.rotation = glm::half_pi<float>();
+    t.scale = glm::vec2(0.5f);
+    for (glm::vec2 uv : {glm::vec2(0, 0), glm::vec2(1, 0), glm::vec2(1, 1), glm::vec2(0, 1), glm::vec2(0.3f, 0.8f)}) {
+        const glm::vec2 out = apply(t, uv);
+        EXPECT_GE(out.x, -1e-6f);
+        EXPECT_LE(out.x, 0.5f + 1e-6f);
+        EXPECT_GE(out.y, 0.5f - 1e-6f);
+        EXPECT_LE(out.y, 1.0f + 1e-6f);
+    }
+    // The quad's top-left corner samples the quadrant's bottom-left corner (0, 1): the
+    // quadrant turned clockwise on the surface.
+    const glm::vec2 topLeft = apply(t, glm::vec2(0, 0));
+    EXPECT_NEAR(topLeft.x, 0.0f, 1e-6f);
+    EXPECT_NEAR(topLeft.y, 1.0f, 1e-6f);
+    const glm::vec2 topRight = apply(t, glm::vec2(1, 0));
+    EXPECT_NEAR(topRight.x, 0.0f, 1e-6f);
+    EXPECT_NEAR(topRight.y, 0.5f, 1e-6f);
+    // Offset, then scale alone.
+    TextureTransform s;
+    s.scale = glm::vec2(2.0f, 3.0f);
+    s.offset = glm::vec2(0.25f, 0.5f);
+    const glm::vec2 p = apply(s, glm::vec2(0.5f, 0.5f));
+    EXPECT_NEAR(p.x, 1.25f, 1e-6f);
+    EXPECT_NEAR(p.y, 2.0f, 1e-6f);
+}
+
+TEST(GltfMaterials, Texcoord1OnlySamplesSetOne) {
+    Scene scene = load("texcoord1_only.gltf");
+    const Mesh& mesh = scene.meshes.at(0);
+    const Material& m = scene.materials.at(mesh.material);
+    ASSERT_TRUE(m.baseColorTexture.valid());  // a data-URI image
+    EXPECT_EQ(m.baseColorTexture.texCoord, 1u);
+    ASSERT_EQ(mesh.attributes.size(), 4u);
+    EXPECT_EQ(mesh.attributes[1].uv1, glm::vec2(1, 0));
+    EXPECT_EQ(mesh.attributes[2].uv1, glm::vec2(1, 1));
+    for (const Vertex& v : mesh.vertices) EXPECT_EQ(v.uv, glm::vec2(0.0f));  // no TEXCOORD_0
+}
+
+TEST(GltfMaterials, VertexColoursInAllThreeEncodings) {
+    Scene scene = load("vertex_colors.gltf");
+    expectConsistentAttributes(scene);
+    const glm::u16vec4 expected[4] = {{65535, 0, 0, 65535}, {0, 65535, 0, 65535}, {0, 0, 65535, 65535},
+                                      {65535, 65535, 65535, 65535}};
+    for (const char* name : {"float VEC3", "unorm8 VEC4", "unorm16 VEC3"}) {
+        SCOPED_TRACE(name);
+        const Mesh& mesh = meshNamed(scene, name);
+        ASSERT_TRUE(mesh.hasColors);
+        EXPECT_FALSE(mesh.hasTangents);
+        ASSERT_EQ(mesh.attributes.size(), 4u);
+        for (size_t v = 0; v < 4; ++v) EXPECT_EQ(mesh.attributes[v].color, expected[v]) << v;
+    }
+}
+
+TEST(GltfMaterials, SamplersWrapAndFilter) {
+    Scene scene = load("samplers.gltf");
+    EXPECT_EQ(scene.textures.size(), 1u);  // one image behind four samplers
+    const SamplerDesc repeat = materialOf(scene, "repeat linear").baseColorTexture.sampler;
+    EXPECT_EQ(repeat, SamplerDesc{});  // the default: repeat, linear, mipmapped
+    const SamplerDesc clamp = materialOf(scene, "clamp").baseColorTexture.sampler;
+    EXPECT_EQ(clamp.wrapS, TextureWrap::ClampToEdge);
+    EXPECT_EQ(clamp.wrapT, TextureWrap::ClampToEdge);
+    EXPECT_EQ(clamp.magFilter, TextureFilter::Nearest);
+    const SamplerDesc mirror = materialOf(scene, "mirrored repeat").baseColorTexture.sampler;
+    EXPECT_EQ(mirror.wrapS, TextureWrap::MirroredRepeat);
+    EXPECT_EQ(mirror.wrapT, TextureWrap::MirroredRepeat);
+    const SamplerDesc nearest = materialOf(scene, "nearest").baseColorTexture.sampler;
+    EXPECT_EQ(nearest.magFilter, TextureFilter::Nearest);
+    EXPECT_EQ(nearest.minFilter, TextureFilter::Nearest);
+    EXPECT_EQ(nearest.mipFilter, TextureFilter::Nearest);
+    EXPECT_TRUE(nearest.mipmaps);  // NEAREST_MIPMAP_NEAREST
+    EXPECT_EQ(nearest.wrapS, TextureWrap::Repeat);
+}
+
+TEST(GltfMaterials, DoubleSidedComesFromTheFile) {
+    Scene scene = load("double_sided.gltf");
+    EXPECT_FALSE(materialOf(scene, "single-sided, back to the camera").doubleSided);
+    EXPECT_TRUE(materialOf(scene, "double-sided, back to the camera").doubleSided);
+    for (const Vertex& v : meshNamed(scene, "single-sided, back to the camera").vertices)
+        EXPECT_EQ(v.normal, glm::vec3(0, 0, -1));
+}
+
+TEST(GltfMaterials, AlphaMaskAndBlend) {
+    Scene mask = load("alpha_mask.gltf");
+    const Material& card = materialOf(mask, "card");
+    EXPECT_EQ(card.alphaMode, AlphaMode::Mask);
+    EXPECT_FLOAT_EQ(card.alphaCutoff, 0.6f);
+    EXPECT_TRUE(card.alphaTested());
+    EXPECT_FLOAT_EQ(card.shadowAlphaCutoff(), 0.6f);
+    EXPECT_EQ(materialOf(mask, "wall").alphaMode, AlphaMode::Opaque);
+    const Texture& tex = mask.textures.at(size_t(card.baseColorTexture.texture));
+    EXPECT_EQ(tex.rgba[3], 0);
+    EXPECT_EQ(tex.rgba[(tex.width - 1) * 4 + 3], 255);
+    Scene blend = load("alpha_blend.gltf");
+    const Material& glass = materialOf(blend, "card");
+    EXPECT_EQ(glass.alphaMode, AlphaMode::Blend);
+    EXPECT_FLOAT_EQ(glass.alphaCutoff, 0.5f);  // the default, unused by Blend
+    EXPECT_FLOAT_EQ(glass.shadowAlphaCutoff(), 0.5f);
+}
+
+TEST(GltfMaterials, AnImageUsedAsColourAndAsDataIsTwoTexturesBothBudgeted) {
+    std::ifstream in(kMaterials / "normal_map_tangents.gltf");
+    nlohmann::json doc = nlohmann::json::parse(in);
+    doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 0}};
+    TempDir tmp;
+    const fs::path file = tmp.write("both.gltf", doc.dump());
+    Scene scene = loadSceneFile(file);
+    ASSERT_EQ(scene.textures.size(), 2u);
+    const Material& m = scene.materials.at(0);
+    const Texture& colour = scene.textures.at(size_t(m.baseColorTexture.texture));
+    const Texture& data = scene.textures.at(size_t(m.normalTexture.texture));
+    EXPECT_NE(m.baseColorTexture.texture, m.normalTexture.texture);
+    EXPECT_EQ(colour.colorSpace, ColorSpace::Srgb);
+    EXPECT_EQ(data.colorSpace, ColorSpace::Linear);
+    EXPECT_EQ(colour.rgba, data.rgba);
+    // 32x32 RGBA8 twice: the second copy is what takes it past a one-copy budget.
+    LoadLimits limits;
+    limits.maxTextureBytes = 32 * 32 * 4 * 2 - 1;
+    try {
+        loadSceneFile(file, limits);
+        ADD_FAILURE() << "loaded past the texture budget";
+    } catch (const SceneError& e) {
+        EXPECT_NE(std::string(e.what()).find("past the limit of"), std::string::npos) << e.what();
+    }
+    limits.maxTextureBytes = 32 * 32 * 4 * 2;
+    EXPECT_NO_THROW(loadSceneFile(file, limits));
+}
+
+TEST(GltfMaterials, TexCoordAboveOneAndMissingSetsFallBackToSetZeroWithOneWarning) {
+    std::ifstream in(kMaterials / "texcoord1_only.gltf");
+    nlohmann::json doc = nlohmann::json::parse(in);
+    doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["texCoord"] = 3;
+    TempDir tmp;
+    testing::internal::CaptureStderr();
+    Scene scene = loadSceneFile(tmp.write("set3.gltf", doc.dump()));
+    std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_NE(err.find("samples TEXCOORD_3; Voltex reads sets 0 and 1, so it samples TEXCOORD_0"),
+              std::string::npos) << err;
+    EXPECT_EQ(scene.materials.at(0).baseColorTexture.texCoord, 0u);
+
+    // Set 1 on a primitive that has only TEXCOORD_0: its uv1 is a copy of uv.
+    std::ifstream in2(kMaterials / "normal_map_tangents.gltf");
+    nlohmann::json quad = nlohmann::json::parse(in2);
+    quad["materials"][0]["normalTexture"]["texCoord"] = 1;
+    testing::internal::CaptureStderr();
+    Scene fallback = loadSceneFile(tmp.write("set1.gltf", quad.dump()));
+    err = testing::internal::GetCapturedStderr();
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_NE(err.find("has no TEXCOORD_1, which its material (0) samples; TEXCOORD_0 is used instead"),
+              std::string::npos) << err;
+    const Mesh& mesh = fallback.meshes.at(0);
+    ASSERT_EQ(mesh.attributes.size(), mesh.vertices.size());
+    for (size_t v = 0; v < mesh.vertices.size(); ++v) EXPECT_EQ(mesh.attributes[v].uv1, mesh.vertices[v].uv);
+}
+
+TEST(GltfMaterials, EveryFileIsConsistent) {
+    for (const auto& entry : fs::directory_iterator(kMaterials)) {
+        if (entry.path().extension() != ".gltf" && entry.path().extension() != ".obj") continue;
+        SCOPED_TRACE(entry.path().filename().string());
+        Scene scene = loadSceneFile(entry.path());
+        expectConsistentAttributes(scene);
+        for (const Material& m : scene.materials)
+            for (const TextureRef* r : {&m.baseColorTexture, &m.metallicRoughnessTexture, &m.normalTexture,
+                                        &m.occlusionTexture, &m.emissiveTexture}) {
+                EXPECT_LT(r->texture, int32_t(scene.textures.size()));
+                EXPECT_LE(r->texCoord, 1u);
+            }
+        for (const Texture& t : scene.textures) EXPECT_EQ(t.rgba.size(), size_t(t.width) * t.height * 4);
+    }
+}
+
+// ---- generated tangents --------------------------------------------------------------------
+
+// A UV sphere (u around, v from the top down), with a seam where u wraps.
+Mesh uvSphere(int slices, int stacks) {
+    Mesh mesh;
+    for (int j = 0; j <= stacks; ++j) {
+        for (int i = 0; i <= slices; ++i) {
+            const float u = float(i) / float(slices), v = float(j) / float(stacks);
+            const float theta = u * glm::two_pi<float>(), phi = v * glm::pi<float>();
+            const glm::vec3 p(std::sin(phi) * std::cos(theta), std::cos(phi), -std::sin(phi) * std::sin(theta));
+            mesh.vertices.push_back(Vertex{p, glm::normalize(p), glm::vec2(u, v)});
+        }
+    }
+    for (int j = 0; j < stacks; ++j) {
+        for (int i = 0; i < slices; ++i) {
+            const uint32_t a = uint32_t(j * (slices + 1) + i), b = a + 1, c = a + uint32_t(slices + 1), d = c + 1;
+            mesh.indices.insert(mesh.indices.end(), {a, c, d, a, d, b});
+        }
+    }
+    return mesh;
+}
+
+TEST(GenerateTangents, SphereTangentsFollowIncreasingU) {
+    Mesh mesh = uvSphere(24, 12);
+    const size_t before = mesh.vertices.size();
+    EXPECT_EQ(generateTangents(mesh), 0u);  // no mirrored UVs: no splits
+    EXPECT_EQ(mesh.vertices.size(), before);
+    ASSERT_TRUE(mesh.hasTangents);
+    ASSERT_EQ(mesh.attributes.size(), before);
+    for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+        const Vertex& v = mesh.vertices[i];
+        const glm::vec4& t = mesh.attributes[i].tangent;
+        EXPECT_NEAR(glm::length(glm::vec3(t)), 1.0f, 1e-4f);
+        EXPECT_NEAR(glm::dot(glm::vec3(t), v.normal), 0.0f, 1e-4f);
+        EXPECT_EQ(t.w, 1.0f);
+        // Away from the poles: dP/du points along the latitude circle, theta increasing.
+        if (std::abs(v.position.y) < 0.9f) {
+            const float theta = v.uv.x * glm::two_pi<float>();
+            const glm::vec3 along(-std::sin(theta), 0.0f, -std::cos(theta));
+            EXPECT_GT(glm::dot(glm::vec3(t), along), 0.99f) << i;
+        }
+    }
+}
+
+TEST(GenerateTangents, DegenerateUvsFallBackToAVectorOrthogonalToTheNormal) {
+    Mesh mesh;
+    const glm::vec3 n = glm::normalize(glm::vec3(0.2f, 0.3f, 1.0f));
+    for (glm::vec3 p : {glm::vec3(0, 0, 0), glm::vec3(1, 0, -0.2f), glm::vec3(0, 1, -0.3f)})
+        mesh.vertices.push_back(Vertex{p, n, glm::vec2(0.5f)});  // all three UVs equal
+    mesh.indices = {0, 1, 2};
+    generateTangents(mesh);
+    for (const VertexAttributes& a : mesh.attributes) {
+        EXPECT_NEAR(glm::length(glm::vec3(a.tangent)), 1.0f, 1e-5f);
+        EXPECT_NEAR(glm::dot(glm::vec3(a.tangent), n), 0.0f, 1e-5f);
+        EXPECT_EQ(a.tangent.w, 1.0f);
+    }
+}
+
+TEST(GenerateTangents, SplitsCopyAttributesAndDeformation) {
+    // Two triangles sharing an edge, the second with mirrored u; skinned and morphed.
+    Mesh mesh;
+    const glm::vec3 z(0, 0, 1);
+    mesh.vertices = {Vertex{{0, 0, 0}, z, {0, 1}}, Vertex{{1, 0, 0}, z, {1, 1}}, Vertex{{1, 1, 0}, z, {1, 0}},
+                     Vertex{{2, 0, 0}, z, {0, 1}}};
+    mesh.indices = {0, 1, 2, 1, 3, 2};
+    mesh.attributes.resize(4);
+    for (size_t i = 0; i < 4; ++i) mesh.attributes[i].color = glm::u16vec4(uint16_t(i * 1000));
+    mesh.deformation.joints = {{0, 0, 0, 0}, {1, 0, 0, 0}, {2, 0, 0, 0}, {3, 0, 0, 0}};
+    mesh.deformation.weights.assign(4, glm::vec4(1, 0, 0, 0));
+    mesh.deformation.targetPositions = {{{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 0, 3}}};
+    mesh.deformation.targetNormals = {{}};
+    EXPECT_EQ(generateTangents(mesh), 2u);  // vertices 1 and 2 are shared by both handednesses
+    ASSERT_EQ(mesh.vertices.size(), 6u);
+    ASSERT_EQ(mesh.attributes.size(), 6u);
+    ASSERT_EQ(mesh.deformation.joints.size(), 6u);
+    ASSERT_EQ(mesh.deformation.weights.size(), 6u);
+    ASSERT_EQ(mesh.deformation.targetPositions[0].size(), 6u);
+    EXPECT_TRUE(mesh.deformation.targetNormals[0].empty());
+    for (size_t k = 0; k < 3; ++k) {
+        expectNear(mesh.attributes[mesh.indices[k]].tangent, glm::vec4(1, 0, 0, 1));
+        const uint32_t i = mesh.indices[3 + k];
+        expectNear(mesh.attributes[i].tangent, glm::vec4(-1, 0, 0, -1));
+    }
+    // The copies carry the originals' data.
+    for (uint32_t copy : {4u, 5u}) {
+        const uint32_t original = mesh.deformation.joints[copy][0];
+        EXPECT_EQ(mesh.vertices[copy].position, mesh.vertices[original].position);
+        EXPECT_EQ(mesh.attributes[copy].color, mesh.attributes[original].color);
+        EXPECT_EQ(mesh.deformation.targetPositions[0][copy], mesh.deformation.targetPositions[0][original]);
+    }
+}
+
+TEST(GenerateTangents, UsesTheRequestedUvSet) {
+    Mesh mesh;
+    const glm::vec3 z(0, 0, 1);
+    mesh.vertices = {Vertex{{0, 0, 0}, z, {0, 0}}, Vertex{{1, 0, 0}, z, {0, 0}}, Vertex{{0, 1, 0}, z, {0, 0}}};
+    mesh.indices = {0, 1, 2};
+    mesh.attributes.resize(3);
+    // Set 1 (set 0 is all zeros): u runs along +Y and v along +X, so dP/du = +Y and the
+    // bitangent cross(N, T) = -X = -dP/dv, the image's up: unmirrored, w = +1.
+    mesh.attributes[0].uv1 = {0, 0};
+    mesh.attributes[1].uv1 = {0, 1};
+    mesh.attributes[2].uv1 = {1, 0};
+    generateTangents(mesh, 1);
+    for (const VertexAttributes& a : mesh.attributes) expectNear(a.tangent, glm::vec4(0, 1, 0, 1));
+}
+
+// ---- OBJ / MTL ------------------------------------------------------------------------------
+
+TEST(ObjMaterials, DissolveAlphaMapBumpEmissionAndVertexColours) {
+    testing::internal::CaptureStderr();
+    Scene scene = loadSceneFile(kMaterials / "features.obj");
+    const std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_EQ(err, "");
+    expectConsistentAttributes(scene);
+    ASSERT_EQ(scene.meshes.size(), 6u);
+
+    const Material& glass = materialOf(scene, "glass");
+    EXPECT_EQ(glass.alphaMode, AlphaMode::Blend);
+    expectNear(glass.baseColorFactor, glm::vec4(0.6f, 0.8f, 1.0f, 0.4f));
+    EXPECT_TRUE(glass.doubleSided);  // OBJ: both sides
+
+    const Material& tr = materialOf(scene, "tr");
+    EXPECT_EQ(tr.alphaMode, AlphaMode::Blend);
+    EXPECT_NEAR(tr.baseColorFactor.a, 0.75f, 1e-6f);  // Tr 0.25 = d 0.75
+
+    const Material& cutout = materialOf(scene, "cutout");
+    EXPECT_EQ(cutout.alphaMode, AlphaMode::Mask);
+    EXPECT_FLOAT_EQ(cutout.alphaCutoff, 0.5f);
+    ASSERT_TRUE(cutout.baseColorTexture.valid());
+    const Texture& rgba = scene.textures.at(size_t(cutout.baseColorTexture.texture));
+    EXPECT_EQ(rgba.colorSpace, ColorSpace::Srgb);
+    ASSERT_EQ(rgba.width, 8u);
+    EXPECT_EQ(rgba.rgba[0], 200);  // map_Kd's rgb ...
+    EXPECT_EQ(rgba.rgba[3], 0);    // ... with map_d's grey as alpha: outside the circle
+    EXPECT_EQ(rgba.rgba[(4 * 8 + 4) * 4 + 3], 255);  // inside
+
+    const Material& bumpy = materialOf(scene, "bumpy");
+    ASSERT_TRUE(bumpy.normalTexture.valid());
+    const Texture& normals = scene.textures.at(size_t(bumpy.normalTexture.texture));
+    EXPECT_EQ(normals.colorSpace, ColorSpace::Linear);
+    EXPECT_FLOAT_EQ(bumpy.normalScale, 1.0f);  // a height map: -bm went into the conversion
+    // The height rises to the right: the normals lean left (r < 128), not up or down (g = 128).
+    const uint8_t* mid = &normals.rgba[(3 * 8 + 3) * 4];
+    EXPECT_LT(mid[0], 100);  // -bm 10: n.x about -0.45
+    EXPECT_EQ(mid[1], 128);
+    EXPECT_GT(mid[2], 128);
+    const Mesh& bumpyMesh = meshNamed(scene, "bumpy");
+    EXPECT_TRUE(bumpyMesh.hasTangents);  // generated for the normal map
+    for (const VertexAttributes& a : bumpyMesh.attributes) expectNear(a.tangent, glm::vec4(1, 0, 0, 1));
+    EXPECT_FALSE(meshNamed(scene, "glass").hasTangents);
+
+    const Material& glowing = materialOf(scene, "glowing");
+    expectNear(glowing.emissiveFactor, glm::vec3(1.0f, 0.5f, 0.0f));
+    ASSERT_TRUE(glowing.emissiveTexture.valid());
+    EXPECT_EQ(scene.textures.at(size_t(glowing.emissiveTexture.texture)).colorSpace, ColorSpace::Srgb);
+
+    // Every quad: TL red, TR green, BR blue, BL white.
+    for (const Mesh& mesh : scene.meshes) {
+        SCOPED_TRACE(mesh.name);
+        ASSERT_TRUE(mesh.hasColors);
+        float centre = 0.0f;
+        for (const Vertex& v : mesh.vertices) centre += v.position.x / float(mesh.vertices.size());
+        for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+            const glm::vec3& p = mesh.vertices[v].position;
+            const bool top = p.y > 0.0f, right = p.x > centre;
+            const glm::u16vec4 c = mesh.attributes[v].color;
+            const glm::u16vec4 want = top ? (right ? glm::u16vec4(0, 65535, 0, 65535) : glm::u16vec4(65535, 0, 0, 65535))
+                                          : (right ? glm::u16vec4(0, 0, 65535, 65535) : glm::u16vec4(65535));
+            EXPECT_EQ(c, want) << "vertex " << v;
+        }
+    }
+}
+
+TEST(ObjMaterials, MapKeWithoutKeIsDrawnAsItIs) {
+    TempDir tmp;
+    fs::copy_file(kMaterials / "ke.png", tmp.path() / "ke.png");
+    tmp.write("m.mtl", "newmtl m\nmap_Ke ke.png\n");
+    Scene scene = loadSceneFile(tmp.write("a.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n"));
+    EXPECT_EQ(scene.materials.at(0).emissiveFactor, glm::vec3(1.0f));
+    EXPECT_TRUE(scene.materials.at(0).emissiveTexture.valid());
+}
+
+TEST(ObjMaterials, NormMapAndABumpThatIsReallyANormalMap) {
+    TempDir tmp;
+    Image8 flat{4, 4, 4, {}};
+    for (int i = 0; i < 16; ++i) flat.pixels.insert(flat.pixels.end(), {128, 128, 255, 255});
+    writePng(tmp.path() / "n.png", flat);
+    tmp.write("m.mtl", "newmtl a\nnorm n.png\nnewmtl b\nbump -bm 0.5 n.png\n");
+    Scene scene = loadSceneFile(tmp.write("a.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
+                                                   "usemtl a\nf 1/1 2/2 3/3\nusemtl b\nf 1/1 3/3 2/2\n"));
+    ASSERT_EQ(scene.materials.size(), 2u);
+    EXPECT_TRUE(scene.materials[0].normalTexture.valid());
+    EXPECT_FLOAT_EQ(scene.materials[0].normalScale, 1.0f);
+    EXPECT_TRUE(scene.materials[1].normalTexture.valid());
+    EXPECT_FLOAT_EQ(scene.materials[1].normalScale, 0.5f);  // used as a normal map, -bm its scale
+    // As it is, not converted.
+    EXPECT_EQ(scene.textures.at(size_t(scene.materials[1].normalTexture.texture)).rgba[2], 255);
+    for (const Mesh& mesh : scene.meshes) EXPECT_TRUE(mesh.hasTangents);
+}
+
+TEST(ImageConversions, HeightMapsBecomeNormalMapsAndNormalMapsAreRecognised) {
+    Image8 flat{2, 2, 4, std::vector<uint8_t>(16, 128)};
+    EXPECT_FALSE(looksLikeNormalMap(flat));  // grey: a height map
+    Image8 n = heightToNormalMap(flat, 1.0f);
+    for (size_t i = 0; i < 4; ++i) {
+        EXPECT_EQ(n.pixels[i * 4], 128);
+        EXPECT_EQ(n.pixels[i * 4 + 1], 128);
+        EXPECT_EQ(n.pixels[i * 4 + 2], 255);
+    }
+    EXPECT_TRUE(looksLikeNormalMap(n));
+    // Height rising towards the top of the image: normals lean down (g < 128).
+    Image8 ramp{4, 4, 4, {}};
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x) ramp.pixels.insert(ramp.pixels.end(), {uint8_t(200 - y * 40), uint8_t(200 - y * 40), uint8_t(200 - y * 40), 255});
+    Image8 leaning = heightToNormalMap(ramp, 1.0f);
+    const uint8_t* p = &leaning.pixels[(1 * 4 + 1) * 4];
+    EXPECT_EQ(p[0], 128);
+    EXPECT_LT(p[1], 128);
+    // -bm scales the slope: 0 flattens it.
+    Image8 none = heightToNormalMap(ramp, 0.0f);
+    EXPECT_EQ(none.pixels[(1 * 4 + 1) * 4 + 1], 128);
+}
+
+// ---- Debian's real models ---------------------------------------------------------------------
+
+TEST(ObjMaterials, AssimpCubeWithVertexColors) {
+    const fs::path path = "/usr/share/assimp/models/OBJ/cube_with_vertexcolors.obj";
+    if (!fs::exists(path)) GTEST_SKIP() << path << " missing (package assimp-testmodels)";
+    Scene scene = loadSceneFile(path);
+    expectConsistentAttributes(scene);
+    ASSERT_FALSE(scene.meshes.empty());
+    bool found = false;
+    for (const Mesh& mesh : scene.meshes) {
+        ASSERT_TRUE(mesh.hasColors);
+        for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+            if (mesh.vertices[v].position != glm::vec3(0.0f)) continue;
+            // "v 0.0 0.0 0.0 0.48627 0.43137 0.47059"
+            const glm::u16vec4 c = mesh.attributes[v].color;
+            EXPECT_NEAR(c.r / 65535.0f, 0.48627f, 1e-4f);
+            EXPECT_NEAR(c.g / 65535.0f, 0.43137f, 1e-4f);
+            EXPECT_NEAR(c.b / 65535.0f, 0.47059f, 1e-4f);
+            EXPECT_EQ(c.a, 65535);
+            found = true;
+        }
+    }
+    EXPECT_TRUE(found);
+}
+
+// Sweet Home 3D's coffee table: its glass top is "d 0.4" in the MTL.
+TEST(ObjMaterials, SweetHome3dGlassIsBlended) {
+    const fs::path archive = "/usr/share/sweethome3d/furniture/BlendSwap-CC-BY.sh3f";
+    if (!fs::exists(archive)) GTEST_SKIP() << archive << " missing (sweethome3d-furniture)";
+    TempDir tmp;
+    const std::string cmd = "unzip -q -o '" + archive.string() + "' 'blendswap-cc-by/coffeeTable/*' -d '" +
+                            tmp.path().string() + "' >/dev/null 2>&1";
+    const fs::path obj = tmp.path() / "blendswap-cc-by/coffeeTable/coffeeTable.obj";
+    if (std::system(cmd.c_str()) != 0 || !fs::exists(obj)) GTEST_SKIP() << "cannot unzip";
+    Scene scene = loadSceneFile(obj);
+    bool glass = false;
+    for (const Material& m : scene.materials) {
+        if (m.name != "tableglass.001") {
+            EXPECT_EQ(m.alphaMode, AlphaMode::Opaque) << m.name;
+            continue;
+        }
+        glass = true;
+        EXPECT_EQ(m.alphaMode, AlphaMode::Blend);
+        EXPECT_NEAR(m.baseColorFactor.a, 0.4f, 1e-6f);
+    }
+    EXPECT_TRUE(glass);
+}
+
+}  // namespace
+}  // namespace voltex
