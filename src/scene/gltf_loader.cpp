@@ -857,6 +857,7 @@ private:
         mesh.hasTangents = shading.tangents;
         mesh.hasColors = shading.colors;
         const size_t count = mesh.vertices.size();
+        const Material& m = scene_.materials[mesh.material];
         if (shading.tangents) {
             size_t bad = 0;
             for (size_t i = 0; i < count; ++i) {
@@ -873,12 +874,12 @@ private:
                 }
                 t = glm::vec4(xyz, t.w < 0.0f ? -1.0f : 1.0f);
             }
-            if (bad > 0) {
+            // Only where a normal map reads them (sample models carry unused broken ones).
+            if (bad > 0 && m.normalTexture.valid()) {
                 warn(label + " has " + std::to_string(bad) + " TANGENT value(s) that are zero, not finite "
                      "or parallel to the normal; each is replaced by a vector orthogonal to the normal");
             }
         }
-        const Material& m = scene_.materials[mesh.material];
         const TextureRef* slots[] = {&m.baseColorTexture, &m.metallicRoughnessTexture, &m.normalTexture,
                                      &m.occlusionTexture, &m.emissiveTexture};
         const bool usesSet1 = std::any_of(std::begin(slots), std::end(slots), [](const TextureRef* r) {

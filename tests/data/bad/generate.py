@@ -607,7 +607,9 @@ def main():
     uv = struct.pack("<6f", 0, 0, 1, 0, 0, 1)
     g = with_attribute(triangle(), "TANGENT", struct.pack("<9f", 1, 0, 0, 1, 0, 0, 1, 0, 0), 5126, "VEC3", 3)
     gltf("tangent_vec3.gltf", g, 1, "TANGENT) has 3 components per element, expected 4")
-    g = with_attribute(triangle(), "TANGENT", struct.pack("<12f", *([0, 0, 0, 1] * 3)), 5126, "VEC4", 3)
+    g = textured(data_uri(png(1, 1), "image/png"))  # normal-mapped, so its tangents are read
+    g["materials"][0]["normalTexture"] = {"index": 0}
+    g = with_attribute(g, "TANGENT", struct.pack("<12f", *([0, 0, 0, 1] * 3)), 5126, "VEC4", 3)
     gltf("tangent_zero.gltf", g, 0, "TANGENT value(s) that are zero, not finite or parallel to the normal")
     g = with_attribute(triangle(), "COLOR_0", struct.pack("<6f", 1, 0, 0, 0, 1, 0), 5126, "VEC3", 2)
     gltf("color_0_count_mismatch.gltf", g, 1, "has 2 COLOR_0 values for 3 positions")
