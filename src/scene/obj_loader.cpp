@@ -275,6 +275,13 @@ private:
             } else if (!m.diffuse_texname.empty()) {
                 out.baseColorTexture.texture = loadTexture(m.diffuse_texname, ColorSpace::Srgb, "untextured");
             }
+            // d 0 (or Tr 1) would hide the surface entirely; exporters disagree on what Tr means
+            // (some write Tr 1 for opaque), so a fully transparent material is drawn opaque.
+            if (out.baseColorFactor.a <= 0.0f) {
+                warn(user + " has d 0 (or Tr 1), fully transparent; it is drawn opaque (exporters "
+                     "disagree on Tr)");
+                out.baseColorFactor.a = 1.0f;
+            }
             if (out.baseColorFactor.a < 1.0f) out.alphaMode = AlphaMode::Blend;
             out.alphaCutoff = 0.5f;
             // norm is a tangent-space normal map; bump / map_Bump is a height map in the MTL

@@ -597,7 +597,48 @@ TEST(ImageConversions, HeightMapsBecomeNormalMapsAndNormalMapsAreRecognised) {
     EXPECT_EQ(none.pixels[(1 * 4 + 1) * 4 + 1], 128);
 }
 
+TEST(ObjMaterials, FullyTransparentIsDrawnOpaqueWithAWarning) {
+    TempDir tmp;
+    tmp.write("m.mtl", "newmtl zero\nKd 1 1 1\nTr 1\n");
+    testing::internal::CaptureStderr();
+    Scene scene = loadSceneFile(tmp.write("a.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl zero\nf 1 2 3\n"));
+    const std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_NE(err.find("material 'zero' has d 0 (or Tr 1), fully transparent; it is drawn opaque"), std::string::npos)
+        << err;
+    EXPECT_EQ(scene.materials.at(0).alphaMode, AlphaMode::Opaque);
+    EXPECT_EQ(scene.materials.at(0).baseColorFactor.a, 1.0f);
+}
+
 // ---- Debian's real models ---------------------------------------------------------------------
+
+// Sweet Home 3D's bush: "map_Kd leaf.png" and "map_d leaf.png", an RGBA leaf card: alpha-tested.
+TEST(ObjMaterials, SweetHome3dBushLeavesAreAlphaTested) {
+    const fs::path archive = "/usr/share/sweethome3d/furniture/Scopia.sh3f";
+    if (!fs::exists(archive)) GTEST_SKIP() << archive << " missing (sweethome3d-furniture)";
+    TempDir tmp;
+    const std::string cmd = "unzip -q -o '" + archive.string() + "' 'scopia/bush/*' -d '" + tmp.path().string() +
+                            "' >/dev/null 2>&1";
+    const fs::path obj = tmp.path() / "scopia/bush/bush.obj";
+    if (std::system(cmd.c_str()) != 0 || !fs::exists(obj)) GTEST_SKIP() << "cannot unzip";
+    Scene scene = loadSceneFile(obj);
+    bool leaves = false;
+    for (const Material& m : scene.materials) {
+        if (m.name == "trunk") EXPECT_EQ(m.alphaMode, AlphaMode::Opaque);
+        if (m.name != "leaves") continue;
+        leaves = true;
+        EXPECT_EQ(m.alphaMode, AlphaMode::Mask);
+        EXPECT_FLOAT_EQ(m.alphaCutoff, 0.5f);
+        ASSERT_TRUE(m.baseColorTexture.valid());
+        const Texture& t = scene.textures.at(size_t(m.baseColorTexture.texture));
+        bool clear = false, solid = false;
+        for (size_t i = 3; i < t.rgba.size(); i += 4) {
+            clear |= t.rgba[i] < 16;
+            solid |= t.rgba[i] > 240;
+        }
+        EXPECT_TRUE(clear && solid) << "the leaf card's alpha has both holes and leaves";
+    }
+    EXPECT_TRUE(leaves);
+}
 
 TEST(ObjMaterials, AssimpCubeWithVertexColors) {
     const fs::path path = "/usr/share/assimp/models/OBJ/cube_with_vertexcolors.obj";
