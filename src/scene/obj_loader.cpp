@@ -294,6 +294,10 @@ private:
                 out.normalTexture.texture = bumpTexture(m.bump_texname, bumpMultiplier(m.bump_texopt, user),
                                                         out.normalScale);
             }
+            applyTextureOptions(out.baseColorTexture, m.diffuse_texname.empty() ? m.alpha_texopt : m.diffuse_texopt,
+                                user + "'s map_Kd");
+            applyTextureOptions(out.normalTexture, m.normal_texname.empty() ? m.bump_texopt : m.normal_texopt,
+                                user + "'s bump map");
             // Ke / map_Ke: emission. A map_Ke under Ke 0 0 0 (or no Ke) would be black, which is
             // never what the file means: the map is drawn as it is (factor 1).
             glm::vec3 ke(float(m.emission[0]), float(m.emission[1]), float(m.emission[2]));
@@ -304,8 +308,27 @@ private:
                 if (out.emissiveTexture.valid() && out.emissiveFactor == glm::vec3(0.0f))
                     out.emissiveFactor = glm::vec3(1.0f);
             }
+            applyTextureOptions(out.emissiveTexture, m.emissive_texopt, user + "'s map_Ke");
             scene_.materials.push_back(out);
         }
+    }
+
+    // A texture statement's -o (origin offset) and -s (scale) become the slot's transform, and
+    // -clamp on its wrap mode; -o/-s are taken as the usual uv' = uv * s + o in OBJ's v-up
+    // texture space (as Blender's importer reads them), which in Voltex's v-down space (uv.y =
+    // 1 - v) is scale (s_u, s_v) and offset (o_u, 1 - s_v - o_v). Other options are ignored.
+    void applyTextureOptions(TextureRef& ref, const tinyobj::texture_option_t& option,
+                             const std::string& what) const {
+        if (!ref.valid()) return;
+        const glm::vec2 scale(float(option.scale[0]), float(option.scale[1]));
+        const glm::vec2 origin(float(option.origin_offset[0]), float(option.origin_offset[1]));
+        if (!std::isfinite(scale.x + scale.y + origin.x + origin.y)) {
+            warn(what + " has a -o or -s that is not finite numbers; it is drawn untransformed");
+        } else {
+            ref.transform.scale = scale;
+            ref.transform.offset = glm::vec2(origin.x, 1.0f - scale.y - origin.y);
+        }
+        if (option.clamp) ref.sampler.wrapS = ref.sampler.wrapT = TextureWrap::ClampToEdge;
     }
 
     // -bm on a bump or normal map: finite, else 1.

@@ -597,6 +597,28 @@ TEST(ImageConversions, HeightMapsBecomeNormalMapsAndNormalMapsAreRecognised) {
     EXPECT_EQ(none.pixels[(1 * 4 + 1) * 4 + 1], 128);
 }
 
+TEST(ObjMaterials, TextureOffsetScaleAndClampOptions) {
+    TempDir tmp;
+    fs::copy_file(kMaterials / "kd.png", tmp.path() / "kd.png");
+    tmp.write("m.mtl", "newmtl a\nmap_Kd -o 0.25 0.5 0 -s 2 3 1 -clamp on kd.png\nnewmtl b\nmap_Kd kd.png\n");
+    Scene scene = loadSceneFile(tmp.write("a.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\n"
+                                                   "vt 0 1\nusemtl a\nf 1/1 2/2 3/3\nusemtl b\nf 1/1 3/3 2/2\n"));
+    const TextureRef& a = scene.materials.at(0).baseColorTexture;
+    ASSERT_TRUE(a.valid());
+    EXPECT_EQ(a.transform.scale, glm::vec2(2.0f, 3.0f));
+    EXPECT_EQ(a.sampler.wrapS, TextureWrap::ClampToEdge);
+    EXPECT_EQ(a.sampler.wrapT, TextureWrap::ClampToEdge);
+    // OBJ (u, v) = (0.5, 0.5) maps to (0.5 * 2 + 0.25, 0.5 * 3 + 0.5) = (1.25, 2) in OBJ's v-up
+    // space, which is (1.25, 1 - 2) = (1.25, -1) in Voltex's v-down space; the vertex holds
+    // (0.5, 1 - 0.5).
+    const glm::vec2 p = apply(a.transform, glm::vec2(0.5f, 0.5f));
+    EXPECT_NEAR(p.x, 1.25f, 1e-6f);
+    EXPECT_NEAR(p.y, -1.0f, 1e-6f);
+    const TextureRef& b = scene.materials.at(1).baseColorTexture;
+    EXPECT_TRUE(b.transform.identity());
+    EXPECT_EQ(b.sampler, SamplerDesc{});
+}
+
 TEST(ObjMaterials, FullyTransparentIsDrawnOpaqueWithAWarning) {
     TempDir tmp;
     tmp.write("m.mtl", "newmtl zero\nKd 1 1 1\nTr 1\n");
