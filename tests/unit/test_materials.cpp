@@ -685,6 +685,50 @@ TEST(ObjMaterials, AssimpCubeWithVertexColors) {
     EXPECT_TRUE(found);
 }
 
+// The Khronos TextureTransformTest sample (assimp-testmodels): the "Rotation" quad's arrow must
+// point at the green "Correct" marker; the spec's literal GLSL matrix points it at the red
+// "Error" one. Checked geometrically: the texel the untransformed arrow tip occupies (where the
+// "Not Supported" marker sits) must be drawn where the Correct marker is.
+TEST(GltfMaterials, KhronosTextureTransformTestRotationHitsTheCorrectMarker) {
+    const fs::path path = "/usr/share/assimp/models/glTF2/textureTransform/TextureTransformTest.gltf";
+    if (!fs::exists(path)) GTEST_SKIP() << path << " missing (package assimp-testmodels)";
+    testing::internal::CaptureStderr();
+    Scene scene = loadSceneFile(path);
+    EXPECT_EQ(testing::internal::GetCapturedStderr(), "");  // KHR_texture_transform is read
+    const Mesh* quad = nullptr;
+    glm::vec3 quadCentre(0.0f);
+    for (const Instance& inst : scene.instances)
+        if (scene.meshes[inst.mesh].name == "Rotation") quad = &scene.meshes[inst.mesh], quadCentre = glm::vec3(inst.transform[3]);
+    ASSERT_NE(quad, nullptr);
+    const Material& m = scene.materials.at(quad->material);
+    EXPECT_NEAR(m.baseColorTexture.transform.rotation, 0.3926991f, 1e-6f);
+    EXPECT_EQ(m.baseColorTexture.sampler.wrapS, TextureWrap::ClampToEdge);
+    EXPECT_FALSE(m.baseColorTexture.sampler.mipmaps);
+    // The marker of each kind nearest the quad (world positions; the quad is untransformed but
+    // for its translation).
+    auto marker = [&](const std::string& name) {
+        glm::vec3 best(1e9f);
+        for (const Instance& inst : scene.instances) {
+            const glm::vec3 p(inst.transform[3]);
+            if (scene.meshes[inst.mesh].name == name && glm::length(p - quadCentre) < glm::length(best - quadCentre))
+                best = p;
+        }
+        return glm::vec2(best - quadCentre);
+    };
+    // uv of a point of the quad, from three of its vertices (an affine map).
+    const Vertex& a = quad->vertices[0];
+    const Vertex& b = quad->vertices[1];
+    const Vertex& c = quad->vertices[2];
+    const glm::mat2 posToUv = glm::mat2(b.uv - a.uv, c.uv - a.uv) *
+                              glm::inverse(glm::mat2(glm::vec2(b.position - a.position), glm::vec2(c.position - a.position)));
+    auto uvAt = [&](glm::vec2 p) { return a.uv + posToUv * (p - glm::vec2(a.position)); };
+    const glm::vec2 tip = uvAt(marker("Not Supported Marker"));  // the arrow tip's texel
+    const glm::vec2 correct = apply(m.baseColorTexture.transform, uvAt(marker("Correct Marker")));
+    const glm::vec2 wrong = apply(m.baseColorTexture.transform, uvAt(marker("Error Marker")));
+    EXPECT_LT(glm::length(correct - tip), 0.01f) << correct.x << "," << correct.y << " vs " << tip.x << "," << tip.y;
+    EXPECT_GT(glm::length(wrong - tip), 0.3f);
+}
+
 // Sweet Home 3D's coffee table: its glass top is "d 0.4" in the MTL.
 TEST(ObjMaterials, SweetHome3dGlassIsBlended) {
     const fs::path archive = "/usr/share/sweethome3d/furniture/BlendSwap-CC-BY.sh3f";
