@@ -309,6 +309,7 @@ private:
                     out.emissiveFactor = glm::vec3(1.0f);
             }
             applyTextureOptions(out.emissiveTexture, m.emissive_texopt, user + "'s map_Ke");
+            warnIgnoredMaps(m, user);
             scene_.materials.push_back(out);
         }
     }
@@ -329,6 +330,21 @@ private:
             ref.transform.offset = glm::vec2(origin.x, 1.0f - scale.y - origin.y);
         }
         if (option.clamp) ref.sampler.wrapS = ref.sampler.wrapT = TextureWrap::ClampToEdge;
+    }
+
+    // The texture statements Voltex does not draw, one warning per material naming them (Ks and
+    // Ka colours are not warned about: Blinn-Phong terms with no place in the PBR model).
+    void warnIgnoredMaps(const tinyobj::material_t& m, const std::string& user) const {
+        std::string ignored;
+        for (const auto& [name, statement] :
+             {std::pair{&m.ambient_texname, "map_Ka"}, {&m.specular_texname, "map_Ks"},
+              {&m.specular_highlight_texname, "map_Ns"}, {&m.displacement_texname, "disp"},
+              {&m.reflection_texname, "refl"}, {&m.roughness_texname, "map_Pr"},
+              {&m.metallic_texname, "map_Pm"}, {&m.sheen_texname, "map_Ps"}}) {
+            if (!name->empty()) ignored += (ignored.empty() ? "" : ", ") + std::string(statement);
+        }
+        if (m.normal_texname.size() && m.bump_texname.size()) ignored += (ignored.empty() ? "" : ", ") + std::string("bump (norm is used)");
+        if (!ignored.empty()) warn(user + " has " + ignored + ", which Voltex ignores");
     }
 
     // -bm on a bump or normal map: finite, else 1.

@@ -619,6 +619,16 @@ TEST(ObjMaterials, TextureOffsetScaleAndClampOptions) {
     EXPECT_EQ(b.sampler, SamplerDesc{});
 }
 
+TEST(ObjMaterials, IgnoredTextureStatementsAreWarnedOncePerMaterial) {
+    TempDir tmp;
+    tmp.write("m.mtl", "newmtl shiny\nmap_Ks spec.png\nrefl -type sphere env.png\nmap_Pr r.png\n");
+    testing::internal::CaptureStderr();
+    loadSceneFile(tmp.write("a.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl shiny\nf 1 2 3\n"));
+    const std::string err = testing::internal::GetCapturedStderr();
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_NE(err.find("material 'shiny' has map_Ks, refl, map_Pr, which Voltex ignores"), std::string::npos) << err;
+}
+
 TEST(ObjMaterials, FullyTransparentIsDrawnOpaqueWithAWarning) {
     TempDir tmp;
     tmp.write("m.mtl", "newmtl zero\nKd 1 1 1\nTr 1\n");
