@@ -652,6 +652,23 @@ def main():
     g["meshes"][0]["primitives"][0]["material"] = 0
     g = with_attribute(g, "TEXCOORD_0", uv, 5126, "VEC2", 3)
     gltf("normal_map_generated_tangents_ok.gltf", g, 0, "1 triangles")
+    # OBJ + MTL: the new material statements and vertex colours.
+    def obj_with_mtl(name, mtl, code, fragment, vertices=None):
+        raw(name + ".mtl", "newmtl m\n" + mtl, 0, ""); rows.pop()
+        write_obj(name + ".obj", "mtllib %s.mtl\n%susemtl m\nf 1/1 2/2 3/3\n" % (name, vertices or quad), code, fragment)
+    obj_with_mtl("obj_map_d_dev_zero", "map_Kd png_ok.png\nmap_d /dev/zero\n", 0,
+                 "/dev/zero': is a character device, not a regular file; its material is drawn without its alpha map")
+    obj_with_mtl("obj_bump_directory", "map_Bump directory.gltf\n", 0, "is a directory")
+    obj_with_mtl("obj_map_ke_garbage", "map_Ke png_not_png.png\n", 0, "cannot decode image")
+    obj_with_mtl("obj_bump_huge", "bump obj_wide.png\n", 0, "above the limit of 16384 texels per side")
+    obj_with_mtl("obj_texopt_nan", "map_Kd -s nan nan 1 -o inf 0 0 png_ok.png\n", 0, "1 textures")
+    obj_with_mtl("obj_d_zero", "Kd 1 1 1\nd 0\n", 0, "fully transparent; it is drawn opaque")
+    obj_with_mtl("obj_norm_no_uvs", "norm png_ok.png\n", 0, "1 textures",
+                 "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 0 0\nvt 0 0\n")
+    raw("obj_vertex_colors_partial.obj", "v 0 0 0 1 0 0\nv 1 0 0\nv 0 1 0 0 0 1\nf 1 2 3\n", 0, "1 triangles")
+    raw("obj_vertex_colors_nan.obj", "v 0 0 0 nan 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nf 1 2 3\n", 1,
+        "malformed number 'nan' in a vertex")
+    raw("obj_vertex_colors_1e30.obj", "v 0 0 0 1e30 -5 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nf 1 2 3\n", 0, "1 triangles")
 
     with open(out("manifest.tsv"), "w") as f:
         f.write("# file\tmode\texit\tfragment  (written by generate.py; see its docstring)\n")
