@@ -275,6 +275,13 @@ private:
             } else if (!m.diffuse_texname.empty()) {
                 out.baseColorTexture.texture = loadTexture(m.diffuse_texname, ColorSpace::Srgb, "untextured");
             }
+            // d 0 (or Tr 1) would hide the surface entirely; exporters disagree on what Tr means
+            // (some write Tr 1 for opaque), so a fully transparent material is drawn opaque.
+            if (out.baseColorFactor.a <= 0.0f) {
+                warn(user + " has d 0 (or Tr 1), fully transparent; it is drawn opaque (exporters "
+                     "disagree on Tr)");
+                out.baseColorFactor.a = 1.0f;
+            }
             if (out.baseColorFactor.a < 1.0f) out.alphaMode = AlphaMode::Blend;
             out.alphaCutoff = 0.5f;
             // norm is a tangent-space normal map; bump / map_Bump is a height map in the MTL
@@ -287,6 +294,10 @@ private:
                 out.normalTexture.texture = bumpTexture(m.bump_texname, bumpMultiplier(m.bump_texopt, user),
                                                         out.normalScale);
             }
+            applyTextureOptions(out.baseColorTexture, m.diffuse_texname.empty() ? m.alpha_texopt : m.diffuse_texopt,
+                                user + "'s map_Kd");
+            applyTextureOptions(out.normalTexture, m.normal_texname.empty() ? m.bump_texopt : m.normal_texopt,
+                                user + "'s bump map");
             // Ke / map_Ke: emission. A map_Ke under Ke 0 0 0 (or no Ke) would be black, which is
             // never what the file means: the map is drawn as it is (factor 1).
             glm::vec3 ke(float(m.emission[0]), float(m.emission[1]), float(m.emission[2]));
@@ -297,8 +308,43 @@ private:
                 if (out.emissiveTexture.valid() && out.emissiveFactor == glm::vec3(0.0f))
                     out.emissiveFactor = glm::vec3(1.0f);
             }
+            applyTextureOptions(out.emissiveTexture, m.emissive_texopt, user + "'s map_Ke");
+            warnIgnoredMaps(m, user);
             scene_.materials.push_back(out);
         }
+    }
+
+    // A texture statement's -o (origin offset) and -s (scale) become the slot's transform, and
+    // -clamp on its wrap mode; -o/-s are taken as the usual uv' = uv * s + o in OBJ's v-up
+    // texture space (as Blender's importer reads them), which in Voltex's v-down space (uv.y =
+    // 1 - v) is scale (s_u, s_v) and offset (o_u, 1 - s_v - o_v). Other options are ignored.
+    void applyTextureOptions(TextureRef& ref, const tinyobj::texture_option_t& option,
+                             const std::string& what) const {
+        if (!ref.valid()) return;
+        const glm::vec2 scale(float(option.scale[0]), float(option.scale[1]));
+        const glm::vec2 origin(float(option.origin_offset[0]), float(option.origin_offset[1]));
+        if (!std::isfinite(scale.x + scale.y + origin.x + origin.y)) {
+            warn(what + " has a -o or -s that is not finite numbers; it is drawn untransformed");
+        } else {
+            ref.transform.scale = scale;
+            ref.transform.offset = glm::vec2(origin.x, 1.0f - scale.y - origin.y);
+        }
+        if (option.clamp) ref.sampler.wrapS = ref.sampler.wrapT = TextureWrap::ClampToEdge;
+    }
+
+    // The texture statements Voltex does not draw, one warning per material naming them (Ks and
+    // Ka colours are not warned about: Blinn-Phong terms with no place in the PBR model).
+    void warnIgnoredMaps(const tinyobj::material_t& m, const std::string& user) const {
+        std::string ignored;
+        for (const auto& [name, statement] :
+             {std::pair{&m.ambient_texname, "map_Ka"}, {&m.specular_texname, "map_Ks"},
+              {&m.specular_highlight_texname, "map_Ns"}, {&m.displacement_texname, "disp"},
+              {&m.reflection_texname, "refl"}, {&m.roughness_texname, "map_Pr"},
+              {&m.metallic_texname, "map_Pm"}, {&m.sheen_texname, "map_Ps"}}) {
+            if (!name->empty()) ignored += (ignored.empty() ? "" : ", ") + std::string(statement);
+        }
+        if (m.normal_texname.size() && m.bump_texname.size()) ignored += (ignored.empty() ? "" : ", ") + std::string("bump (norm is used)");
+        if (!ignored.empty()) warn(user + " has " + ignored + ", which Voltex ignores");
     }
 
     // -bm on a bump or normal map: finite, else 1.
@@ -361,8 +407,8 @@ private:
     }
 
     // map_Kd's rgb with map_d's alpha in one sRGB texture (alpha is linear in either case). The
-    // alpha comes from map_d's alpha channel when the file has one, else from its grey (red)
-    // channel, resampled (nearest) to map_Kd's size; without a map_Kd the rgb is white (Kd
+    // alpha comes from map_d's alpha channel when the file has one that is not all opaque, else
+    // from its grey (red) channel, resampled (nearest) to map_Kd's size; without a map_Kd the rgb is white (Kd
     // still tints it through the factor).
     int32_t diffuseWithAlpha(const std::string& diffuse, const std::string& alpha) {
         const std::string key = "rgb+a:" + (diffuse.empty() ? std::string() : texturePath(diffuse).string()) +
@@ -380,7 +426,12 @@ private:
             if (!rgb) {
                 rgb = Image8{a->width, a->height, 4, std::vector<uint8_t>(size_t(a->width) * a->height * 4, 255)};
             }
-            const size_t channel = alphaChannels == 2 || alphaChannels == 4 ? 3 : 0;
+            // A file with an alpha channel that is not all opaque gives its alpha; otherwise
+            // (grey, RGB, or RGBA with alpha 255 throughout) its grey level, the red channel.
+            bool hasAlpha = false;
+            if (alphaChannels == 2 || alphaChannels == 4)
+                for (size_t i = 3; i < a->pixels.size() && !hasAlpha; i += 4) hasAlpha = a->pixels[i] != 255;
+            const size_t channel = hasAlpha ? 3 : 0;
             for (uint32_t y = 0; y < rgb->height; ++y) {
                 const uint32_t ay = uint32_t(uint64_t(y) * a->height / rgb->height);
                 for (uint32_t x = 0; x < rgb->width; ++x) {
