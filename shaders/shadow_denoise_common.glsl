@@ -40,17 +40,36 @@ bool withinReach(uint index, vec3 P) {
     return light.params.x != VOLTEX_LIGHT_SPOT || dot(fromLight / d, light.directionAngle.xyz) >= uintBitsToFloat(light.params.z);
 }
 
-// Penumbra width in pixels at P for an occluder meanHit away (toward the light): the light's
-// angular size seen past the occluder. Sun: hit * 2 tan(half-angle); sphere light at distance
-// D: 2 r hit / (D - hit), similar triangles.
+// Penumbra width in world units at P for an occluder meanHit away (toward the light): the
+// light's angular size seen past the occluder. Sun: hit * 2 tan(half-angle); sphere light at
+// distance D: 2 r hit / (D - hit), similar triangles.
+float penumbraWorld(uint index, vec3 P, float meanHit) {
+    if (light.params.x == VOLTEX_LIGHT_DIRECTIONAL) return meanHit * 2.0 * tan(light.directionAngle.w);
+    float D = length(light.positionRadius.xyz - P);
+    return 2.0 * light.positionRadius.w * meanHit / max(D - meanHit, 1e-3 * D);
+}
+
+// The same in pixels, for a pixel footprint seen face-on (an upper bound: a surface seen at a
+// grazing angle shows it narrower in one direction).
 float penumbraPixels(uint index, vec3 P, float meanHit) {
-    float width;
+    return penumbraWorld(index, P, meanHit) / max(pixelFootprint(P), 1e-12);
+}
+
+// Whether the light's cone of directions (sun) or visible cap (sphere) straddles the horizon
+// of the surface at P: part of the light is below it, so visibility there is partial without
+// any occluder, constant over a flat face and changing wherever the normal does.
+bool straddlesHorizon(uint index, vec3 P, vec3 n) {
+    vec3 axis;
+    float sinMax;
     if (light.params.x == VOLTEX_LIGHT_DIRECTIONAL) {
-        width = meanHit * 2.0 * tan(light.directionAngle.w);
+        axis = -normalize(light.directionAngle.xyz);
+        sinMax = sin(light.directionAngle.w);
     } else {
-        float D = length(light.positionRadius.xyz - P);
-        width = 2.0 * light.positionRadius.w * meanHit / max(D - meanHit, 1e-3 * D);
+        vec3 toLight = light.positionRadius.xyz - P;
+        float d = length(toLight);
+        axis = toLight / d;
+        sinMax = d > light.positionRadius.w ? light.positionRadius.w / d : 1.0;
     }
-    return width / max(pixelFootprint(P), 1e-12);
+    return abs(dot(n, axis)) < sinMax;
 }
 #undef light

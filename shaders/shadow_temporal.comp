@@ -13,7 +13,7 @@ layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_OUTPUT, rgba16f) uniform writeonly image2DArray accumulation;
 
 const float kMaxHistory = 32.0;
-const float kMovingHistory = 6.0;
+const float kMovingHistory = 4.0;
 
 // Whether last frame's surface at pixel q is this pixel's surface: on its plane (the
 // tolerance grows with distance: reprojection lands within a pixel of it) with a similar normal.

@@ -20,18 +20,47 @@ const float kTwoPi = 6.28318530718;
 // True if a ray from origin along dir hits anything before tMax; hitT is where (any hit).
 bool traceOccluded(vec3 origin, vec3 dir, float tMax, out float hitT);
 
-// Interleaved gradient noise (Jimenez 2014): a per-pixel offset that decorrelates neighbours
-// so the spatial filter averages independent samples.
-float interleavedGradientNoise(vec2 p) {
-    return fract(52.9829189 * fract(dot(p, vec2(0.06711056, 0.00583715))));
+// A per-pixel 2D offset with blue-noise-like structure, so that the 1-sample-per-pixel
+// neighbours the spatial denoiser averages cover the light's disc evenly: every aligned 2x2
+// block of pixels holds one offset per quadrant of [0,1)^2, every aligned 4x4 and 8x8 block a
+// (0,4,2)- and (0,6,2)-net, from the 2D Sobol' (0,2)-sequence indexed in Bayer order (the
+// lowest index bits pick the position inside a 2x2 block). A random digital shift per 8x8
+// tile (XOR, which keeps the net property) breaks the period. (An interleaved-gradient-noise
+// pair, used before, put the two coordinates on one line: its neighbours sampled a curve
+// through the disc, not the disc.)
+uint hashTile(uvec2 t) {
+    uint h = t.x * 0x8da6b343u ^ t.y * 0xd8163841u ^ 0x9e3779b9u;
+    h ^= h >> 16;
+    h *= 0x7feb352du;
+    h ^= h >> 15;
+    h *= 0x846ca68bu;
+    h ^= h >> 16;
+    return h;
+}
+vec2 pixelOffset(ivec2 px) {
+    uvec2 p = uvec2(px);
+    uint index = 0u;
+    for (uint k = 0u; k < 3u; ++k) {
+        uint x = (p.x >> k) & 1u, y = (p.y >> k) & 1u;
+        index |= ((x ^ y) | (y << 1u)) << (2u * k);
+    }
+    // Sobol' dimension 2: direction numbers v1 = 2^31, v(k+1) = v(k) ^ (v(k) >> 1).
+    uint second = 0u;
+    uint v = 0x80000000u;
+    for (uint i = index; i != 0u; i >>= 1u, v ^= v >> 1u)
+        if ((i & 1u) != 0u) second ^= v;
+    uvec2 tile = p >> 3u;
+    uvec2 shift = uvec2(hashTile(tile), hashTile(tile + uvec2(0x5bd1e995u, 0x1b873593u)));
+    uvec2 bits = uvec2(bitfieldReverse(index), second) ^ shift;
+    return vec2(bits >> 8u) * (1.0 / 16777216.0);  // 24 bits: exact in a float, below 1
 }
 
 // Sample k of frame f: the R2 sequence (Roberts 2018, the plastic number) advanced once per
-// sample, Cranley-Patterson rotated per pixel. Low-discrepancy over frames at each pixel.
+// sample, Cranley-Patterson rotated by the pixel's offset. Low-discrepancy over frames at each
+// pixel, and over neighbouring pixels within a frame.
 vec2 shadowSample(ivec2 px, uint index) {
     const vec2 alpha = vec2(0.7548776662466927, 0.5698402909980532);
-    vec2 rotation = vec2(interleavedGradientNoise(vec2(px)), interleavedGradientNoise(vec2(px) + vec2(47.0, 17.0)));
-    return fract(vec2(0.5) + alpha * float(index & 0xFFFFu) + rotation);
+    return fract(vec2(0.5) + alpha * float(index & 0xFFFFu) + pixelOffset(px));
 }
 
 // A direction uniform in solid angle over the cone of half-angle acos(cosMax) around w.

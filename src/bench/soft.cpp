@@ -57,7 +57,7 @@ SoftRow measure(const GpuContext& ctx, const Scene& scene, const SoftCase& c, Re
 
     // The continuous path, frames in flight; GPU timestamps bracket the passes only. The
     // warm-up also fills the denoiser's history, and that changes its cost: the spatial
-    // footprint narrows as 1/sqrt(history) (shadow_spatial.comp), so fewer taps run until the
+    // footprint narrows as 1/sqrt(history) (shadow_spatial_common.glsl), so fewer taps run until the
     // history saturates at 32 frames. A run with fewer warm-up frames measures the denoiser
     // of a young history, an upper bound of the steady state's.
     for (uint32_t i = 0; i < o.warmup; ++i) pipeline.renderFrame();

@@ -25,10 +25,11 @@ ShadowDenoisePass::ShadowDenoisePass(const GpuContext& ctx) : ctx_(ctx) {
                                   {VOLTEX_BINDING_DENOISE_AUX, img, cs},
                                   {VOLTEX_BINDING_DENOISE_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs}},
                                  "shadow denoise");
-    layout_ = createPipelineLayout(ctx, {setLayout_}, sizeof(uint32_t), cs);
+    layout_ = createPipelineLayout(ctx, {setLayout_});
     temporal_ = createComputePipeline(ctx, layout_, "shadow_temporal.comp");
     tiles_ = createComputePipeline(ctx, layout_, "shadow_tiles.comp");
-    spatial_ = createComputePipeline(ctx, layout_, "shadow_spatial.comp");
+    along_ = createComputePipeline(ctx, layout_, "shadow_spatial_along.comp");
+    across_ = createComputePipeline(ctx, layout_, "shadow_spatial_across.comp");
 }
 
 void ShadowDenoisePass::writeSet(VkDescriptorSet set, const Image& input, const Image& aux,
@@ -51,33 +52,32 @@ void ShadowDenoisePass::writeSet(VkDescriptorSet set, const Image& input, const 
 void ShadowDenoisePass::setInputs(const Inputs& in) {
     in_ = in;
     const uint32_t w = in.gbuffer->width, h = in.gbuffer->height, layers = in.layers;
-    for (Image* image : {&accumulation_[0], &accumulation_[1], &tileInfo_, &horizontal_, &output_})
+    for (Image* image : {&accumulation_[0], &accumulation_[1], &tileInfo_, &alongImage_, &output_})
         ctx_.retire(std::move(*image));
     for (Image& a : accumulation_)
         a = Image(ctx_, {VK_FORMAT_R16G16B16A16_SFLOAT, w, h, 1, layers, false, kUsage, "shadow accumulation", true});
     tileInfo_ = Image(ctx_, {VK_FORMAT_R16G16_SFLOAT, groups(w, VOLTEX_DENOISE_TILE), groups(h, VOLTEX_DENOISE_TILE),
                              1, layers, false, kUsage, "shadow tiles", true});
-    horizontal_ = Image(ctx_, {VK_FORMAT_R16G16_SFLOAT, w, h, 1, layers, false, kUsage, "shadow spatial h", true});
+    alongImage_ = Image(ctx_, {VK_FORMAT_R16G16B16A16_SFLOAT, w, h, 1, layers, false, kUsage, "shadow spatial along", true});
     output_ = Image(ctx_, {VK_FORMAT_R16G16_SFLOAT, w, h, 1, layers, false, kUsage, "denoised visibility", true});
     ctx_.retire(std::move(pool_));
     pool_ = DescriptorPool(ctx_, 8);
     for (uint32_t p = 0; p < 2; ++p) {
         const Image& current = accumulation_[p];
         const Image& previous = accumulation_[1 - p];
-        for (Stage* s : {&temporalSets_, &tilesSets_, &horizontalSets_, &verticalSets_}) s->sets[p] = pool_.allocate(setLayout_);
+        for (Stage* s : {&temporalSets_, &tilesSets_, &alongSets_, &acrossSets_}) s->sets[p] = pool_.allocate(setLayout_);
         writeSet(temporalSets_.sets[p], *in.raw, previous, current);
         writeSet(tilesSets_.sets[p], current, previous, tileInfo_);
-        writeSet(horizontalSets_.sets[p], current, tileInfo_, horizontal_);
-        writeSet(verticalSets_.sets[p], horizontal_, tileInfo_, output_);
+        writeSet(alongSets_.sets[p], current, tileInfo_, alongImage_);
+        writeSet(acrossSets_.sets[p], alongImage_, tileInfo_, output_);
     }
 }
 
 void ShadowDenoisePass::dispatch(CommandRecorder& rec, VkPipeline pipeline, VkDescriptorSet set, uint32_t x,
-                                 uint32_t y, uint32_t vertical) const {
+                                 uint32_t y) const {
     const uint32_t offset = in_.lights->offset(rec.frame());
     vkCmdBindPipeline(rec, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
     vkCmdBindDescriptorSets(rec, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set, 1, &offset);
-    vkCmdPushConstants(rec, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof vertical, &vertical);
     vkCmdDispatch(rec, x, y, in_.layers);
 }
 
@@ -95,13 +95,14 @@ void ShadowDenoisePass::record(CommandRecorder& rec) {
     rec.require({read(g.position, sampled), read(g.normal, sampled), read(g.motion, sampled),
                  read(*in_.previousPosition, sampled), read(*in_.previousNormal, sampled), read(*in_.raw, sampled),
                  read(previous, sampled), write(current, store, true)});
-    dispatch(rec, temporal_, temporalSets_.sets[p], groups(w, kGroup), groups(h, kGroup), 0);
+    dispatch(rec, temporal_, temporalSets_.sets[p], groups(w, kGroup), groups(h, kGroup));
     rec.require({read(current, sampled), write(tileInfo_, store, true)});
-    dispatch(rec, tiles_, tilesSets_.sets[p], groups(w, VOLTEX_DENOISE_TILE), groups(h, VOLTEX_DENOISE_TILE), 0);
-    rec.require({read(tileInfo_, sampled), write(horizontal_, store, true)});
-    dispatch(rec, spatial_, horizontalSets_.sets[p], groups(w, kGroup), groups(h, kGroup), 0);
-    rec.require({read(horizontal_, sampled), write(output_, store, true)});
-    dispatch(rec, spatial_, verticalSets_.sets[p], groups(w, kGroup), groups(h, kGroup), 1);
+    dispatch(rec, tiles_, tilesSets_.sets[p], groups(w, VOLTEX_DENOISE_TILE), groups(h, VOLTEX_DENOISE_TILE));
+    rec.require({read(tileInfo_, sampled), write(alongImage_, store, true)});
+    // One workgroup per tile: the along stage reads its tile's neighbours once for all its pixels.
+    dispatch(rec, along_, alongSets_.sets[p], groups(w, VOLTEX_DENOISE_TILE), groups(h, VOLTEX_DENOISE_TILE));
+    rec.require({read(alongImage_, sampled), write(output_, store, true)});
+    dispatch(rec, across_, acrossSets_.sets[p], groups(w, kGroup), groups(h, kGroup));
     parity_ = 1 - p;
 }
 

@@ -3,8 +3,10 @@
 //   temporal  reproject last frame's accumulation with the motion vectors, reject it where
 //             the surface was not there (position/normal) or the light changed, blend
 //   tiles     per 8x8 tile: is there a penumbra, how wide can it be (hit distance, light size)
-//   spatial   horizontal then vertical, footprint from the tiles, weights stop at geometric
-//             edges; tiles far from any penumbra pass through unchanged
+//   along     orientation (structure tensor) and penumbra width (pre-blurred hit distance)
+//             per pixel; filters along the shadow's edge, as wide as the noise needs
+//   across    filters across the edge, a fraction of the penumbra's width; both spatial
+//             stages stop at geometric edges, and tiles far from any penumbra pass through
 //
 // Inputs : raw visibility (RtSoftShadowPass), the G-buffer (position, normal, motion), last
 //          frame's position and normal (the pipeline's history), ShadowLightsUniform.
@@ -41,17 +43,16 @@ private:
         VkDescriptorSet sets[2] = {};  // by accumulation parity
     };
     void writeSet(VkDescriptorSet set, const Image& input, const Image& aux, const Image& output) const;
-    void dispatch(CommandRecorder& rec, VkPipeline pipeline, VkDescriptorSet set, uint32_t x, uint32_t y,
-                  uint32_t vertical) const;
+    void dispatch(CommandRecorder& rec, VkPipeline pipeline, VkDescriptorSet set, uint32_t x, uint32_t y) const;
 
     const GpuContext& ctx_;
     Inputs in_{};
     UniqueDescriptorSetLayout setLayout_;
     UniquePipelineLayout layout_;
-    UniquePipeline temporal_, tiles_, spatial_;
+    UniquePipeline temporal_, tiles_, along_, across_;
     DescriptorPool pool_;
-    Stage temporalSets_, tilesSets_, horizontalSets_, verticalSets_;
-    Image accumulation_[2], tileInfo_, horizontal_, output_;
+    Stage temporalSets_, tilesSets_, alongSets_, acrossSets_;
+    Image accumulation_[2], tileInfo_, alongImage_, output_;
     uint32_t parity_ = 0;  // accumulation_[parity_] is written this frame
 };
 

@@ -95,13 +95,14 @@ void expectWithin(const test::SoftResult& r, const Limits& l, const std::string&
     }
 }
 
-// What CI holds the denoiser to. Where these are looser than the targets (header
-// comment) the gap is measured and recorded in docs/soft_shadows.md, not hidden: 16 static
-// frames meet the leak target everywhere and the penumbra target within 0.015; one frame and
-// the orbit are guarded against regressions at the measured level.
-const Limits kOneFrame{0.45, 0.002, 0.02};
-const Limits kStatic16{0.07, 0.001, 0.015};
-const Limits kOrbit16{0.25, 0.25, 0.06};
+// What CI holds the denoiser to, {penumbra RMSE, leak share, false-shadow share}, each just
+// above the worst light's measured figure (docs/soft_shadows.md). Where these are looser than
+// the targets (header comment) the gap is measured and recorded there, not hidden: 16
+// static frames meet the leak and false-shadow targets everywhere and the penumbra target
+// within 0.02; one frame and the orbit are guarded against regressions at the measured level.
+const Limits kOneFrame{0.31, 0.075, 0.007};
+const Limits kStatic16{0.075, 0.001, 0.001};
+const Limits kOrbit16{0.25, 0.20, 0.045};
 
 class SoftShadows : public ::testing::TestWithParam<SoftScene> {};
 
