@@ -64,5 +64,29 @@ INSTANTIATE_TEST_SUITE_P(BuiltinScenes, GoldenImage,
                              return n.substr(0, n.find('.'));
                          });
 
+// One golden per material feature: the generated files of tests/data/gltf/materials (their
+// README says what each must look like), ray-query backend, hard sun, IBL and SSGI off.
+#define MATERIAL(name, file) Golden{"material_" name ".png", VOLTEX_TEST_DATA_DIR "/gltf/materials/" file, ShadowMode::RayQuery}
+INSTANTIATE_TEST_SUITE_P(MaterialFiles, GoldenImage,
+                         ::testing::Values(MATERIAL("normal_map_tangents", "normal_map_tangents.gltf"),
+                                           MATERIAL("normal_map_generated", "normal_map_generated.gltf"),
+                                           MATERIAL("normal_map_mirrored", "normal_map_mirrored.gltf"),
+                                           MATERIAL("occlusion", "occlusion.gltf"),
+                                           MATERIAL("emissive", "emissive.gltf"),
+                                           MATERIAL("metallic_roughness", "metallic_roughness.gltf"),
+                                           MATERIAL("texture_transform", "texture_transform.gltf"),
+                                           MATERIAL("texcoord1_only", "texcoord1_only.gltf"),
+                                           MATERIAL("vertex_colors", "vertex_colors.gltf"),
+                                           MATERIAL("samplers", "samplers.gltf"),
+                                           MATERIAL("double_sided", "double_sided.gltf"),
+                                           MATERIAL("alpha_mask", "alpha_mask.gltf"),
+                                           MATERIAL("alpha_blend", "alpha_blend.gltf"),
+                                           MATERIAL("obj_features", "features.obj")),
+                         [](const auto& info) {
+                             std::string n = info.param.file;
+                             return n.substr(0, n.find('.'));
+                         });
+#undef MATERIAL
+
 }  // namespace
 }  // namespace voltex

@@ -58,7 +58,7 @@ class Doc:
                               "perspective": {"yfov": yfov, "aspectRatio": 16 / 9, "znear": 0.05, "zfar": 100}}]
         self.add_node({"name": "camera", "camera": 0, "translation": [0, 0, camera_distance]})
         self.g["extensionsUsed"] = ["KHR_lights_punctual"]
-        self.g["extensions"] = {"KHR_lights_punctual": {"lights": [{"type": "directional", "intensity": 3}]}}
+        self.g["extensions"] = {"KHR_lights_punctual": {"lights": [{"type": "directional", "intensity": 100000}]}}
         self.add_node({"name": "sun", "rotation": quat_looking(light),
                        "extensions": {"KHR_lights_punctual": {"light": 0}}})
 
