@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/json_read.h"
+#include "reference/alpha_coverage.h"
 #include "reference/parallel_rows.h"
 
 namespace voltex::reference {
@@ -54,6 +55,18 @@ const voltex::Mesh& instanceMesh(const voltex::Scene& scene, size_t instanceInde
                                  std::to_string(scene.meshes.size()) + " meshes.");
     }
     return scene.meshes[inst.mesh];
+}
+
+// The occlusion filter of the alpha-tested geometry: a hit below the material's cutoff is not
+// there. Embree passes N rays at once (streams and packets); valid[i] == -1 marks live ones.
+void alphaOcclusionFilter(const RTCFilterFunctionNArguments* args) {
+    const auto* coverage = static_cast<const AlphaCoverage*>(args->geometryUserPtr);
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] != -1) continue;
+        const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
+        const float u = RTCHitN_u(args->hit, args->N, i), v = RTCHitN_v(args->hit, args->N, i);
+        if (!coverage->blocks(prim, u, v)) args->valid[i] = 0;
+    }
 }
 
 }  // namespace
@@ -122,20 +135,31 @@ EmbreeScene::EmbreeScene(const voltex::Scene& scene)
     }
     // Triangles with a non-finite vertex are dropped (Embree would skip them anyway; dropping
     // them here keeps triangleCount() honest).
-    std::vector<uint32_t> triangles;
+    // Alpha-tested triangles (by their mesh's material) go to their own list, with the
+    // texture coordinates and vertex alpha the filter needs, in the same order.
+    std::vector<int32_t> alphaMaterial;
+    AlphaCoverage coverage = makeAlphaCoverage(scene, alphaMaterial);
+    std::vector<uint32_t> triangles, alphaTriangles;
     for (size_t i = 0; i < scene.instances.size(); ++i) {
-        const std::vector<uint32_t>& indices = instanceMesh(scene, i).indices;
+        const voltex::Mesh& mesh = instanceMesh(scene, i);
+        const std::vector<uint32_t>& indices = mesh.indices;
+        const int32_t am = mesh.material < alphaMaterial.size() ? alphaMaterial[mesh.material] : -1;
         for (size_t t = 0; t < indices.size(); t += 3) {
             const uint32_t a = firstVertex[i] + indices[t];
             const uint32_t b = firstVertex[i] + indices[t + 1];
             const uint32_t c = firstVertex[i] + indices[t + 2];
             if (vertexFinite[a] && vertexFinite[b] && vertexFinite[c]) {
-                triangles.insert(triangles.end(), {a, b, c});
+                if (am >= 0) {
+                    alphaTriangles.insert(alphaTriangles.end(), {a, b, c});
+                    addAlphaTriangle(coverage, uint32_t(am), mesh, t);
+                } else {
+                    triangles.insert(triangles.end(), {a, b, c});
+                }
             }
         }
     }
     vertexFinite = {};
-    triangleCount_ = triangles.size() / 3;
+    triangleCount_ = (triangles.size() + alphaTriangles.size()) / 3;
 
     device_ = rtcNewDevice(nullptr);
     if (!device_) {
@@ -161,9 +185,17 @@ EmbreeScene::EmbreeScene(const voltex::Scene& scene)
         rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
         rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
 
-        if (triangleCount_ > 0) {
-            // One triangle geometry holds every instance: flattening costs memory only for
-            // instanced meshes and gives the builder a single, well-balanced BVH.
+        if (!alphaTriangles.empty() &&
+            !rtcGetDeviceProperty(device_, RTC_DEVICE_PROPERTY_FILTER_FUNCTION_SUPPORTED)) {
+            throw std::runtime_error("this Embree was built without filter functions, which the "
+                                     "reference needs for alpha-tested materials.");
+        }
+        // One triangle geometry holds every opaque instance, a second one (with the alpha
+        // filter) every alpha-tested one: flattening costs memory only for instanced meshes and
+        // gives the builder a well-balanced BVH.
+        auto attach = [&](const std::vector<uint32_t>& tris, bool alphaTested) {
+            const size_t count = tris.size() / 3;
+            if (count == 0) return;
             RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
             check("create a triangle geometry");
             // Released at scope exit (the scene keeps its own reference once attached).
@@ -175,17 +207,26 @@ EmbreeScene::EmbreeScene(const voltex::Scene& scene)
                                                RTC_FORMAT_FLOAT3, sizeof(glm::vec3),
                                                vertices.size());
             void* ib = rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                               3 * sizeof(uint32_t), triangleCount_);
+                                               3 * sizeof(uint32_t), count);
             check("allocate the geometry buffers");
             if (!vb || !ib) throw std::runtime_error("Embree failed to allocate geometry buffers.");
             std::memcpy(vb, vertices.data(), vertices.size() * sizeof(glm::vec3));
-            std::memcpy(ib, triangles.data(), triangles.size() * sizeof(uint32_t));
-            vertices = {};
-            triangles = {};
+            std::memcpy(ib, tris.data(), tris.size() * sizeof(uint32_t));
+            if (alphaTested) {
+                alpha_ = std::make_unique<AlphaCoverage>(std::move(coverage));
+                rtcSetGeometryUserData(geom, alpha_.get());
+                rtcSetGeometryOccludedFilterFunction(geom, alphaOcclusionFilter);
+                rtcSetGeometryIntersectFilterFunction(geom, alphaOcclusionFilter);
+            }
             rtcCommitGeometry(geom);
             rtcAttachGeometry(scene_, geom);
             check("build the triangle geometry");
-        }
+        };
+        attach(triangles, false);
+        attach(alphaTriangles, true);
+        vertices = {};
+        triangles = {};
+        alphaTriangles = {};
         rtcCommitScene(scene_);
         check("build the BVH");
     } catch (...) {
@@ -209,6 +250,7 @@ EmbreeScene& EmbreeScene::operator=(EmbreeScene&& other) noexcept {
         boundsMax_ = other.boundsMax_;
         base_ = other.base_;
         triangleCount_ = std::exchange(other.triangleCount_, 0);
+        alpha_ = std::move(other.alpha_);  // Embree holds the pointer, not the object: it survives
     }
     return *this;
 }
@@ -219,6 +261,8 @@ void EmbreeScene::release() noexcept {
     scene_ = nullptr;
     device_ = nullptr;
 }
+
+size_t EmbreeScene::alphaTestedTriangleCount() const { return alpha_ ? alpha_->triangles.size() : 0; }
 
 double EmbreeScene::radius() const { return glm::length(boundsMax_ - boundsMin_) * 0.5; }
 

@@ -33,6 +33,8 @@ struct RTCSceneTy;
 
 namespace voltex::reference {
 
+struct AlphaCoverage;  // alpha_coverage.h
+
 // Embree's view of a voltex::Scene: every instance flattened to world-space triangles.
 //
 // Vertices are transformed on the CPU in double precision and then stored as float offsets
@@ -43,6 +45,12 @@ class EmbreeScene {
 public:
     // Throws std::runtime_error with one sentence if Embree fails or a mesh index is out of
     // range. Builds with RTC_SCENE_FLAG_ROBUST and RTC_BUILD_QUALITY_HIGH.
+    //
+    // Triangles of alpha-tested materials (Material::alphaTested(): MASK, and BLEND by
+    // coverage thresholded at 0.5) go into a second geometry whose occlusion filter function
+    // samples the material's base colour alpha at the hit (alpha_coverage.h) and rejects the
+    // hit where it is below Material::shadowAlphaCutoff(): a ray passes through the holes of
+    // a leaf card or fence. Everything else is one plain (filter-free) geometry.
     explicit EmbreeScene(const voltex::Scene& scene);
     ~EmbreeScene();
     EmbreeScene(EmbreeScene&& other) noexcept;
@@ -67,6 +75,8 @@ public:
     glm::dvec3 rebasedOrigin() const { return base_; }  // centre of the world bounds
     double radius() const;                              // half the bounds' diagonal, >= 0
     size_t triangleCount() const { return triangleCount_; }
+    // Of which on alpha-tested materials (the filtered geometry).
+    size_t alphaTestedTriangleCount() const;
 
 private:
     RTCDeviceTy* device_ = nullptr;
@@ -76,6 +86,7 @@ private:
     glm::dvec3 boundsMax_{0.0};
     glm::dvec3 base_{0.0};
     size_t triangleCount_ = 0;
+    std::unique_ptr<AlphaCoverage> alpha_;  // the filter's data (null: no alpha-tested triangles)
 
     void release() noexcept;
 };

@@ -10,6 +10,14 @@
 //  room       an open-top room (floor, three walls) with boxes and pillars lit by 10 point and
 //             spot lights of different sizes, ranges and colours, and no sun
 //  room32     the same room under a grid of 32 point and spot lights (the many-lights benchmark)
+//  fence      alpha-tested shadows (issue 11): a 4 m fence card (one quad, MASK, a procedural
+//             RGBA texture of slats, rails and knot holes repeated 4x by KHR_texture_transform)
+//             and six leaf cards (MASK, sampled from TEXCOORD_1, COLOR_0 alpha fading across
+//             each card) over a floor, sun 30 degrees up
+//  fence8     the same under a sun 8 degrees above the horizon (long, stretched shadows)
+//  fence_blend the fence as BLEND with a nearest-filtered texture of alpha 0.7 (slats), 0.3
+//             (gaps) and 0.45 (holes): its shadow is the coverage thresholded at 0.5
+//  fence_opaque the fence scene with every material OPAQUE (the cost benchmark's baseline)
 #include <cmath>
 #include <random>
 
@@ -399,10 +407,164 @@ Scene makeRoom32() {
     return s;
 }
 
+
+// ---- Alpha-tested cards (issue 11). Textures are generated here so the CPU reference
+// (which rebuilds the scene from its name) samples the very same texels.
+
+// One period of the fence (128 x 128 texels = 1 m wide, the card's height): three vertical
+// slats 25 texels wide with 18-texel gaps, two horizontal rails, and a round knot hole in
+// each slat between the rails. `slat`, `gap`, `hole` are the alpha values (0-255).
+Texture makeFenceTexture(uint8_t slat, uint8_t gap, uint8_t hole) {
+    const uint32_t n = 128;
+    Texture t;
+    t.width = t.height = n;
+    t.rgba.resize(size_t(n) * n * 4);
+    for (uint32_t y = 0; y < n; ++y)
+        for (uint32_t x = 0; x < n; ++x) {
+            const uint32_t column = x % 43;  // 3 periods of 43 texels (the last one 42)
+            const bool inSlat = column < 25;
+            const bool rail = (y >= 18 && y < 30) || (y >= 98 && y < 110);
+            const float cx = float(x - column) + 12.5f, cy = 64.0f;
+            const float dx = float(x) + 0.5f - cx, dy = float(y) + 0.5f - cy;
+            const bool inHole = inSlat && dx * dx + dy * dy < 9.5f * 9.5f;
+            uint8_t a = rail ? slat : inSlat ? (inHole ? hole : slat) : gap;
+            // Wood grain in the colour (alpha carries the shape).
+            const uint8_t g = uint8_t(150 + 40 * std::sin(0.7f * float(x) + 0.05f * float(y)));
+            uint8_t* p = &t.rgba[(size_t(y) * n + x) * 4];
+            p[0] = g;
+            p[1] = uint8_t(g * 0.75f);
+            p[2] = uint8_t(g * 0.5f);
+            p[3] = a;
+        }
+    return t;
+}
+
+// A leaf: an asymmetric blade (wider toward +u, a notch cut near the tip at high v) so a
+// mirrored or swapped texture coordinate would cast a visibly different shadow.
+Texture makeLeafTexture() {
+    const uint32_t n = 64;
+    Texture t;
+    t.width = t.height = n;
+    t.rgba.resize(size_t(n) * n * 4);
+    for (uint32_t y = 0; y < n; ++y)
+        for (uint32_t x = 0; x < n; ++x) {
+            const float u = (float(x) + 0.5f) / n, v = (float(y) + 0.5f) / n;
+            // Blade half-width along v, offset toward +u.
+            const float half = 0.42f * std::sin(kPi * v) * (0.6f + 0.4f * v);
+            const float centre = 0.5f + 0.1f * v;
+            bool inside = std::abs(u - centre) < half;
+            if (v > 0.7f && v < 0.8f && u > centre) inside = false;  // the notch
+            uint8_t* p = &t.rgba[(size_t(y) * n + x) * 4];
+            p[0] = 60;
+            p[1] = uint8_t(120 + 60 * v);
+            p[2] = 40;
+            p[3] = inside ? 255 : 0;
+        }
+    return t;
+}
+
+enum class FenceVariant { Mask, Sun8, Blend, Opaque };
+
+Scene makeFence(FenceVariant variant) {
+    Scene s;
+    s.name = variant == FenceVariant::Sun8    ? "fence8"
+             : variant == FenceVariant::Blend ? "fence_blend"
+             : variant == FenceVariant::Opaque ? "fence_opaque"
+                                               : "fence";
+    uint32_t floorMat = addMaterial(s, {0.80f, 0.80f, 0.78f}, 0.9f);
+    const bool blend = variant == FenceVariant::Blend;
+    const bool opaque = variant == FenceVariant::Opaque;
+    s.textures.push_back(blend ? makeFenceTexture(179, 77, 115) : makeFenceTexture(255, 0, 0));
+    s.textures.push_back(makeLeafTexture());
+    for (Texture& t : s.textures) t.colorSpace = ColorSpace::Srgb;
+
+    Material fence;
+    fence.name = "fence";
+    fence.baseColorFactor = {0.9f, 0.9f, 0.9f, 1.0f};
+    fence.roughness = 0.8f;
+    fence.baseColorTexture.texture = 0;
+    fence.baseColorTexture.transform.scale = {4.0f, 1.0f};  // 4 periods over the 4 m card
+    fence.baseColorTexture.sampler.wrapS = TextureWrap::Repeat;
+    fence.baseColorTexture.sampler.wrapT = TextureWrap::ClampToEdge;
+    if (blend) {
+        fence.baseColorTexture.sampler.magFilter = TextureFilter::Nearest;
+        fence.baseColorTexture.sampler.minFilter = TextureFilter::Nearest;
+    }
+    fence.alphaMode = opaque ? AlphaMode::Opaque : blend ? AlphaMode::Blend : AlphaMode::Mask;
+    fence.alphaCutoff = 0.5f;
+    s.materials.push_back(fence);
+    const uint32_t fenceMat = uint32_t(s.materials.size() - 1);
+
+    Material leaf;
+    leaf.name = "leaf";
+    leaf.baseColorFactor = {1.0f, 1.0f, 1.0f, 0.9f};  // factor alpha multiplies texture alpha
+    leaf.roughness = 0.6f;
+    leaf.baseColorTexture.texture = 1;
+    leaf.baseColorTexture.texCoord = 1;
+    leaf.baseColorTexture.sampler.wrapS = leaf.baseColorTexture.sampler.wrapT = TextureWrap::ClampToEdge;
+    leaf.alphaMode = opaque ? AlphaMode::Opaque : AlphaMode::Mask;
+    leaf.alphaCutoff = 0.4f;
+    s.materials.push_back(leaf);
+    const uint32_t leafMat = uint32_t(s.materials.size() - 1);
+
+    addInstance(s, addMesh(s, makeGround(floorMat, 14.0f)), glm::mat4(1.0f));
+
+    // The fence card: x from -2 to 2, y from 0.1 to 1.3 m (a gap under it), in the plane z = 0.
+    Mesh card;
+    card.name = "fence card";
+    card.material = fenceMat;
+    quad(card, {-2.0f, 0.1f, 0.0f}, {4.0f, 0.0f, 0.0f}, {0.0f, 1.2f, 0.0f});
+    addInstance(s, addMesh(s, std::move(card)), glm::mat4(1.0f));
+
+    // Leaf cards: uv1 mirrors uv0 in u (the texture is sampled through TEXCOORD_1), and
+    // COLOR_0's alpha fades from 1 at u = 0 to 0.1 at u = 1: with the factor's 0.9 the
+    // product crosses the 0.4 cutoff inside the blade, so part of each leaf casts no shadow.
+    Mesh leafMesh;
+    leafMesh.name = "leaf card";
+    leafMesh.material = leafMat;
+    quad(leafMesh, {-0.3f, 0.0f, -0.3f}, {0.6f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.6f});
+    for (const Vertex& v : leafMesh.vertices) {
+        VertexAttributes a;
+        a.uv1 = {1.0f - v.uv.x, v.uv.y};
+        const float alpha = 1.0f - 0.9f * v.uv.x;
+        a.color = glm::u16vec4(65535, 65535, 65535, uint16_t(std::lround(alpha * 65535.0f)));
+        leafMesh.attributes.push_back(a);
+    }
+    leafMesh.hasColors = true;
+    const uint32_t leafId = addMesh(s, std::move(leafMesh));
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+    for (int i = 0; i < 6; ++i) {
+        glm::vec3 pos{-1.8f + 0.75f * float(i), 1.8f + 0.4f * u01(rng), -0.8f + 0.4f * u01(rng)};
+        glm::mat4 t = glm::translate(glm::mat4(1.0f), pos);
+        t = glm::rotate(t, 2.0f * kPi * u01(rng), glm::vec3(0, 1, 0));
+        t = glm::rotate(t, 0.5f * (u01(rng) - 0.5f), glm::vec3(1, 0, 0));
+        addInstance(s, leafId, t);
+    }
+
+    // The sun behind the fence (travelling toward +z, a little toward +x): the shadow falls on
+    // the camera's side.
+    const float elev = glm::radians(variant == FenceVariant::Sun8 ? 8.0f : 30.0f);
+    const glm::vec3 across = glm::normalize(glm::vec3(0.25f, 0.0f, 1.0f));
+    s.light.direction = glm::normalize(across * std::cos(elev) - glm::vec3(0, std::sin(elev), 0));
+    s.hasLight = true;
+    if (variant == FenceVariant::Sun8) {
+        // The fence's shadow is 1.3 / tan 8 = 9.2 m long: look down on it from further back.
+        s.camera.eye = {2.5f, 7.5f, 16.0f};
+        s.camera.target = {0.8f, 0.0f, 5.0f};
+    } else {
+        s.camera.eye = {1.2f, 3.6f, 6.5f};
+        s.camera.target = {0.2f, 0.3f, 1.4f};
+    }
+    s.hasCamera = true;
+    return s;
+}
+
 }  // namespace
 
 std::vector<std::string> builtinSceneNames() {
-    return {"default", "instances", "terrain", "thin", "contact", "room", "room32"};
+    return {"default", "instances", "terrain", "thin", "contact", "room", "room32",
+            "fence", "fence8", "fence_blend", "fence_opaque"};
 }
 
 Scene makeBuiltinScene(const std::string& name) {
@@ -413,6 +575,10 @@ Scene makeBuiltinScene(const std::string& name) {
     if (name == "contact") return makeContact();
     if (name == "room") return makeRoom();
     if (name == "room32") return makeRoom32();
+    if (name == "fence") return makeFence(FenceVariant::Mask);
+    if (name == "fence8") return makeFence(FenceVariant::Sun8);
+    if (name == "fence_blend") return makeFence(FenceVariant::Blend);
+    if (name == "fence_opaque") return makeFence(FenceVariant::Opaque);
     std::string list;
     for (const std::string& n : builtinSceneNames()) list += (list.empty() ? "" : ", ") + n;
     throw SceneError("builtin:" + name + ": no such built-in scene (available: " + list + ")");
