@@ -1,7 +1,7 @@
 voltex_add_shaders(TARGET voltex_shaders SOURCES
-  gbuffer.vert gbuffer.frag shadow_map.vert
+  gbuffer.vert gbuffer.frag shadow_map.vert shadow_map_alpha.vert shadow_map_alpha.frag
   deferred_lighting.comp tonemap.comp skinning.comp
-  rt_shadow.comp rt_shadow.rgen rt_shadow.rmiss
+  rt_shadow.comp rt_shadow.rgen rt_shadow.rmiss rt_alpha.rahit
   rt_soft_shadow.comp rt_soft_shadow.rgen rt_soft_shadow.rmiss rt_soft_shadow.rchit
   shadow_temporal.comp shadow_tiles.comp shadow_spatial.comp
   ibl_environment.comp ibl_downsample.comp ibl_irradiance.comp ibl_prefilter.comp ibl_brdf_lut.comp

@@ -8,6 +8,9 @@
 
 layout(local_size_x = VOLTEX_RT_SHADOW_WORKGROUP, local_size_y = VOLTEX_RT_SHADOW_WORKGROUP) in;
 layout(set = VOLTEX_SET_RT_DATA, binding = VOLTEX_BINDING_RT_TLAS) uniform accelerationStructureEXT tlas;
+#define VOLTEX_ALPHA_SCENE_SET VOLTEX_SET_RT_SCENE
+#define VOLTEX_ALPHA_RAY_QUERY
+#include "alpha_test.glsl"
 
 void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);
@@ -15,14 +18,10 @@ void main() {
     ShadowRay ray;
     float mask;
     if (rtShadowSetup(px, ray, mask)) {
-        // Any hit will do: TerminateOnFirstHit, and Opaque so no candidate needs confirming.
-        rayQueryEXT rq;
-        rayQueryInitializeEXT(rq, tlas, gl_RayFlagsTerminateOnFirstHitEXT | gl_RayFlagsOpaqueEXT,
-                              0xFF, ray.origin, 0.0, ray.direction, kRayTMax);
-        while (rayQueryProceedEXT(rq)) {
-        }
-        mask = rayQueryGetIntersectionTypeEXT(rq, true) == gl_RayQueryCommittedIntersectionNoneEXT
-                   ? 1.0 : 0.0;
+        // Any hit that stops the ray will do: opaque geometry commits its own hits, alpha-tested
+        // candidates are confirmed where their alpha reaches the cutoff (alpha_test.glsl).
+        float hitT;
+        mask = traceShadowRayQuery(ray.origin, ray.direction, kRayTMax, hitT) ? 0.0 : 1.0;
     }
     imageStore(rtShadowOut, px, vec4(mask));
 }

@@ -7,17 +7,14 @@
 
 layout(local_size_x = VOLTEX_RT_SHADOW_WORKGROUP, local_size_y = VOLTEX_RT_SHADOW_WORKGROUP) in;
 layout(set = VOLTEX_SET_SOFT_DATA, binding = VOLTEX_BINDING_SOFT_TLAS) uniform accelerationStructureEXT tlas;
+#define VOLTEX_ALPHA_SCENE_SET VOLTEX_SET_RT_SCENE
+#define VOLTEX_ALPHA_RAY_QUERY
+#include "alpha_test.glsl"
 
 bool traceOccluded(vec3 origin, vec3 dir, float tMax, out float hitT) {
-    // Any hit will do (TerminateOnFirstHit); its distance is the denoiser's estimate.
-    rayQueryEXT rq;
-    rayQueryInitializeEXT(rq, tlas, gl_RayFlagsTerminateOnFirstHitEXT | gl_RayFlagsOpaqueEXT, 0xFF, origin,
-                          0.0, dir, tMax);
-    while (rayQueryProceedEXT(rq)) {
-    }
-    bool hit = rayQueryGetIntersectionTypeEXT(rq, true) != gl_RayQueryCommittedIntersectionNoneEXT;
-    hitT = hit ? rayQueryGetIntersectionTEXT(rq, true) : 0.0;
-    return hit;
+    // Any hit that stops the ray will do (TerminateOnFirstHit, alpha-tested candidates
+    // confirmed by alpha_test.glsl); its distance is the denoiser's estimate.
+    return traceShadowRayQuery(origin, dir, tMax, hitT);
 }
 
 void main() {

@@ -62,6 +62,9 @@
 #define VOLTEX_BINDING_RT_TLAS 0           // accelerationStructureEXT
 #define VOLTEX_BINDING_RT_OUTPUT 1         // image2D r8, writeonly
 #define VOLTEX_BINDING_RT_UNIFORM 2        // RtShadowUniform
+// Set 2 of both RT shadow passes (hard and soft, both variants): GpuScene's scene set
+// (shared/material.h), read where a ray hits an alpha-tested material (alpha_test.glsl).
+#define VOLTEX_SET_RT_SCENE 2
 
 #define VOLTEX_RT_SHADOW_WORKGROUP 8       // 8x8 threads, as the spec
 

@@ -12,11 +12,13 @@ struct ShadowUniform {
 };
 VOLTEX_ASSERT_SIZE(ShadowUniform, 80);
 
-// Shadow map draw push constants: the instance's model matrix.
+// Shadow map draw push constants: the instance's model matrix, and (alpha-tested draws) its
+// scene instance index in instance.x (InstanceGpu[], the scene set).
 struct ShadowDrawPushConstants {
     mat4 model;
+    uvec4 instance;
 };
-VOLTEX_ASSERT_SIZE(ShadowDrawPushConstants, 64);
+VOLTEX_ASSERT_SIZE(ShadowDrawPushConstants, 80);
 
 VOLTEX_END_NAMESPACE
 #endif

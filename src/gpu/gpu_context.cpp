@@ -328,6 +328,11 @@ GpuContext::GpuContext(const GpuContextOptions& options) : validation_(options.v
     e12.scalarBlockLayout = v12.scalarBlockLayout;
     e12.hostQueryReset = v12.hostQueryReset;
     e12.timelineSemaphore = VK_TRUE;
+    // TEMP (alpha, until main's scene set): the bindless textures' descriptor indexing.
+    e12.runtimeDescriptorArray = v12.runtimeDescriptorArray;
+    e12.descriptorBindingPartiallyBound = v12.descriptorBindingPartiallyBound;
+    e12.descriptorBindingVariableDescriptorCount = v12.descriptorBindingVariableDescriptorCount;
+    e12.shaderSampledImageArrayNonUniformIndexing = v12.shaderSampledImageArrayNonUniformIndexing;
     e12.pNext = &e13;
     void** tail = &e13.pNext;
     if (features_.accelerationStructure) {

@@ -10,17 +10,21 @@ namespace voltex {
 
 VisibilityRayPipeline::VisibilityRayPipeline(const GpuContext& ctx, VkPipelineLayout layout,
                                              std::string_view raygen, std::string_view miss,
-                                             const char* name, std::string_view closestHit) {
+                                             const char* name, std::string_view closestHit,
+                                             std::string_view anyHit) {
     UniqueShaderModule rgen = createShaderModule(ctx, raygen);
     UniqueShaderModule rmiss = createShaderModule(ctx, miss);
     UniqueShaderModule rchit = closestHit.empty() ? UniqueShaderModule() : createShaderModule(ctx, closestHit);
-    VkPipelineShaderStageCreateInfo stages[3] = {
-        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
-         VK_SHADER_STAGE_RAYGEN_BIT_KHR, rgen, "main", nullptr},
-        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
-         VK_SHADER_STAGE_MISS_BIT_KHR, rmiss, "main", nullptr},
-        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
-         VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, rchit, "main", nullptr}};
+    UniqueShaderModule rahit = anyHit.empty() ? UniqueShaderModule() : createShaderModule(ctx, anyHit);
+    VkPipelineShaderStageCreateInfo stages[4];
+    uint32_t stageCount = 0;
+    auto addStage = [&](VkShaderStageFlagBits stage, VkShaderModule module) {
+        stages[stageCount] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, stage, module, "main",
+                              nullptr};
+        return stageCount++;
+    };
+    addStage(VK_SHADER_STAGE_RAYGEN_BIT_KHR, rgen);
+    addStage(VK_SHADER_STAGE_MISS_BIT_KHR, rmiss);
     VkRayTracingShaderGroupCreateInfoKHR groups[3];
     for (auto& g : groups) {
         g = {VK_STRUCTURE_TYPE_RAY_TRACING_SHADER_GROUP_CREATE_INFO_KHR};
@@ -32,10 +36,11 @@ VisibilityRayPipeline::VisibilityRayPipeline(const GpuContext& ctx, VkPipelineLa
     groups[1].type = VK_RAY_TRACING_SHADER_GROUP_TYPE_GENERAL_KHR;
     groups[1].generalShader = 1;
     groups[2].type = VK_RAY_TRACING_SHADER_GROUP_TYPE_TRIANGLES_HIT_GROUP_KHR;
-    if (rchit) groups[2].closestHitShader = 2;
+    if (rchit) groups[2].closestHitShader = addStage(VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR, rchit);
+    if (rahit) groups[2].anyHitShader = addStage(VK_SHADER_STAGE_ANY_HIT_BIT_KHR, rahit);
 
     VkRayTracingPipelineCreateInfoKHR ci{VK_STRUCTURE_TYPE_RAY_TRACING_PIPELINE_CREATE_INFO_KHR};
-    ci.stageCount = rchit ? 3 : 2;
+    ci.stageCount = stageCount;
     ci.pStages = stages;
     ci.groupCount = 3;
     ci.pGroups = groups;

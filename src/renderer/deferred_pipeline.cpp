@@ -74,8 +74,8 @@ DeferredPipeline::DeferredPipeline(const GpuContext& ctx, const Scene& scene,
         rtResources_ = std::make_unique<RtShadowResources>(ctx, w, h);
         const RtShadowVariant variant =
             settings.backend == ShadowBackend::RayQuery ? RtShadowVariant::RayQuery : RtShadowVariant::Pipeline;
-        rtPass_ = std::make_unique<RtShadowPass>(ctx, variant);
-        softPass_ = std::make_unique<RtSoftShadowPass>(ctx, variant);
+        rtPass_ = std::make_unique<RtShadowPass>(ctx, variant, scene_->sceneSetLayout());
+        softPass_ = std::make_unique<RtSoftShadowPass>(ctx, variant, scene_->sceneSetLayout());
         denoisePass_ = std::make_unique<ShadowDenoisePass>(ctx);
     }
     // Every mode reads the light list: lighting shades point and spot lights from it.

@@ -6,6 +6,7 @@
 
 #include "gpu/pipelines.h"
 #include "gpu/vk_check.h"
+#include "renderer/scene_set_temp.h"
 
 namespace voltex {
 
@@ -86,7 +87,14 @@ GpuScene::GpuScene(const GpuContext& ctx, const Scene& scene) : scene_(scene) {
     bounds_ = scene.bounds();
     if (bounds_.empty()) bounds_.grow(glm::vec3(0.0f));
     triangles_ = scene.triangleCount();
+    tempSceneSet_ = std::make_unique<TempSceneSet>(ctx, *this);
 }
+
+GpuScene::~GpuScene() = default;
+VkDescriptorSetLayout GpuScene::sceneSetLayout() const { return tempSceneSet_->layout(); }
+VkDescriptorSet GpuScene::sceneSet() const { return tempSceneSet_->set(); }
+std::vector<const Buffer*> GpuScene::sceneSetBuffers() const { return tempSceneSet_->buffers(); }
+std::vector<const Image*> GpuScene::sceneSetTextures() const { return tempSceneSet_->textures(); }
 
 std::vector<const Image*> GpuScene::textures() const {
     std::vector<const Image*> out{&white_};

@@ -6,6 +6,7 @@
 // builder is ~100x slower to trace on file-order triangles, and locality helps rasterisers.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "gpu/pipelines.h"
@@ -13,6 +14,8 @@
 #include "scene/scene.h"
 
 namespace voltex {
+
+class TempSceneSet;  // TEMP (alpha): renderer/scene_set_temp.h
 
 struct GpuMeshRange {
     uint32_t firstIndex = 0;
@@ -29,6 +32,13 @@ void setSceneVertexInput(GraphicsPipelineDesc& desc, bool positionOnly = false);
 class GpuScene {
 public:
     GpuScene(const GpuContext& ctx, const Scene& scene);
+    ~GpuScene();
+
+    // TEMP (alpha, until main's "GpuScene: the scene set"): the scene set of shared/material.h.
+    VkDescriptorSetLayout sceneSetLayout() const;
+    VkDescriptorSet sceneSet() const;
+    std::vector<const Buffer*> sceneSetBuffers() const;
+    std::vector<const Image*> sceneSetTextures() const;
 
     const Scene& scene() const { return scene_; }
     // The vertices every pass draws and every BLAS is built from: the deformed copy when the
@@ -80,6 +90,7 @@ private:
     mutable Bounds bounds_;
     mutable bool boundsDirty_ = false;
     size_t triangles_ = 0;
+    std::unique_ptr<TempSceneSet> tempSceneSet_;  // TEMP (alpha)
 };
 
 }  // namespace voltex

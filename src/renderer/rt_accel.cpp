@@ -113,6 +113,12 @@ void RtAccel::buildBlases() {
     std::vector<VkAccelerationStructureBuildRangeInfoKHR> ranges(meshes.size());
     VkDeviceSize scratchSize = 0, updateScratchSize = 0;
     std::vector<bool> deforms(meshes.size(), false);
+    alphaTested_.assign(meshes.size(), false);
+    for (size_t i = 0; i < meshes.size(); ++i) {
+        const std::vector<Material>& materials = scene_.scene().materials;
+        alphaTested_[i] = meshes[i].material < materials.size() && materials[meshes[i].material].alphaTested();
+        stats_.alphaTestedBlases += alphaTested_[i] ? 1 : 0;
+    }
     for (const Instance& inst : scene_.scene().instances)
         if (scene_.scene().meshes[inst.mesh].deformation.deforms()) deforms[inst.mesh] = true;
     for (size_t i = 0; i < meshes.size(); ++i) {
@@ -120,7 +126,10 @@ void RtAccel::buildBlases() {
         VkAccelerationStructureGeometryKHR& g = geometries[i];
         g = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_KHR};
         g.geometryType = VK_GEOMETRY_TYPE_TRIANGLES_KHR;
-        g.flags = VK_GEOMETRY_OPAQUE_BIT_KHR;  // no any-hit: shadow rays end at the first hit
+        // Opaque geometry (the fast path: no any-hit shader, no ray-query candidate to
+        // confirm; shadow rays end at the first hit) unless the mesh's material is
+        // alpha-tested, whose hits the any-hit shader or the candidate loop must test.
+        g.flags = alphaTested_[i] ? VkGeometryFlagsKHR(0) : VkGeometryFlagsKHR(VK_GEOMETRY_OPAQUE_BIT_KHR);
         auto& tri = g.geometry.triangles;
         tri = {VK_STRUCTURE_TYPE_ACCELERATION_STRUCTURE_GEOMETRY_TRIANGLES_DATA_KHR};
         tri.vertexFormat = VK_FORMAT_R32G32B32_SFLOAT;
@@ -257,7 +266,10 @@ void RtAccel::writeInstances(uint32_t frame) {
         vi.mask = 0xFF;
         vi.instanceShaderBindingTableRecordOffset = 0;
         // Shadows must not depend on winding: glTF and OBJ content is often single-sided.
-        vi.flags = VK_GEOMETRY_INSTANCE_TRIANGLE_FACING_CULL_DISABLE_BIT_KHR;
+        // Instances of opaque meshes are also forced opaque (their geometry already is); an
+        // alpha-tested mesh's instance leaves its geometry's flag alone.
+        vi.flags = VK_GEOMETRY_INSTANCE_TRIANGLE_FACING_CULL_DISABLE_BIT_KHR |
+                   (alphaTested_[inst.mesh] ? 0u : uint32_t(VK_GEOMETRY_INSTANCE_FORCE_OPAQUE_BIT_KHR));
         vi.accelerationStructureReference = blasList_[inst.mesh].address;
         out[k] = vi;
     }

@@ -1,8 +1,11 @@
 // RtAccel: the spec's BLAS/TLAS management (rt_accel.rs).
 //
-// One BLAS per mesh (opaque triangles, PREFER_FAST_TRACE, built on the GPU from the packed,
-// spatially sorted scene buffers, then compacted) and one TLAS with an instance per scene
-// instance (3x4 row-major transform, mask 0xFF, custom index = instance id).
+// One BLAS per mesh (PREFER_FAST_TRACE, built on the GPU from the packed, spatially sorted
+// scene buffers, then compacted) and one TLAS with an instance per scene instance (3x4
+// row-major transform, mask 0xFF, custom index = scene instance id = InstanceGpu's index).
+// Geometry is OPAQUE (and its instances FORCE_OPAQUE) unless the mesh's material is
+// alpha-tested (Material::alphaTested(): MASK or BLEND): only those triangles run the any-hit
+// shader / ray-query candidate loop that tests alpha (docs/rt_shadows.md); rigid or deforming.
 //
 // Rigid meshes' BLASes are built once at load and compacted. Deforming meshes (skinned,
 // morphed: GpuScene::deforms) are built ALLOW_UPDATE and kept uncompacted; after the skinning
@@ -33,6 +36,7 @@ struct RtAccelStats {
     uint32_t tlasRebuilds = 0;            // per-frame rebuilds (or updates) since load
     uint32_t deformingBlases = 0;         // built ALLOW_UPDATE, not compacted
     uint32_t blasRefits = 0, blasRebuilds = 0;  // per-frame, since load
+    uint32_t alphaTestedBlases = 0;       // built without VK_GEOMETRY_OPAQUE_BIT (alpha-tested material)
 };
 
 class RtAccel {
@@ -43,9 +47,13 @@ public:
     RtAccel(const GpuContext& ctx, const GpuScene& scene, bool tlasUpdates = false);
 
     VkAccelerationStructureKHR tlas() const { return tlas_.handle; }
+    const GpuScene& scene() const { return scene_; }
     // The TLAS's storage: what its readers declare (access::accelRead) and its build writes.
     const Buffer& tlasBuffer() const { return tlas_.storage; }
     const RtAccelStats& stats() const { return stats_; }
+    // Whether mesh `mesh`'s geometry is non-opaque (its material is alpha-tested).
+    bool alphaTested(uint32_t mesh) const { return mesh < alphaTested_.size() && alphaTested_[mesh]; }
+    bool anyAlphaTested() const { return stats_.alphaTestedBlases > 0; }
 
     // Rebuilds the TLAS from the scene's current instance transforms, in `rec`'s frame.
     void recordTlasBuild(CommandRecorder& rec);
@@ -79,6 +87,7 @@ private:
     Buffer refitScratch_;
     VkDeviceAddress refitScratchAddress_ = 0;
     std::vector<uint32_t> instanceOf_;             // TLAS instance -> scene instance
+    std::vector<bool> alphaTested_;                // per mesh: built non-opaque
     AccelerationStructure tlas_;
     Buffer instances_;  // kFramesInFlight slices of instanceOf_.size() records
     Buffer scratch_;

@@ -41,7 +41,13 @@ void writeRtGBufferSet(VkDevice device, VkDescriptorSet set, const GBuffer& g) {
         .update(device, set);
 }
 
-RtShadowPass::RtShadowPass(const GpuContext& ctx, RtShadowVariant variant)
+void appendSceneSetReads(std::vector<ResourceUse>& uses, const GpuScene& scene, VkPipelineStageFlags2 stage) {
+    using namespace access;
+    for (const Buffer* b : scene.sceneSetBuffers()) uses.push_back(read(*b, storageRead(stage)));
+    for (const Image* t : scene.sceneSetTextures()) uses.push_back(read(*t, sampledRead(stage)));
+}
+
+RtShadowPass::RtShadowPass(const GpuContext& ctx, RtShadowVariant variant, VkDescriptorSetLayout sceneSetLayout)
     : ctx_(ctx), variant_(variant) {
     const GpuFeatures& f = ctx.features();
     if (variant == RtShadowVariant::RayQuery && !f.rayQuery)
@@ -58,12 +64,12 @@ RtShadowPass::RtShadowPass(const GpuContext& ctx, RtShadowVariant variant)
                                    {VOLTEX_BINDING_RT_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, stage_},
                                    {VOLTEX_BINDING_RT_UNIFORM, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, stage_}},
                                   "rt shadow data");
-    layout_ = createPipelineLayout(ctx, {gbufferLayout_, dataLayout_});
+    layout_ = createPipelineLayout(ctx, {gbufferLayout_, dataLayout_, sceneSetLayout});
     if (variant == RtShadowVariant::RayQuery)
         pipeline_ = createComputePipeline(ctx, layout_, "rt_shadow.comp");
-    else
+    else  // one hit group for all geometry: its any-hit shader runs only on non-opaque geometry
         rtPipeline_ = VisibilityRayPipeline(ctx, layout_, "rt_shadow.rgen", "rt_shadow.rmiss",
-                                            "rt shadow pipeline");
+                                            "rt shadow pipeline", {}, "rt_alpha.rahit");
 }
 
 void RtShadowPass::setInputs(const GBuffer& g, const RtAccel& accel, const RtShadowResources& r) {
@@ -90,12 +96,16 @@ void RtShadowPass::record(CommandRecorder& rec, RtShadowResources& r, const glm:
 
     using namespace access;
     const VkPipelineStageFlags2 stage = variant_ == RtShadowVariant::RayQuery ? kCompute : kRayTracing;
-    rec.require({read(gbuffer_->position, sampledRead(stage)), read(gbuffer_->normal, sampledRead(stage)),
-                 read(accel_->tlasBuffer(), accelRead(stage)),
-                 write(r.shadow_texture, storageWrite(stage), true)});
+    std::vector<ResourceUse> uses{read(gbuffer_->position, sampledRead(stage)),
+                                  read(gbuffer_->normal, sampledRead(stage)),
+                                  read(accel_->tlasBuffer(), accelRead(stage)),
+                                  write(r.shadow_texture, storageWrite(stage), true)};
+    appendSceneSetReads(uses, accel_->scene(), stage);
+    rec.require(uses);
     const uint32_t offset = r.uniform_buffer.offset(rec.frame());
     vkCmdBindPipeline(rec, bindPoint_, rtPipeline_ ? rtPipeline_.pipeline() : pipeline_.get());
-    vkCmdBindDescriptorSets(rec, bindPoint_, layout_, 0, 2, sets_, 1, &offset);
+    const VkDescriptorSet sets[3] = {sets_[0], sets_[1], accel_->scene().sceneSet()};
+    vkCmdBindDescriptorSets(rec, bindPoint_, layout_, 0, 3, sets, 1, &offset);
     if (variant_ == RtShadowVariant::RayQuery) {
         const uint32_t g = VOLTEX_RT_SHADOW_WORKGROUP;
         vkCmdDispatch(rec, (r.width + g - 1) / g, (r.height + g - 1) / g, 1);

@@ -2,12 +2,15 @@
 // the sun, written as an R8 mask (1 = lit, 0 = occluded) that the lighting pass samples.
 //
 // Inputs : G-buffer position and geometric normal (group 0), TLAS (group 1 binding 0),
-//          RtShadowUniform (group 1 binding 2, one slice per frame in flight).
+//          RtShadowUniform (group 1 binding 2, one slice per frame in flight), GpuScene's
+//          scene set (set 2: materials, instances, geometry, textures), read only where a ray
+//          meets an alpha-tested material (alpha_test.glsl).
 // Outputs: RtShadowResources::shadow_texture, R8_UNORM, written whole every frame.
 // Two variants trace the same rays with the same shared GLSL (rt_shadow_common.glsl):
 //   RayQuery  compute shader, 8x8 workgroups (VK_KHR_ray_query)
-//   Pipeline  raygen + miss with a shader binding table (VK_KHR_ray_tracing_pipeline only,
-//             e.g. NVIDIA H100/H200 which expose no ray queries)
+//   Pipeline  raygen + miss + a hit group with the alpha test's any-hit shader, and a shader
+//             binding table (VK_KHR_ray_tracing_pipeline only, e.g. NVIDIA H100/H200 which
+//             expose no ray queries)
 #pragma once
 
 #include "gpu/pipelines.h"
@@ -36,10 +39,13 @@ enum class RtShadowVariant { RayQuery, Pipeline };
 // Set 0 of both RT shadow passes (hard and soft): the G-buffer's position and geometric normal.
 UniqueDescriptorSetLayout createRtGBufferLayout(const GpuContext& ctx, VkShaderStageFlags stage, const char* name);
 void writeRtGBufferSet(VkDevice device, VkDescriptorSet set, const GBuffer& gbuffer);
+// The reads of GpuScene's scene set (its buffers and textures) by shaders in `stage`.
+void appendSceneSetReads(std::vector<ResourceUse>& uses, const GpuScene& scene, VkPipelineStageFlags2 stage);
 
 class RtShadowPass {
 public:
-    RtShadowPass(const GpuContext& ctx, RtShadowVariant variant);
+    // `sceneSetLayout`: GpuScene::sceneSetLayout() of the scenes it will trace (set 2).
+    RtShadowPass(const GpuContext& ctx, RtShadowVariant variant, VkDescriptorSetLayout sceneSetLayout);
 
     // Writes fresh descriptor sets for the G-buffer, TLAS and resources (the previous ones are
     // retired with their pool); call again after a resize.

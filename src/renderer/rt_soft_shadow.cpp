@@ -4,7 +4,8 @@
 
 namespace voltex {
 
-RtSoftShadowPass::RtSoftShadowPass(const GpuContext& ctx, RtShadowVariant variant) : ctx_(ctx), variant_(variant) {
+RtSoftShadowPass::RtSoftShadowPass(const GpuContext& ctx, RtShadowVariant variant, VkDescriptorSetLayout sceneSetLayout)
+    : ctx_(ctx), variant_(variant) {
     const bool rq = variant == RtShadowVariant::RayQuery;
     stage_ = rq ? VK_SHADER_STAGE_COMPUTE_BIT : VK_SHADER_STAGE_RAYGEN_BIT_KHR;
     bindPoint_ = rq ? VK_PIPELINE_BIND_POINT_COMPUTE : VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR;
@@ -14,12 +15,12 @@ RtSoftShadowPass::RtSoftShadowPass(const GpuContext& ctx, RtShadowVariant varian
                                    {VOLTEX_BINDING_SOFT_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, stage_},
                                    {VOLTEX_BINDING_SOFT_LIGHTS, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, stage_}},
                                   "soft shadow data");
-    layout_ = createPipelineLayout(ctx, {gbufferLayout_, dataLayout_});
+    layout_ = createPipelineLayout(ctx, {gbufferLayout_, dataLayout_, sceneSetLayout});
     if (rq)
         pipeline_ = createComputePipeline(ctx, layout_, "rt_soft_shadow.comp");
     else
         rtPipeline_ = VisibilityRayPipeline(ctx, layout_, "rt_soft_shadow.rgen", "rt_soft_shadow.rmiss",
-                                            "soft shadow pipeline", "rt_soft_shadow.rchit");
+                                            "soft shadow pipeline", "rt_soft_shadow.rchit", "rt_alpha.rahit");
 }
 
 void RtSoftShadowPass::setInputs(const GBuffer& g, const RtAccel& accel, const PerFrameUniform& lights,
@@ -47,11 +48,14 @@ void RtSoftShadowPass::setInputs(const GBuffer& g, const RtAccel& accel, const P
 void RtSoftShadowPass::record(CommandRecorder& rec) const {
     using namespace access;
     const VkPipelineStageFlags2 stage = variant_ == RtShadowVariant::RayQuery ? kCompute : kRayTracing;
-    rec.require({read(gbuffer_->position, sampledRead(stage)), read(gbuffer_->normal, sampledRead(stage)),
-                 read(accel_->tlasBuffer(), accelRead(stage)), write(raw_, storageWrite(stage), true)});
+    std::vector<ResourceUse> uses{read(gbuffer_->position, sampledRead(stage)), read(gbuffer_->normal, sampledRead(stage)),
+                                  read(accel_->tlasBuffer(), accelRead(stage)), write(raw_, storageWrite(stage), true)};
+    appendSceneSetReads(uses, accel_->scene(), stage);
+    rec.require(uses);
     const uint32_t offset = lights_->offset(rec.frame());
     vkCmdBindPipeline(rec, bindPoint_, rtPipeline_ ? rtPipeline_.pipeline() : pipeline_.get());
-    vkCmdBindDescriptorSets(rec, bindPoint_, layout_, 0, 2, sets_, 1, &offset);
+    const VkDescriptorSet sets[3] = {sets_[0], sets_[1], accel_->scene().sceneSet()};
+    vkCmdBindDescriptorSets(rec, bindPoint_, layout_, 0, 3, sets, 1, &offset);
     if (variant_ == RtShadowVariant::RayQuery) {
         const uint32_t g = VOLTEX_RT_SHADOW_WORKGROUP;
         vkCmdDispatch(rec, (gbuffer_->width + g - 1) / g, (gbuffer_->height + g - 1) / g, 1);

@@ -8,7 +8,9 @@
 // Outputs: raw visibility, RG16F, a layer per light, written whole every frame.
 // Two variants trace the same rays with the same GLSL (soft_shadow_common.glsl):
 //   RayQuery  compute shader, 8x8 workgroups
-//   Pipeline  raygen + miss + a closest-hit shader that reports the hit distance
+//   Pipeline  raygen + miss + a hit group of a closest-hit shader that reports the hit
+//             distance and the alpha test's any-hit shader (non-opaque geometry only)
+// Both read GpuScene's scene set (set 2) where a ray meets an alpha-tested material.
 #pragma once
 
 #include "gpu/pipelines.h"
@@ -22,7 +24,7 @@ namespace voltex {
 
 class RtSoftShadowPass {
 public:
-    RtSoftShadowPass(const GpuContext& ctx, RtShadowVariant variant);
+    RtSoftShadowPass(const GpuContext& ctx, RtShadowVariant variant, VkDescriptorSetLayout sceneSetLayout);
 
     // (Re)creates the raw visibility for this size and light count (the old one retired) and
     // writes fresh descriptor sets.

@@ -1,7 +1,10 @@
 #include "renderer/shadow_map_pass.h"
 
+#include <algorithm>
+
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "renderer/rt_shadow.h"
 #include "shaders/shared/shadow_map.h"
 
 namespace voltex {
@@ -17,7 +20,7 @@ ShadowMapPass::ShadowMapPass(const GpuContext& ctx, const GpuScene& scene, uint3
 
     setLayout_ = createSetLayout(
         ctx, {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, VK_SHADER_STAGE_VERTEX_BIT}}, "shadow map");
-    layout_ = createPipelineLayout(ctx, {setLayout_}, sizeof(gpu::ShadowDrawPushConstants),
+    layout_ = createPipelineLayout(ctx, {setLayout_, scene.sceneSetLayout()}, sizeof(gpu::ShadowDrawPushConstants),
                                    VK_SHADER_STAGE_VERTEX_BIT);
     GraphicsPipelineDesc desc;
     desc.vertexShader = "shadow_map.vert";
@@ -27,6 +30,18 @@ ShadowMapPass::ShadowMapPass(const GpuContext& ctx, const GpuScene& scene, uint3
     desc.depthWrite = true;
     desc.depthBias = true;
     pipeline_ = createGraphicsPipeline(ctx, layout_, desc);
+    const Scene& sc = scene.scene();
+    const bool anyAlpha = std::any_of(sc.instances.begin(), sc.instances.end(), [&](const Instance& i) {
+        const uint32_t m = scene.meshes()[i.mesh].material;
+        return m < sc.materials.size() && sc.materials[m].alphaTested();
+    });
+    if (anyAlpha) {
+        desc.vertexShader = "shadow_map_alpha.vert";
+        desc.fragmentShader = "shadow_map_alpha.frag";
+        desc.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
+                                 {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)}};
+        alphaPipeline_ = createGraphicsPipeline(ctx, layout_, desc);
+    }
     pool_ = DescriptorPool(ctx, 1);
     set_ = pool_.allocate(setLayout_);
     DescriptorWriter().perFrame(0, uniform_).update(ctx.device(), set_);
@@ -51,10 +66,13 @@ void ShadowMapPass::setLight(uint32_t frame, const glm::vec3& lightDirection) {
 }
 
 void ShadowMapPass::record(CommandRecorder& rec) const {
-    rec.require({write(map_, access::kDepthAttachmentWrite, true),
-                 read(scene_.vertexBuffer(), {VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT,
-                                              VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT}),
-                 read(scene_.indexBuffer(), {VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT, VK_ACCESS_2_INDEX_READ_BIT})});
+    std::vector<ResourceUse> uses{write(map_, access::kDepthAttachmentWrite, true),
+                                  read(scene_.vertexBuffer(), {VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT,
+                                                               VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT}),
+                                  read(scene_.indexBuffer(), {VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT, VK_ACCESS_2_INDEX_READ_BIT})};
+    if (alphaPipeline_)
+        appendSceneSetReads(uses, scene_, VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT);
+    rec.require(uses);
     VkCommandBuffer cmd = rec.cmd();
     VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     depth.imageView = map_.view();
@@ -71,18 +89,27 @@ void ShadowMapPass::record(CommandRecorder& rec) const {
     // Slope-scaled bias: grows with the depth slope of each triangle, so grazing faces get
     // the larger bias they need and faces toward the sun keep contact shadows.
     vkCmdSetDepthBias(cmd, 0.0f, 0.0f, 1.5f);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
     const uint32_t uniformOffset = uniform_.offset(rec.frame());
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, 1, &set_, 1, &uniformOffset);
+    const VkDescriptorSet sets[2] = {set_, scene_.sceneSet()};
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, alphaPipeline_ ? 2 : 1, sets, 1,
+                            &uniformOffset);
     VkDeviceSize offset = 0;
     VkBuffer vb = scene_.vertexBuffer();
     vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
     vkCmdBindIndexBuffer(cmd, scene_.indexBuffer(), 0, VK_INDEX_TYPE_UINT32);
-    for (const Instance& inst : scene_.scene().instances) {
-        const GpuMeshRange& r = scene_.meshes()[inst.mesh];
-        gpu::ShadowDrawPushConstants pc{inst.transform};
-        vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof pc, &pc);
-        vkCmdDrawIndexed(cmd, r.indexCount, 1, r.firstIndex, int32_t(r.vertexOffset), 0);
+    // Opaque instances first (depth only), then the alpha-tested ones (discard in the holes).
+    const Scene& sc = scene_.scene();
+    for (int alphaPass = 0; alphaPass < (alphaPipeline_ ? 2 : 1); ++alphaPass) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, alphaPass ? alphaPipeline_.get() : pipeline_.get());
+        for (uint32_t i = 0; i < sc.instances.size(); ++i) {
+            const Instance& inst = sc.instances[i];
+            const GpuMeshRange& r = scene_.meshes()[inst.mesh];
+            const bool alpha = r.material < sc.materials.size() && sc.materials[r.material].alphaTested();
+            if (alpha != bool(alphaPass) || r.indexCount == 0) continue;
+            gpu::ShadowDrawPushConstants pc{inst.transform, glm::uvec4(i, 0, 0, 0)};
+            vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof pc, &pc);
+            vkCmdDrawIndexed(cmd, r.indexCount, 1, r.firstIndex, int32_t(r.vertexOffset), 0);
+        }
     }
     vkCmdEndRendering(cmd);
 }

@@ -6,6 +6,9 @@
 //          sphere, PCF and bias parameters) that the lighting pass reads.
 // The orthographic frustum is fitted to the whole scene's bounds: simple and stable, at the
 // price of resolution on big scenes (that is the PCF path's known weakness RT fixes).
+// Instances of alpha-tested materials are drawn by a second pipeline whose fragment shader
+// discards where the alpha is below the cutoff (shadow_map_alpha.frag: the RT passes' test,
+// alpha_test.glsl, through GpuScene's scene set at set 1), so PCF's fence has holes too.
 #pragma once
 
 #include "gpu/pipelines.h"
@@ -37,6 +40,7 @@ private:
     UniqueDescriptorSetLayout setLayout_;
     UniquePipelineLayout layout_;
     UniquePipeline pipeline_;
+    UniquePipeline alphaPipeline_;  // alpha-tested instances (only when the scene has some)
     DescriptorPool pool_;
     VkDescriptorSet set_ = VK_NULL_HANDLE;
 };

@@ -31,6 +31,13 @@ const RefScene kScenes[] = {
     {"thin", "builtin:thin", 1.0f, {0, 0, 0}, 1280, 720},
     {"engine_glb", "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb",
      1.0f, {0, 0, 0}},
+    // Alpha-tested shadows (issue 11): a MASK fence card and leaf cards (TEXCOORD_1, COLOR_0
+    // alpha) over a floor, the sun 30 and 8 degrees up, and the fence as BLEND (coverage
+    // thresholded at 0.5, nearest filtering). Full resolution: the knot holes' shadows are a
+    // few centimetres across.
+    {"fence_sun30", "builtin:fence", 1.0f, {0, 0, 0}, 1280, 720},
+    {"fence_sun8", "builtin:fence8", 1.0f, {0, 0, 0}, 1280, 720},
+    {"fence_blend", "builtin:fence_blend", 1.0f, {0, 0, 0}, 1280, 720},
 };
 
 // Appends one row: scene, backend, agreement away from edges (the criterion), agreement on

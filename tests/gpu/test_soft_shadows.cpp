@@ -38,6 +38,8 @@ const SoftScene kScenes[] = {
     {"city_x100_20km_sun_2", "builtin:default", 2.0f, 100.0f, {20000.0f, 0.0f, 0.0f}},
     {"terrain_sun_2", "builtin:terrain", 2.0f},
     {"thin_sun_1", "builtin:thin", 1.0f, 1.0f, {0, 0, 0}, 640, 360},
+    // Alpha-tested (issue 11): the reference's filter samples the same texture at level 0.
+    {"fence_sun_1", "builtin:fence", 1.0f, 1.0f, {0, 0, 0}, 640, 360},
 };
 void PrintTo(const SoftScene& s, std::ostream* os) { *os << s.name; }
 
@@ -157,6 +159,24 @@ TEST(SoftShadowPath, HardSunIsTheHardMaskBitForBit) {
         EXPECT_EQ(differing, 0u);
         EXPECT_EQ(soft.readShadowFactor().pixels, mask.pixels);
     }
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
+// Both RT variants trace the same sample sequence and test alpha alike: on alpha-tested
+// fence and leaf cards too, their raw visibility is identical.
+TEST(SoftShadowPath, BothVariantsTestAlphaAlike) {
+    auto ctx = test::makeContext();
+    test::requireRayTracing(*ctx);
+    Image8 raw[2];
+    for (int v = 0; v < 2; ++v) {
+        DemoOptions o = test::options("builtin:fence", v == 0 ? ShadowMode::RayQuery : ShadowMode::Pipeline, 320, 180);
+        o.sunAngle = 2.0f;
+        o.frames = 2;
+        DemoFrame f = renderDemoFrame(*ctx, o);
+        raw[v] = f.pipeline->readRawVisibility(0);
+    }
+    EXPECT_EQ(raw[0].pixels, raw[1].pixels);
+    EXPECT_TRUE(std::any_of(raw[0].pixels.begin(), raw[0].pixels.end(), [](uint8_t x) { return x == 0; }));
     EXPECT_VALIDATION_CLEAN(*ctx);
 }
 
