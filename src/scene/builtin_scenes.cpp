@@ -550,8 +550,8 @@ Scene makeFence(FenceVariant variant) {
     s.hasLight = true;
     if (variant == FenceVariant::Sun8) {
         // The fence's shadow is 1.3 / tan 8 = 9.2 m long: look down on it from further back.
-        s.camera.eye = {2.5f, 7.5f, 16.0f};
-        s.camera.target = {0.8f, 0.0f, 5.0f};
+        s.camera.eye = {1.8f, 6.0f, 13.5f};
+        s.camera.target = {1.0f, 0.0f, 4.8f};
     } else {
         s.camera.eye = {1.2f, 3.6f, 6.5f};
         s.camera.target = {0.2f, 0.3f, 1.4f};
