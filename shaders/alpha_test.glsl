@@ -16,8 +16,8 @@
 #extension GL_EXT_nonuniform_qualifier : require
 #include "shared/material.h"
 
-layout(std430, set = VOLTEX_ALPHA_SCENE_SET, binding = VOLTEX_BINDING_SCENE_MATERIALS) readonly buffer AlphaSceneMaterials {
-    MaterialGpu alphaMaterials[];
+layout(std430, set = VOLTEX_ALPHA_SCENE_SET, binding = VOLTEX_BINDING_SCENE_MATERIALS) readonly buffer Materials {
+    MaterialGpu materials[];
 };
 layout(std430, set = VOLTEX_ALPHA_SCENE_SET, binding = VOLTEX_BINDING_SCENE_INSTANCES) readonly buffer AlphaSceneInstances {
     InstanceGpu alphaInstances[];
@@ -31,27 +31,24 @@ layout(std430, set = VOLTEX_ALPHA_SCENE_SET, binding = VOLTEX_BINDING_SCENE_TRIA
 layout(std430, set = VOLTEX_ALPHA_SCENE_SET, binding = VOLTEX_BINDING_SCENE_ATTRIBUTES) readonly buffer AlphaSceneAttributes {
     float alphaAttributes[];  // voltex::VertexAttributes: tangent xyzw, uv1, colour (4 x unorm16)
 };
-layout(set = VOLTEX_ALPHA_SCENE_SET, binding = VOLTEX_BINDING_SCENE_TEXTURES) uniform sampler2D alphaTextures[];
+layout(set = VOLTEX_ALPHA_SCENE_SET, binding = VOLTEX_BINDING_SCENE_TEXTURES) uniform sampler2D sceneTextures[];
 
-// Materials are read field by field (a whole-struct copy into a local becomes OpCopyLogical).
-#define ALPHA_MATERIAL alphaMaterials[material]
+// The slot's texCoord set and KHR_texture_transform: the G-buffer's own code.
+#include "material_sampling.glsl"
 
 // The material's alpha at texture coordinates uv0 (TEXCOORD_0) and uv1 (TEXCOORD_1) with
-// the interpolated COLOR_0 alpha (1 where the mesh has none).
+// the interpolated COLOR_0 alpha (1 where the mesh has none). Level 0 of the texture.
 float materialAlpha(uint material, vec2 uv0, vec2 uv1, float vertexAlpha) {
-    float alpha = ALPHA_MATERIAL.baseColorFactor.a * vertexAlpha;
-    uint flags = ALPHA_MATERIAL.textures2.y;
-    if ((flags & VOLTEX_MATERIAL_HAS_TEXTURE(VOLTEX_SLOT_BASE_COLOR)) != 0u) {
-        vec3 uv = vec3((flags & VOLTEX_MATERIAL_TEXCOORD1(VOLTEX_SLOT_BASE_COLOR)) != 0u ? uv1 : uv0, 1.0);
-        vec2 st = vec2(dot(ALPHA_MATERIAL.uvTransform[2 * VOLTEX_SLOT_BASE_COLOR].xyz, uv),
-                       dot(ALPHA_MATERIAL.uvTransform[2 * VOLTEX_SLOT_BASE_COLOR + 1].xyz, uv));
-        alpha *= textureLod(alphaTextures[nonuniformEXT(ALPHA_MATERIAL.textures.x)], st, 0.0).a;
+    float alpha = materials[material].baseColorFactor.a * vertexAlpha;
+    if (materialHasTexture(material, VOLTEX_SLOT_BASE_COLOR)) {
+        vec2 st = materialUv(material, VOLTEX_SLOT_BASE_COLOR, uv0, uv1);
+        uint texture = materialTextureIndex(material, VOLTEX_SLOT_BASE_COLOR);
+        alpha *= textureLod(sceneTextures[nonuniformEXT(texture)], st, 0.0).a;
     }
     return alpha;
 }
 
-float materialShadowCutoff(uint material) { return ALPHA_MATERIAL.params.w; }
-#undef ALPHA_MATERIAL
+float materialShadowCutoff(uint material) { return materials[material].params.w; }
 
 bool materialBlocks(uint material, vec2 uv0, vec2 uv1, float vertexAlpha) {
     return materialAlpha(material, uv0, uv1, vertexAlpha) >= materialShadowCutoff(material);

@@ -1,13 +1,14 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // Pass 1b, shadow map, alpha-tested instances: depth from the sun plus what the fragment
-// shader's alpha test needs (texture coordinates, COLOR_0 alpha, the material).
+// shader's alpha test needs: texture coordinates (binding 0's uv, binding 1's uv1), COLOR_0
+// alpha and the material (push constants; the scene set is read by the fragment stage only).
 #include "shared/shadow_map.h"
-#define VOLTEX_ALPHA_SCENE_SET 1
-#include "alpha_test.glsl"
 
 layout(location = 0) in vec3 inPosition;
 layout(location = 2) in vec2 inUv;
+layout(location = 4) in vec2 inUv1;
+layout(location = 5) in vec4 inColor;
 layout(std140, set = 0, binding = 0) uniform ShadowBlock { ShadowUniform shadow; };
 layout(push_constant) uniform PushBlock { ShadowDrawPushConstants draw; };
 
@@ -18,12 +19,8 @@ layout(location = 3) flat out uint outMaterial;
 
 void main() {
     gl_Position = shadow.lightViewProj * (draw.model * vec4(inPosition, 1.0));
-    uint instance = draw.instance.x;
-    // gl_VertexIndex includes the draw's vertexOffset: an index into the whole vertex buffer,
-    // which the attributes parallel.
-    uint v = uint(gl_VertexIndex);
     outUv0 = inUv;
-    outUv1 = alphaVertexUv1(v);
-    outVertexAlpha = (alphaInstances[instance].flags & VOLTEX_INSTANCE_HAS_COLORS) != 0u ? alphaVertexColorAlpha(v) : 1.0;
-    outMaterial = alphaInstances[instance].material;
+    outUv1 = inUv1;
+    outVertexAlpha = draw.instance.z != 0u ? inColor.a : 1.0;
+    outMaterial = draw.instance.y;
 }

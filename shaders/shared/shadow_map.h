@@ -12,8 +12,8 @@ struct ShadowUniform {
 };
 VOLTEX_ASSERT_SIZE(ShadowUniform, 80);
 
-// Shadow map draw push constants: the instance's model matrix, and (alpha-tested draws) its
-// scene instance index in instance.x (InstanceGpu[], the scene set).
+// Shadow map draw push constants: the instance's model matrix, and for alpha-tested draws
+// instance = (scene instance, material, 1 if the mesh has COLOR_0, 0).
 struct ShadowDrawPushConstants {
     mat4 model;
     uvec4 instance;

@@ -115,8 +115,7 @@ void RtAccel::buildBlases() {
     std::vector<bool> deforms(meshes.size(), false);
     alphaTested_.assign(meshes.size(), false);
     for (size_t i = 0; i < meshes.size(); ++i) {
-        const std::vector<Material>& materials = scene_.scene().materials;
-        alphaTested_[i] = meshes[i].material < materials.size() && materials[meshes[i].material].alphaTested();
+        alphaTested_[i] = scene_.meshAlphaTested(uint32_t(i));
         stats_.alphaTestedBlases += alphaTested_[i] ? 1 : 0;
     }
     for (const Instance& inst : scene_.scene().instances)

@@ -41,12 +41,6 @@ void writeRtGBufferSet(VkDevice device, VkDescriptorSet set, const GBuffer& g) {
         .update(device, set);
 }
 
-void appendSceneSetReads(std::vector<ResourceUse>& uses, const GpuScene& scene, VkPipelineStageFlags2 stage) {
-    using namespace access;
-    for (const Buffer* b : scene.sceneSetBuffers()) uses.push_back(read(*b, storageRead(stage)));
-    for (const Image* t : scene.sceneSetTextures()) uses.push_back(read(*t, sampledRead(stage)));
-}
-
 RtShadowPass::RtShadowPass(const GpuContext& ctx, RtShadowVariant variant, VkDescriptorSetLayout sceneSetLayout)
     : ctx_(ctx), variant_(variant) {
     const GpuFeatures& f = ctx.features();
@@ -100,7 +94,7 @@ void RtShadowPass::record(CommandRecorder& rec, RtShadowResources& r, const glm:
                                   read(gbuffer_->normal, sampledRead(stage)),
                                   read(accel_->tlasBuffer(), accelRead(stage)),
                                   write(r.shadow_texture, storageWrite(stage), true)};
-    appendSceneSetReads(uses, accel_->scene(), stage);
+    accel_->scene().declareSceneSetReads(uses, stage);
     rec.require(uses);
     const uint32_t offset = r.uniform_buffer.offset(rec.frame());
     vkCmdBindPipeline(rec, bindPoint_, rtPipeline_ ? rtPipeline_.pipeline() : pipeline_.get());

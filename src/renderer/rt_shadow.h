@@ -39,8 +39,6 @@ enum class RtShadowVariant { RayQuery, Pipeline };
 // Set 0 of both RT shadow passes (hard and soft): the G-buffer's position and geometric normal.
 UniqueDescriptorSetLayout createRtGBufferLayout(const GpuContext& ctx, VkShaderStageFlags stage, const char* name);
 void writeRtGBufferSet(VkDevice device, VkDescriptorSet set, const GBuffer& gbuffer);
-// The reads of GpuScene's scene set (its buffers and textures) by shaders in `stage`.
-void appendSceneSetReads(std::vector<ResourceUse>& uses, const GpuScene& scene, VkPipelineStageFlags2 stage);
 
 class RtShadowPass {
 public:

@@ -50,7 +50,7 @@ void RtSoftShadowPass::record(CommandRecorder& rec) const {
     const VkPipelineStageFlags2 stage = variant_ == RtShadowVariant::RayQuery ? kCompute : kRayTracing;
     std::vector<ResourceUse> uses{read(gbuffer_->position, sampledRead(stage)), read(gbuffer_->normal, sampledRead(stage)),
                                   read(accel_->tlasBuffer(), accelRead(stage)), write(raw_, storageWrite(stage), true)};
-    appendSceneSetReads(uses, accel_->scene(), stage);
+    accel_->scene().declareSceneSetReads(uses, stage);
     rec.require(uses);
     const uint32_t offset = lights_->offset(rec.frame());
     vkCmdBindPipeline(rec, bindPoint_, rtPipeline_ ? rtPipeline_.pipeline() : pipeline_.get());

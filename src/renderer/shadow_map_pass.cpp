@@ -4,7 +4,6 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "renderer/rt_shadow.h"
 #include "shaders/shared/shadow_map.h"
 
 namespace voltex {
@@ -30,16 +29,14 @@ ShadowMapPass::ShadowMapPass(const GpuContext& ctx, const GpuScene& scene, uint3
     desc.depthWrite = true;
     desc.depthBias = true;
     pipeline_ = createGraphicsPipeline(ctx, layout_, desc);
-    const Scene& sc = scene.scene();
-    const bool anyAlpha = std::any_of(sc.instances.begin(), sc.instances.end(), [&](const Instance& i) {
-        const uint32_t m = scene.meshes()[i.mesh].material;
-        return m < sc.materials.size() && sc.materials[m].alphaTested();
-    });
-    if (anyAlpha) {
+    if (scene.anyAlphaTested()) {
         desc.vertexShader = "shadow_map_alpha.vert";
         desc.fragmentShader = "shadow_map_alpha.frag";
+        desc.vertexStrides = {sizeof(Vertex), sizeof(VertexAttributes)};
         desc.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
-                                 {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)}};
+                                 {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)},
+                                 {4, 1, VK_FORMAT_R32G32_SFLOAT, offsetof(VertexAttributes, uv1)},
+                                 {5, 1, VK_FORMAT_R16G16B16A16_UNORM, offsetof(VertexAttributes, color)}};
         alphaPipeline_ = createGraphicsPipeline(ctx, layout_, desc);
     }
     pool_ = DescriptorPool(ctx, 1);
@@ -70,8 +67,11 @@ void ShadowMapPass::record(CommandRecorder& rec) const {
                                   read(scene_.vertexBuffer(), {VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT,
                                                                VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT}),
                                   read(scene_.indexBuffer(), {VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT, VK_ACCESS_2_INDEX_READ_BIT})};
-    if (alphaPipeline_)
-        appendSceneSetReads(uses, scene_, VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT);
+    if (alphaPipeline_) {
+        uses.push_back(read(scene_.attributeBuffer(), {VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT,
+                                                       VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT}));
+        scene_.declareSceneSetReads(uses, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT);
+    }
     rec.require(uses);
     VkCommandBuffer cmd = rec.cmd();
     VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
@@ -93,9 +93,9 @@ void ShadowMapPass::record(CommandRecorder& rec) const {
     const VkDescriptorSet sets[2] = {set_, scene_.sceneSet()};
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, alphaPipeline_ ? 2 : 1, sets, 1,
                             &uniformOffset);
-    VkDeviceSize offset = 0;
-    VkBuffer vb = scene_.vertexBuffer();
-    vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
+    const VkDeviceSize offsets[2] = {0, 0};
+    const VkBuffer vbs[2] = {scene_.vertexBuffer(), scene_.attributeBuffer()};
+    vkCmdBindVertexBuffers(cmd, 0, alphaPipeline_ ? 2 : 1, vbs, offsets);
     vkCmdBindIndexBuffer(cmd, scene_.indexBuffer(), 0, VK_INDEX_TYPE_UINT32);
     // Opaque instances first (depth only), then the alpha-tested ones (discard in the holes).
     const Scene& sc = scene_.scene();
@@ -104,9 +104,10 @@ void ShadowMapPass::record(CommandRecorder& rec) const {
         for (uint32_t i = 0; i < sc.instances.size(); ++i) {
             const Instance& inst = sc.instances[i];
             const GpuMeshRange& r = scene_.meshes()[inst.mesh];
-            const bool alpha = r.material < sc.materials.size() && sc.materials[r.material].alphaTested();
+            const bool alpha = scene_.meshAlphaTested(inst.mesh);
             if (alpha != bool(alphaPass) || r.indexCount == 0) continue;
-            gpu::ShadowDrawPushConstants pc{inst.transform, glm::uvec4(i, 0, 0, 0)};
+            gpu::ShadowDrawPushConstants pc{inst.transform,
+                                            glm::uvec4(i, r.material, sc.meshes[inst.mesh].hasColors ? 1u : 0u, 0u)};
             vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof pc, &pc);
             vkCmdDrawIndexed(cmd, r.indexCount, 1, r.firstIndex, int32_t(r.vertexOffset), 0);
         }
