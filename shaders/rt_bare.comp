@@ -2,7 +2,9 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_ray_query : require
 // voltex_bench's bare shadow-ray kernel, ray-query variant: read a ray, trace it with the RT
-// shadow pass's flags, write one word. Nothing else, so its rays/s is the traversal's alone.
+// shadow pass's flags, write one word. Nothing else, so its rays/s is the traversal's alone
+// (and, on alpha-tested geometry, the alpha test's: the pass's own candidate loop).
+#include "shared/bindings.h"
 #include "shared/rt_bare.h"
 
 layout(local_size_x = VOLTEX_RT_BARE_WORKGROUP) in;
@@ -16,6 +18,9 @@ layout(std430, set = VOLTEX_SET_BARE, binding = VOLTEX_BINDING_BARE_HITS) writeo
 layout(push_constant) uniform Push {
     BarePushConstants pc;
 };
+#define VOLTEX_ALPHA_SCENE_SET VOLTEX_SET_RT_SCENE
+#define VOLTEX_ALPHA_RAY_QUERY
+#include "alpha_test.glsl"
 
 void main() {
     // 2D grid of 1D workgroups: a 4K frame needs more than the 65535 groups one row may hold.
@@ -29,10 +34,6 @@ void main() {
         hits[i] = 0u;
         return;
     }
-    rayQueryEXT rq;
-    rayQueryInitializeEXT(rq, tlas, gl_RayFlagsTerminateOnFirstHitEXT | gl_RayFlagsOpaqueEXT, 0xFF,
-                          origin.xyz, 0.0, direction.xyz, direction.w);
-    while (rayQueryProceedEXT(rq)) {
-    }
-    hits[i] = rayQueryGetIntersectionTypeEXT(rq, true) == gl_RayQueryCommittedIntersectionNoneEXT ? 0u : 1u;
+    float hitT;
+    hits[i] = traceShadowRayQuery(origin.xyz, direction.xyz, direction.w, hitT) ? 1u : 0u;
 }

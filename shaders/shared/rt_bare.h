@@ -15,7 +15,8 @@
 #define VOLTEX_SET_BARE_GEN 2
 #define VOLTEX_BINDING_BARE_GEN_RAYS 0     // BareRay[width * height], writeonly
 
-// ---- rt_bare.comp / rt_bare.rgen: one set.
+// ---- rt_bare.comp / rt_bare.rgen: set 0, and GpuScene's scene set at VOLTEX_SET_RT_SCENE (2)
+// for the alpha test (set 1 is empty).
 #define VOLTEX_SET_BARE 0
 #define VOLTEX_BINDING_BARE_TLAS 0         // accelerationStructureEXT
 #define VOLTEX_BINDING_BARE_RAYS 1         // BareRay[count], readonly

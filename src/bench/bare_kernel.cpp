@@ -121,12 +121,16 @@ BareShadowKernel::BareShadowKernel(const GpuContext& ctx, RtShadowVariant varian
                                   {VOLTEX_BINDING_BARE_RAYS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stage},
                                   {VOLTEX_BINDING_BARE_HITS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, stage}},
                                  "bare kernel");
-    layout_ = createPipelineLayout(ctx, {setLayout_}, sizeof(gpu::BarePushConstants), stage);
+    // The scene set at set 2, where the RT shadow passes have it: the kernel tests alpha with
+    // the same alpha_test.glsl and any-hit shader, so it traces exactly the pass's rays.
+    emptyLayout_ = createSetLayout(ctx, std::initializer_list<DescriptorBinding>{}, "bare kernel (empty)");
+    layout_ = createPipelineLayout(ctx, {setLayout_, emptyLayout_, accel.scene().sceneSetLayout()},
+                                   sizeof(gpu::BarePushConstants), stage);
     if (variant == RtShadowVariant::RayQuery)
         pipeline_ = createComputePipeline(ctx, layout_, "rt_bare.comp");
     else
         rtPipeline_ = VisibilityRayPipeline(ctx, layout_, "rt_bare.rgen", "rt_shadow.rmiss",
-                                            "bare kernel pipeline");
+                                            "bare kernel pipeline", {}, "rt_alpha.rahit");
     pool_ = DescriptorPool(ctx, 1);
     set_ = pool_.allocate(setLayout_);
     DescriptorWriter()
@@ -149,10 +153,14 @@ double BareShadowKernel::trace() {
         VkCommandBuffer cmd = rec.cmd();
         timer_.begin(cmd);
         // Outside the timed region, as the ray upload is.
-        rec.require({read(accel_.tlasBuffer(), access::accelRead(stage2)), read(rays_, access::bufferRead(stage2)),
-                     write(hits_, access::bufferWrite(stage2))});
+        std::vector<ResourceUse> uses{read(accel_.tlasBuffer(), access::accelRead(stage2)),
+                                      read(rays_, access::bufferRead(stage2)), write(hits_, access::bufferWrite(stage2))};
+        accel_.scene().declareSceneSetReads(uses, stage2);
+        rec.require(uses);
         vkCmdBindPipeline(cmd, bind, rtPipeline_ ? rtPipeline_.pipeline() : pipeline_.get());
         vkCmdBindDescriptorSets(cmd, bind, layout_, 0, 1, &set_, 0, nullptr);
+        const VkDescriptorSet sceneSet = accel_.scene().sceneSet();
+        vkCmdBindDescriptorSets(cmd, bind, layout_, 2, 1, &sceneSet, 0, nullptr);
         vkCmdPushConstants(cmd, layout_, stage, 0, sizeof push, &push);
         timer_.scope(cmd, "bare");
         if (rq) {

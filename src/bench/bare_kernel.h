@@ -56,6 +56,7 @@ private:
     uint32_t count_ = 0;
     Buffer rays_, hits_;
     UniqueDescriptorSetLayout setLayout_;
+    UniqueDescriptorSetLayout emptyLayout_;  // set 1: unused (the scene set is set 2, as in the RT passes)
     UniquePipelineLayout layout_;
     UniquePipeline pipeline_;
     DescriptorPool pool_;
