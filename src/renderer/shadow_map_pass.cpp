@@ -1,7 +1,5 @@
 #include "renderer/shadow_map_pass.h"
 
-#include <algorithm>
-
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "shaders/shared/shadow_map.h"

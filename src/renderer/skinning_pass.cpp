@@ -81,11 +81,14 @@ void SkinningPass::setPose(uint32_t frame, const Pose& pose) {
     for (size_t s = 0, k = 0; s < pose.jointMatrices.size(); ++s)
         for (const glm::mat4& m : pose.jointMatrices[s]) joints[k++] = m;
     auto* weights = static_cast<float*>(weights_.data()) + size_t(frame) * weightsPerFrame_;
-    for (const Range& r : ranges_)
-        for (uint32_t t = 0; t < r.targets; ++t) {
-            const std::vector<float>& w = pose.morphWeights[r.mesh];
-            weights[r.firstWeight + t] = t < w.size() ? w[t] : 0.0f;
-        }
+    for (const Range& r : ranges_) {
+        // A scene without a node hierarchy (code-built, or a file that does not animate) has
+        // no posed weights: the mesh's own default weights apply.
+        const std::vector<float>& w = r.mesh < pose.morphWeights.size()
+                                          ? pose.morphWeights[r.mesh]
+                                          : scene_.scene().meshes[r.mesh].deformation.defaultWeights;
+        for (uint32_t t = 0; t < r.targets; ++t) weights[r.firstWeight + t] = t < w.size() ? w[t] : 0.0f;
+    }
 }
 
 void SkinningPass::record(CommandRecorder& rec) const {

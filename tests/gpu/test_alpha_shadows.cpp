@@ -53,6 +53,53 @@ TEST(AlphaShadows, BlendIsThresholdedCoverage) {
     EXPECT_VALIDATION_CLEAN(*ctx);
 }
 
+// A deforming (morphed) alpha-tested mesh is built ALLOW_UPDATE, refitted every frame from the
+// deformed vertices, and still non-opaque: with its morph weight 0 its shadow is the rigid
+// fence's, pixel for pixel, in both RT variants (the alpha test reads the deformed copy's
+// texture coordinates through the scene set).
+TEST(AlphaShadows, DeformingAlphaTestedMeshesKeepTheirHoles) {
+    auto ctx = test::makeContext();
+    test::requireRayTracing(*ctx);
+    const Scene rigid = test::hardSunScene("builtin:fence");
+    Scene morphed = rigid;
+    bool found = false;
+    for (Mesh& m : morphed.meshes)
+        if (m.name == "fence card") {
+            m.deformation.targetPositions = {std::vector<glm::vec3>(m.vertices.size(), glm::vec3(0.0f, 0.0f, 1.0f))};
+            m.deformation.targetNormals = {{}};  // one (empty: no normal deltas) per target
+            m.deformation.defaultWeights = {0.0f};
+            found = true;
+        }
+    ASSERT_TRUE(found);
+    for (ShadowBackend backend : {ShadowBackend::RayQuery, ShadowBackend::Pipeline}) {
+        RenderSettings rs;
+        rs.width = 480;
+        rs.height = 270;
+        rs.backend = backend;
+        rs.ibl.enabled = false;
+        DeferredPipeline a(*ctx, rigid, rs);
+        a.renderFrame();
+        DeferredPipeline b(*ctx, morphed, rs);
+        // Two poses (the default weights): the mesh is deformed in compute, its BLAS rebuilt,
+        // then refitted, from the deformed vertex buffer.
+        for (int k = 0; k < 2; ++k) {
+            b.update({.pose = Pose{}});
+            b.renderFrame();
+        }
+        ASSERT_NE(b.accelStats(), nullptr);
+        EXPECT_EQ(b.accelStats()->deformingBlases, 1u);
+        EXPECT_EQ(b.accelStats()->alphaTestedBlases, 2u);  // the card and the leaf
+        EXPECT_EQ(b.accelStats()->blasRebuilds, 1u);
+        EXPECT_EQ(b.accelStats()->blasRefits, 1u);
+        const Image8 ma = a.readShadowFactor(), mb = b.readShadowFactor();
+        ASSERT_EQ(ma.pixels.size(), mb.pixels.size());
+        size_t differing = 0;
+        for (size_t i = 0; i < ma.pixels.size(); ++i) differing += ma.pixels[i] != mb.pixels[i];
+        EXPECT_EQ(differing, 0u) << "backend " << int(backend);
+    }
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
 // Opaque-only scenes keep the fast opaque path, so their masks are those main rendered before
 // alpha testing existed, bit for bit. The baselines in tests/data/opaque_masks were written by
 // deferred_demo at dbca2c3 (main before this work), on lavapipe:
