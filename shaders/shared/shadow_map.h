@@ -12,11 +12,13 @@ struct ShadowUniform {
 };
 VOLTEX_ASSERT_SIZE(ShadowUniform, 80);
 
-// Shadow map draw push constants: the instance's model matrix.
+// Shadow map draw push constants: the instance's model matrix, and for alpha-tested draws
+// instance = (scene instance, material, 1 if the mesh has COLOR_0, 0).
 struct ShadowDrawPushConstants {
     mat4 model;
+    uvec4 instance;
 };
-VOLTEX_ASSERT_SIZE(ShadowDrawPushConstants, 64);
+VOLTEX_ASSERT_SIZE(ShadowDrawPushConstants, 80);
 
 VOLTEX_END_NAMESPACE
 #endif

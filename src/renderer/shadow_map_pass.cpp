@@ -17,7 +17,7 @@ ShadowMapPass::ShadowMapPass(const GpuContext& ctx, const GpuScene& scene, uint3
 
     setLayout_ = createSetLayout(
         ctx, {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, VK_SHADER_STAGE_VERTEX_BIT}}, "shadow map");
-    layout_ = createPipelineLayout(ctx, {setLayout_}, sizeof(gpu::ShadowDrawPushConstants),
+    layout_ = createPipelineLayout(ctx, {setLayout_, scene.sceneSetLayout()}, sizeof(gpu::ShadowDrawPushConstants),
                                    VK_SHADER_STAGE_VERTEX_BIT);
     GraphicsPipelineDesc desc;
     desc.vertexShader = "shadow_map.vert";
@@ -27,6 +27,16 @@ ShadowMapPass::ShadowMapPass(const GpuContext& ctx, const GpuScene& scene, uint3
     desc.depthWrite = true;
     desc.depthBias = true;
     pipeline_ = createGraphicsPipeline(ctx, layout_, desc);
+    if (scene.anyAlphaTested()) {
+        desc.vertexShader = "shadow_map_alpha.vert";
+        desc.fragmentShader = "shadow_map_alpha.frag";
+        desc.vertexStrides = {sizeof(Vertex), sizeof(VertexAttributes)};
+        desc.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
+                                 {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)},
+                                 {4, 1, VK_FORMAT_R32G32_SFLOAT, offsetof(VertexAttributes, uv1)},
+                                 {5, 1, VK_FORMAT_R16G16B16A16_UNORM, offsetof(VertexAttributes, color)}};
+        alphaPipeline_ = createGraphicsPipeline(ctx, layout_, desc);
+    }
     pool_ = DescriptorPool(ctx, 1);
     set_ = pool_.allocate(setLayout_);
     DescriptorWriter().perFrame(0, uniform_).update(ctx.device(), set_);
@@ -51,10 +61,16 @@ void ShadowMapPass::setLight(uint32_t frame, const glm::vec3& lightDirection) {
 }
 
 void ShadowMapPass::record(CommandRecorder& rec) const {
-    rec.require({write(map_, access::kDepthAttachmentWrite, true),
-                 read(scene_.vertexBuffer(), {VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT,
-                                              VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT}),
-                 read(scene_.indexBuffer(), {VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT, VK_ACCESS_2_INDEX_READ_BIT})});
+    std::vector<ResourceUse> uses{write(map_, access::kDepthAttachmentWrite, true),
+                                  read(scene_.vertexBuffer(), {VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT,
+                                                               VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT}),
+                                  read(scene_.indexBuffer(), {VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT, VK_ACCESS_2_INDEX_READ_BIT})};
+    if (alphaPipeline_) {
+        uses.push_back(read(scene_.attributeBuffer(), {VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT,
+                                                       VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT}));
+        scene_.declareSceneSetReads(uses, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT);
+    }
+    rec.require(uses);
     VkCommandBuffer cmd = rec.cmd();
     VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     depth.imageView = map_.view();
@@ -71,18 +87,28 @@ void ShadowMapPass::record(CommandRecorder& rec) const {
     // Slope-scaled bias: grows with the depth slope of each triangle, so grazing faces get
     // the larger bias they need and faces toward the sun keep contact shadows.
     vkCmdSetDepthBias(cmd, 0.0f, 0.0f, 1.5f);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
     const uint32_t uniformOffset = uniform_.offset(rec.frame());
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, 1, &set_, 1, &uniformOffset);
-    VkDeviceSize offset = 0;
-    VkBuffer vb = scene_.vertexBuffer();
-    vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
+    const VkDescriptorSet sets[2] = {set_, scene_.sceneSet()};
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, alphaPipeline_ ? 2 : 1, sets, 1,
+                            &uniformOffset);
+    const VkDeviceSize offsets[2] = {0, 0};
+    const VkBuffer vbs[2] = {scene_.vertexBuffer(), scene_.attributeBuffer()};
+    vkCmdBindVertexBuffers(cmd, 0, alphaPipeline_ ? 2 : 1, vbs, offsets);
     vkCmdBindIndexBuffer(cmd, scene_.indexBuffer(), 0, VK_INDEX_TYPE_UINT32);
-    for (const Instance& inst : scene_.scene().instances) {
-        const GpuMeshRange& r = scene_.meshes()[inst.mesh];
-        gpu::ShadowDrawPushConstants pc{inst.transform};
-        vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof pc, &pc);
-        vkCmdDrawIndexed(cmd, r.indexCount, 1, r.firstIndex, int32_t(r.vertexOffset), 0);
+    // Opaque instances first (depth only), then the alpha-tested ones (discard in the holes).
+    const Scene& sc = scene_.scene();
+    for (int alphaPass = 0; alphaPass < (alphaPipeline_ ? 2 : 1); ++alphaPass) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, alphaPass ? alphaPipeline_.get() : pipeline_.get());
+        for (uint32_t i = 0; i < sc.instances.size(); ++i) {
+            const Instance& inst = sc.instances[i];
+            const GpuMeshRange& r = scene_.meshes()[inst.mesh];
+            const bool alpha = scene_.meshAlphaTested(inst.mesh);
+            if (alpha != bool(alphaPass) || r.indexCount == 0) continue;
+            gpu::ShadowDrawPushConstants pc{inst.transform,
+                                            glm::uvec4(i, r.material, sc.meshes[inst.mesh].hasColors ? 1u : 0u, 0u)};
+            vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof pc, &pc);
+            vkCmdDrawIndexed(cmd, r.indexCount, 1, r.firstIndex, int32_t(r.vertexOffset), 0);
+        }
     }
     vkCmdEndRendering(cmd);
 }
