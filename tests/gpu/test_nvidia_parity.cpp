@@ -17,20 +17,18 @@ namespace {
 struct Parity {
     const char* dir;
     const char* scene;
-    bool defaultSun;  // the file has no light: the H100 rendered the default sun of the time
 };
 
-// The H100's images predate issue 11's image work (docs/images.md), so lavapipe renders the
-// frame as it was then: no ground, no FXAA, a 25 000 lux sun (the old "2.5"), and an exposure
-// whose scale is 1 (EV100 = log2(10^4 / 1.2): HDR values go to ACES unscaled, as before).
-// The shadow masks do not depend on any of these but the sun's direction.
-DemoOptions asRenderedThen(const Parity& p, uint32_t w, uint32_t h) {
+// The H100's dumps (scripts/nvidia-run-6, this code) and lavapipe's frame here are rendered
+// with the same fixed settings: no ground, no FXAA, a 25 000 lux sun and an exposure whose
+// scale is 1 (EV100 = log2(10^4 / 1.2)). Fixed, because the automatic exposure follows the
+// frame's own luminance, so a driver difference would move every pixel of both images.
+DemoOptions parityOptions(const Parity& p, uint32_t w, uint32_t h) {
     DemoOptions o = test::options(p.scene, ShadowMode::Pipeline, w, h);
     o.ground = DemoOptions::Ground::Off;
     o.fxaa = false;
     o.exposureEv100 = float(std::log2(10000.0 / 1.2));
     o.sunIntensity = 25000.0f;
-    if (p.defaultSun) o.lightDir = glm::normalize(glm::vec3(-0.4f, -1.0f, -0.3f));
     return o;
 }
 
@@ -41,7 +39,7 @@ TEST_P(NvidiaParity, LavapipeMatchesTheH100WithinTolerance) {
     Image8 nvFinal = readPng(dir / "final.png");
     Image8 nvShadow = readPng(dir / "shadow.png");
     auto ctx = test::makeContext();
-    DemoFrame f = renderDemoFrame(*ctx, asRenderedThen(GetParam(), nvFinal.width, nvFinal.height));
+    DemoFrame f = renderDemoFrame(*ctx, parityOptions(GetParam(), nvFinal.width, nvFinal.height));
     Image8 final = f.pipeline->readFinal();
     Image8 shadow = f.pipeline->readShadowFactor();
     writePng(test::outputDir("nvidia_parity") / (std::string(GetParam().dir) + "_lavapipe.png"), final);
@@ -70,8 +68,8 @@ TEST_P(NvidiaParity, LavapipeMatchesTheH100WithinTolerance) {
 
 INSTANTIATE_TEST_SUITE_P(
     H100, NvidiaParity,
-    ::testing::Values(Parity{"default_small", "builtin:default", false},
-                      Parity{"engine_small", "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb", true}),
+    ::testing::Values(Parity{"default_small", "builtin:default"},
+                      Parity{"engine_small", "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb"}),
     [](const auto& info) { return std::string(info.param.dir); });
 
 }  // namespace
