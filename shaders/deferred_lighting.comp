@@ -170,7 +170,7 @@ void main() {
     float metallic = mro.x;
     float roughness = clamp(mro.y, 0.04, 1.0);
     float materialAo = mro.z;  // the occlusion texture: scales indirect light only (glTF)
-    vec3 V = normalize(frame.cameraPos.xyz - P);
+    vec3 V = normalize(VOLTEX_TOWARDS_VIEWER(frame, P));
     vec3 L = -normalize(frame.lightDir.xyz);
 
     // Shadow factor. A surface whose geometric normal faces away from the sun is unlit

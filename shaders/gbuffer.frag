@@ -82,7 +82,7 @@ void main() {
     mat3 m = mat3(draw.model);
     mat3 cof = mat3(cross(m[1], m[2]), cross(m[2], m[0]), cross(m[0], m[1]));
     vec3 faceNormal = cof * cross(p1 - p0, p2 - p0);
-    vec3 toCamera = frame.cameraPos.xyz - inWorldPos;
+    vec3 toCamera = VOLTEX_TOWARDS_VIEWER(frame, inWorldPos);
     vec3 ng = length(faceNormal) > 0.0 ? normalize(faceNormal) : normalize(toCamera);
     if (dot(ng, toCamera) < 0.0) ng = -ng;
 

@@ -77,7 +77,7 @@ void main() {
     }
     vec3 P = p4.xyz;
     vec3 N = normalize(imageLoad(tNormal, q).xyz);
-    vec3 V = normalize(frame.cameraPos.xyz - P);
+    vec3 V = normalize(VOLTEX_TOWARDS_VIEWER(frame, P));
     float radius = pc.params.x * frame.sceneScale.x;
     float thickness = pc.params.y * radius;
     float maxRadiusPx = pc.params.z * size.y;

@@ -32,8 +32,18 @@ struct FrameUniform {
     vec4 viewport;     // width, height, 1/width, 1/height
     vec4 sceneScale;   // x: scene radius (world units), for debug views and SSGI radii
     mat4 prevViewProj; // last frame's viewProj (motion vectors); the current one on frame 0
+    vec4 viewDirection; // xyz: the unit direction the camera looks; w: 1 orthographic, 0 perspective
 };
-VOLTEX_ASSERT_SIZE(FrameUniform, 304);
+VOLTEX_ASSERT_SIZE(FrameUniform, 320);
+
+#ifndef __cplusplus
+// The direction from a surface point towards the viewer (not normalised for a perspective
+// camera): the eye's position, or -- for an orthographic camera, whose rays are parallel --
+// the view's own backward direction, the same for every pixel. A macro, not a function: a
+// whole std140 struct passed by value is OpCopyLogical.
+#define VOLTEX_TOWARDS_VIEWER(frame, p) \
+    ((frame).viewDirection.w > 0.5 ? -(frame).viewDirection.xyz : (frame).cameraPos.xyz - (p))
+#endif
 
 // G-buffer draw: one per instance. 80 bytes, within the 128 every device guarantees.
 struct DrawPushConstants {

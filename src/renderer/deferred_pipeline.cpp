@@ -207,6 +207,9 @@ void DeferredPipeline::writeFrameUniform(uint32_t frame) {
     u.viewProj = viewProjection();
     u.invViewProj = glm::inverse(u.viewProj);
     u.cameraPos = glm::vec4(camera_.eye, 1.0f);
+    const glm::vec3 forward = camera_.target - camera_.eye;
+    u.viewDirection = glm::vec4(glm::length(forward) > 0.0f ? glm::normalize(forward) : glm::vec3(0, 0, -1),
+                                camera_.projection == Projection::Orthographic ? 1.0f : 0.0f);
     u.lightDir = glm::vec4(glm::normalize(light_.direction), 0.0f);
     // The sun's illuminance in lux, in the renderer's units (shaders/shared/exposure.h).
     u.lightColor = glm::vec4(light_.color * light_.intensity / float(VOLTEX_NITS_PER_UNIT), 0.0f);

@@ -102,3 +102,55 @@ TEST(CameraViews, OrthographicGltfCameraRenders) {
 
 }  // namespace
 }  // namespace voltex
+
+namespace voltex {
+namespace {
+
+// An orthographic camera's rays are parallel: every pixel of a flat, uniformly lit plane sees
+// it from the same direction, so a glossy metal plane under the sun shades to one colour.
+// Taking the view vector from the eye position instead (right for perspective only) makes the
+// specular lobe sweep across the plane when the eye is close to it.
+TEST(CameraViews, OrthographicViewDirectionIsTheSameForEveryPixel) {
+    auto ctx = test::makeContext();
+    Scene s;
+    s.name = "ortho plane";
+    Mesh plane;
+    const glm::vec3 n(0, 1, 0);
+    plane.vertices = {{{-20, 0, -20}, n, {0, 0}}, {{-20, 0, 20}, n, {0, 1}}, {{20, 0, 20}, n, {1, 1}}, {{20, 0, -20}, n, {1, 0}}};
+    plane.indices = {0, 1, 2, 0, 2, 3};
+    s.meshes.push_back(plane);
+    Material metal;
+    metal.baseColorFactor = glm::vec4(0.9f, 0.9f, 0.9f, 1.0f);
+    metal.metallic = 1.0f;
+    metal.roughness = 0.35f;
+    s.materials.push_back(metal);
+    s.instances.push_back({0, glm::mat4(1.0f)});
+    s.camera.projection = Projection::Orthographic;
+    s.camera.eye = {0, 1.0f, 1.0f};  // close above the plane: eye - P varies widely across it
+    s.camera.target = {0, 0, 0};
+    s.camera.xmag = s.camera.ymag = 2.0f;
+    s.hasCamera = true;
+    s.light.direction = glm::normalize(glm::vec3(0.0f, -1.0f, 1.0f));  // the mirror of the view
+    s.light.angularDiameter = 0.0f;
+    s.hasLight = true;
+    RenderSettings rs;
+    rs.width = 96;
+    rs.height = 64;
+    rs.backend = ShadowBackend::Pcf;
+    DeferredPipeline p(*ctx, s, rs);
+    p.renderFrame();
+    const std::vector<glm::vec4> hdr = p.readHdr();
+    const ImageRgb32f positions = p.readPositions();
+    float lo = 1e30f, hi = 0.0f;
+    for (size_t i = 0; i < hdr.size(); ++i) {
+        if (std::isnan(positions.pixels[i].x)) continue;
+        lo = std::min(lo, hdr[i].g);
+        hi = std::max(hi, hdr[i].g);
+    }
+    ASSERT_GT(hi, 0.0f);
+    EXPECT_LT((hi - lo) / hi, 0.02f) << "HDR green from " << lo << " to " << hi << " across a flat plane";
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
+}  // namespace
+}  // namespace voltex

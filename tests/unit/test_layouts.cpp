@@ -22,7 +22,8 @@ TEST(Layouts, RtShadowUniformIsTheSpecs32Bytes) {
 }
 
 TEST(Layouts, FrameAndDrawStructs) {
-    EXPECT_EQ(sizeof(gpu::FrameUniform), 304u);
+    EXPECT_EQ(sizeof(gpu::FrameUniform), 320u);
+    EXPECT_EQ(offsetof(gpu::FrameUniform, viewDirection), 304u);
     EXPECT_EQ(offsetof(gpu::FrameUniform, cameraPos), 128u);
     EXPECT_EQ(offsetof(gpu::FrameUniform, options), 192u);
     EXPECT_LE(sizeof(gpu::DrawPushConstants), 128u);  // the guaranteed push-constant size
