@@ -122,10 +122,12 @@ void GBufferPass::record(CommandRecorder& rec, const GBuffer& g) const {
     vkCmdBindIndexBuffer(cmd, scene_.indexBuffer(), 0, VK_INDEX_TYPE_UINT32);
 
     const Scene& s = scene_.scene();
+    static const Material kDefault{};  // a scene without materials (GpuMeshRange clamps to 0)
     int bound = -1;
     for (const Instance& inst : s.instances) {
         const GpuMeshRange& r = scene_.meshes()[inst.mesh];
-        const Material mat = r.material < s.materials.size() ? s.materials[r.material] : Material{};
+        // By reference: a per-draw copy would allocate (Material::name) every draw of every frame.
+        const Material& mat = r.material < s.materials.size() ? s.materials[r.material] : kDefault;
         const int mode = int(mat.alphaMode);
         if (mode != bound) {
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_[mode]);
