@@ -20,4 +20,14 @@ vec2 materialUv(uint m, uint slot, vec2 uv0, vec2 uv1) {
     return vec2(dot(materials[m].uvTransform[2u * slot].xyz, uv), dot(materials[m].uvTransform[2u * slot + 1u].xyz, uv));
 }
 
+// A slot's texel with explicit screen-space derivatives, for shaders without them (ray hits):
+// the uv sets at the pixel and at its right and lower neighbours' rays, on the same triangle
+// plane. The slot's transform applies to all three, so a rotated or scaled texture filters as
+// the rasteriser's implicit derivatives would.
+vec4 materialSampleGrad(uint m, uint slot, vec2 uv0, vec2 uv1, vec2 uv0x, vec2 uv1x, vec2 uv0y, vec2 uv1y) {
+    const vec2 st = materialUv(m, slot, uv0, uv1);
+    const vec2 dx = materialUv(m, slot, uv0x, uv1x) - st, dy = materialUv(m, slot, uv0y, uv1y) - st;
+    return textureGrad(sceneTextures[nonuniformEXT(materialTextureIndex(m, slot))], st, dx, dy);
+}
+
 #endif

@@ -66,7 +66,10 @@ DeferredPipeline::DeferredPipeline(const GpuContext& ctx, const Scene& scene,
     if (animated) scene_->setFixedBounds(animationBounds(scene, settings.animation));
     if (scene_->deforms()) skinningPass_ = std::make_unique<SkinningPass>(ctx, *scene_);
     frameUniform_ = PerFrameUniform(ctx, sizeof(gpu::FrameUniform), kFramesInFlight, "frame uniform");
-    gbufferPass_ = std::make_unique<GBufferPass>(ctx, *scene_, frameUniform_);
+    // Blended materials: composited over the lit image by the transparent pass where rays are
+    // traced, else drawn into the G-buffer as stochastic coverage.
+    const bool traceBlended = settings.backend != ShadowBackend::Pcf && scene_->anyBlended();
+    gbufferPass_ = std::make_unique<GBufferPass>(ctx, *scene_, frameUniform_, !traceBlended);
     shadowMapPass_ = std::make_unique<ShadowMapPass>(ctx, *scene_, settings.shadowMapResolution);
     ibl_ = std::make_unique<Ibl>(ctx, settings.ibl);
     if (settings.ssgi) ssgiPass_ = std::make_unique<SsgiPass>(ctx, w, h);
@@ -78,6 +81,7 @@ DeferredPipeline::DeferredPipeline(const GpuContext& ctx, const Scene& scene,
         rtPass_ = std::make_unique<RtShadowPass>(ctx, variant, scene_->sceneSetLayout());
         softPass_ = std::make_unique<RtSoftShadowPass>(ctx, variant, scene_->sceneSetLayout());
         denoisePass_ = std::make_unique<ShadowDenoisePass>(ctx);
+        if (traceBlended) transparentPass_ = std::make_unique<TransparentPass>(ctx, variant, scene_->sceneSetLayout());
     }
     // Every mode reads the light list: lighting shades point and spot lights from it.
     shadowLights_ = PerFrameUniform(ctx, sizeof(gpu::ShadowLightsUniform), kFramesInFlight, "shadow lights");
@@ -143,6 +147,9 @@ void DeferredPipeline::bindPasses() {
     in.visibility = softActive_ ? &denoisePass_->output() : &litVisibility_;
     in.shadowLights = &shadowLights_;
     lightingPass_->setInputs(in);
+    if (transparentPass_)
+        transparentPass_->setInputs({&frameUniform_, &shadowLights_, accel_.get(), gbuffer_.get(), &lightingPass_->hdr(),
+                                     ibl_.get()});
     exposurePass_->setInputs(lightingPass_->hdr());
     tonemapPass_->setInputs(lightingPass_->hdr(), frameUniform_, exposurePass_->result());
     if (fxaaPass_) fxaaPass_->setInputs(tonemapPass_->output());
@@ -300,6 +307,7 @@ void DeferredPipeline::submitFrame() {
         pass("rt_shadow", [&] { rtPass_->record(rec, *rtResources_, light_.direction); });
     }
     pass("lighting", [&] { lightingPass_->record(rec); });
+    if (transparentActive()) pass("transparent", [&] { transparentPass_->record(rec); });
     if (!settings_.exposureEv100) pass("exposure", [&] { exposurePass_->record(rec); });
     pass("tonemap", [&] { tonemapPass_->record(rec); });
     if (fxaaActive()) pass("fxaa", [&] { fxaaPass_->record(rec); });

@@ -5,8 +5,10 @@
 //      ─ G-buffer ─┬─ shadow map (pcf only) ─────────────────────┐
 //                  ├─ SSGI (if on) ──────────────────────────────┤
 //                  ├─ RT shadow (rt, hard sun alone) ────────────┤
-//                  └─ RT soft shadow ─ shadow denoise (rt, else) ┴─ lighting ─ exposure ─ tonemap ─ fxaa
+//                  └─ RT soft shadow ─ shadow denoise (rt, else) ┴─ lighting ─ transparent ─ exposure ─ tonemap ─ fxaa
 //
+// The transparent pass (rt, scenes with BLEND materials, the final view) composites the
+// blended surfaces over the lit image; without rays the G-buffer draws them as coverage.
 // Exposure runs when it is automatic, FXAA when it is on and the view is the final image
 // (docs/images.md: units, exposure and anti-aliasing).
 //
@@ -49,6 +51,7 @@
 #include "renderer/shadow_map_pass.h"
 #include "renderer/skinning_pass.h"
 #include "renderer/tonemap_pass.h"
+#include "renderer/transparent_pass.h"
 #include "scene/image_io.h"
 #include "shaders/shared/frame.h"
 
@@ -211,6 +214,8 @@ private:
     bool softWasActive_ = false;   // the last frame did (its accumulation is usable)
     Image litVisibility_;          // 1x1x1 RG16F = 1, bound at binding 9 when soft is off
     std::unique_ptr<DeferredLightingPass> lightingPass_;
+    std::unique_ptr<TransparentPass> transparentPass_;
+    bool transparentActive() const { return transparentPass_ && settings_.viewMode == VOLTEX_VIEW_FINAL; }
     std::unique_ptr<ExposurePass> exposurePass_;
     std::unique_ptr<TonemapPass> tonemapPass_;
     std::unique_ptr<FxaaPass> fxaaPass_;

@@ -31,8 +31,9 @@ GBuffer::GBuffer(const GpuContext& ctx, uint32_t w, uint32_t h)
                       VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                   "gbuffer depth"}) {}
 
-GBufferPass::GBufferPass(const GpuContext& ctx, const GpuScene& scene, const PerFrameUniform& frameUniform)
-    : ctx_(ctx), scene_(scene), frameUniform_(frameUniform) {
+GBufferPass::GBufferPass(const GpuContext& ctx, const GpuScene& scene, const PerFrameUniform& frameUniform,
+                         bool drawBlended)
+    : ctx_(ctx), scene_(scene), frameUniform_(frameUniform), drawBlended_(drawBlended) {
     const VkShaderStageFlags vf = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
     frameLayout_ = createSetLayout(
         ctx,
@@ -128,6 +129,7 @@ void GBufferPass::record(CommandRecorder& rec, const GBuffer& g) const {
         const GpuMeshRange& r = scene_.meshes()[inst.mesh];
         // By reference: a per-draw copy would allocate (Material::name) every draw of every frame.
         const Material& mat = r.material < s.materials.size() ? s.materials[r.material] : kDefault;
+        if (mat.alphaMode == AlphaMode::Blend && !drawBlended_) continue;
         const int mode = int(mat.alphaMode);
         if (mode != bound) {
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_[mode]);

@@ -13,7 +13,9 @@
 //   emissive       RGBA16F  rgb emitted radiance
 //   depth          D32F
 // Opaque materials draw with a pipeline that never discards (early depth), alpha-masked ones
-// with one that does, and blended ones as stochastic coverage (gbuffer.frag); single-sided
+// with one that does, and blended ones -- unless the transparent pass draws them
+// (renderer/transparent_pass.h, wherever rays are traced) -- as stochastic coverage
+// (gbuffer.frag); single-sided
 // materials cull their back faces (dynamic cull mode, the front face following mirroring).
 #pragma once
 
@@ -31,13 +33,17 @@ struct GBuffer {
 
 class GBufferPass {
 public:
-    GBufferPass(const GpuContext& ctx, const GpuScene& scene, const PerFrameUniform& frameUniform);
+    // `drawBlended`: draw alpha-blended materials too (as stochastic coverage); false where the
+    // transparent pass composites them over the lit image instead.
+    GBufferPass(const GpuContext& ctx, const GpuScene& scene, const PerFrameUniform& frameUniform,
+                bool drawBlended = true);
     void record(CommandRecorder& rec, const GBuffer& gbuffer) const;
 
 private:
     const GpuContext& ctx_;
     const GpuScene& scene_;
     const PerFrameUniform& frameUniform_;
+    bool drawBlended_;
     UniqueDescriptorSetLayout frameLayout_;
     UniquePipelineLayout layout_;
     UniquePipeline pipelines_[3];  // by AlphaMode: opaque, mask, blend

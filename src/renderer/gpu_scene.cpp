@@ -184,6 +184,7 @@ GpuScene::GpuScene(const GpuContext& ctx, const Scene& scene) : scene_(scene) {
     instances_ = createDeviceBuffer(ctx, std::span<const gpu::InstanceGpu>(instances),
                                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "scene instances");
     for (uint32_t m = 0; m < meshes_.size(); ++m) anyAlphaTested_ |= meshAlphaTested(m);
+    for (const Instance& inst : scene.instances) anyBlended_ |= meshBlended(inst.mesh);
 
     const VkShaderStageFlags stages = sceneSetStages(ctx);
     const DescriptorBinding bindings[] = {
@@ -259,6 +260,11 @@ void GpuScene::setFixedBounds(const Bounds& bounds) {
 bool GpuScene::meshAlphaTested(uint32_t mesh) const {
     if (mesh >= meshes_.size() || meshes_[mesh].material >= scene_.materials.size()) return false;
     return scene_.materials[meshes_[mesh].material].alphaTested();
+}
+
+bool GpuScene::meshBlended(uint32_t mesh) const {
+    if (mesh >= meshes_.size() || meshes_[mesh].material >= scene_.materials.size()) return false;
+    return scene_.materials[meshes_[mesh].material].alphaMode == AlphaMode::Blend;
 }
 
 void GpuScene::declareSceneSetReads(std::vector<ResourceUse>& uses, VkPipelineStageFlags2 stages) const {

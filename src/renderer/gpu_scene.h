@@ -66,6 +66,10 @@ public:
     // built non-opaque, so shadow rays run the alpha test on it. Any mesh at all?
     bool meshAlphaTested(uint32_t mesh) const;
     bool anyAlphaTested() const { return anyAlphaTested_; }
+    // Whether a mesh's material is alpha-blended (the transparent pass draws it where rays are
+    // traced; the G-buffer does otherwise). Any instance of one at all?
+    bool meshBlended(uint32_t mesh) const;
+    bool anyBlended() const { return anyBlended_; }
     // Recomputed on first use after instances moved (once per frame, not once per instance).
     Bounds bounds() const;
     size_t triangleCount() const { return triangles_; }
@@ -93,6 +97,7 @@ private:
     Buffer materials_;   // MaterialGpu[]
     Buffer instances_;   // InstanceGpu[]
     bool anyAlphaTested_ = false;
+    bool anyBlended_ = false;
     UniqueDescriptorSetLayout sceneSetLayout_;
     DescriptorPool pool_;
     VkDescriptorSet sceneSet_ = VK_NULL_HANDLE;

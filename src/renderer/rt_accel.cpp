@@ -1,5 +1,7 @@
 #include "renderer/rt_accel.h"
 
+#include "shaders/shared/transparent.h"
+
 #include <algorithm>
 
 #include "gpu/gpu_timer.h"
@@ -262,7 +264,9 @@ void RtAccel::writeInstances(uint32_t frame) {
         VkAccelerationStructureInstanceKHR vi{};
         vi.transform = toVkTransform(inst.transform);
         vi.instanceCustomIndex = instanceOf_[k] & 0xFFFFFF;
-        vi.mask = 0xFF;
+        // Shadow rays see every instance (mask 0xFF); the transparent pass's view rays only
+        // the blended ones.
+        vi.mask = scene_.meshBlended(inst.mesh) ? VOLTEX_RT_MASK_BLEND : VOLTEX_RT_MASK_SOLID;
         vi.instanceShaderBindingTableRecordOffset = 0;
         // Shadows must not depend on winding: glTF and OBJ content is often single-sided.
         // Instances of opaque meshes are also forced opaque (their geometry already is); an

@@ -81,6 +81,9 @@ INSTANTIATE_TEST_SUITE_P(MaterialFiles, GoldenImage,
                                            MATERIAL("double_sided", "double_sided.gltf"),
                                            MATERIAL("alpha_mask", "alpha_mask.gltf"),
                                            MATERIAL("alpha_blend", "alpha_blend.gltf"),
+                                           // Without rays: blended as stochastic coverage in the G-buffer.
+                                           Golden{"material_alpha_blend_pcf.png",
+                                                  VOLTEX_TEST_DATA_DIR "/gltf/materials/alpha_blend.gltf", ShadowMode::Pcf},
                                            MATERIAL("obj_features", "features.obj")),
                          [](const auto& info) {
                              std::string n = info.param.file;
