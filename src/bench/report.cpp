@@ -88,7 +88,7 @@ std::vector<ShadowComparison> compareShadowPaths(const BenchReport& r) {
 
 namespace {
 
-const char* kPassOrder[] = {"gbuffer", "shadow_map", "ssgi", "rt_shadow", "lighting", "tonemap"};
+const char* kPassOrder[] = {"gbuffer", "shadow_map", "ssgi", "rt_shadow", "lighting", "transparent", "tonemap"};
 
 }  // namespace
 
