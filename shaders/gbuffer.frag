@@ -46,6 +46,7 @@ layout(set = VOLTEX_SET_SCENE, binding = VOLTEX_BINDING_SCENE_TEXTURES) uniform 
 layout(push_constant) uniform PushBlock { DrawPushConstants draw; };
 
 #include "material_sampling.glsl"
+#include "surface_normals.glsl"
 
 layout(location = VOLTEX_GBUFFER_POSITION) out vec4 outPosition;
 layout(location = VOLTEX_GBUFFER_NORMAL) out vec4 outGeometricNormal;
@@ -86,25 +87,10 @@ void main() {
     vec3 ng = length(faceNormal) > 0.0 ? normalize(faceNormal) : normalize(toCamera);
     if (dot(ng, toCamera) < 0.0) ng = -ng;
 
-    // The shading frame is reversed where the interpolated normal points away from the side
-    // seen: a back face, or a file whose normals disagree with its winding.
-    vec3 ns = length(inNormal) > 0.0 ? normalize(inNormal) : ng;
-    const bool reversed = dot(ns, ng) < 0.0;
-    if (materialHasTexture(mat, VOLTEX_SLOT_NORMAL) && dot(inTangent.xyz, inTangent.xyz) > 0.0) {
-        // Tangent space from the interpolated frame, re-orthogonalised (skinned meshes bend
-        // the normal but not the tangent).
-        vec3 t = normalize(inTangent.xyz - ns * dot(ns, inTangent.xyz));
-        vec3 b = cross(ns, t) * (inTangent.w < 0.0 ? -1.0 : 1.0);
-        vec3 tn = sampleSlot(mat, VOLTEX_SLOT_NORMAL).xyz * 2.0 - 1.0;
-        tn.xy *= material.emissive.w;  // normalTexture.scale
-        vec3 perturbed = t * tn.x + b * tn.y + ns * tn.z;
-        if (dot(perturbed, perturbed) > 1e-12) ns = normalize(perturbed);
-    }
-    if (reversed) ns = -ns;
-    // Normals (interpolated or mapped) that point below the surface seen are pulled back just
-    // above it: lighting from behind the geometry the shadow rays leave would be a leak.
-    const float below = dot(ns, ng);
-    if (below < 0.0) ns = normalize(ns - ng * (below * 1.01));
+    const bool mapped = materialHasTexture(mat, VOLTEX_SLOT_NORMAL);
+    // Sampled outside any per-fragment branch: implicit derivatives need uniform control flow.
+    const vec3 tn = mapped ? sampleSlot(mat, VOLTEX_SLOT_NORMAL).xyz * 2.0 - 1.0 : vec3(0.0, 0.0, 1.0);
+    const vec3 ns = surfaceShadingNormal(ng, inNormal, inTangent, mapped, tn, material.emissive.w);
 
     float metallic = material.params.x, roughness = material.params.y;
     if (materialHasTexture(mat, VOLTEX_SLOT_METALLIC_ROUGHNESS)) {

@@ -27,6 +27,7 @@ layout(set = VOLTEX_SET_TRANSPARENT_AMBIENT, binding = VOLTEX_BINDING_TRANSPAREN
 #include "alpha_test.glsl"
 #include "lighting_common.glsl"
 #include "shadow_sampling.glsl"
+#include "surface_normals.glsl"
 
 // The nearest blended triangle along origin + t dir with t in [tMin, tMax], if any.
 bool traceLayer(vec3 origin, vec3 dir, float tMin, float tMax, out LayerHit hit);
@@ -124,29 +125,17 @@ LayerSurface layerSurface(LayerHit h, vec3 o, vec3 d, vec3 ox, vec3 dx, vec3 oy,
     s.baseColor = material.baseColorFactor * color;
     if (materialHasTexture(mat, VOLTEX_SLOT_BASE_COLOR)) s.baseColor *= SAMPLE(VOLTEX_SLOT_BASE_COLOR);
 
-    // Normals exactly as gbuffer.frag: the face normal turned toward the viewer, the shading
-    // frame reversed with it, and a mapped normal kept above the surface seen.
+    // Normals as gbuffer.frag makes them: the face normal turned toward the viewer, then
+    // surface_normals.glsl.
     s.P = h.objectToWorld * vec4(wc[0] * vertexPosition(v[0]) + wc[1] * vertexPosition(v[1]) + wc[2] * vertexPosition(v[2]), 1.0);
     vec3 toViewer = VOLTEX_TOWARDS_VIEWER(frame, s.P);
     vec3 faceNormal = cross(e1, e2);
     s.ng = length(faceNormal) > 0.0 ? normalize(faceNormal) : normalize(toViewer);
     if (dot(s.ng, toViewer) < 0.0) s.ng = -s.ng;
-    vec3 ns = C * nrm;
-    ns = length(ns) > 0.0 ? normalize(ns) : s.ng;
-    const bool reversed = dot(ns, s.ng) < 0.0;
     vec4 t = vec4(M * tangent.xyz, tangent.w * sign(determinant(M)));
-    if (materialHasTexture(mat, VOLTEX_SLOT_NORMAL) && dot(t.xyz, t.xyz) > 0.0) {
-        vec3 tt = normalize(t.xyz - ns * dot(ns, t.xyz));
-        vec3 b = cross(ns, tt) * (t.w < 0.0 ? -1.0 : 1.0);
-        vec3 tn = SAMPLE(VOLTEX_SLOT_NORMAL).xyz * 2.0 - 1.0;
-        tn.xy *= material.emissive.w;
-        vec3 perturbed = tt * tn.x + b * tn.y + ns * tn.z;
-        if (dot(perturbed, perturbed) > 1e-12) ns = normalize(perturbed);
-    }
-    if (reversed) ns = -ns;
-    const float below = dot(ns, s.ng);
-    if (below < 0.0) ns = normalize(ns - s.ng * (below * 1.01));
-    s.ns = ns;
+    const bool mapped = materialHasTexture(mat, VOLTEX_SLOT_NORMAL);
+    const vec3 tn = mapped ? SAMPLE(VOLTEX_SLOT_NORMAL).xyz * 2.0 - 1.0 : vec3(0.0, 0.0, 1.0);
+    s.ns = surfaceShadingNormal(s.ng, C * nrm, t, mapped, tn, material.emissive.w);
 
     s.metallic = material.params.x;
     s.roughness = material.params.y;
