@@ -19,7 +19,7 @@ struct Parity {
     const char* scene;
 };
 
-// The H100's dumps (scripts/nvidia-run-6, this code) and lavapipe's frame here are rendered
+// The H100's dumps (scripts/nvidia-run-6 and -7) and lavapipe's frame here are rendered
 // with the same fixed settings: no ground, no FXAA, a 25 000 lux sun and an exposure whose
 // scale is 1 (EV100 = log2(10^4 / 1.2)). Fixed, because the automatic exposure follows the
 // frame's own luminance, so a driver difference would move every pixel of both images.
@@ -69,7 +69,11 @@ TEST_P(NvidiaParity, LavapipeMatchesTheH100WithinTolerance) {
 INSTANTIATE_TEST_SUITE_P(
     H100, NvidiaParity,
     ::testing::Values(Parity{"default_small", "builtin:default"},
-                      Parity{"engine_small", "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb"}),
+                      Parity{"engine_small", "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb"},
+                      // The transparent pass's raygen/closest-hit variant (scripts/nvidia-run-7):
+                      // blended surfaces composited over the lit image with their RT shadows.
+                      Parity{"alpha_blend", VOLTEX_TEST_DATA_DIR "/gltf/materials/alpha_blend.gltf"},
+                      Parity{"fence_blend", "builtin:fence_blend"}),
     [](const auto& info) { return std::string(info.param.dir); });
 
 }  // namespace
