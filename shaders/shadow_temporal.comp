@@ -13,7 +13,7 @@ layout(local_size_x = 8, local_size_y = 8) in;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_OUTPUT, rgba16f) uniform writeonly image2DArray accumulation;
 
 const float kMaxHistory = 32.0;
-const float kMovingHistory = 4.0;
+const float kMinMovingHistory = 4.0;
 
 // Whether last frame's surface at pixel q is this pixel's surface: on its plane (the
 // tolerance grows with distance: reprojection lands within a pixel of it) with a similar normal.
@@ -37,11 +37,9 @@ vec4 catmullRom(float t) {
 // resample blurs the history a little every frame, which under a slow orbit smears thin
 // shadows within a few frames, and nearest-pixel reuse drifts (a history that moves less than
 // half a pixel per frame never moves). False when too little of it is usable.
-bool reprojectHistory(ivec2 px, vec3 P, vec3 n, uint layer, out vec4 history, out float maxHistory) {
+bool reprojectHistory(ivec2 px, vec3 P, vec3 n, uint layer, out vec4 history, out float moving) {
     vec2 motion = texelFetch(gMotion, px, 0).xy;
-    // Resampling still softens a little; while the view moves keep the history short enough
-    // that this cannot build up (a still view accumulates the full length).
-    maxHistory = mix(kMaxHistory, kMovingHistory, clamp(length(motion) * 4.0, 0.0, 1.0));
+    moving = clamp(length(motion) * 4.0, 0.0, 1.0);
     vec2 prevPos = vec2(px) + motion;  // in texel-centre coordinates
     ivec2 base = ivec2(floor(prevPos));
     vec2 f = prevPos - vec2(base);
@@ -69,6 +67,20 @@ bool reprojectHistory(ivec2 px, vec3 P, vec3 n, uint layer, out vec4 history, ou
     return true;
 }
 
+// How many frames the history may hold while the view moves. Catmull-Rom resampling is exact
+// for smooth signals but loses detail near the pixel grid's limit every frame (a shadow
+// feature of period 4 px loses ~12% of its contrast at a half-pixel phase, one of period 8 px
+// ~1%), and that loss builds up over the history's length. The feature size here is the
+// penumbra's width in pixels, from the history's mean hit distance (face-on: an upper bound):
+// a wide penumbra keeps a long, quiet history under motion, a thin one (1-2 px, where a short
+// history's noise covers few pixels anyway) a short one. Without any occluded sample nearby
+// there is no shadow edge to soften.
+float movingHistoryLength(uint layer, vec3 P, vec4 history) {
+    if (history.z < 1.0e-3) return kMaxHistory;
+    float width = penumbraPixels(layer, P, history.y / history.z);
+    return clamp(width * width * width / 3.0, kMinMovingHistory, kMaxHistory);
+}
+
 void main() {
     ivec3 id = ivec3(gl_GlobalInvocationID);
     if (!insideViewport(id.xy) || uint(id.z) >= shadowLights.counts.x) return;
@@ -83,10 +95,12 @@ void main() {
     }
     vec3 n = normalize(texelFetch(gNormal, id.xy, 0).xyz);
     vec4 history;
-    float maxHistory;
+    float moving;
     bool reuse = (shadowLights.lights[id.z].params.y & VOLTEX_LIGHT_FLAG_RESET_HISTORY) == 0u &&
-                 reprojectHistory(id.xy, position.xyz, n, uint(id.z), history, maxHistory);
+                 reprojectHistory(id.xy, position.xyz, n, uint(id.z), history, moving);
     if (reuse) {
+        float maxHistory = moving == 0.0 ? kMaxHistory
+                                         : mix(kMaxHistory, movingHistoryLength(uint(id.z), position.xyz, history), moving);
         // Where this frame's 5x5 neighbourhood is uniform -- all rays blocked (an umbra) or
         // none (lit) -- the history must agree: resampling drift and disocclusions the surface
         // test missed cannot leak light or shadow there. Inside a penumbra (both seen) it is
