@@ -16,11 +16,13 @@ const float kMaxHistory = 32.0;
 const float kMinMovingHistory = 4.0;
 
 // Whether last frame's surface at pixel q is this pixel's surface: on its plane (the
-// tolerance grows with distance: reprojection lands within a pixel of it) with a similar normal.
-bool sameSurface(ivec2 q, vec3 P, vec3 n) {
+// tolerance grows with distance: reprojection lands within a pixel of it) with a similar normal,
+// and on this side of the light's range or spot cone -- that cut is as sharp as a geometric
+// edge (0 by rule beyond it), and resampling across it darkens the lit side under motion.
+bool sameSurface(ivec2 q, vec3 P, vec3 n, uint layer) {
     if (!insideViewport(q)) return false;
     vec4 prevP = texelFetch(gPrevPosition, q, 0);
-    if (prevP.w == 0.0) return false;
+    if (prevP.w == 0.0 || !withinReach(layer, prevP.xyz)) return false;
     vec3 prevN = normalize(texelFetch(gPrevNormal, q, 0).xyz);
     float tolerance = 2.0 * pixelFootprint(P) + 1e-4 * length(P - shadowLights.camera.xyz);
     return abs(dot(n, P - prevP.xyz)) < tolerance && dot(n, prevN) > 0.9;
@@ -44,7 +46,7 @@ bool reprojectHistory(ivec2 px, vec3 P, vec3 n, uint layer, out vec4 history, ou
     ivec2 base = ivec2(floor(prevPos));
     vec2 f = prevPos - vec2(base);
     if (f == vec2(0.0)) {  // a still view: the same pixel, no resampling at all
-        if (!sameSurface(px, P, n)) return false;
+        if (!sameSurface(px, P, n, layer)) return false;
         history = texelFetch(stageAux, ivec3(px, int(layer)), 0);
         return true;
     }
@@ -55,7 +57,7 @@ bool reprojectHistory(ivec2 px, vec3 P, vec3 n, uint layer, out vec4 history, ou
         for (int x = 0; x < 4; ++x) {
             ivec2 q = base + ivec2(x - 1, y - 1);
             float w = wx[x] * wy[y];
-            if (w == 0.0 || !sameSurface(q, P, n)) continue;
+            if (w == 0.0 || !sameSurface(q, P, n, layer)) continue;
             history += w * texelFetch(stageAux, ivec3(q, int(layer)), 0);
             weights += w;
             if (x >= 1 && x <= 2 && y >= 1 && y <= 2) coverage += abs(w);
@@ -81,15 +83,46 @@ float movingHistoryLength(uint layer, vec3 P, vec4 history) {
     return clamp(width * width * width / 3.0, kMinMovingHistory, kMaxHistory);
 }
 
+// This frame's raw visibility over the workgroup's 8x8 pixels and a 2-pixel halo, for the 5x5
+// clamp below: 144 fetches per 64 pixels instead of 25 per pixel (the clamp's window was most
+// of this pass's texture traffic). Outside the viewport it holds the nearest edge pixel's value.
+const int kClampRadius = 2;
+const int kClampSide = 8 + 2 * kClampRadius;
+shared float sRaw[kClampSide][kClampSide];
+
+void loadRawWindow(uint layer) {
+    ivec2 origin = ivec2(gl_WorkGroupID.xy) * 8 - kClampRadius;
+    for (uint i = gl_LocalInvocationIndex; i < uint(kClampSide * kClampSide); i += 64u) {
+        ivec2 local = ivec2(int(i) % kClampSide, int(i) / kClampSide);
+        ivec2 q = clamp(origin + local, ivec2(0), ivec2(shadowLights.viewport.xy) - 1);
+        sRaw[local.y][local.x] = texelFetch(stageInput, ivec3(q, int(layer)), 0).x;
+    }
+}
+
 void main() {
     ivec3 id = ivec3(gl_GlobalInvocationID);
-    if (!insideViewport(id.xy) || uint(id.z) >= shadowLights.counts.x) return;
+    if (uint(id.z) >= shadowLights.counts.x) return;  // uniform per workgroup
+    bool hard = hardLight(id.z);                        // uniform too
+    if (!hard) {
+        loadRawWindow(uint(id.z));
+        barrier();
+    }
+    if (!insideViewport(id.xy)) return;
     vec2 raw = texelFetch(stageInput, id, 0).xy;
     float occlusion = 1.0 - raw.x;
     vec4 current = vec4(raw.x, raw.y * occlusion, occlusion, 1.0);
     vec4 position = texelFetch(gPosition, id.xy, 0);
     // Background and hard lights (deterministic rays) need no history.
-    if (position.w == 0.0 || hardLight(id.z)) {
+    if (position.w == 0.0 || hard) {
+        imageStore(accumulation, id, current);
+        return;
+    }
+    // Nor does a pixel beyond a local light's range or outside its spot cone: the soft pass
+    // gave it 0 by rule, without a ray, and the spatial stages skip it. (With 32 local lights
+    // in a room many pixel-light pairs are such.) It keeps a history length of 1: a neighbour
+    // that reprojects onto it across the cut must not believe 0 is a long-converged value --
+    // claiming the full length there left false shadow inside a moving spot's cone.
+    if (!withinReach(uint(id.z), position.xyz)) {
         imageStore(accumulation, id, current);
         return;
     }
@@ -107,10 +140,10 @@ void main() {
         // left alone; 5x5 rather than 3x3, so that a penumbra's dark end, whose few lit rays a
         // small window often misses, is not clamped to black.
         float lo = raw.x, hi = raw.x;
-        for (int y = -2; y <= 2; ++y)
-            for (int x = -2; x <= 2; ++x) {
-                ivec2 q = clamp(id.xy + ivec2(x, y), ivec2(0), ivec2(shadowLights.viewport.xy) - 1);
-                float v = texelFetch(stageInput, ivec3(q, id.z), 0).x;
+        ivec2 c = ivec2(gl_LocalInvocationID.xy) + kClampRadius;
+        for (int y = -kClampRadius; y <= kClampRadius; ++y)
+            for (int x = -kClampRadius; x <= kClampRadius; ++x) {
+                float v = sRaw[c.y + y][c.x + x];
                 lo = min(lo, v);
                 hi = max(hi, v);
             }

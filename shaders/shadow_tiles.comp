@@ -12,7 +12,9 @@
 layout(local_size_x = VOLTEX_DENOISE_TILE, local_size_y = VOLTEX_DENOISE_TILE) in;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_OUTPUT, rg16f) uniform writeonly image2DArray tiles;
 
-shared float tileRadius[VOLTEX_DENOISE_TILE * VOLTEX_DENOISE_TILE];
+// The widest radius as float bits: radii are >= 0, whose bits order as the floats do, so one
+// atomicMax per pixel replaces a reduction tree (six barriers) in shared memory.
+shared uint tileRadiusBits;
 shared uint tileLit, tileShadowed;
 
 void main() {
@@ -22,6 +24,7 @@ void main() {
     if (t == 0u) {
         tileLit = 0u;
         tileShadowed = 0u;
+        tileRadiusBits = 0u;
     }
     barrier();
     float radius = 0.0;
@@ -32,14 +35,10 @@ void main() {
         if (acc.z > 0.001 && !hardLight(layer))
             radius = penumbraPixels(layer, texelFetch(gPosition, px, 0).xyz, acc.y / acc.z);
     }
-    tileRadius[t] = radius;
+    if (radius > 0.0) atomicMax(tileRadiusBits, floatBitsToUint(radius));
     barrier();
-    for (uint s = uint(VOLTEX_DENOISE_TILE * VOLTEX_DENOISE_TILE) / 2u; s > 0u; s >>= 1u) {
-        if (t < s) tileRadius[t] = max(tileRadius[t], tileRadius[t + s]);
-        barrier();
-    }
     if (t == 0u) {
         float mixed = tileLit != 0u && tileShadowed != 0u ? 1.0 : 0.0;
-        imageStore(tiles, ivec3(gl_WorkGroupID.xy, int(layer)), vec4(tileRadius[0], mixed, 0.0, 0.0));
+        imageStore(tiles, ivec3(gl_WorkGroupID.xy, int(layer)), vec4(uintBitsToFloat(tileRadiusBits), mixed, 0.0, 0.0));
     }
 }
