@@ -8,9 +8,10 @@
 // the H100's intersection arithmetic (done relative to the whole origin, in instance space)
 // reported the plane itself as an occluder on ~5% of the pixels. Scaling by max|p| holds from
 // a 5 cm diorama to that block (tests/gpu/test_rt_reference.cpp, and the H100's dumps).
-vec3 offsetRayOrigin(vec3 p, vec3 n) {
+float rayOriginOffset(vec3 p) {
     const float kOriginFloor = 1.0 / 65536.0;
     const float kUlpScale = 256.0 / 8388608.0;  // 256 ULPs at 2^-23 relative spacing
     float magnitude = max(abs(p.x), max(abs(p.y), abs(p.z)));
-    return p + n * max(kOriginFloor, magnitude * kUlpScale);
+    return max(kOriginFloor, magnitude * kUlpScale);
 }
+vec3 offsetRayOrigin(vec3 p, vec3 n) { return p + n * rayOriginOffset(p); }

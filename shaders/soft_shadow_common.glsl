@@ -130,7 +130,15 @@ float rayTMax(LightView v, vec3 dir) {
 vec2 lightVisibility(ivec2 px, uint layer, vec3 P, vec3 n) {
     LightView v;
     if (!viewLight(layer, P, n, v)) return vec2(0.0);
-    vec3 origin = offsetRayOrigin(P, n);
+    // A sized light's samples include directions that graze the surface (a low sun, a light
+    // straddling the horizon); whether such a ray clears the neighbouring faces of a curved
+    // surface depends on how high above the surface it starts, well beyond float error. Those
+    // rays start at least 1e-4 of the scene's radius up, the offset of the Embree reference
+    // this is measured against (src/reference/embree_reference.cpp, shadowRayOffset): with
+    // only the 256-ULP offset, a 40 m terrain (0.6 mm against the reference's 2.8 mm) read
+    // ~0.02 darker in its penumbrae. A point or hard light keeps the hard mask's origin
+    // exactly (SoftShadowPath.HardSunIsTheHardMaskBitForBit).
+    vec3 origin = v.cosMax < 1.0 ? P + n * max(rayOriginOffset(P), shadowLights.rays.x) : offsetRayOrigin(P, n);
     uint samples = shadowLights.counts.y;
     // A point (or the hard sun) has one direction: one ray, whatever --shadow-rays says.
     if (v.cosMax == 1.0) samples = 1u;

@@ -35,7 +35,8 @@ struct ShadowLightsUniform {
     uvec4 viewport;  // x width, y height
     vec4 camera;     // xyz eye (world), w tan(yfov / 2) / (height / 2): world size of a pixel
                      // at unit distance
-    vec4 _pad;
+    vec4 rays;       // x the least origin offset of a sized light's rays (world units: 1e-4 of the
+                     // scene's bounding radius, as the Embree reference offsets); yzw unused
     ShadowLight lights[VOLTEX_MAX_SHADOW_LIGHTS];
 };
 VOLTEX_ASSERT_SIZE(ShadowLightsUniform, 64 + 64 * VOLTEX_MAX_SHADOW_LIGHTS);

@@ -248,6 +248,7 @@ void DeferredPipeline::writeShadowLights(uint32_t frame) {
     f.yfov = camera_.yfov;
     f.samples = settings_.shadowRays;
     f.frameIndex = uint32_t(framesSubmitted());
+    f.sceneRadius = scene_->bounds().radius();
     // The denoiser may reuse last frame's accumulation only when there is one for this image.
     const bool reusable = softActive_ && softWasActive_ && historyValid_;
     const gpu::ShadowLightsUniform u = packShadowLights(light_, localLights_, f, reusable ? &lastShadowLights_ : nullptr);

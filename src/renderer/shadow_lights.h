@@ -15,6 +15,7 @@ struct ShadowLightsFrame {
     float yfov = 1.0f;
     uint32_t samples = 1;  // per light per pixel
     uint32_t frameIndex = 0;
+    float sceneRadius = 0.0f;  // half the scene bounds' diagonal (ShadowLightsUniform::rays)
 };
 
 // Packs the lights; a light whose packed parameters differ from `previous` (same index) is
