@@ -25,19 +25,25 @@ const int kSide = VOLTEX_DENOISE_TILE + 2 * kHalo;
 shared vec3 sAcc[kSide][kSide];  // (visibility, hit * occlusion, occlusion); visibility < 0: background
 
 // Widest penumbra (pixels) of the 3x3 tiles around this workgroup's tile (the workgroup is
-// one tile), -1 if none of them holds a penumbra.
+// one tile), -1 if none of them holds a penumbra. Nine invocations fetch a tile each and
+// meet in shared memory (as float bits + 1: radii are >= 0, so the bits order as the floats
+// and 0 stays "none"), so the workgroup reads 9 texels, not 9 per pixel -- most tiles stop
+// right after this.
+shared uint sWidestBits;
 float widestNearbyPenumbra(uint layer) {
-    ivec2 tile = ivec2(gl_WorkGroupID.xy);
-    ivec2 tilesSize = (ivec2(shadowLights.viewport.xy) + VOLTEX_DENOISE_TILE - 1) / VOLTEX_DENOISE_TILE;
-    float widest = -1.0;
-    for (int y = -1; y <= 1; ++y)
-        for (int x = -1; x <= 1; ++x) {
-            ivec2 t = tile + ivec2(x, y);
-            if (any(lessThan(t, ivec2(0))) || any(greaterThanEqual(t, tilesSize))) continue;
-            vec2 info = texelFetch(stageAux, ivec3(t, int(layer)), 0).xy;
-            if (info.y > 0.0) widest = max(widest, info.x);
+    uint t = gl_LocalInvocationIndex;
+    if (t == 0u) sWidestBits = 0u;
+    barrier();
+    if (t < 9u) {
+        ivec2 tile = ivec2(gl_WorkGroupID.xy) + ivec2(int(t % 3u) - 1, int(t / 3u) - 1);
+        ivec2 tilesSize = (ivec2(shadowLights.viewport.xy) + VOLTEX_DENOISE_TILE - 1) / VOLTEX_DENOISE_TILE;
+        if (all(greaterThanEqual(tile, ivec2(0))) && all(lessThan(tile, tilesSize))) {
+            vec2 info = texelFetch(stageAux, ivec3(tile, int(layer)), 0).xy;
+            if (info.y > 0.0) atomicMax(sWidestBits, floatBitsToUint(max(info.x, 0.0)) + 1u);
         }
-    return widest;
+    }
+    barrier();
+    return sWidestBits == 0u ? -1.0 : uintBitsToFloat(sWidestBits - 1u);
 }
 
 // World displacement of one pixel's step along screen direction dir on this surface: central
