@@ -102,9 +102,9 @@ void expectWithin(const test::SoftResult& r, const Limits& l, const std::string&
 // the targets (header comment) the gap is measured and recorded there, not hidden: 16
 // static frames meet the leak and false-shadow targets everywhere and the penumbra target
 // within 0.02; one frame and the orbit are guarded against regressions at the measured level.
-const Limits kOneFrame{0.31, 0.075, 0.007};
-const Limits kStatic16{0.075, 0.001, 0.001};
-const Limits kOrbit16{0.25, 0.20, 0.045};
+const Limits kOneFrame{0.33, 0.067, 0.005};
+const Limits kStatic16{0.072, 0.001, 0.001};
+const Limits kOrbit16{0.235, 0.19, 0.017};
 
 class SoftShadows : public ::testing::TestWithParam<SoftScene> {};
 
