@@ -2,6 +2,10 @@
 # Compiles each GLSL file to SPIR-V 1.4 at build time (with a depfile so edits to the shared
 # headers rebuild the users) and embeds the words in a static library, so a run never
 # depends on the working directory. Shaders are looked up by file name: shaderCode("x.comp").
+# Each compile goes through cmake/compile_shader.cmake, which fails on any error glslang
+# prints (it exits 0 on some) and runs spirv-val on the binary.
+find_program(SPIRV_VAL spirv-val REQUIRED)  # Debian: spirv-tools (scripts/setup installs it)
+set(_voltex_compile_shader ${CMAKE_CURRENT_LIST_DIR}/compile_shader.cmake)
 function(voltex_add_shaders)
   cmake_parse_arguments(ARG "" "TARGET" "SOURCES" ${ARGN})
   set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/spirv)
@@ -15,10 +19,11 @@ function(voltex_add_shaders)
     set(out ${gen_dir}/${name}.h)
     add_custom_command(
       OUTPUT ${out}
-      COMMAND ${GLSLANG_VALIDATOR} -V --target-env spirv1.4 -g0 --quiet
-              -I${CMAKE_CURRENT_SOURCE_DIR} --depfile ${out}.d --vn spv_${ident}
-              -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/${src}
-      DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${src}
+      COMMAND ${CMAKE_COMMAND} -DGLSLANG=${GLSLANG_VALIDATOR} -DSPIRV_VAL=${SPIRV_VAL}
+              -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/${src} -DINCLUDE=${CMAKE_CURRENT_SOURCE_DIR}
+              -DOUT=${out} -DVN=spv_${ident} -DDEPFILE=${out}.d
+              -P ${_voltex_compile_shader}
+      DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${src} ${_voltex_compile_shader}
       DEPFILE ${out}.d
       COMMENT "glslang ${name}"
       VERBATIM)

@@ -1,8 +1,9 @@
 // Sampling a material's texture slots (shared/material.h) -- the one place that applies a
 // slot's texCoord set and KHR_texture_transform, for the G-buffer and for shadow rays that
 // test alpha. Needs, declared by the includer: the scene set's `materials[]` and
-// `sceneTextures[]` (with GL_EXT_nonuniform_qualifier). Materials are passed by index: a
-// copy of a whole buffer struct is OpCopyLogical, which this glslang's validator rejects.
+// `sceneTextures[]` (with GL_EXT_nonuniform_qualifier). Materials are passed by index, which
+// reads only the fields used. (A whole-struct copy, OpCopyLogical, compiles cleanly since the
+// shader build gives glslang its Vulkan 1.3 target: cmake/compile_shader.cmake.)
 #ifndef VOLTEX_MATERIAL_SAMPLING_GLSL
 #define VOLTEX_MATERIAL_SAMPLING_GLSL
 

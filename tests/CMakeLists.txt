@@ -8,3 +8,11 @@ add_subdirectory(viewer)
 add_test(NAME hostile_corpus
          COMMAND ${PROJECT_SOURCE_DIR}/tests/data/bad/run_corpus.sh $<TARGET_FILE:voltex_loadcheck>)
 set_tests_properties(hostile_corpus PROPERTIES TIMEOUT 600)
+
+# The shader build step (cmake/compile_shader.cmake) fails when glslang prints an error but
+# exits 0, and when spirv-val rejects the binary.
+add_test(NAME shader_build
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DGLSLANG=${GLSLANG_VALIDATOR}
+                 -DSPIRV_VAL=${SPIRV_VAL} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/shader_build
+                 -P ${PROJECT_SOURCE_DIR}/tests/shader_build/check_shader_build.cmake)
+set_tests_properties(shader_build PROPERTIES LABELS unit)
