@@ -889,12 +889,28 @@ private:
             if (mesh.attributes.empty()) mesh.attributes.resize(count);
             for (size_t i = 0; i < count; ++i) mesh.attributes[i].uv1 = mesh.vertices[i].uv;
         }
-        if (m.normalTexture.valid() && !shading.tangents) {
-            vertices_ += generateTangents(mesh, m.normalTexture.texCoord);
+        if (m.normalTexture.valid() && shading.tangents) {
+            // TANGENT is dP/du of the untransformed set; the normal map is sampled through its
+            // KHR_texture_transform, whose rotation and mirroring turn its frame (mesh_util.h).
+            transformTangents(mesh, m.normalTexture.transform);
+        } else if (m.normalTexture.valid()) {
+            // Generated in the uv the normal map is sampled at (its set, after its transform).
+            vertices_ += generateTangents(mesh, m.normalTexture.texCoord, m.normalTexture.transform);
+        }
+        // Tangent deltas only move the file's tangents (glTF 3.7.2.2); generated ones do not
+        // follow the morph (the G-buffer re-orthogonalises them against the morphed normal).
+        auto& deltas = mesh.deformation.targetTangents;
+        const bool anyDeltas = std::any_of(deltas.begin(), deltas.end(), [](const auto& d) { return !d.empty(); });
+        if (anyDeltas && !shading.tangents) {
+            if (m.normalTexture.valid()) {
+                warn(label + " has morph-target TANGENT deltas but no TANGENT; its tangents are "
+                     "generated, and the deltas are ignored");
+            }
+            for (auto& d : deltas) d.clear();
         }
     }
 
-    // JOINTS_0 / WEIGHTS_0 (skinning) and morph targets (POSITION / NORMAL deltas).
+    // JOINTS_0 / WEIGHTS_0 (skinning) and morph targets (POSITION / NORMAL / TANGENT deltas).
     void readDeformation(const tinygltf::Mesh& gmesh, const tinygltf::Primitive& prim, const std::string& label,
                          size_t vertexCount, const std::string& perVertex, MeshDeformation& d) const {
         auto joints = prim.attributes.find("JOINTS_0");
@@ -924,7 +940,7 @@ private:
         }
         for (size_t t = 0; t < prim.targets.size(); ++t) {
             const std::string target = label + " morph target " + std::to_string(t);
-            std::vector<glm::vec3> positions(vertexCount, glm::vec3(0.0f)), normals;
+            std::vector<glm::vec3> positions(vertexCount, glm::vec3(0.0f)), normals, tangents;
             if (auto it = prim.targets[t].find("POSITION"); it != prim.targets[t].end()) {
                 accessorCount(it->second, vertexCount, target + " POSITION", perVertex);
                 std::vector<float> v = readFloats(it->second, 3, target + " POSITION");
@@ -938,8 +954,20 @@ private:
                 normals.resize(vertexCount);
                 for (size_t i = 0; i < vertexCount; ++i) normals[i] = glm::make_vec3(&v[i * 3]);
             }
+            if (auto it = prim.targets[t].find("TANGENT"); it != prim.targets[t].end()) {
+                // vec3: a target moves the tangent's direction, never its handedness.
+                accessorCount(it->second, vertexCount, target + " TANGENT", perVertex);
+                std::vector<float> v = readFloats(it->second, 3, target + " TANGENT");
+                requireCount(v.size() / 3, vertexCount, target, "TANGENT");
+                tangents.resize(vertexCount);
+                for (size_t i = 0; i < vertexCount; ++i) {
+                    const glm::vec3 delta = glm::make_vec3(&v[i * 3]);
+                    tangents[i] = std::isfinite(delta.x + delta.y + delta.z) ? delta : glm::vec3(0.0f);
+                }
+            }
             d.targetPositions.push_back(std::move(positions));
             d.targetNormals.push_back(std::move(normals));
+            d.targetTangents.push_back(std::move(tangents));
         }
         if (!prim.targets.empty()) {
             d.defaultWeights.assign(prim.targets.size(), 0.0f);

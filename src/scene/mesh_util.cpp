@@ -311,10 +311,15 @@ glm::vec3 anyOrthogonal(const glm::vec3& n) {
     return glm::normalize(axis - n * glm::dot(n, axis));
 }
 
-size_t generateTangents(Mesh& mesh, uint32_t texCoord) {
+size_t generateTangents(Mesh& mesh, uint32_t texCoord, const TextureTransform& transform) {
     const size_t count = mesh.vertices.size();
     if (mesh.attributes.size() != count) mesh.attributes.resize(count);
-    auto uvOf = [&](uint32_t i) { return texCoord == 1 ? mesh.attributes[i].uv1 : mesh.vertices[i].uv; };
+    // The uv the normal map is sampled at (material_sampling.glsl applies the same matrix).
+    const glm::mat3 uvMatrix = transform.matrix();
+    auto uvOf = [&](uint32_t i) {
+        const glm::vec2 uv = texCoord == 1 ? mesh.attributes[i].uv1 : mesh.vertices[i].uv;
+        return glm::vec2(uvMatrix * glm::vec3(uv, 1.0f));
+    };
 
     // 1. Weld identical vertices.
     std::vector<uint32_t> weld(count);
@@ -390,6 +395,8 @@ size_t generateTangents(Mesh& mesh, uint32_t texCoord) {
             if (!target.empty()) target.push_back(target[i]);
         for (auto& target : d.targetNormals)
             if (!target.empty()) target.push_back(target[i]);
+        for (auto& target : d.targetTangents)
+            if (!target.empty()) target.push_back(target[i]);
         return copy;
     };
     for (int pass = 0; pass < 2; ++pass) {  // the degenerate triangles' corners second
@@ -421,6 +428,29 @@ size_t generateTangents(Mesh& mesh, uint32_t texCoord) {
         if (sideOf[i] < 0) mesh.attributes[i].tangent = tangentFor(i, 1);
     mesh.hasTangents = true;
     return mesh.vertices.size() - before;
+}
+
+void transformTangents(Mesh& mesh, const TextureTransform& transform) {
+    if (transform.identity() || mesh.attributes.size() != mesh.vertices.size()) return;
+    const glm::mat2 a(transform.matrix());  // the linear part: d(u', v') / d(u, v)
+    const float det = glm::determinant(a);
+    if (!(std::abs(det) > 1e-30f)) return;  // a zero scale samples one texel: no frame to follow
+    // d(u, v) / du' is A^-1's first column; dP/du' = that.x * dP/du + that.y * dP/dv, and with
+    // v down the image dP/dv is -B (B = cross(N, T) w, the image's up).
+    const glm::vec2 du = glm::inverse(a)[0];
+    for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+        glm::vec4& t = mesh.attributes[i].tangent;
+        const glm::vec3& n = mesh.vertices[i].normal;
+        // Linear in the tangent for a fixed normal and handedness, so morph targets' tangent
+        // deltas (defined against the file's frame too) go through the same map.
+        auto map = [&](const glm::vec3& x) { return du.x * x - du.y * glm::cross(n, x) * t.w; };
+        const glm::vec3 mapped = map(glm::vec3(t));
+        const float len = glm::length(mapped);
+        if (!(len > 1e-20f) || !std::isfinite(len)) continue;
+        for (auto& target : mesh.deformation.targetTangents)
+            if (!target.empty()) target[i] = map(target[i]) / len;
+        t = glm::vec4(mapped / len, det < 0.0f ? -t.w : t.w);
+    }
 }
 
 }  // namespace voltex

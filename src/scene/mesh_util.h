@@ -28,7 +28,11 @@ void validateMesh(const std::filesystem::path& path, Mesh& mesh);
 
 // Per-vertex tangents for normal mapping (VertexAttributes::tangent, Mesh::hasTangents), in the
 // MikkTSpace convention glTF specifies, from the positions, the normals and texture coordinate
-// set `texCoord` (0: Vertex::uv, 1: VertexAttributes::uv1). Written from the algorithm (Morten
+// set `texCoord` (0: Vertex::uv, 1: VertexAttributes::uv1) as the normal map samples it: after
+// `transform` (the normal slot's KHR_texture_transform), so that a rotated, mirrored or
+// unevenly scaled normal texture is read in the frame of its own image axes. (That is exact for
+// any affine transform, and mirroring by a negative scale comes out as the other handedness.)
+// Written from the algorithm (Morten
 // Mikkelsen's thesis and the glTF 2.0 specification), not from mikktspace.c:
 //  1. Vertices with bit-identical position, normal and UV are welded (so an unindexed mesh
 //     still gets smooth tangents), as the reference does.
@@ -52,7 +56,19 @@ void validateMesh(const std::filesystem::path& path, Mesh& mesh);
 // should agree closely, but this has not been compared with the reference itself (which may
 // not be copied or linked into Voltex). Indices must be in range and normals unit length
 // (validateMesh). Returns the number of vertices added by splits.
-size_t generateTangents(Mesh& mesh, uint32_t texCoord = 0);
+size_t generateTangents(Mesh& mesh, uint32_t texCoord = 0, const TextureTransform& transform = {});
+
+// Tangents given in the file (glTF's TANGENT: dP/du of the untransformed texture coordinates)
+// re-expressed for a normal texture sampled through `transform`: the frame's axes become
+// dP/du' and -dP/dv' of the transformed uv' = A uv + offset, i.e. (T, -B) times A^-1's first
+// column, with the handedness flipped where A mirrors (det A < 0). TANGENT carries directions
+// only, so the frame is taken as conformal (|dP/du| = |dP/dv|): exact for rotations, uniform
+// scales and mirrors, approximate for an uneven scale on a stretched mapping. Done on load, not
+// in the shader, because a mesh has one material: every consumer of VertexAttributes (the
+// G-buffer, future passes) then gets tangents in the normal map's frame at no cost per pixel,
+// and generated tangents (generateTangents) are in that frame already. Tangents must be unit
+// and orthogonal to the normals; identity transforms change nothing.
+void transformTangents(Mesh& mesh, const TextureTransform& transform);
 
 // Any unit vector orthogonal to the unit vector `n`.
 glm::vec3 anyOrthogonal(const glm::vec3& n);

@@ -604,7 +604,8 @@ private:
                     for (size_t v = 0; v < b.colors.size(); ++v) b.mesh.attributes[v].color = b.colors[v];
                     b.mesh.hasColors = true;
                 }
-                if (scene_.materials[b.mesh.material].normalTexture.valid()) generateTangents(b.mesh);
+                if (const TextureRef& normal = scene_.materials[b.mesh.material].normalTexture; normal.valid())
+                    generateTangents(b.mesh, normal.texCoord, normal.transform);  // -o/-s apply
                 scene_.instances.push_back(
                     Instance{uint32_t(scene_.meshes.size()), glm::mat4(1.0f)});
                 scene_.meshes.push_back(std::move(b.mesh));

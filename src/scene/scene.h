@@ -50,9 +50,11 @@ static_assert(sizeof(VertexAttributes) == 32, "VertexAttributes is uploaded as-i
 struct MeshDeformation {
     std::vector<glm::u16vec4> joints;  // per vertex: indices into the instance's Skin::joints
     std::vector<glm::vec4> weights;    // per vertex, summing to 1
-    // Morph targets: per target, per vertex deltas (normals may be absent: empty).
+    // Morph targets: per target, per vertex deltas (normals and tangents may be absent: empty).
+    // Tangent deltas move VertexAttributes::tangent's xyz (glTF: w is not morphed).
     std::vector<std::vector<glm::vec3>> targetPositions;
     std::vector<std::vector<glm::vec3>> targetNormals;
+    std::vector<std::vector<glm::vec3>> targetTangents;
     std::vector<float> defaultWeights;  // the mesh's "weights", one per target
     bool skinned() const { return !joints.empty(); }
     bool morphed() const { return !targetPositions.empty(); }

@@ -124,6 +124,34 @@ TEST(GltfMaterials, MirroredUvsSplitTheSeamAndFlipHandedness) {
         expectNear(glm::cross(glm::vec3(0, 0, 1), glm::vec3(a.tangent)) * a.tangent.w, glm::vec3(0, 1, 0));
 }
 
+// KHR_texture_transform rotation pi/2 on the normal texture samples u' = v: the image's +x
+// runs down the plate and its up is +X, so the frame the normal map needs is T = -Y, w = +1 --
+// whether the file gives TANGENT (+X, for the untransformed uv) or it is generated.
+TEST(GltfMaterials, RotatedNormalTextureTurnsFileAndGeneratedTangents) {
+    Scene scene = load("normal_map_rotated.gltf");
+    expectConsistentAttributes(scene);
+    for (const char* name : {"file tangents", "generated tangents"}) {
+        SCOPED_TRACE(name);
+        const Mesh& mesh = meshNamed(scene, name);
+        ASSERT_TRUE(mesh.hasTangents);
+        ASSERT_EQ(mesh.attributes.size(), 4u);
+        for (const VertexAttributes& a : mesh.attributes) expectNear(a.tangent, glm::vec4(0, -1, 0, 1));
+    }
+}
+
+// A morph target's TANGENT deltas are read (vec3, per vertex) next to the file's TANGENT.
+TEST(GltfMaterials, MorphTargetTangentDeltasAreRead) {
+    Scene scene = load("normal_map_morphed.gltf");
+    const Mesh& mesh = meshNamed(scene, "morphed tangents");
+    ASSERT_TRUE(mesh.hasTangents);
+    for (const VertexAttributes& a : mesh.attributes) expectNear(a.tangent, glm::vec4(0, -1, 0, 1));
+    const MeshDeformation& d = mesh.deformation;
+    ASSERT_EQ(d.targetTangents.size(), 1u);
+    ASSERT_EQ(d.targetTangents[0].size(), 4u);
+    for (const glm::vec3& delta : d.targetTangents[0]) expectNear(delta, glm::vec3(1, 1, 0));
+    EXPECT_EQ(d.defaultWeights, std::vector<float>{1.0f});
+}
+
 TEST(GltfMaterials, OcclusionTextureAndStrength) {
     Scene scene = load("occlusion.gltf");
     const Material& full = materialOf(scene, "strength 1");
@@ -478,6 +506,66 @@ TEST(GenerateTangents, UsesTheRequestedUvSet) {
     mesh.attributes[2].uv1 = {1, 0};
     generateTangents(mesh, 1);
     for (const VertexAttributes& a : mesh.attributes) expectNear(a.tangent, glm::vec4(0, 1, 0, 1));
+}
+
+// The uv a normal map is sampled with decides its frame. On a 2x2 quad facing +Z whose uv
+// runs +X and down (-Y), the untransformed frame is T = +X, B = +Y; a transform with linear
+// part A makes it dP/du' = (T, -B) A^-1 e_u, with the handedness of det A. Generated tangents
+// (from the transformed uv) and file tangents re-expressed on load (transformTangents) agree.
+TEST(GenerateTangents, FollowTheNormalTexturesTransform) {
+    auto quadMesh = [] {
+        Mesh m;
+        const glm::vec3 z(0, 0, 1);
+        m.vertices = {Vertex{{-1, -1, 0}, z, {0, 1}}, Vertex{{1, -1, 0}, z, {1, 1}}, Vertex{{1, 1, 0}, z, {1, 0}},
+                      Vertex{{-1, 1, 0}, z, {0, 0}}};
+        m.indices = {0, 1, 2, 0, 2, 3};
+        return m;
+    };
+    struct Case {
+        const char* what;
+        TextureTransform t;
+        glm::vec4 expected;  // NaN: only that both ways agree
+    };
+    const float c = std::cos(0.7f), s = std::sin(0.7f), nan = std::nanf("");
+    std::vector<Case> cases(4);
+    cases[0] = {"rotation 0.7", {}, {c, -s, 0, 1}};
+    cases[0].t.rotation = 0.7f;
+    cases[1] = {"mirrored u", {}, {-1, 0, 0, -1}};
+    cases[1].t.scale = {-1, 1};
+    cases[2] = {"offset only", {}, {1, 0, 0, 1}};
+    cases[2].t.offset = {0.3f, -2.0f};
+    cases[3] = {"rotation, uneven scale, offset", {}, {nan, nan, nan, nan}};
+    cases[3].t.rotation = -2.1f;
+    cases[3].t.scale = {3.0f, -0.5f};
+    cases[3].t.offset = {0.25f, 0.5f};
+    for (const Case& k : cases) {
+        SCOPED_TRACE(k.what);
+        Mesh generated = quadMesh();
+        EXPECT_EQ(generateTangents(generated, 0, k.t), 0u);
+        Mesh file = quadMesh();
+        file.attributes.resize(4);  // the file's TANGENT: +X, w = +1, for the untransformed uv
+        file.hasTangents = true;
+        transformTangents(file, k.t);
+        for (size_t i = 0; i < 4; ++i) {
+            expectNear(file.attributes[i].tangent, generated.attributes[i].tangent, 1e-4f);
+            if (!std::isnan(k.expected.x)) expectNear(generated.attributes[i].tangent, k.expected, 1e-4f);
+        }
+    }
+}
+
+// Morph targets' tangent deltas are defined against the file's frame: they turn with it.
+TEST(GenerateTangents, TransformTangentsTurnsMorphTangentDeltasToo) {
+    Mesh m;
+    const glm::vec3 z(0, 0, 1);
+    m.vertices = {Vertex{{0, 0, 0}, z, {0, 0}}};
+    m.attributes.resize(1);
+    m.deformation.targetTangents = {{glm::vec3(1, 0, 0)}, {}};
+    TextureTransform t;
+    t.rotation = glm::half_pi<float>();
+    transformTangents(m, t);
+    expectNear(m.attributes[0].tangent, glm::vec4(0, -1, 0, 1));
+    expectNear(m.deformation.targetTangents[0][0], glm::vec3(0, -1, 0));
+    EXPECT_TRUE(m.deformation.targetTangents[1].empty());
 }
 
 // ---- OBJ / MTL ------------------------------------------------------------------------------

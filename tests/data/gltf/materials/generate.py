@@ -217,6 +217,36 @@ def normal_maps():
     d.write("normal_map_mirrored.gltf")
 
 
+def normal_maps_transformed():
+    """Normal maps whose tangent frame is not the file's uv: a rotated normal texture, and a
+    morph target that turns the tangents."""
+    # KHR_texture_transform rotation pi/2 on the domes' normal map: left plate with TANGENT
+    # (1, 0, 0, 1) from the file (re-expressed for the rotation on load), right plate without
+    # (generated in the rotated uv). Both must look like normal_map_tangents.gltf's domes.
+    d = Doc(camera_distance=4.2)
+    d.use("KHR_texture_transform")
+    tex = d.texture(d.image(dome_normals()))
+    mat = d.material({"name": "rotated domes", "pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.8, 0.8, 1],
+                                                                        "metallicFactor": 0, "roughnessFactor": 0.5},
+                      "normalTexture": {"index": tex,
+                                        "extensions": {"KHR_texture_transform": {"rotation": math.pi / 2}}}})
+    d.quad("file tangents", mat, center=(-1.15, 0, 0), size=2.0, tangents=[(1, 0, 0, 1)] * 4)
+    d.quad("generated tangents", mat, center=(1.15, 0, 0), size=2.0)
+    d.write("normal_map_rotated.gltf")
+    # TANGENT (0, -1, 0, 1) (wrong for this uv) and one morph target, weight 1, whose TANGENT
+    # deltas (1, 1, 0) turn it into (1, 0, 0): right only where the deltas are applied.
+    d = Doc()
+    tex = d.texture(d.image(dome_normals()))
+    mat = d.material({"name": "morphed domes", "pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.8, 0.8, 1],
+                                                                        "metallicFactor": 0, "roughnessFactor": 0.5},
+                      "normalTexture": {"index": tex}})
+    prim = d.quad("morphed tangents", mat, size=2.0, tangents=[(0, -1, 0, 1)] * 4)
+    prim["targets"] = [{"POSITION": d.accessor([(0, 0, 0)] * 4, FLOAT, "VEC3", minmax=True),
+                        "TANGENT": d.accessor([(1, 1, 0)] * 4, FLOAT, "VEC3")}]
+    d.g["meshes"][-1]["weights"] = [1.0]
+    d.write("normal_map_morphed.gltf")
+
+
 def occlusion():
     d = Doc()
     # Left half dark (0.2), right half white, in the red channel (glTF reads r).
@@ -426,6 +456,7 @@ Kd 1 1 1
 
 if __name__ == "__main__":
     normal_maps()
+    normal_maps_transformed()
     occlusion()
     emissive()
     metallic_roughness()
