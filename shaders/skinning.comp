@@ -10,19 +10,25 @@ layout(std430, set = 0, binding = VOLTEX_BINDING_SKIN_INFLUENCE) readonly buffer
 layout(std430, set = 0, binding = VOLTEX_BINDING_SKIN_MORPH) readonly buffer Morph { vec4 morph[]; };
 layout(std430, set = 0, binding = VOLTEX_BINDING_SKIN_JOINTS) readonly buffer Joints { mat4 joints[]; };
 layout(std430, set = 0, binding = VOLTEX_BINDING_SKIN_WEIGHTS) readonly buffer Weights { float weights[]; };
+layout(std430, set = 0, binding = VOLTEX_BINDING_SKIN_BASE_ATTRIBUTES) readonly buffer BaseAttributes { float baseAttributes[]; };
+layout(std430, set = 0, binding = VOLTEX_BINDING_SKIN_OUT_ATTRIBUTES) writeonly buffer OutAttributes { float outAttributes[]; };
 layout(push_constant) uniform Push { SkinningPushConstants pc; };
 
 void main() {
     const uint i = gl_GlobalInvocationID.x;
     if (i >= pc.range.y) return;
     const uint v = pc.range.x + i;
+    const bool tangents = pc.tangents.x != 0u;
+    const uint a = v * VOLTEX_SKIN_ATTRIBUTE_FLOATS;
     vec3 p = vec3(base[v * 8 + 0], base[v * 8 + 1], base[v * 8 + 2]);
     vec3 n = vec3(base[v * 8 + 3], base[v * 8 + 4], base[v * 8 + 5]);
-    for (uint t = 0; t < pc.morph.y; ++t) {
-        const float w = weights[pc.morph.z + t];
-        const uint m = pc.morph.x + (t * pc.range.y + i) * 2;
+    vec3 t = tangents ? vec3(baseAttributes[a + 0], baseAttributes[a + 1], baseAttributes[a + 2]) : vec3(0.0);
+    for (uint k = 0; k < pc.morph.y; ++k) {
+        const float w = weights[pc.morph.z + k];
+        const uint m = pc.morph.x + (k * pc.range.y + i) * pc.morph.w;
         p += w * morph[m].xyz;
         n += w * morph[m + 1].xyz;
+        if (pc.morph.w > 2u) t += w * morph[m + 2].xyz;
     }
     if (pc.range.z != VOLTEX_NO_SKIN) {
         const SkinInfluence s = influences[pc.range.z + i];
@@ -31,6 +37,7 @@ void main() {
             if (s.weights[k] != 0.0) M += s.weights[k] * joints[pc.range.w + s.joints[k]];
         p = (M * vec4(p, 1.0)).xyz;
         n = mat3(M) * n;
+        t = mat3(M) * t;
     }
     outVertices[v * 8 + 0] = p.x;
     outVertices[v * 8 + 1] = p.y;
@@ -40,4 +47,9 @@ void main() {
     outVertices[v * 8 + 5] = n.z;
     outVertices[v * 8 + 6] = base[v * 8 + 6];
     outVertices[v * 8 + 7] = base[v * 8 + 7];
+    if (tangents) {  // xyz deformed, w (handedness) kept; uv1 and colour keep the load-time copy
+        outAttributes[a + 0] = t.x;
+        outAttributes[a + 1] = t.y;
+        outAttributes[a + 2] = t.z;
+    }
 }

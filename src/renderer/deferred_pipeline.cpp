@@ -99,6 +99,10 @@ DeferredPipeline::DeferredPipeline(const GpuContext& ctx, const Scene& scene,
         SceneUpdate first;
         first.pose = evaluatePose(scene, settings.animation, settings.time);
         update(first);
+    } else if (skinningPass_) {
+        // Morph targets in a file without animations or skins (no hierarchy to pose) still take
+        // their mesh's default weights: deform once, at rest.
+        deformDirty_ = true;
     }
 }
 

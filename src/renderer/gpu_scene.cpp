@@ -130,6 +130,15 @@ GpuScene::GpuScene(const GpuContext& ctx, const Scene& scene) : scene_(scene) {
     attributes_ = createDeviceBuffer(ctx, std::span<const VertexAttributes>(attributes),
                                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
                                      "scene vertex attributes");
+    // Skinned and morphed normal-mapped meshes need their tangents deformed like their normals.
+    deformsTangents_ = std::any_of(scene.meshes.begin(), scene.meshes.end(), [](const Mesh& m) {
+        return m.deformation.deforms() && m.hasTangents;
+    });
+    if (deformsTangents_) {
+        deformedAttributes_ = createDeviceBuffer(ctx, std::span<const VertexAttributes>(attributes),
+                                                 VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                                                 "scene deformed vertex attributes");
+    }
 
     // Textures: mipmapped on the GPU; colour textures sRGB, data textures linear.
     for (const Texture& t : scene.textures) {
@@ -203,7 +212,7 @@ GpuScene::GpuScene(const GpuContext& ctx, const Scene& scene) : scene_(scene) {
         .buffer(VOLTEX_BINDING_SCENE_INSTANCES, instances_, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
         .buffer(VOLTEX_BINDING_SCENE_GEOMETRY, vertexBuffer(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
         .buffer(VOLTEX_BINDING_SCENE_TRIANGLES, indices_, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
-        .buffer(VOLTEX_BINDING_SCENE_ATTRIBUTES, attributes_, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
+        .buffer(VOLTEX_BINDING_SCENE_ATTRIBUTES, attributeBuffer(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
         .imageArray(VOLTEX_BINDING_SCENE_TEXTURES, views, samplers, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL)
         .update(ctx.device(), sceneSet_);
 
@@ -262,7 +271,7 @@ bool GpuScene::meshAlphaTested(uint32_t mesh) const {
 }
 
 void GpuScene::declareSceneSetReads(std::vector<ResourceUse>& uses, VkPipelineStageFlags2 stages) const {
-    for (const Buffer* b : {&materials_, &instances_, &vertexBuffer(), &indices_, &attributes_})
+    for (const Buffer* b : {&materials_, &instances_, &vertexBuffer(), &indices_, &attributeBuffer()})
         uses.push_back(read(*b, access::bufferRead(stages)));
     for (const Image* t : textures()) uses.push_back(read(*t, access::sampledRead(stages)));
 }

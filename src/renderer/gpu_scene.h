@@ -51,7 +51,11 @@ public:
     const Buffer& indexBuffer() const { return indices_; }
     const std::vector<GpuMeshRange>& meshes() const { return meshes_; }
     // Per vertex, parallel to vertexBuffer(): VertexAttributes (defaults where a mesh has none).
-    const Buffer& attributeBuffer() const { return attributes_; }
+    // The deformed copy when a deforming mesh has tangents (SkinningPass rewrites their
+    // tangents, the rest of each attribute keeps its load-time value), else the base.
+    const Buffer& attributeBuffer() const { return deformsTangents_ ? deformedAttributes_ : attributes_; }
+    const Buffer& baseAttributeBuffer() const { return attributes_; }
+    bool deformsTangents() const { return deformsTangents_; }
 
     // The scene set (shaders/shared/material.h): materials, per-instance geometry, vertices,
     // indices, attributes and the bindless textures (mipmapped, each with its own sampler).
@@ -86,6 +90,8 @@ private:
     bool fixedBounds_ = false;
     Buffer indices_;
     Buffer attributes_;
+    Buffer deformedAttributes_;
+    bool deformsTangents_ = false;
     std::vector<GpuMeshRange> meshes_;
     std::vector<Image> textures_;
     Image white_;

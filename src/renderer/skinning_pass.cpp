@@ -35,10 +35,21 @@ SkinningPass::SkinningPass(const GpuContext& ctx, const GpuScene& gpuScene) : ct
         r.targets = uint32_t(d.targetPositions.size());
         r.firstWeight = weightsPerFrame_;
         weightsPerFrame_ += r.targets;
+        // Tangents are deformed where the mesh has real ones (a normal map reads them); their
+        // deltas take a third vec4 per target vertex only where some target has any.
+        r.tangents = mesh.hasTangents && gpuScene.deformsTangents();
+        const bool tangentDeltas =
+            r.tangents && std::any_of(d.targetTangents.begin(), d.targetTangents.end(),
+                                      [](const std::vector<glm::vec3>& t) { return !t.empty(); });
+        r.morphStride = tangentDeltas ? 3 : 2;
+        auto delta = [](const std::vector<std::vector<glm::vec3>>& targets, uint32_t t, size_t v) {
+            return t < targets.size() && !targets[t].empty() ? glm::vec4(targets[t][v], 0.0f) : glm::vec4(0.0f);
+        };
         for (uint32_t t = 0; t < r.targets; ++t)
             for (size_t v = 0; v < mesh.vertices.size(); ++v) {
-                morph.push_back(glm::vec4(d.targetPositions[t][v], 0.0f));
-                morph.push_back(glm::vec4(d.targetNormals[t].empty() ? glm::vec3(0.0f) : d.targetNormals[t][v], 0.0f));
+                morph.push_back(delta(d.targetPositions, t, v));
+                morph.push_back(delta(d.targetNormals, t, v));
+                if (tangentDeltas) morph.push_back(delta(d.targetTangents, t, v));
             }
         ranges_.push_back(r);
         meshes_.push_back(inst.mesh);
@@ -51,6 +62,11 @@ SkinningPass::SkinningPass(const GpuContext& ctx, const GpuScene& gpuScene) : ct
     morph_ = createDeviceBuffer(ctx, std::span<const glm::vec4>(morph), storage, "morph deltas");
     joints_ = Buffer(ctx, std::max(jointsPerFrame_, 1u) * kFramesInFlight * sizeof(glm::mat4), storage, host, "joint matrices");
     weights_ = Buffer(ctx, std::max(weightsPerFrame_, 1u) * kFramesInFlight * sizeof(float), storage, host, "morph weights");
+    // Nothing deforms tangents: the output binding still needs a buffer, and not the scene's
+    // attributes (synchronisation validation counts every writable binding as written).
+    if (!gpuScene.deformsTangents())
+        noTangents_ = Buffer(ctx, sizeof(VertexAttributes), storage, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
+                             "skinning: no tangents");
 
     const VkShaderStageFlags cs = VK_SHADER_STAGE_COMPUTE_BIT;
     const VkDescriptorType sb = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
@@ -60,7 +76,9 @@ SkinningPass::SkinningPass(const GpuContext& ctx, const GpuScene& gpuScene) : ct
                                   {VOLTEX_BINDING_SKIN_INFLUENCE, sb, cs},
                                   {VOLTEX_BINDING_SKIN_MORPH, sb, cs},
                                   {VOLTEX_BINDING_SKIN_JOINTS, sb, cs},
-                                  {VOLTEX_BINDING_SKIN_WEIGHTS, sb, cs}},
+                                  {VOLTEX_BINDING_SKIN_WEIGHTS, sb, cs},
+                                  {VOLTEX_BINDING_SKIN_BASE_ATTRIBUTES, sb, cs},
+                                  {VOLTEX_BINDING_SKIN_OUT_ATTRIBUTES, sb, cs}},
                                  "skinning");
     layout_ = createPipelineLayout(ctx, {setLayout_}, sizeof(gpu::SkinningPushConstants), cs);
     pipeline_ = createComputePipeline(ctx, layout_, "skinning.comp");
@@ -73,6 +91,9 @@ SkinningPass::SkinningPass(const GpuContext& ctx, const GpuScene& gpuScene) : ct
         .buffer(VOLTEX_BINDING_SKIN_MORPH, morph_, sb)
         .buffer(VOLTEX_BINDING_SKIN_JOINTS, joints_, sb)
         .buffer(VOLTEX_BINDING_SKIN_WEIGHTS, weights_, sb)
+        .buffer(VOLTEX_BINDING_SKIN_BASE_ATTRIBUTES, gpuScene.baseAttributeBuffer(), sb)
+        .buffer(VOLTEX_BINDING_SKIN_OUT_ATTRIBUTES,
+                gpuScene.deformsTangents() ? gpuScene.attributeBuffer() : noTangents_, sb)
         .update(ctx.device(), set_);
 }
 
@@ -95,9 +116,17 @@ void SkinningPass::record(CommandRecorder& rec) const {
     using namespace access;
     // Host-written slices (joints, weights) need no barrier; the deformed buffer waits for the
     // previous frame's readers (G-buffer, shadow map, BLAS refit) through its state.
-    rec.require({read(scene_.baseVertexBuffer(), bufferRead(kCompute)), read(influences_, bufferRead(kCompute)),
-                 read(morph_, bufferRead(kCompute)), read(joints_, bufferRead(kCompute)),
-                 read(weights_, bufferRead(kCompute)), write(scene_.vertexBuffer(), bufferWrite(kCompute))});
+    std::vector<ResourceUse> uses{read(scene_.baseVertexBuffer(), bufferRead(kCompute)),
+                                  read(influences_, bufferRead(kCompute)),
+                                  read(morph_, bufferRead(kCompute)),
+                                  read(joints_, bufferRead(kCompute)),
+                                  read(weights_, bufferRead(kCompute)),
+                                  write(scene_.vertexBuffer(), bufferWrite(kCompute))};
+    if (scene_.deformsTangents()) {
+        uses.push_back(read(scene_.baseAttributeBuffer(), bufferRead(kCompute)));
+        uses.push_back(write(scene_.attributeBuffer(), bufferWrite(kCompute)));
+    }
+    rec.require(uses);
     vkCmdBindPipeline(rec, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
     vkCmdBindDescriptorSets(rec, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set_, 0, nullptr);
     for (const Range& r : ranges_) {
@@ -105,7 +134,8 @@ void SkinningPass::record(CommandRecorder& rec) const {
         gpu::SkinningPushConstants pc{};
         pc.range = {m.vertexOffset, m.vertexCount, r.skin >= 0 ? r.firstInfluence : VOLTEX_NO_SKIN,
                     rec.frame() * jointsPerFrame_ + r.firstJoint};
-        pc.morph = {r.firstMorph, r.targets, rec.frame() * weightsPerFrame_ + r.firstWeight, 0};
+        pc.morph = {r.firstMorph, r.targets, rec.frame() * weightsPerFrame_ + r.firstWeight, r.morphStride};
+        pc.tangents = {r.tangents ? 1u : 0u, 0u, 0u, 0u};
         vkCmdPushConstants(rec, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
         vkCmdDispatch(rec, (m.vertexCount + VOLTEX_SKINNING_WORKGROUP - 1) / VOLTEX_SKINNING_WORKGROUP, 1, 1);
     }

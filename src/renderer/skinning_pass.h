@@ -4,7 +4,9 @@
 //          deltas, uploaded once; this frame's joint matrices and morph weights (setPose(),
 //          host-written slices, one per frame in flight).
 // Outputs: GpuScene::vertexBuffer() (the deformed copy): every deforming mesh's range is
-//          rewritten; rigid meshes' ranges keep their load-time copy. One dispatch per
+//          rewritten; rigid meshes' ranges keep their load-time copy. Where deforming meshes
+//          have tangents, GpuScene::attributeBuffer() (the deformed attribute copy) too: their
+//          tangents' xyz, morphed (TANGENT deltas) and skinned like normals. One dispatch per
 //          deforming mesh (each deforming instance has its own mesh, see the glTF loader).
 #pragma once
 
@@ -33,6 +35,8 @@ private:
         uint32_t mesh = 0, instance = 0;
         int32_t skin = -1;
         uint32_t firstInfluence = 0, firstMorph = 0, targets = 0, firstJoint = 0, firstWeight = 0;
+        uint32_t morphStride = 2;  // vec4s per target per vertex (3 with tangent deltas)
+        bool tangents = false;     // the mesh's tangents are deformed too
     };
     const GpuContext& ctx_;
     const GpuScene& scene_;
@@ -40,6 +44,7 @@ private:
     std::vector<uint32_t> meshes_;
     uint32_t jointsPerFrame_ = 0, weightsPerFrame_ = 0;
     Buffer influences_, morph_, joints_, weights_;
+    Buffer noTangents_;  // the tangent output's binding where no deforming mesh has tangents
     UniqueDescriptorSetLayout setLayout_;
     UniquePipelineLayout layout_;
     UniquePipeline pipeline_;

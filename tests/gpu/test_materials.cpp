@@ -279,6 +279,56 @@ TEST(Materials, NormalMapTiltsTheShadingNormalAlongTheTangent) {
     EXPECT_VALIDATION_CLEAN(*ctx);
 }
 
+// Deformed meshes' tangents deform with them (skinning.comp): the normal map's tilt follows the
+// skinned tangent (a joint turning the quad 90 degrees about its normal, +X -> +Y) and the
+// morphed one (a TANGENT delta (-1, 1, 0) at its default weight 1, +X -> +Y; no pose is
+// given, as for a file with morph targets and no animation). With the load-time tangent the
+// tilt would stay along +X.
+TEST(Materials, SkinnedAndMorphedTangentsTurnTheNormalMap) {
+    auto ctx = test::makeContext();
+    const glm::vec3 tn(0.5f, 0.0f, std::sqrt(0.75f));  // tilted 30 degrees along +T
+    const glm::u8vec4 encoded(glm::round((tn * 0.5f + 0.5f) * 255.0f), 255);
+    Material m;
+    m.normalTexture.texture = 0;
+    auto base = [&] {
+        Scene s = quadScene(m);
+        s.textures.push_back(texture(1, 1, {encoded}, ColorSpace::Linear));
+        Mesh& q = s.meshes[0];
+        q.attributes.resize(4);  // tangent +X, w = +1
+        q.hasTangents = true;
+        return s;
+    };
+    auto renderPosed = [&](const Scene& s, std::optional<Pose> pose) {
+        RenderSettings rs;
+        rs.width = rs.height = kSize;
+        rs.backend = ShadowBackend::Pcf;
+        rs.viewMode = VOLTEX_VIEW_NORMAL;
+        DeferredPipeline p(*ctx, s, rs);
+        if (pose) p.update({.pose = pose});
+        p.renderFrame();
+        return Render{p.readHdr(), p.readPositions()};
+    };
+    const glm::vec3 alongY = glm::vec3(0, 0.5f, std::sqrt(0.75f)) * 0.5f + 0.5f;
+
+    Scene skinned = base();
+    skinned.skins.push_back(Skin{{0}, {glm::mat4(1.0f)}});
+    skinned.instances[0].skin = 0;
+    skinned.meshes[0].deformation.joints.assign(4, glm::u16vec4(0));
+    skinned.meshes[0].deformation.weights.assign(4, glm::vec4(1, 0, 0, 0));
+    Pose pose;
+    pose.jointMatrices = {{glm::rotate(glm::mat4(1.0f), glm::half_pi<float>(), glm::vec3(0, 0, 1))}};
+    expectColor(renderPosed(skinned, pose), 0.5f, 0.5f, alongY, 0.02f, "skinned");
+
+    Scene morphed = base();
+    MeshDeformation& d = morphed.meshes[0].deformation;
+    d.targetPositions = {std::vector<glm::vec3>(4, glm::vec3(0.0f))};
+    d.targetNormals = {{}};
+    d.targetTangents = {std::vector<glm::vec3>(4, glm::vec3(-1, 1, 0))};
+    d.defaultWeights = {1.0f};
+    expectColor(renderPosed(morphed, std::nullopt), 0.5f, 0.5f, alongY, 0.02f, "morphed");
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
 TEST(Materials, EmissionAddsAndOcclusionScalesOnlyIndirectLight) {
     auto ctx = test::makeContext();
     Material m;
