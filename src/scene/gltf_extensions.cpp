@@ -1,6 +1,7 @@
 #include "scene/gltf_extensions.h"
 
 #include <algorithm>
+#include <map>
 #include <set>
 #include <vector>
 
@@ -43,6 +44,8 @@ constexpr KnownExtension kExtensions[] = {
     {"KHR_materials_iridescence", ExtensionSupport::Appearance, "iridescence"},
     {"KHR_materials_anisotropy", ExtensionSupport::Appearance, "anisotropic highlights"},
     {"KHR_materials_dispersion", ExtensionSupport::Appearance, "dispersion"},
+    {"KHR_materials_diffuse_transmission", ExtensionSupport::Appearance,
+     "diffuse transmission (the surfaces are opaque)"},
     {"KHR_materials_pbrSpecularGlossiness", ExtensionSupport::Appearance,
      "specular-glossiness materials (the metallic-roughness fallback, if any, is drawn)"},
     {"KHR_technique_webgl", ExtensionSupport::Appearance,
@@ -62,6 +65,7 @@ constexpr KnownExtension kExtensions[] = {
     {"KHR_texture_basisu", ExtensionSupport::Undecodable, "KTX2 textures (the fallback images are read)"},
     {"EXT_texture_webp", ExtensionSupport::Undecodable, "WebP textures (the fallback images are read)"},
     {"EXT_texture_avif", ExtensionSupport::Undecodable, "AVIF textures (the fallback images are read)"},
+    {"MSFT_texture_dds", ExtensionSupport::Undecodable, "DDS textures (the fallback images are read)"},
 };
 
 constexpr const char* kUnknownLoss = "whatever it adds (an extension Voltex does not know)";
@@ -77,6 +81,62 @@ std::vector<std::string> nameList(const std::filesystem::path& path, const json&
         names.push_back(name.get<std::string>());
     }
     return names;
+}
+
+// Where a document uses an extension: the JSON path of the first object (in document order)
+// whose "extensions" names it, and how many objects do.
+struct Presence {
+    std::string first;
+    size_t count = 0;
+};
+
+// Every extension named by an "extensions" object anywhere in the document (materials, their
+// textureInfos, samplers, textures, nodes, ...), outside "extras", which is application data.
+// A file may use one there without listing it in extensionsUsed (a spec violation that
+// exporters commit); its content is dropped all the same, so it is reported all the same.
+std::map<std::string, Presence> extensionsPresent(const json& root) {
+    std::map<std::string, Presence> found;
+    struct Pending {
+        const json* value;
+        std::string where;
+    };
+    // An explicit stack (checkJsonDepth bounds the depth, but the walk need not rely on it);
+    // children are pushed in reverse so that objects are visited in document order.
+    std::vector<Pending> stack{{&root, ""}};
+    while (!stack.empty()) {
+        Pending top = std::move(stack.back());
+        stack.pop_back();
+        const json& value = *top.value;
+        std::vector<Pending> children;
+        if (value.is_array()) {
+            for (size_t i = 0; i < value.size(); ++i)
+                if (value[i].is_structured()) children.push_back({&value[i], top.where + "[" + std::to_string(i) + "]"});
+        } else if (value.is_object()) {
+            for (auto it = value.begin(); it != value.end(); ++it) {
+                if (it.key() == "extras") continue;
+                const std::string where = top.where.empty() ? it.key() : top.where + "." + it.key();
+                if (it.key() == "extensions" && it.value().is_object()) {
+                    for (auto e = it.value().begin(); e != it.value().end(); ++e) {
+                        Presence& p = found[e.key()];
+                        if (p.count++ == 0) p.first = top.where.empty() ? "the document" : top.where;
+                    }
+                }
+                if (it.value().is_structured()) children.push_back({&it.value(), where});
+            }
+        }
+        for (auto c = children.rbegin(); c != children.rend(); ++c) stack.push_back(std::move(*c));
+    }
+    return found;
+}
+
+// " (at materials[0].normalTexture, and 2 more places)", or "" where the document has no
+// object that carries the extension (it is only declared).
+std::string placesOf(const std::map<std::string, Presence>& present, const std::string& name) {
+    auto it = present.find(name);
+    if (it == present.end()) return "";
+    const size_t more = it->second.count - 1;
+    return " (at " + it->second.first +
+           (more == 0 ? "" : ", and " + std::to_string(more) + (more == 1 ? " more place" : " more places")) + ")";
 }
 
 }  // namespace
@@ -107,11 +167,22 @@ void checkGltfExtensions(const std::filesystem::path& path, const json& root, bo
     std::vector<std::string> all = used;
     for (const std::string& name : required)
         if (std::find(used.begin(), used.end(), name) == used.end()) all.push_back(name);
+    const std::map<std::string, Presence> present = extensionsPresent(root);
     std::set<std::string> warned;
     for (const std::string& name : all) {
         const ExtensionInfo info = gltfExtensionInfo(name);
         if (info.support == ExtensionSupport::Read || !warned.insert(name).second) continue;
-        warn("uses extension " + name + ", which Voltex ignores: " + info.lost);
+        warn("uses extension " + name + ", which Voltex ignores: " + info.lost + placesOf(present, name));
+    }
+    // Used on an object but never declared: the loaders read the Read ones wherever they are
+    // (texture transforms, emissive strength, lights); the rest are lost without a word
+    // unless said here.
+    for (const auto& [name, where] : present) {
+        if (std::find(all.begin(), all.end(), name) != all.end()) continue;
+        const ExtensionInfo info = gltfExtensionInfo(name);
+        if (info.support == ExtensionSupport::Read) continue;
+        warn("uses extension " + name + placesOf(present, name) +
+             " without listing it in extensionsUsed; Voltex ignores it: " + info.lost);
     }
 }
 

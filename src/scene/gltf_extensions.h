@@ -30,7 +30,11 @@ ExtensionInfo gltfExtensionInfo(const std::string& name);
 
 // Checks the document's extensionsUsed and extensionsRequired against the table:
 //  - each used extension that is not read gets one call of `warn` (without the "warning: PATH:"
-//    prefix): "uses extension X, which Voltex ignores: WHAT IS LOST";
+//    prefix): "uses extension X, which Voltex ignores: WHAT IS LOST (at JSON PATH, and N more
+//    places)", the places being the objects whose "extensions" name it (none: no parenthesis);
+//  - so does each extension an object names but extensionsUsed does not list, unless it is
+//    read: "uses extension X (at ...) without listing it in extensionsUsed; Voltex ignores
+//    it: WHAT IS LOST";
 //  - a required Undecodable one is a SceneError; a required Appearance one too, unless
 //    `ignoreRequired` (then it is only warned about). glTF 2.0 section 3.12: a loader refuses a
 //    file whose required extension it does not support, so ignoring one is the user's choice.

@@ -184,6 +184,35 @@ TEST(GltfExtensions, EachIgnoredExtensionIsWarnedOnce) {
               std::string::npos);
 }
 
+// Extensions on objects (materials, their texture slots, samplers): a declared ignored one names
+// where it is used; an undeclared one is warned too, unless Voltex reads it; "extensions"
+// inside extras is application data, not an extension.
+TEST(GltfExtensions, ObjectsThatUseOneAreNamedAndUndeclaredOnesAreWarned) {
+    std::vector<std::string> warnings;
+    const std::string json = triangleGltf(
+        R"(,"extensionsUsed":["KHR_materials_clearcoat"],"materials":[)"
+        R"({"extensions":{"KHR_materials_clearcoat":{"clearcoatFactor":1}}},)"
+        R"({"extensions":{"KHR_materials_clearcoat":{},"KHR_materials_anisotropy":{}},)"
+        R"("normalTexture":{"index":0,"extensions":{"KHR_texture_transform":{},"EXT_vendor_uv":{}}},)"
+        R"("extras":{"extensions":{"EXT_in_extras":{}}}}],)"
+        R"("samplers":[{"extensions":{"EXT_sampler_thing":{}}}])");
+    EXPECT_EQ(errorOf([&] {
+                  checkGltfJson("x.gltf", json, false, [&](const std::string& w) { warnings.push_back(w); });
+              }),
+              "(no error)");
+    const std::vector<std::string> expected{
+        "uses extension KHR_materials_clearcoat, which Voltex ignores: the clear-coat layer (at materials[0], and 1 "
+        "more place)",
+        "uses extension EXT_sampler_thing (at samplers[0]) without listing it in extensionsUsed; Voltex ignores it: "
+        "whatever it adds (an extension Voltex does not know)",
+        "uses extension EXT_vendor_uv (at materials[1].normalTexture) without listing it in extensionsUsed; Voltex "
+        "ignores it: whatever it adds (an extension Voltex does not know)",
+        "uses extension KHR_materials_anisotropy (at materials[1]) without listing it in extensionsUsed; Voltex "
+        "ignores it: anisotropic highlights",
+    };
+    EXPECT_EQ(warnings, expected);
+}
+
 TEST(GltfExtensions, RequiredOnesThatChangeTheLookNeedIgnoreRequired) {
     for (const char* name : {"KHR_technique_webgl", "KHR_materials_pbrSpecularGlossiness", "KHR_materials_unlit",
                              "EXT_mesh_gpu_instancing"}) {

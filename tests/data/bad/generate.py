@@ -366,6 +366,40 @@ def main():
     # Used, not required: drawn without it, one warning line each.
     g = triangle(); g["extensionsUsed"] = ["KHR_materials_clearcoat", "KHR_lights_punctual"]
     gltf("used_ignored_warns.gltf", g, 0, "uses extension KHR_materials_clearcoat, which Voltex ignores: ")
+    # Used on a material, its texture slot and a sampler, but never declared in extensionsUsed
+    # (exporters do this): each still one warning line, naming where; inside extras nothing is
+    # an extension.
+    g = textured(data_uri(png(1, 1), "image/png"))
+    g["materials"][0]["extensions"] = {"KHR_materials_transmission": {"transmissionFactor": 1}}
+    g["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["extensions"] = {"EXT_vendor_uv": {}}
+    g["materials"][0]["extras"] = {"extensions": {"EXT_in_extras": {}}}
+    g["samplers"] = [{"extensions": {"EXT_sampler_thing": {}}}]
+    g["textures"][0]["sampler"] = 0
+    gltf("undeclared_extensions.gltf", g, 0,
+         "uses extension KHR_materials_transmission (at materials[0]) without listing it in extensionsUsed; "
+         "Voltex ignores it: transmission")
+    expect("undeclared_extensions.gltf", 0,
+           "uses extension EXT_vendor_uv (at materials[0].pbrMetallicRoughness.baseColorTexture) without listing it")
+    expect("undeclared_extensions.gltf", 0,
+           "uses extension EXT_sampler_thing (at samplers[0]) without listing it in extensionsUsed")
+    # Declared and used: the warning names the first object and counts the rest.
+    g = textured(data_uri(png(1, 1), "image/png"))
+    g["extensionsUsed"] = ["KHR_materials_sheen"]
+    g["materials"].append({"extensions": {"KHR_materials_sheen": {}}})
+    g["materials"][0]["extensions"] = {"KHR_materials_sheen": {"sheenColorFactor": [1, 1, 1]}}
+    gltf("used_ignored_places.gltf", g, 0,
+         "uses extension KHR_materials_sheen, which Voltex ignores: the sheen layer (at materials[0], "
+         "and 1 more place)")
+    # Morph-target TANGENT deltas on a normal-mapped primitive without TANGENT: tangents are
+    # generated, the deltas cannot apply to them.
+    g = textured(data_uri(png(1, 1), "image/png"))
+    g["materials"][0]["normalTexture"] = {"index": 0}
+    g = with_attribute(g, "TEXCOORD_0", struct.pack("<6f", 0, 0, 1, 0, 0, 1), 5126, "VEC2", 3)
+    g = with_attribute(g, "TANGENT_DELTA", struct.pack("<9f", 0, 1, 0, 0, 1, 0, 0, 1, 0), 5126, "VEC3", 3)
+    prim = g["meshes"][0]["primitives"][0]
+    prim["targets"] = [{"TANGENT": prim["attributes"].pop("TANGENT_DELTA")}]
+    gltf("morph_tangent_without_tangent.gltf", g, 0,
+         "has morph-target TANGENT deltas but no TANGENT; its tangents are generated, and the deltas are ignored")
     g = triangle(); g["extensionsRequired"] = "KHR_texture_transform"
     gltf("required_not_array.gltf", g, 1, "extensionsRequired is not an array")
     g = triangle(); g["extensionsRequired"] = [5]
