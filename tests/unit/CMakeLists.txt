@@ -4,6 +4,12 @@ add_executable(voltex_unit_tests ${unit_sources})
 target_link_libraries(voltex_unit_tests PRIVATE voltex_app voltex_viewer voltex_reference voltex_bench_lib GTest::gtest_main)
 target_compile_definitions(voltex_unit_tests PRIVATE
   VOLTEX_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+# gtest and glm, which every file parses (the GPU tests' PCH has them too); system headers
+# only, so editing a project header rebuilds only its users. Measured here (GCC 12, -O2 -g):
+# about 1.1 s less CPU per file (test_layouts 3.6 -> 2.3 s, test_animation 6.5 -> 5.4 s) for
+# 7 s of PCH, ~17 s per tree; CI builds it twice (build/, build-asan/). A PCH that also held
+# <filesystem>, <fstream>, ... measured no better: most files do not include them.
+target_precompile_headers(voltex_unit_tests PRIVATE <gtest/gtest.h> <glm/glm.hpp>)
 
 include(GoogleTest)
 gtest_discover_tests(voltex_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
