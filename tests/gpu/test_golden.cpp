@@ -69,6 +69,8 @@ INSTANTIATE_TEST_SUITE_P(BuiltinScenes, GoldenImage,
 #define MATERIAL(name, file) Golden{"material_" name ".png", VOLTEX_TEST_DATA_DIR "/gltf/materials/" file, ShadowMode::RayQuery}
 INSTANTIATE_TEST_SUITE_P(MaterialFiles, GoldenImage,
                          ::testing::Values(MATERIAL("normal_map_tangents", "normal_map_tangents.gltf"),
+                                           MATERIAL("normal_map_rotated", "normal_map_rotated.gltf"),
+                                           MATERIAL("normal_map_morphed", "normal_map_morphed.gltf"),
                                            MATERIAL("normal_map_generated", "normal_map_generated.gltf"),
                                            MATERIAL("normal_map_mirrored", "normal_map_mirrored.gltf"),
                                            MATERIAL("occlusion", "occlusion.gltf"),
