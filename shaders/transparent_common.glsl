@@ -94,10 +94,10 @@ LayerSurface layerSurface(LayerHit h, vec3 o, vec3 d, vec3 ox, vec3 dx, vec3 oy,
     vec3 w2 = h.objectToWorld * vec4(vertexPosition(v[2]), 1.0);
     vec3 e1 = w1 - w0, e2 = w2 - w0;
 
-    // The file's front face (counter-clockwise in object space), mirroring included: the
-    // cofactor matrix reverses normals under a negative determinant.
-    vec3 front = C * cross(vertexPosition(v[1]) - vertexPosition(v[0]), vertexPosition(v[2]) - vertexPosition(v[0]));
-    if (determinant(M) < 0.0) front = -front;
+    // The file's front face (counter-clockwise in object space): the world triangle's own
+    // winding, reversed by a mirroring transform (cross(M a, M b) = cofactor(M) (a x b)).
+    vec3 faceNormal = cross(e1, e2);
+    vec3 front = determinant(M) < 0.0 ? -faceNormal : faceNormal;
     bool doubleSided = (materials[mat].textures2.y & VOLTEX_MATERIAL_DOUBLE_SIDED) != 0u;
     s.seen = doubleSided || dot(front, d) < 0.0;
 
@@ -129,7 +129,6 @@ LayerSurface layerSurface(LayerHit h, vec3 o, vec3 d, vec3 ox, vec3 dx, vec3 oy,
     // surface_normals.glsl.
     s.P = h.objectToWorld * vec4(wc[0] * vertexPosition(v[0]) + wc[1] * vertexPosition(v[1]) + wc[2] * vertexPosition(v[2]), 1.0);
     vec3 toViewer = VOLTEX_TOWARDS_VIEWER(frame, s.P);
-    vec3 faceNormal = cross(e1, e2);
     s.ng = length(faceNormal) > 0.0 ? normalize(faceNormal) : normalize(toViewer);
     if (dot(s.ng, toViewer) < 0.0) s.ng = -s.ng;
     vec4 t = vec4(M * tangent.xyz, tangent.w * sign(determinant(M)));
