@@ -1,7 +1,7 @@
-// The soft-shadow denoiser's bindings and shared helpers (four stages: shadow_temporal,
-// shadow_tiles, shadow_spatial twice). After NVIDIA NRD's SIGMA: temporal accumulation with
-// reprojection and disocclusion tests, tiles that classify where a penumbra is and how wide
-// it can be, and a spatial filter whose footprint follows that penumbra width.
+// The soft-shadow denoiser's bindings and shared helpers (three stages: shadow_temporal,
+// shadow_spatial_along, shadow_spatial_across). After NVIDIA NRD's SIGMA: temporal
+// accumulation with reprojection and disocclusion tests, tiles that classify where a penumbra
+// is and how wide it can be, and a spatial filter whose footprint follows that penumbra width.
 #include "shared/bindings.h"
 #include "shared/shadow_lights.h"
 

@@ -14,37 +14,18 @@
 // corner) and writes (visibility, across footprint, edge normal); stage 4
 // (shadow_spatial_across.comp) filters across the edge. Taps are weighted by plane distance and
 // normal so no shadow leaks across a geometric edge. Tiles with no penumbra near them are
-// copied unfiltered: wholly lit and umbral regions stay exactly 1 and 0.
+// written unfiltered straight to the denoised output, which stage 4 then leaves alone
+// (and to this stage's output, which stage 4's taps from tiles nearby read): wholly lit and
+// umbral regions stay exactly 1 and 0.
 #include "shadow_spatial_common.glsl"
 
 layout(local_size_x = VOLTEX_DENOISE_TILE, local_size_y = VOLTEX_DENOISE_TILE) in;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_OUTPUT, rgba16f) uniform writeonly image2DArray filtered;
+layout(set = 0, binding = VOLTEX_BINDING_DENOISE_SIDE_OUTPUT, rg16f) uniform writeonly image2DArray denoised;
 
 const int kHalo = 3;  // the orientation window: 7x7 pixels around each pixel
 const int kSide = VOLTEX_DENOISE_TILE + 2 * kHalo;
 shared vec3 sAcc[kSide][kSide];  // (visibility, hit * occlusion, occlusion); visibility < 0: background
-
-// Widest penumbra (pixels) of the 3x3 tiles around this workgroup's tile (the workgroup is
-// one tile), -1 if none of them holds a penumbra. Nine invocations fetch a tile each and
-// meet in shared memory (as float bits + 1: radii are >= 0, so the bits order as the floats
-// and 0 stays "none"), so the workgroup reads 9 texels, not 9 per pixel -- most tiles stop
-// right after this.
-shared uint sWidestBits;
-float widestNearbyPenumbra(uint layer) {
-    uint t = gl_LocalInvocationIndex;
-    if (t == 0u) sWidestBits = 0u;
-    barrier();
-    if (t < 9u) {
-        ivec2 tile = ivec2(gl_WorkGroupID.xy) + ivec2(int(t % 3u) - 1, int(t / 3u) - 1);
-        ivec2 tilesSize = (ivec2(shadowLights.viewport.xy) + VOLTEX_DENOISE_TILE - 1) / VOLTEX_DENOISE_TILE;
-        if (all(greaterThanEqual(tile, ivec2(0))) && all(lessThan(tile, tilesSize))) {
-            vec2 info = texelFetch(stageAux, ivec3(tile, int(layer)), 0).xy;
-            if (info.y > 0.0) atomicMax(sWidestBits, floatBitsToUint(max(info.x, 0.0)) + 1u);
-        }
-    }
-    barrier();
-    return sWidestBits == 0u ? -1.0 : uintBitsToFloat(sWidestBits - 1u);
-}
 
 // World displacement of one pixel's step along screen direction dir on this surface: central
 // differences of the G-buffer positions where both neighbours lie on the pixel's plane,
@@ -75,7 +56,11 @@ void main() {
     bool inside = insideViewport(id.xy);
     vec4 center = inside ? texelFetch(stageInput, id, 0) : vec4(1.0, 0.0, 0.0, 1.0);
     if (widest < 0.0) {
-        if (inside) imageStore(filtered, id, vec4(center.x, 0.0, 1.0, 0.0));
+        if (inside) {
+            imageStore(denoised, id, vec4(center.x, 0.0, 0.0, 0.0));
+            // Stage 4 skips this tile but its taps from tiles nearby may land here.
+            imageStore(filtered, id, vec4(center.x, 0.0, 1.0, 0.0));
+        }
         return;
     }
     // The tile and its halo into shared memory (a workgroup's pixels share most of their windows).

@@ -32,6 +32,28 @@ Footprint chooseFootprint(float width, float history, float coherence) {
     return f;
 }
 
+// Widest penumbra (pixels) of the 3x3 tiles around this workgroup's tile (a workgroup of
+// either spatial stage is one tile; stageAux holds the tiles), -1 if none of them holds a penumbra. Nine invocations fetch a tile each and
+// meet in shared memory (as float bits + 1: radii are >= 0, so the bits order as the floats
+// and 0 stays "none"), so the workgroup reads 9 texels, not 9 per pixel -- most tiles stop
+// right after this.
+shared uint sWidestBits;
+float widestNearbyPenumbra(uint layer) {
+    uint t = gl_LocalInvocationIndex;
+    if (t == 0u) sWidestBits = 0u;
+    barrier();
+    if (t < 9u) {
+        ivec2 tile = ivec2(gl_WorkGroupID.xy) + ivec2(int(t % 3u) - 1, int(t / 3u) - 1);
+        ivec2 tilesSize = (ivec2(shadowLights.viewport.xy) + VOLTEX_DENOISE_TILE - 1) / VOLTEX_DENOISE_TILE;
+        if (all(greaterThanEqual(tile, ivec2(0))) && all(lessThan(tile, tilesSize))) {
+            vec2 info = texelFetch(stageAux, ivec3(tile, int(layer)), 0).xy;
+            if (info.y > 0.0) atomicMax(sWidestBits, floatBitsToUint(max(info.x, 0.0)) + 1u);
+        }
+    }
+    barrier();
+    return sWidestBits == 0u ? -1.0 : uintBitsToFloat(sWidestBits - 1u);
+}
+
 // Gaussian filter of stageInput's x along the screen direction `dir` (unit) with `sigma`
 // pixels; each tap is a whole pixel (one per pixel along dir's major axis, or every
 // stride-th), weighted by its distance along dir, by its distance from the line

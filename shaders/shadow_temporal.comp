@@ -1,67 +1,107 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_samplerless_texture_functions : require
-// Denoiser stage 1, temporal accumulation. Input: this frame's raw (visibility, mean hit
-// distance) per light; aux: last frame's accumulation. Output per light: (visibility,
-// hit distance * occlusion, occlusion, history length), running means over up to
-// kMaxHistory frames. A pixel's history is reused only when its surface was visible at the
-// reprojected pixel last frame (same plane, same facing) and its light did not change; else
-// it starts again from this frame -- no ghosting, at the price of noise for a few frames.
+// Denoiser stage 1: temporal accumulation, and the tiles' classification (SIGMA's idea).
+// Input: this frame's raw (visibility, mean hit distance) per light; aux: last frame's
+// accumulation. Outputs per light: (visibility, hit distance * occlusion, occlusion, history
+// length), running means over up to kMaxHistory frames; and per 8x8 tile (one workgroup)
+// whether it holds a penumbra (both lit and shadowed pixels) and the widest penumbra its
+// pixels imply, for the spatial stages. A pixel's history is reused only when its surface was
+// visible at the reprojected pixel last frame (same plane, same facing) and its light did not
+// change; else it starts again from this frame -- no ghosting, at the price of noise for a
+// few frames.
+//
+// One invocation serves a pixel for every light (a loop over the layers): the G-buffer, last
+// frame's G-buffer and the reprojection's surface tests are read and done once per pixel, not
+// once per light, and the tiles are classified from the values just computed rather than
+// read back by a stage of their own. With 32 lights those per-light G-buffer reads were most
+// of the denoiser's memory traffic.
 #include "shadow_denoise_common.glsl"
 
-layout(local_size_x = 8, local_size_y = 8) in;
+layout(local_size_x = VOLTEX_DENOISE_TILE, local_size_y = VOLTEX_DENOISE_TILE) in;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_OUTPUT, rgba16f) uniform writeonly image2DArray accumulation;
+layout(set = 0, binding = VOLTEX_BINDING_DENOISE_SIDE_OUTPUT, rg16f) uniform writeonly image2DArray tiles;
 
 const float kMaxHistory = 32.0;
 const float kMinMovingHistory = 4.0;
-
-// Whether last frame's surface at pixel q is this pixel's surface: on its plane (the
-// tolerance grows with distance: reprojection lands within a pixel of it) with a similar normal,
-// and on this side of the light's range or spot cone -- that cut is as sharp as a geometric
-// edge (0 by rule beyond it), and resampling across it darkens the lit side under motion.
-bool sameSurface(ivec2 q, vec3 P, vec3 n, uint layer) {
-    if (!insideViewport(q)) return false;
-    vec4 prevP = texelFetch(gPrevPosition, q, 0);
-    if (prevP.w == 0.0 || !withinReach(layer, prevP.xyz)) return false;
-    vec3 prevN = normalize(texelFetch(gPrevNormal, q, 0).xyz);
-    float tolerance = 2.0 * pixelFootprint(P) + 1e-4 * length(P - shadowLights.camera.xyz);
-    return abs(dot(n, P - prevP.xyz)) < tolerance && dot(n, prevN) > 0.9;
-}
-
 // Catmull-Rom weights of the taps at -1, 0, 1, 2 for a sample t in [0, 1) past tap 0.
 vec4 catmullRom(float t) {
     return vec4(t * (-0.5 + t * (1.0 - 0.5 * t)), 1.0 + t * t * (-2.5 + 1.5 * t), t * (0.5 + t * (2.0 - 1.5 * t)),
                 t * t * (-0.5 + 0.5 * t));
 }
 
-// Last frame's accumulation where this pixel's surface was, resampled over the 4x4 taps
-// around it that pass sameSurface(), Catmull-Rom weighted as TAA resolves do: a bilinear
-// resample blurs the history a little every frame, which under a slow orbit smears thin
-// shadows within a few frames, and nearest-pixel reuse drifts (a history that moves less than
-// half a pixel per frame never moves). False when too little of it is usable.
-bool reprojectHistory(ivec2 px, vec3 P, vec3 n, uint layer, out vec4 history, out float moving) {
+// Where this pixel's surface was last frame, the same for every light: the 4x4 taps around
+// its reprojected position (1 tap in a still view) and which of them show this very surface
+// -- on its plane (the tolerance grows with distance: reprojection lands within a pixel of
+// it) with a similar normal. Last frame's accumulation is resampled over those taps,
+// Catmull-Rom weighted as TAA resolves do: a bilinear resample blurs the history a little
+// every frame, which under a slow orbit smears thin shadows within a few frames, and
+// nearest-pixel reuse drifts (a history that moves less than half a pixel per frame never
+// moves).
+const int kMaxTaps = 16;
+struct Reprojection {
+    ivec2 base;  // the tap at (-1, -1) of the 4x4; the pixel itself when still
+    vec4 wx, wy;
+    bool still;       // no motion: the same pixel, no resampling at all
+    float moving;     // 0 still .. 1 moving a quarter pixel per frame or more
+    uint surfaceTaps;  // bit i: tap i shows this surface
+};
+vec3 tapPosition[kMaxTaps];  // last frame's world position at each tap (the reach test per light)
+
+bool lastSurface(ivec2 q, vec3 P, vec3 n, out vec3 prevP) {
+    prevP = vec3(0.0);
+    if (!insideViewport(q)) return false;
+    vec4 prev = texelFetch(gPrevPosition, q, 0);
+    if (prev.w == 0.0) return false;
+    prevP = prev.xyz;
+    vec3 prevN = normalize(texelFetch(gPrevNormal, q, 0).xyz);
+    float tolerance = 2.0 * pixelFootprint(P) + 1e-4 * length(P - shadowLights.camera.xyz);
+    return abs(dot(n, P - prevP)) < tolerance && dot(n, prevN) > 0.9;
+}
+
+Reprojection reproject(ivec2 px, vec3 P, vec3 n) {
+    Reprojection r;
     vec2 motion = texelFetch(gMotion, px, 0).xy;
-    moving = clamp(length(motion) * 4.0, 0.0, 1.0);
+    r.moving = clamp(length(motion) * 4.0, 0.0, 1.0);
     vec2 prevPos = vec2(px) + motion;  // in texel-centre coordinates
-    ivec2 base = ivec2(floor(prevPos));
-    vec2 f = prevPos - vec2(base);
-    if (f == vec2(0.0)) {  // a still view: the same pixel, no resampling at all
-        if (!sameSurface(px, P, n, layer)) return false;
-        history = texelFetch(stageAux, ivec3(px, int(layer)), 0);
+    r.base = ivec2(floor(prevPos));
+    vec2 f = prevPos - vec2(r.base);
+    r.still = f == vec2(0.0);
+    r.wx = catmullRom(f.x);
+    r.wy = catmullRom(f.y);
+    r.surfaceTaps = 0u;
+    if (r.still) {
+        if (lastSurface(px, P, n, tapPosition[0])) r.surfaceTaps = 1u;
+        return r;
+    }
+    for (int i = 0; i < kMaxTaps; ++i) {
+        int x = i % 4, y = i / 4;
+        if (r.wx[x] * r.wy[y] != 0.0 && lastSurface(r.base + ivec2(x - 1, y - 1), P, n, tapPosition[i]))
+            r.surfaceTaps |= 1u << uint(i);
+    }
+    return r;
+}
+
+// Last frame's accumulation of this light where this pixel's surface was, over the taps that
+// show the surface and lie on this side of the light's range or spot cone -- that cut is as
+// sharp as a geometric edge (0 by rule beyond it), and resampling across it darkens the lit
+// side under motion. False when too little of it is usable.
+bool lightHistory(Reprojection r, uint layer, out vec4 history) {
+    history = vec4(0.0);
+    if (r.still) {
+        if ((r.surfaceTaps & 1u) == 0u || !withinReach(layer, tapPosition[0])) return false;
+        history = texelFetch(stageAux, ivec3(r.base, int(layer)), 0);
         return true;
     }
-    vec4 wx = catmullRom(f.x), wy = catmullRom(f.y);
-    history = vec4(0.0);
     float weights = 0.0, coverage = 0.0;
-    for (int y = 0; y < 4; ++y)
-        for (int x = 0; x < 4; ++x) {
-            ivec2 q = base + ivec2(x - 1, y - 1);
-            float w = wx[x] * wy[y];
-            if (w == 0.0 || !sameSurface(q, P, n, layer)) continue;
-            history += w * texelFetch(stageAux, ivec3(q, int(layer)), 0);
-            weights += w;
-            if (x >= 1 && x <= 2 && y >= 1 && y <= 2) coverage += abs(w);
-        }
+    for (int i = 0; i < kMaxTaps; ++i) {
+        if ((r.surfaceTaps & (1u << uint(i))) == 0u || !withinReach(layer, tapPosition[i])) continue;
+        int x = i % 4, y = i / 4;
+        float w = r.wx[x] * r.wy[y];
+        history += w * texelFetch(stageAux, ivec3(r.base + ivec2(x - 1, y - 1), int(layer)), 0);
+        weights += w;
+        if (x >= 1 && x <= 2 && y >= 1 && y <= 2) coverage += abs(w);
+    }
     if (coverage < 0.25 || weights < 0.25) return false;
     history /= weights;
     history.xyz = clamp(history.xyz, vec3(0.0), vec3(1.0e4, 1.0e4, 1.0));
@@ -83,73 +123,106 @@ float movingHistoryLength(uint layer, vec3 P, vec4 history) {
     return clamp(width * width * width / 3.0, kMinMovingHistory, kMaxHistory);
 }
 
-// This frame's raw visibility over the workgroup's 8x8 pixels and a 2-pixel halo, for the 5x5
-// clamp below: 144 fetches per 64 pixels instead of 25 per pixel (the clamp's window was most
-// of this pass's texture traffic). Outside the viewport it holds the nearest edge pixel's value.
+// This frame's raw visibility of one light over the workgroup's 8x8 pixels and a 2-pixel
+// halo, for the 5x5 clamp below: 144 fetches per 64 pixels instead of 25 per pixel (the
+// clamp's window was most of this pass's texture traffic). Outside the viewport it holds the
+// nearest edge pixel's value.
 const int kClampRadius = 2;
-const int kClampSide = 8 + 2 * kClampRadius;
+const int kClampSide = VOLTEX_DENOISE_TILE + 2 * kClampRadius;
 shared float sRaw[kClampSide][kClampSide];
 
 void loadRawWindow(uint layer) {
-    ivec2 origin = ivec2(gl_WorkGroupID.xy) * 8 - kClampRadius;
-    for (uint i = gl_LocalInvocationIndex; i < uint(kClampSide * kClampSide); i += 64u) {
+    ivec2 origin = ivec2(gl_WorkGroupID.xy) * VOLTEX_DENOISE_TILE - kClampRadius;
+    for (uint i = gl_LocalInvocationIndex; i < uint(kClampSide * kClampSide); i += gl_WorkGroupSize.x * gl_WorkGroupSize.y) {
         ivec2 local = ivec2(int(i) % kClampSide, int(i) / kClampSide);
         ivec2 q = clamp(origin + local, ivec2(0), ivec2(shadowLights.viewport.xy) - 1);
         sRaw[local.y][local.x] = texelFetch(stageInput, ivec3(q, int(layer)), 0).x;
     }
 }
 
-void main() {
-    ivec3 id = ivec3(gl_GlobalInvocationID);
-    if (uint(id.z) >= shadowLights.counts.x) return;  // uniform per workgroup
-    bool hard = hardLight(id.z);                        // uniform too
-    if (!hard) {
-        loadRawWindow(uint(id.z));
-        barrier();
-    }
-    if (!insideViewport(id.xy)) return;
-    vec2 raw = texelFetch(stageInput, id, 0).xy;
+// This frame's accumulation of one light at a pixel on a surface.
+vec4 accumulate(ivec2 px, uint layer, bool hard, vec3 P, Reprojection r, vec2 raw) {
     float occlusion = 1.0 - raw.x;
     vec4 current = vec4(raw.x, raw.y * occlusion, occlusion, 1.0);
-    vec4 position = texelFetch(gPosition, id.xy, 0);
-    // Background and hard lights (deterministic rays) need no history.
-    if (position.w == 0.0 || hard) {
-        imageStore(accumulation, id, current);
-        return;
-    }
-    // Nor does a pixel beyond a local light's range or outside its spot cone: the soft pass
-    // gave it 0 by rule, without a ray, and the spatial stages skip it. (With 32 local lights
-    // in a room many pixel-light pairs are such.) It keeps a history length of 1: a neighbour
-    // that reprojects onto it across the cut must not believe 0 is a long-converged value --
-    // claiming the full length there left false shadow inside a moving spot's cone.
-    if (!withinReach(uint(id.z), position.xyz)) {
-        imageStore(accumulation, id, current);
-        return;
-    }
-    vec3 n = normalize(texelFetch(gNormal, id.xy, 0).xyz);
+    // Hard lights (deterministic rays) need no history. Nor does a pixel beyond a local
+    // light's range or outside its spot cone: the soft pass gave it 0 by rule, without a ray,
+    // and the spatial stages skip it. (With 32 local lights in a room many pixel-light pairs
+    // are such.) It keeps a history length of 1: a neighbour that reprojects onto it across
+    // the cut must not believe 0 is a long-converged value -- claiming the full length there
+    // left false shadow inside a moving spot's cone.
+    if (hard || !withinReach(layer, P)) return current;
     vec4 history;
-    float moving;
-    bool reuse = (shadowLights.lights[id.z].params.y & VOLTEX_LIGHT_FLAG_RESET_HISTORY) == 0u &&
-                 reprojectHistory(id.xy, position.xyz, n, uint(id.z), history, moving);
-    if (reuse) {
-        float maxHistory = moving == 0.0 ? kMaxHistory
-                                         : mix(kMaxHistory, movingHistoryLength(uint(id.z), position.xyz, history), moving);
-        // Where this frame's 5x5 neighbourhood is uniform -- all rays blocked (an umbra) or
-        // none (lit) -- the history must agree: resampling drift and disocclusions the surface
-        // test missed cannot leak light or shadow there. Inside a penumbra (both seen) it is
-        // left alone; 5x5 rather than 3x3, so that a penumbra's dark end, whose few lit rays a
-        // small window often misses, is not clamped to black.
-        float lo = raw.x, hi = raw.x;
-        ivec2 c = ivec2(gl_LocalInvocationID.xy) + kClampRadius;
-        for (int y = -kClampRadius; y <= kClampRadius; ++y)
-            for (int x = -kClampRadius; x <= kClampRadius; ++x) {
-                float v = sRaw[c.y + y][c.x + x];
-                lo = min(lo, v);
-                hi = max(hi, v);
-            }
-        history.x = clamp(history.x, lo, hi);
-        float length = min(floor(history.w + 0.5) + 1.0, maxHistory);
-        current = vec4(mix(history.xyz, current.xyz, 1.0 / length), length);
+    if ((shadowLights.lights[layer].params.y & VOLTEX_LIGHT_FLAG_RESET_HISTORY) != 0u || !lightHistory(r, layer, history))
+        return current;
+    float maxHistory = r.moving == 0.0 ? kMaxHistory : mix(kMaxHistory, movingHistoryLength(layer, P, history), r.moving);
+    // Where this frame's 5x5 neighbourhood is uniform -- all rays blocked (an umbra) or none
+    // (lit) -- the history must agree: resampling drift and disocclusions the surface test
+    // missed cannot leak light or shadow there. Inside a penumbra (both seen) it is left
+    // alone; 5x5 rather than 3x3, so that a penumbra's dark end, whose few lit rays a small
+    // window often misses, is not clamped to black.
+    float lo = raw.x, hi = raw.x;
+    ivec2 c = ivec2(gl_LocalInvocationID.xy) + kClampRadius;
+    for (int y = -kClampRadius; y <= kClampRadius; ++y)
+        for (int x = -kClampRadius; x <= kClampRadius; ++x) {
+            float v = sRaw[c.y + y][c.x + x];
+            lo = min(lo, v);
+            hi = max(hi, v);
+        }
+    history.x = clamp(history.x, lo, hi);
+    float length = min(floor(history.w + 0.5) + 1.0, maxHistory);
+    return vec4(mix(history.xyz, current.xyz, 1.0 / length), length);
+}
+
+// Per light, over the workgroup's tile: bit 0 some pixel lit, bit 1 some pixel shadowed; and
+// the widest penumbra radius as float bits (radii are >= 0, whose bits order as the floats
+// do, so one atomicMax per pixel replaces a reduction tree).
+shared uint sTileFlags[VOLTEX_MAX_SHADOW_LIGHTS];
+shared uint sTileRadiusBits[VOLTEX_MAX_SHADOW_LIGHTS];
+
+void main() {
+    ivec2 px = ivec2(gl_GlobalInvocationID.xy);
+    uint t = gl_LocalInvocationIndex;
+    const uint groupSize = gl_WorkGroupSize.x * gl_WorkGroupSize.y;
+    for (uint layer = t; layer < VOLTEX_MAX_SHADOW_LIGHTS; layer += groupSize) {
+        sTileFlags[layer] = 0u;
+        sTileRadiusBits[layer] = 0u;
     }
-    imageStore(accumulation, id, current);
+    bool inside = insideViewport(px);
+    vec4 position = inside ? texelFetch(gPosition, px, 0) : vec4(0.0);
+    bool surface = position.w != 0.0;  // background needs no history
+    Reprojection r;
+    r.surfaceTaps = 0u;
+    if (surface) r = reproject(px, position.xyz, normalize(texelFetch(gNormal, px, 0).xyz));
+    barrier();  // the tiles' counters are cleared
+
+    // The loop and its barriers are uniform per workgroup (the light count, hardLight()).
+    for (uint layer = 0u; layer < shadowLights.counts.x; ++layer) {
+        bool hard = hardLight(layer);
+        if (!hard) {
+            barrier();  // the last light's window is no longer read
+            loadRawWindow(layer);
+            barrier();
+        }
+        if (inside) {
+            vec2 raw = texelFetch(stageInput, ivec3(px, int(layer)), 0).xy;
+            vec4 acc = surface ? accumulate(px, layer, hard, position.xyz, r, raw)
+                               : vec4(raw.x, raw.y * (1.0 - raw.x), 1.0 - raw.x, 1.0);
+            imageStore(accumulation, ivec3(px, int(layer)), acc);
+            if (surface) {
+                // Classified as the spatial stages will read it: at the stored half precision.
+                acc = vec4(unpackHalf2x16(packHalf2x16(acc.xy)), unpackHalf2x16(packHalf2x16(acc.zw)));
+                uint flags = (acc.x > 0.001 ? 1u : 0u) | (acc.x < 0.999 ? 2u : 0u);
+                if (flags != 0u) atomicOr(sTileFlags[layer], flags);
+                if (acc.z > 0.001 && !hard) {
+                    float radius = penumbraPixels(layer, position.xyz, acc.y / acc.z);
+                    if (radius > 0.0) atomicMax(sTileRadiusBits[layer], floatBitsToUint(radius));
+                }
+            }
+        }
+    }
+    barrier();
+    for (uint layer = t; layer < shadowLights.counts.x; layer += groupSize) {
+        float mixed = sTileFlags[layer] == 3u ? 1.0 : 0.0;
+        imageStore(tiles, ivec3(gl_WorkGroupID.xy, int(layer)), vec4(uintBitsToFloat(sTileRadiusBits[layer]), mixed, 0.0, 0.0));
+    }
 }

@@ -86,7 +86,9 @@
 #define VOLTEX_BINDING_DENOISE_INPUT 6          // texture2DArray: the stage's input
 #define VOLTEX_BINDING_DENOISE_AUX 7            // texture2DArray: temporal: last accumulation; spatial: tiles
 #define VOLTEX_BINDING_DENOISE_OUTPUT 8         // image2DArray: the stage's output
-#define VOLTEX_DENOISE_TILE 8                   // tile side in pixels (the tiles stage's workgroup)
+#define VOLTEX_BINDING_DENOISE_SIDE_OUTPUT 9    // image2DArray (RG16F): temporal: the tiles; along: the denoised
+                                                //   visibility of tiles with no penumbra near them
+#define VOLTEX_DENOISE_TILE 8                   // tile side in pixels (a workgroup of the temporal and spatial stages)
 
 // ---- History copy set 0 (the frame before, for temporal filters): this frame's images
 // sampled, the history's as storage images.

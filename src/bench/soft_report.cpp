@@ -90,6 +90,18 @@ void printSoftReport(const SoftReport& r, std::ostream& out) {
                cell(row.pass("lighting")), cell(&row.shadows), cell(&row.frame)});
     t.print(out);
 
+    out << "\nThe denoiser's stages, GPU ms (median/p95): temporal (every light per invocation, and the\n"
+           "tiles), along and across (a layer per light; tiles with no penumbra near them pass through)\n";
+    Table stages({"scene", "lights", "rays", "resolution", "backend", "denoise_temporal", "denoise_along",
+                  "denoise_across"},
+                 5);
+    for (const SoftRow& row : r.rows)
+        if (row.pass("shadow_denoise"))
+            stages.add({row.scene, row.lightsLabel(), std::to_string(row.rays), res(row.width, row.height), row.backend,
+                        cell(row.pass("denoise_temporal")), cell(row.pass("denoise_along")),
+                        cell(row.pass("denoise_across"))});
+    stages.print(out);
+
     const std::vector<SoftFigure> figures = softFigures(r);
     if (figures.empty()) return;
     out << "\nIssue 10's figures (medians; the targets are an H100's at 1920x1080)\n";

@@ -307,7 +307,15 @@ void DeferredPipeline::submitFrame() {
     if (ssgiPass_) pass("ssgi", [&] { ssgiPass_->record(rec); });
     if (rtPass_ && softActive_) {
         pass("rt_soft_shadow", [&] { softPass_->record(rec); });
-        pass("shadow_denoise", [&] { denoisePass_->record(rec); });
+        // Each of the denoiser's stages is a scope of its own; FrameTimings adds their sum
+        // as "shadow_denoise".
+        bool open = false;
+        denoisePass_->record(rec, [&](const char* stage) {
+            if (open) timer.end(rec);
+            timer.scope(rec, stage);
+            open = true;
+        });
+        if (open) timer.end(rec);
     } else if (rtPass_) {
         pass("rt_shadow", [&] { rtPass_->record(rec, *rtResources_, light_.direction); });
     }
@@ -324,7 +332,18 @@ void DeferredPipeline::submitFrame() {
 FrameTimings DeferredPipeline::toTimings(std::vector<std::pair<std::string, double>> passes) {
     FrameTimings t;
     t.passes = std::move(passes);
-    for (const auto& p : t.passes) t.frameMs += p.second;
+    double denoise = 0.0;
+    bool denoised = false;
+    for (const auto& p : t.passes) {
+        t.frameMs += p.second;
+        if (p.first.starts_with("denoise_")) {
+            denoise += p.second;
+            denoised = true;
+        }
+    }
+    // The denoiser as one pass, as the benchmark and the demo's report count it (after its
+    // stages, and not in the frame's sum twice).
+    if (denoised) t.passes.emplace_back("shadow_denoise", denoise);
     return t;
 }
 

@@ -92,7 +92,8 @@ struct ExposureInfo {
 
 struct FrameTimings {
     std::vector<std::pair<std::string, double>> passes;  // GPU ms, recording order
-    double frameMs = 0;                                  // sum of the pass scopes
+    double frameMs = 0;                                  // sum of the pass scopes (shadow_denoise is the
+                                                         // sum of the denoise_* stages, counted once)
     double get(const std::string& name) const;           // 0 if the pass did not run
 };
 

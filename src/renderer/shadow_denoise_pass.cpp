@@ -7,7 +7,6 @@ namespace voltex {
 namespace {
 constexpr VkImageUsageFlags kUsage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
                                      VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-constexpr uint32_t kGroup = 8;
 uint32_t groups(uint32_t n, uint32_t g) { return (n + g - 1) / g; }
 }  // namespace
 
@@ -23,17 +22,17 @@ ShadowDenoisePass::ShadowDenoisePass(const GpuContext& ctx) : ctx_(ctx) {
                                   {VOLTEX_BINDING_DENOISE_PREV_NORMAL, img, cs},
                                   {VOLTEX_BINDING_DENOISE_INPUT, img, cs},
                                   {VOLTEX_BINDING_DENOISE_AUX, img, cs},
-                                  {VOLTEX_BINDING_DENOISE_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs}},
+                                  {VOLTEX_BINDING_DENOISE_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs},
+                                  {VOLTEX_BINDING_DENOISE_SIDE_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs}},
                                  "shadow denoise");
     layout_ = createPipelineLayout(ctx, {setLayout_});
     temporal_ = createComputePipeline(ctx, layout_, "shadow_temporal.comp");
-    tiles_ = createComputePipeline(ctx, layout_, "shadow_tiles.comp");
     along_ = createComputePipeline(ctx, layout_, "shadow_spatial_along.comp");
     across_ = createComputePipeline(ctx, layout_, "shadow_spatial_across.comp");
 }
 
-void ShadowDenoisePass::writeSet(VkDescriptorSet set, const Image& input, const Image& aux,
-                                 const Image& output) const {
+void ShadowDenoisePass::writeSet(VkDescriptorSet set, const Image& input, const Image& aux, const Image& output,
+                                 const Image& sideOutput) const {
     const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
     const GBuffer& g = *in_.gbuffer;
     DescriptorWriter()
@@ -46,6 +45,8 @@ void ShadowDenoisePass::writeSet(VkDescriptorSet set, const Image& input, const 
         .image(VOLTEX_BINDING_DENOISE_INPUT, input.view(), ro)
         .image(VOLTEX_BINDING_DENOISE_AUX, aux.view(), ro)
         .image(VOLTEX_BINDING_DENOISE_OUTPUT, output.view(), VK_IMAGE_LAYOUT_GENERAL, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)
+        .image(VOLTEX_BINDING_DENOISE_SIDE_OUTPUT, sideOutput.view(), VK_IMAGE_LAYOUT_GENERAL,
+               VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)
         .update(ctx_.device(), set);
 }
 
@@ -65,44 +66,48 @@ void ShadowDenoisePass::setInputs(const Inputs& in) {
     for (uint32_t p = 0; p < 2; ++p) {
         const Image& current = accumulation_[p];
         const Image& previous = accumulation_[1 - p];
-        for (Stage* s : {&temporalSets_, &tilesSets_, &alongSets_, &acrossSets_}) s->sets[p] = pool_.allocate(setLayout_);
-        writeSet(temporalSets_.sets[p], *in.raw, previous, current);
-        writeSet(tilesSets_.sets[p], current, previous, tileInfo_);
-        writeSet(alongSets_.sets[p], current, tileInfo_, alongImage_);
-        writeSet(acrossSets_.sets[p], alongImage_, tileInfo_, output_);
+        for (Stage* s : {&temporalSets_, &alongSets_, &acrossSets_}) s->sets[p] = pool_.allocate(setLayout_);
+        writeSet(temporalSets_.sets[p], *in.raw, previous, current, tileInfo_);
+        writeSet(alongSets_.sets[p], current, tileInfo_, alongImage_, output_);
+        writeSet(acrossSets_.sets[p], alongImage_, tileInfo_, output_, output_);  // no side output
     }
 }
 
-void ShadowDenoisePass::dispatch(CommandRecorder& rec, VkPipeline pipeline, VkDescriptorSet set, uint32_t x,
-                                 uint32_t y) const {
+void ShadowDenoisePass::dispatch(CommandRecorder& rec, VkPipeline pipeline, VkDescriptorSet set, uint32_t layers) const {
     const uint32_t offset = in_.lights->offset(rec.frame());
     vkCmdBindPipeline(rec, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
     vkCmdBindDescriptorSets(rec, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set, 1, &offset);
-    vkCmdDispatch(rec, x, y, in_.layers);
+    // Every stage runs one workgroup per tile.
+    vkCmdDispatch(rec, groups(in_.gbuffer->width, VOLTEX_DENOISE_TILE), groups(in_.gbuffer->height, VOLTEX_DENOISE_TILE),
+                  layers);
 }
 
-void ShadowDenoisePass::record(CommandRecorder& rec) {
+void ShadowDenoisePass::record(CommandRecorder& rec, const std::function<void(const char*)>& beginStage) {
     using namespace access;
     const Access sampled = sampledRead(kCompute);
     const Access store = storageWrite(kCompute);
     const GBuffer& g = *in_.gbuffer;
-    const uint32_t w = g.width, h = g.height;
     const uint32_t p = parity_;
     const Image& current = accumulation_[p];
     const Image& previous = accumulation_[1 - p];
+    auto stage = [&](const char* name) {
+        if (beginStage) beginStage(name);
+    };
     // The accumulation's own layout and last use carry over from the last frame, so the
     // history read below waits for last frame's temporal write.
+    stage("denoise_temporal");
     rec.require({read(g.position, sampled), read(g.normal, sampled), read(g.motion, sampled),
                  read(*in_.previousPosition, sampled), read(*in_.previousNormal, sampled), read(*in_.raw, sampled),
-                 read(previous, sampled), write(current, store, true)});
-    dispatch(rec, temporal_, temporalSets_.sets[p], groups(w, kGroup), groups(h, kGroup));
-    rec.require({read(current, sampled), write(tileInfo_, store, true)});
-    dispatch(rec, tiles_, tilesSets_.sets[p], groups(w, VOLTEX_DENOISE_TILE), groups(h, VOLTEX_DENOISE_TILE));
-    rec.require({read(tileInfo_, sampled), write(alongImage_, store, true)});
-    // One workgroup per tile: the along stage reads its tile's neighbours once for all its pixels.
-    dispatch(rec, along_, alongSets_.sets[p], groups(w, VOLTEX_DENOISE_TILE), groups(h, VOLTEX_DENOISE_TILE));
-    rec.require({read(alongImage_, sampled), write(output_, store, true)});
-    dispatch(rec, across_, acrossSets_.sets[p], groups(w, kGroup), groups(h, kGroup));
+                 read(previous, sampled), write(current, store, true), write(tileInfo_, store, true)});
+    dispatch(rec, temporal_, temporalSets_.sets[p], 1);  // every light in one invocation per pixel
+    stage("denoise_along");
+    rec.require({read(current, sampled), read(tileInfo_, sampled), write(alongImage_, store, true),
+                 write(output_, store, true)});
+    dispatch(rec, along_, alongSets_.sets[p], in_.layers);
+    stage("denoise_across");
+    // The along stage wrote the output's tiles without a penumbra near them; this one the rest.
+    rec.require({read(alongImage_, sampled), write(output_, store)});
+    dispatch(rec, across_, acrossSets_.sets[p], in_.layers);
     parity_ = 1 - p;
 }
 

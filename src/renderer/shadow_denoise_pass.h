@@ -1,18 +1,22 @@
 // ShadowDenoisePass (issue 10): turns the soft shadow pass's 1-ray-per-light visibility into
-// a smooth one, per light (a layer each), in four compute dispatches after NVIDIA NRD's SIGMA:
+// a smooth one, per light (a layer each), in three compute dispatches after NVIDIA NRD's SIGMA:
 //   temporal  reproject last frame's accumulation with the motion vectors, reject it where
-//             the surface was not there (position/normal) or the light changed, blend
-//   tiles     per 8x8 tile: is there a penumbra, how wide can it be (hit distance, light size)
+//             the surface was not there (position/normal) or the light changed, blend; and
+//             per 8x8 tile: is there a penumbra, how wide can it be (hit distance, light
+//             size). One invocation per pixel for all lights: the G-buffer is read once.
 //   along     orientation (structure tensor) and penumbra width (pre-blurred hit distance)
 //             per pixel; filters along the shadow's edge, as wide as the noise needs
 //   across    filters across the edge, a fraction of the penumbra's width; both spatial
 //             stages stop at geometric edges, and tiles far from any penumbra pass through
+//             (along writes them to the output, across skips them)
 //
 // Inputs : raw visibility (RtSoftShadowPass), the G-buffer (position, normal, motion), last
 //          frame's position and normal (the pipeline's history), ShadowLightsUniform.
 // Outputs: denoised visibility, RG16F array (x), a layer per light, written whole each frame.
 // Persistent: the two accumulation arrays (ping-pong: this frame's and the last one's).
 #pragma once
+
+#include <functional>
 
 #include "gpu/pipelines.h"
 #include "gpu/resources.h"
@@ -35,23 +39,26 @@ public:
     // (Re)creates every image for this size and layer count (the old ones retired; the
     // history starts again) and writes fresh descriptor sets.
     void setInputs(const Inputs& inputs);
-    void record(CommandRecorder& rec);
+    // beginStage, if given, is called before each stage with its name ("denoise_temporal",
+    // "denoise_along", "denoise_across"): the pipeline times the stages apart.
+    void record(CommandRecorder& rec, const std::function<void(const char* stage)>& beginStage = {});
     const Image& output() const { return output_; }
 
 private:
     struct Stage {
         VkDescriptorSet sets[2] = {};  // by accumulation parity
     };
-    void writeSet(VkDescriptorSet set, const Image& input, const Image& aux, const Image& output) const;
-    void dispatch(CommandRecorder& rec, VkPipeline pipeline, VkDescriptorSet set, uint32_t x, uint32_t y) const;
+    void writeSet(VkDescriptorSet set, const Image& input, const Image& aux, const Image& output,
+                  const Image& sideOutput) const;
+    void dispatch(CommandRecorder& rec, VkPipeline pipeline, VkDescriptorSet set, uint32_t layers) const;
 
     const GpuContext& ctx_;
     Inputs in_{};
     UniqueDescriptorSetLayout setLayout_;
     UniquePipelineLayout layout_;
-    UniquePipeline temporal_, tiles_, along_, across_;
+    UniquePipeline temporal_, along_, across_;
     DescriptorPool pool_;
-    Stage temporalSets_, tilesSets_, alongSets_, acrossSets_;
+    Stage temporalSets_, alongSets_, acrossSets_;
     Image accumulation_[2], tileInfo_, alongImage_, output_;
     uint32_t parity_ = 0;  // accumulation_[parity_] is written this frame
 };
