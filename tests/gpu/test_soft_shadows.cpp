@@ -7,6 +7,7 @@
 // 16 static frames, <= 0.10 after 16 frames of a camera orbiting 1 degree per frame; leaks
 // (umbra shown above 0.2) and false shadow (lit shown below 0.8) <= 0.1% of their pixels.
 // The figures go to build/test-output/soft_shadows.tsv (docs/soft_shadows.md).
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -199,6 +200,44 @@ TEST(SoftShadowPath, BothVariantsTraceTheSameSamples) {
         EXPECT_TRUE(std::any_of(raw[0][i].pixels.begin(), raw[0][i].pixels.end(), [](uint8_t x) { return x == 0; }));
         EXPECT_TRUE(std::any_of(raw[0][i].pixels.begin(), raw[0][i].pixels.end(), [](uint8_t x) { return x == 255; }));
     }
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
+// The denoiser's temporal stage serves every light of a pixel in one invocation (a loop, the
+// tiles' classification per light in shared memory): with the most lights a frame holds, each
+// layer is denoised as its own light. The room's lights repeated to 64 trace the same samples
+// (the sequence does not depend on the light's index), so every copy's denoised visibility
+// equals the original's, the last layers included. And the stages are timed apart, their sum
+// reported once as shadow_denoise.
+TEST(SoftShadowPath, EveryLayerOfTheMostLightsIsDenoisedAsItsOwnLight) {
+    auto ctx = test::makeContext();
+    test::requireRayTracing(*ctx);
+    Scene scene = loadScene("builtin:room");
+    ASSERT_FALSE(scene.light.enabled());  // local lights only: 64 of them fit
+    const size_t distinct = scene.localLights.size();
+    for (size_t i = distinct; i < VOLTEX_MAX_SHADOW_LIGHTS; ++i) scene.localLights.push_back(scene.localLights[i % distinct]);
+    RenderSettings rs;
+    rs.width = 96;
+    rs.height = 64;
+    rs.backend = ShadowBackend::RayQuery;
+    DeferredPipeline p(*ctx, scene, rs);
+    for (int i = 0; i < 4; ++i) p.submitFrame();
+    const FrameTimings t = p.finish();
+    ASSERT_EQ(p.lightCount(), uint32_t(VOLTEX_MAX_SHADOW_LIGHTS));
+    for (uint32_t i = 0; i < distinct; ++i) {
+        const Image8 original = p.readVisibility(i);
+        EXPECT_TRUE(std::any_of(original.pixels.begin(), original.pixels.end(), [](uint8_t x) { return x > 0 && x < 255; }))
+            << "light " << i << " has no penumbra to compare";
+        for (uint32_t copy = i + uint32_t(distinct); copy < VOLTEX_MAX_SHADOW_LIGHTS; copy += uint32_t(distinct))
+            EXPECT_EQ(p.readVisibility(copy).pixels, original.pixels) << "light " << copy << " (a copy of " << i << ")";
+    }
+    const double stages = t.get("denoise_temporal") + t.get("denoise_along") + t.get("denoise_across");
+    EXPECT_GT(stages, 0.0);  // lavapipe has timestamps
+    EXPECT_DOUBLE_EQ(t.get("shadow_denoise"), stages);
+    double sum = 0.0;
+    for (const auto& [name, ms] : t.passes)
+        if (name != "shadow_denoise") sum += ms;
+    EXPECT_NEAR(t.frameMs, sum, 1e-9);
     EXPECT_VALIDATION_CLEAN(*ctx);
 }
 
