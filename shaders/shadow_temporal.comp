@@ -83,6 +83,28 @@ float movingHistoryLength(uint layer, vec3 P, vec4 history) {
     return clamp(width * width * width / 3.0, kMinMovingHistory, kMaxHistory);
 }
 
+// The history's visibility against this frame's 5x5 range of raw samples [lo, hi] (below),
+// and the most frames it may then count for. Where that range is uniform (all 25 rays
+// blocked, or none) the history must agree, so that drift and disocclusions the surface test
+// missed cannot leak light or shadow. But a uniform window is also what a penumbra's end
+// shows by chance: 25 rays all blocked are still 5% likely where 11% of the light is visible
+// (1 - 0.05^(1/25) = 0.113; the window also reaches past the pixel into the umbra), and
+// clamping every such frame to exactly 0 or 1 threw away the pixel's accumulated partial
+// value again and again at both ends of every penumbra (a bias, and a history lost). So with
+// a still view the history may stay up to that slack outside the range, but then counts for
+// at most kSlackHistory frames: where the shadow truly came or went (an animated occluder
+// over a still receiver) the rest (<= 0.113) fades by a quarter a frame, not a 32nd. (Static
+// figures were the same with a cap of 4 or 8 frames, or none.) While the view moves the
+// resampled history drifts and may come from a missed disocclusion: there the window's range
+// is exact, as before.
+const float kSlackHistory = 4.0;
+vec2 clampHistory(float history, float lo, float hi, float moving) {
+    float slack = 0.113 * (1.0 - moving);
+    float clamped = clamp(history, max(lo - slack, 0.0), min(hi + slack, 1.0));
+    bool outside = history < lo || history > hi;
+    return vec2(clamped, outside && slack > 0.0 ? kSlackHistory : kMaxHistory);
+}
+
 // This frame's raw visibility over the workgroup's 8x8 pixels and a 2-pixel halo, for the 5x5
 // clamp below: 144 fetches per 64 pixels instead of 25 per pixel (the clamp's window was most
 // of this pass's texture traffic). Outside the viewport it holds the nearest edge pixel's value.
@@ -147,7 +169,9 @@ void main() {
                 lo = min(lo, v);
                 hi = max(hi, v);
             }
-        history.x = clamp(history.x, lo, hi);
+        vec2 clamped = clampHistory(history.x, lo, hi, moving);
+        history.x = clamped.x;
+        maxHistory = min(maxHistory, clamped.y);
         float length = min(floor(history.w + 0.5) + 1.0, maxHistory);
         current = vec4(mix(history.xyz, current.xyz, 1.0 / length), length);
     }
