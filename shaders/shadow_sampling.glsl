@@ -88,9 +88,14 @@ uint owenScramble(uint x, uint seed) {
 //     would trace the same 16 directions over 16 frames.
 // Within one frame every pixel shifts the same point, so the offsets' spatial stratification
 // (every 2x2 block one sample per quadrant) holds in every frame.
+uvec2 scrambledSobol2(uint i) {
+    uvec2 t = sobol2(i);
+    return uvec2(owenScramble(t.x, 0x68bc21ebu), owenScramble(t.y, 0x02e5be93u));
+}
 vec2 shadowSample(ivec2 px, uint index) {
-    uvec2 t = sobol2(index ^ (index >> 1u));
-    t = uvec2(owenScramble(t.x, 0x68bc21ebu), owenScramble(t.y, 0x02e5be93u));
+    // XOR-shifted so that frame 0 samples (0.5, 0.5) ^ offset, as R2 did: a digital shift
+    // keeps every net above, and a single frame's samples stay as they were.
+    uvec2 t = scrambledSobol2(index ^ (index >> 1u)) ^ scrambledSobol2(0u) ^ uvec2(0x80000000u);
     uvec2 bits = t ^ pixelOffsetBits(px);
     return vec2(bits >> 8u) * (1.0 / 16777216.0);  // 24 bits: exact in a float, below 1
 }
