@@ -100,10 +100,10 @@ void expectWithin(const test::SoftResult& r, const Limits& l, const std::string&
 // What CI holds the denoiser to, {penumbra RMSE, leak share, false-shadow share}, each just
 // above the worst light's measured figure (docs/soft_shadows.md). Where these are looser than
 // the targets (header comment) the gap is measured and recorded there, not hidden: 16
-// static frames meet the leak and false-shadow targets everywhere and the penumbra target
-// within 0.02; one frame and the orbit are guarded against regressions at the measured level.
+// static frames meet all three targets on every light (worst penumbra RMSE 0.049, the city);
+// one frame and the orbit are guarded against regressions at the measured level.
 const Limits kOneFrame{0.33, 0.067, 0.005};
-const Limits kStatic16{0.072, 0.001, 0.001};
+const Limits kStatic16{0.05, 0.001, 0.001};
 const Limits kOrbit16{0.235, 0.19, 0.017};
 
 class SoftShadows : public ::testing::TestWithParam<SoftScene> {};
