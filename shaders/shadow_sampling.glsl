@@ -31,6 +31,16 @@ uint hashTile(uvec2 t) {
     h ^= h >> 16;
     return h;
 }
+// A bijective integer hash with restartHash(0) = 0 (no additive constant).
+uint restartHash(uint h) {
+    h ^= h >> 16;
+    h *= 0x7feb352du;
+    h ^= h >> 15;
+    h *= 0x846ca68bu;
+    h ^= h >> 16;
+    return h;
+}
+
 // Point i of the 2D Sobol' (0,2)-sequence as 32-bit fixed point: dimension 1 is the
 // van der Corput radical inverse, dimension 2 has direction numbers v1 = 2^31,
 // v(k+1) = v(k) ^ (v(k) >> 1).
@@ -67,16 +77,23 @@ uint owenScramble(uint x, uint seed) {
     return bitfieldReverse(x);
 }
 
-// Sample `index` (frame * samples per frame + k) at pixel px: the frame's point of the
-// temporal sequence, digitally shifted (XOR) by the pixel's offset. The temporal sequence is
-// the Sobol' (0,2)-sequence, Owen-scrambled, in Gray-code order:
-//   - a pixel's first 2^m samples (1, 2, 4, 8, 16, 32 static frames; Gray code permutes
+// Sample `index` (frame * samples per frame + k, the frame counted from the light's last
+// history restart) at pixel px: the frame's point of the temporal sequence, digitally shifted
+// (XOR) by the pixel's offset. The temporal sequence is the Sobol' (0,2)-sequence,
+// Owen-scrambled, in Gray-code order:
+//   - a history's first 2^m samples (1, 2, 4, 8, 16, 32 still frames; Gray code permutes
 //     every aligned block of 2^m indices within itself) form a (0,m,2)-net, one sample in
 //     every 1/2^m of the light in each of the net's partitions, and an XOR shift keeps that.
-//     With a static view the 16-frame error is that noise, not bias (docs/soft_shadows.md),
+//     With a still view the 16-frame error is that noise, not bias (docs/soft_shadows.md),
 //     and at 16 samples the net's error over a penumbra (a straight edge through the disc) is
 //     12% below the R2 sequence's used before (0.043 against 0.049 RMS, a Monte Carlo test
-//     over random edges);
+//     over random edges). Only an aligned block is a net: 16 frames from an arbitrary index
+//     read 0.060 in the same test. Hence the index counts from the light's history restart
+//     (ShadowLight.params.y), not the frame counter: a light that changed at frame 7 starts
+//     its net at its own frame 0. (A history is at most 32 frames, then a running mean with
+//     weight 1/32: there a sliding window of this sequence does a little worse than R2's,
+//     0.0225 against 0.0204 at frame 100 in the same test, both far below the noise that
+//     matters; at 48 frames the renderer still read 6-9% below R2.)
 //   - in Gray-code order consecutive indices differ in one bit, so consecutive samples differ
 //     by one Sobol' direction number, whose second coordinate always has its top bit: any two
 //     consecutive frames sample opposite halves of the light. Under motion a pixel's short
@@ -92,11 +109,14 @@ uvec2 scrambledSobol2(uint i) {
     uvec2 t = sobol2(i);
     return uvec2(owenScramble(t.x, 0x68bc21ebu), owenScramble(t.y, 0x02e5be93u));
 }
-vec2 shadowSample(ivec2 px, uint index) {
+// `index` counts from the light's last history restart (so a history's first 2^m frames are
+// a net wherever the frame counter stood); `shift` (XOR: the nets stay nets) differs per
+// restart, so a light that changes every frame does not trace one fixed pattern.
+vec2 shadowSample(ivec2 px, uint index, uvec2 shift) {
     // XOR-shifted so that frame 0 samples (0.5, 0.5) ^ offset, as R2 did: a digital shift
     // keeps every net above, and a single frame's samples stay as they were.
     uvec2 t = scrambledSobol2(index ^ (index >> 1u)) ^ scrambledSobol2(0u) ^ uvec2(0x80000000u);
-    uvec2 bits = t ^ pixelOffsetBits(px);
+    uvec2 bits = t ^ pixelOffsetBits(px) ^ shift;
     return vec2(bits >> 8u) * (1.0 / 16777216.0);  // 24 bits: exact in a float, below 1
 }
 
@@ -180,9 +200,14 @@ vec2 lightVisibility(ivec2 px, uint layer, vec3 P, vec3 n) {
     // A point (or the hard sun) has one direction: one ray, whatever --shadow-rays says.
     if (v.cosMax == 1.0) samples = 1u;
     float visible = 0.0, hitSum = 0.0, hits = 0.0;
+    // Frames since the light's history restarted, and a shift per restart (0 for the one at
+    // frame 0): restartShift(0) = 0, so a light unchanged since frame 0 samples as unshifted.
+    uint since = shadowLights.lights[layer].params.y >> VOLTEX_LIGHT_FRAMES_SHIFT;
+    uint restart = shadowLights.counts.z - since;
+    uvec2 shift = uvec2(restartHash(restart), restartHash(restartHash(restart) ^ restart * 0x9e3779b9u));
     for (uint k = 0u; k < samples; ++k) {
         vec3 dir = v.axis;
-        if (v.cosMax < 1.0) dir = sampleCone(v.axis, v.cosMax, shadowSample(px, shadowLights.counts.z * samples + k));
+        if (v.cosMax < 1.0) dir = sampleCone(v.axis, v.cosMax, shadowSample(px, since * samples + k, shift));
         if (dot(n, dir) <= 0.0) continue;  // below the horizon: occluded by the surface itself
         float hitT;
         if (traceOccluded(origin, dir, rayTMax(v, dir), hitT)) {

@@ -11,8 +11,12 @@
 #define VOLTEX_LIGHT_POINT 1u
 #define VOLTEX_LIGHT_SPOT 2u
 
-// ShadowLight.cone.w bits.
+// ShadowLight.params.y: flags in bits 0-7, and above them (VOLTEX_LIGHT_FRAMES_SHIFT) the frames
+// since the light's history last restarted (0 on the frame it restarts, mod 2^24): the index of
+// the frame's point in the shadow sample sequence (shaders/shadow_sampling.glsl).
 #define VOLTEX_LIGHT_FLAG_RESET_HISTORY 1u  // the light moved or changed: no temporal reuse
+#define VOLTEX_LIGHT_FLAGS_MASK 0xFFu
+#define VOLTEX_LIGHT_FRAMES_SHIFT 8u
 
 // At least 32 shadowed local lights (issue 10), plus the sun; 4 KiB of uniform data.
 #define VOLTEX_MAX_SHADOW_LIGHTS 64
@@ -24,7 +28,7 @@ struct ShadowLight {
     vec4 directionAngle;  // xyz the direction light travels (sun, spot axis), unit;
                           // w the sun's cone half-angle, radians (0 = hard)
     vec4 colorRange;      // rgb colour * intensity; w range (0 = infinite)
-    uvec4 params;         // x VOLTEX_LIGHT_*, y flags, z floatBitsToUint(cos outer),
+    uvec4 params;         // x VOLTEX_LIGHT_*, y flags and frames since reset (above), z floatBitsToUint(cos outer),
                           // w floatBitsToUint(cos inner)
 };
 VOLTEX_ASSERT_SIZE(ShadowLight, 64);

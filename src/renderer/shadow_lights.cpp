@@ -38,6 +38,12 @@ gpu::ShadowLightsUniform packShadowLights(const DirectionalLight& sun, const std
         u.lights[count] = light;
         const bool unchanged = previous && count < previous->counts.x && sameLight(previous->lights[count], light);
         if (!unchanged) u.lights[count].params.y |= VOLTEX_LIGHT_FLAG_RESET_HISTORY;
+        // The light's frames since its history restarted index its samples, so that every
+        // history starts at the sample sequence's start (aligned: its first 2^m frames a net,
+        // docs/soft_shadows.md, Sampling), not wherever the frame counter happens to be.
+        const uint32_t since =
+            unchanged ? ((previous->lights[count].params.y >> VOLTEX_LIGHT_FRAMES_SHIFT) + 1u) & 0xFFFFFFu : 0u;
+        u.lights[count].params.y = (u.lights[count].params.y & VOLTEX_LIGHT_FLAGS_MASK) | (since << VOLTEX_LIGHT_FRAMES_SHIFT);
         ++count;
     };
     if (sun.enabled()) {
