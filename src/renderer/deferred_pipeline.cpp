@@ -233,6 +233,8 @@ void DeferredPipeline::writeFrameUniform(uint32_t frame) {
                   1.0f / settings_.height};
     u.sceneScale = {radius, 0, 0, 0};
     u.prevViewProj = framesSubmitted() == 0 ? u.viewProj : prevViewProj_;
+    viewMovedBefore_ = viewMoved_;
+    viewMoved_ = u.prevViewProj != u.viewProj;
     prevViewProj_ = u.viewProj;
     frameUniform_.write(frame, u);
 }
@@ -259,6 +261,7 @@ void DeferredPipeline::writeShadowLights(uint32_t frame) {
     f.yfov = camera_.yfov;
     f.samples = settings_.shadowRays;
     f.frameIndex = uint32_t(framesSubmitted());
+    f.viewStopped = viewMovedBefore_ && !viewMoved_;
     f.sceneRadius = scene_->bounds().radius();
     // The denoiser may reuse last frame's accumulation only when there is one for this image.
     const bool reusable = softActive_ && softWasActive_ && historyValid_;

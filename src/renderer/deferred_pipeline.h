@@ -193,6 +193,7 @@ private:
     uint32_t refitsSinceRebuild_ = 0;
     Pose pose_;
     glm::mat4 prevViewProj_{1.0f};
+    bool viewMoved_ = false, viewMovedBefore_ = false;  // this frame's view differs from the last; the last one's did
     bool historyValid_ = false;  // the history images hold a frame of the current size
     std::unique_ptr<GpuScene> scene_;
     FrameRing frames_;

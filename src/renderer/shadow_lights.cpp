@@ -40,9 +40,12 @@ gpu::ShadowLightsUniform packShadowLights(const DirectionalLight& sun, const std
         if (!unchanged) u.lights[count].params.y |= VOLTEX_LIGHT_FLAG_RESET_HISTORY;
         // The light's frames since its history restarted index its samples, so that every
         // history starts at the sample sequence's start (aligned: its first 2^m frames a net,
-        // docs/soft_shadows.md, Sampling), not wherever the frame counter happens to be.
-        const uint32_t since =
-            unchanged ? ((previous->lights[count].params.y >> VOLTEX_LIGHT_FRAMES_SHIFT) + 1u) & 0xFFFFFFu : 0u;
+        // docs/soft_shadows.md, Sampling), not wherever the frame counter happens to be. A view
+        // that stops restarts the sequence too: the still frames after it are then one net
+        // (beside the moving frames' history, which fades).
+        const uint32_t since = unchanged && !frame.viewStopped
+                                   ? ((previous->lights[count].params.y >> VOLTEX_LIGHT_FRAMES_SHIFT) + 1u) & 0xFFFFFFu
+                                   : 0u;
         u.lights[count].params.y = (u.lights[count].params.y & VOLTEX_LIGHT_FLAGS_MASK) | (since << VOLTEX_LIGHT_FRAMES_SHIFT);
         ++count;
     };

@@ -15,6 +15,9 @@ struct ShadowLightsFrame {
     float yfov = 1.0f;
     uint32_t samples = 1;  // per light per pixel
     uint32_t frameIndex = 0;
+    // The first still frame after the view moved: every light's sample sequence starts again
+    // (its history goes on; ShadowLight.params.y, docs/soft_shadows.md Sampling).
+    bool viewStopped = false;
     float sceneRadius = 0.0f;  // half the scene bounds' diagonal (ShadowLightsUniform::rays)
 };
 
