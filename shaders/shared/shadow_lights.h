@@ -28,7 +28,8 @@ struct ShadowLight {
     vec4 directionAngle;  // xyz the direction light travels (sun, spot axis), unit;
                           // w the sun's cone half-angle, radians (0 = hard)
     vec4 colorRange;      // rgb colour * intensity; w range (0 = infinite)
-    uvec4 params;         // x VOLTEX_LIGHT_*, y flags and frames since reset (above), z floatBitsToUint(cos outer),
+    uvec4 params;         // x VOLTEX_LIGHT_*, y flags and frames since restart (above),
+                          // z floatBitsToUint(cos outer),
                           // w floatBitsToUint(cos inner)
 };
 VOLTEX_ASSERT_SIZE(ShadowLight, 64);

@@ -46,7 +46,8 @@ gpu::ShadowLightsUniform packShadowLights(const DirectionalLight& sun, const std
         const uint32_t since = unchanged && !frame.viewStopped
                                    ? ((previous->lights[count].params.y >> VOLTEX_LIGHT_FRAMES_SHIFT) + 1u) & 0xFFFFFFu
                                    : 0u;
-        u.lights[count].params.y = (u.lights[count].params.y & VOLTEX_LIGHT_FLAGS_MASK) | (since << VOLTEX_LIGHT_FRAMES_SHIFT);
+        uint32_t& flags = u.lights[count].params.y;
+        flags = (flags & VOLTEX_LIGHT_FLAGS_MASK) | (since << VOLTEX_LIGHT_FRAMES_SHIFT);
         ++count;
     };
     if (sun.enabled()) {
