@@ -123,6 +123,28 @@ float movingHistoryLength(uint layer, vec3 P, vec4 history) {
     return clamp(width * width * width / 3.0, kMinMovingHistory, kMaxHistory);
 }
 
+// The history's visibility against this frame's 5x5 range of raw samples [lo, hi] (below),
+// and the most frames it may then count for. Where that range is uniform (all 25 rays
+// blocked, or none) the history must agree, so that drift and disocclusions the surface test
+// missed cannot leak light or shadow. But a uniform window is also what a penumbra's end
+// shows by chance: 25 rays all blocked are still 5% likely where 11% of the light is visible
+// (1 - 0.05^(1/25) = 0.113; the window also reaches past the pixel into the umbra), and
+// clamping every such frame to exactly 0 or 1 threw away the pixel's accumulated partial
+// value again and again at both ends of every penumbra (a bias, and a history lost). So with
+// a still view the history may stay up to that slack outside the range, but then counts for
+// at most kSlackHistory frames: where the shadow truly came or went (an animated occluder
+// over a still receiver) the rest (<= 0.113) fades by a quarter a frame, not a 32nd. (Static
+// figures were the same with a cap of 4 or 8 frames, or none.) While the view moves the
+// resampled history drifts and may come from a missed disocclusion: there the window's range
+// is exact, as before.
+const float kSlackHistory = 4.0;
+vec2 clampHistory(float history, float lo, float hi, float moving) {
+    float slack = 0.113 * (1.0 - moving);
+    float clamped = clamp(history, max(lo - slack, 0.0), min(hi + slack, 1.0));
+    bool outside = history < lo || history > hi;
+    return vec2(clamped, outside && slack > 0.0 ? kSlackHistory : kMaxHistory);
+}
+
 // This frame's raw visibility of one light over the workgroup's 8x8 pixels and a 2-pixel
 // halo, for the 5x5 clamp below: 144 fetches per 64 pixels instead of 25 per pixel (the
 // clamp's window was most of this pass's texture traffic). Outside the viewport it holds the
@@ -156,8 +178,9 @@ vec4 accumulate(ivec2 px, uint layer, bool hard, vec3 P, Reprojection r, vec2 ra
         return current;
     float maxHistory = r.moving == 0.0 ? kMaxHistory : mix(kMaxHistory, movingHistoryLength(layer, P, history), r.moving);
     // Where this frame's 5x5 neighbourhood is uniform -- all rays blocked (an umbra) or none
-    // (lit) -- the history must agree: resampling drift and disocclusions the surface test
-    // missed cannot leak light or shadow there. Inside a penumbra (both seen) it is left
+    // (lit) -- the history must agree (within clampHistory()'s slack in a still view):
+    // resampling drift and disocclusions the surface test missed cannot leak light or shadow
+    // there. Inside a penumbra (both seen) it is left
     // alone; 5x5 rather than 3x3, so that a penumbra's dark end, whose few lit rays a small
     // window often misses, is not clamped to black.
     float lo = raw.x, hi = raw.x;
@@ -168,7 +191,9 @@ vec4 accumulate(ivec2 px, uint layer, bool hard, vec3 P, Reprojection r, vec2 ra
             lo = min(lo, v);
             hi = max(hi, v);
         }
-    history.x = clamp(history.x, lo, hi);
+    vec2 clamped = clampHistory(history.x, lo, hi, r.moving);
+    history.x = clamped.x;
+    maxHistory = min(maxHistory, clamped.y);
     float length = min(floor(history.w + 0.5) + 1.0, maxHistory);
     return vec4(mix(history.xyz, current.xyz, 1.0 / length), length);
 }
