@@ -24,11 +24,16 @@ layout(set = 0, binding = VOLTEX_BINDING_DENOISE_SIDE_OUTPUT, rg16f) uniform wri
 
 const float kMaxHistory = 32.0;
 const float kMinMovingHistory = 4.0;
-// Catmull-Rom weights of the taps at -1, 0, 1, 2 for a sample t in [0, 1) past tap 0.
-vec4 catmullRom(float t) {
-    return vec4(t * (-0.5 + t * (1.0 - 0.5 * t)), 1.0 + t * t * (-2.5 + 1.5 * t), t * (0.5 + t * (2.0 - 1.5 * t)),
-                t * t * (-0.5 + 0.5 * t));
+// Keys' cubic convolution weights of the taps at -1, 0, 1, 2 for a sample t in [0, 1) past
+// tap 0: a = -0.5 is Catmull-Rom; a = kSharpA (lightHistory()) is the sharper one of image
+// resamplers such as OpenCV's bicubic.
+float keys(float x, float a) {
+    x = abs(x);
+    return x <= 1.0 ? ((a + 2.0) * x - (a + 3.0)) * x * x + 1.0
+                    : x < 2.0 ? ((a * x - 5.0 * a) * x + 8.0 * a) * x - 4.0 * a : 0.0;
 }
+vec4 cubicWeights(float t, float a) { return vec4(keys(t + 1.0, a), keys(t, a), keys(1.0 - t, a), keys(2.0 - t, a)); }
+const float kSharpA = -0.75;
 
 // Where this pixel's surface was last frame, the same for every light: the 4x4 taps around
 // its reprojected position (1 tap in a still view) and which of them show this very surface
@@ -41,7 +46,8 @@ vec4 catmullRom(float t) {
 const int kMaxTaps = 16;
 struct Reprojection {
     ivec2 base;  // the tap at (-1, -1) of the 4x4; the pixel itself when still
-    vec4 wx, wy;
+    vec4 wx, wy;      // Catmull-Rom
+    vec4 sx, sy;      // the sharper cubic (kSharpA)
     bool still;       // no motion: the same pixel, no resampling at all
     float moving;     // 0 still .. 1 moving a quarter pixel per frame or more
     uint surfaceTaps;  // bit i: tap i shows this surface
@@ -67,8 +73,10 @@ Reprojection reproject(ivec2 px, vec3 P, vec3 n) {
     r.base = ivec2(floor(prevPos));
     vec2 f = prevPos - vec2(r.base);
     r.still = f == vec2(0.0);
-    r.wx = catmullRom(f.x);
-    r.wy = catmullRom(f.y);
+    r.wx = cubicWeights(f.x, -0.5);
+    r.wy = cubicWeights(f.y, -0.5);
+    r.sx = cubicWeights(f.x, kSharpA);
+    r.sy = cubicWeights(f.y, kSharpA);
     r.surfaceTaps = 0u;
     if (r.still) {
         if (lastSurface(px, P, n, tapPosition[0])) r.surfaceTaps = 1u;
@@ -86,26 +94,33 @@ Reprojection reproject(ivec2 px, vec3 P, vec3 n) {
 // show the surface and lie on this side of the light's range or spot cone -- that cut is as
 // sharp as a geometric edge (0 by rule beyond it), and resampling across it darkens the lit
 // side under motion. False when too little of it is usable.
-bool lightHistory(Reprojection r, uint layer, out vec4 history) {
+bool lightHistory(Reprojection r, uint layer, out vec4 history, out float sharp) {
     history = vec4(0.0);
+    sharp = 0.0;
     if (r.still) {
         if ((r.surfaceTaps & 1u) == 0u || !withinReach(layer, tapPosition[0])) return false;
         history = texelFetch(stageAux, ivec3(r.base, int(layer)), 0);
+        sharp = history.x;
         return true;
     }
-    float weights = 0.0, coverage = 0.0;
+    float weights = 0.0, coverage = 0.0, sharpWeights = 0.0;
     for (int i = 0; i < kMaxTaps; ++i) {
         if ((r.surfaceTaps & (1u << uint(i))) == 0u || !withinReach(layer, tapPosition[i])) continue;
         int x = i % 4, y = i / 4;
         float w = r.wx[x] * r.wy[y];
-        history += w * texelFetch(stageAux, ivec3(r.base + ivec2(x - 1, y - 1), int(layer)), 0);
+        vec4 tap = texelFetch(stageAux, ivec3(r.base + ivec2(x - 1, y - 1), int(layer)), 0);
+        history += w * tap;
         weights += w;
+        float ws = r.sx[x] * r.sy[y];
+        sharp += ws * tap.x;
+        sharpWeights += ws;
         if (x >= 1 && x <= 2 && y >= 1 && y <= 2) coverage += abs(w);
     }
     if (coverage < 0.25 || weights < 0.25) return false;
     history /= weights;
     history.xyz = clamp(history.xyz, vec3(0.0), vec3(1.0e4, 1.0e4, 1.0));
     history.x = min(history.x, 1.0);
+    sharp = sharpWeights > 0.25 ? clamp(sharp / sharpWeights, 0.0, 1.0) : history.x;
     return true;
 }
 
@@ -174,9 +189,24 @@ vec4 accumulate(ivec2 px, uint layer, bool hard, vec3 P, Reprojection r, vec2 ra
     // left false shadow inside a moving spot's cone.
     if (hard || !withinReach(layer, P)) return current;
     vec4 history;
-    if ((shadowLights.lights[layer].params.y & VOLTEX_LIGHT_FLAG_RESET_HISTORY) != 0u || !lightHistory(r, layer, history))
+    float sharp;
+    if ((shadowLights.lights[layer].params.y & VOLTEX_LIGHT_FLAG_RESET_HISTORY) != 0u ||
+        !lightHistory(r, layer, history, sharp))
         return current;
-    float maxHistory = r.moving == 0.0 ? kMaxHistory : mix(kMaxHistory, movingHistoryLength(layer, P, history), r.moving);
+    float maxHistory = kMaxHistory;
+    if (r.moving > 0.0) {
+        float movingLength = movingHistoryLength(layer, P, history);
+        maxHistory = mix(kMaxHistory, movingLength, r.moving);
+        // Catmull-Rom loses part of a narrow shadow's contrast at every resample (above), and
+        // over a short history that loss compounds into a lighter line and a darker border;
+        // the sharper cubic gives more of it back (a 1 px line at a half-pixel phase 0.59 per
+        // axis instead of 0.56, a period of 4 px ~4% more). It is used only for such a short
+        // history: its gain above 1 at middle frequencies compounds too, into noise and
+        // ringing, over a wide penumbra's 32 frames (the contact shadow's orbit RMSE went 0.024
+        // -> 0.033 with it everywhere).
+        float narrow = 1.0 - smoothstep(kMinMovingHistory, 16.0, movingLength);
+        history.x = mix(history.x, sharp, narrow * r.moving);
+    }
     // Where this frame's 5x5 neighbourhood is uniform -- all rays blocked (an umbra) or none
     // (lit) -- the history must agree (within clampHistory()'s slack in a still view):
     // resampling drift and disocclusions the surface test missed cannot leak light or shadow
