@@ -105,7 +105,7 @@ void expectWithin(const test::SoftResult& r, const Limits& l, const std::string&
 // one frame and the orbit are guarded against regressions at the measured level.
 const Limits kOneFrame{0.33, 0.067, 0.005};
 const Limits kStatic16{0.05, 0.001, 0.001};
-const Limits kOrbit16{0.235, 0.19, 0.017};
+const Limits kOrbit16{0.19, 0.175, 0.012};
 
 class SoftShadows : public ::testing::TestWithParam<SoftScene> {};
 
