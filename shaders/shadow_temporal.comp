@@ -199,9 +199,10 @@ vec4 accumulate(ivec2 px, uint layer, bool hard, vec3 P, Reprojection r, vec2 ra
         maxHistory = mix(kMaxHistory, movingLength, r.moving);
         // Catmull-Rom loses part of a narrow shadow's contrast at every resample (above), and
         // over a short history that loss compounds into a lighter line and a darker border;
-        // the sharper cubic gives more of it back (a 1 px line at a half-pixel phase 0.59 per
-        // axis instead of 0.56, a period of 4 px ~4% more). It is used only for such a short
-        // history: its gain above 1 at middle frequencies compounds too, into noise and
+        // the sharper cubic gives more of it back (at a half-pixel phase a 1 px line keeps 0.59
+        // per axis instead of 0.56, a period of 4 px 97% of its contrast instead of 88%). It is
+        // used only for such a short history: its gain above 1 at middle frequencies (1.03 at
+        // a period of 6 px) compounds too, into noise and
         // ringing, over a wide penumbra's 32 frames (the contact shadow's orbit RMSE went 0.024
         // -> 0.033 with it everywhere).
         float narrow = 1.0 - smoothstep(kMinMovingHistory, 16.0, movingLength);
