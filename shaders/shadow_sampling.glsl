@@ -22,15 +22,6 @@ bool traceOccluded(vec3 origin, vec3 dir, float tMax, out float hitT);
 // tile (XOR, which keeps the net property) breaks the period. (An interleaved-gradient-noise
 // pair, used before, put the two coordinates on one line: its neighbours sampled a curve
 // through the disc, not the disc.)
-uint hashTile(uvec2 t) {
-    uint h = t.x * 0x8da6b343u ^ t.y * 0xd8163841u ^ 0x9e3779b9u;
-    h ^= h >> 16;
-    h *= 0x7feb352du;
-    h ^= h >> 15;
-    h *= 0x846ca68bu;
-    h ^= h >> 16;
-    return h;
-}
 // A bijective integer hash with restartHash(0) = 0 (no additive constant).
 uint restartHash(uint h) {
     h ^= h >> 16;
@@ -40,6 +31,7 @@ uint restartHash(uint h) {
     h ^= h >> 16;
     return h;
 }
+uint hashTile(uvec2 t) { return restartHash(t.x * 0x8da6b343u ^ t.y * 0xd8163841u ^ 0x9e3779b9u); }
 
 // Point i of the 2D Sobol' (0,2)-sequence as 32-bit fixed point: dimension 1 is the
 // van der Corput radical inverse, dimension 2 has direction numbers v1 = 2^31,
