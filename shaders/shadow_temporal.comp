@@ -177,10 +177,13 @@ void loadRawWindow(uint layer) {
     }
 }
 
+// This frame's own sample as an accumulation of one frame: (visibility, hit distance *
+// occlusion, occlusion, 1).
+vec4 currentFrame(vec2 raw) { return vec4(raw.x, raw.y * (1.0 - raw.x), 1.0 - raw.x, 1.0); }
+
 // This frame's accumulation of one light at a pixel on a surface.
-vec4 accumulate(ivec2 px, uint layer, bool hard, vec3 P, Reprojection r, vec2 raw) {
-    float occlusion = 1.0 - raw.x;
-    vec4 current = vec4(raw.x, raw.y * occlusion, occlusion, 1.0);
+vec4 accumulate(uint layer, bool hard, vec3 P, Reprojection r, vec2 raw) {
+    vec4 current = currentFrame(raw);
     // Hard lights (deterministic rays) need no history. Nor does a pixel beyond a local
     // light's range or outside its spot cone: the soft pass gave it 0 by rule, without a ray,
     // and the spatial stages skip it. (With 32 local lights in a room many pixel-light pairs
@@ -202,18 +205,17 @@ vec4 accumulate(ivec2 px, uint layer, bool hard, vec3 P, Reprojection r, vec2 ra
         // the sharper cubic gives more of it back (at a half-pixel phase a 1 px line keeps 0.59
         // per axis instead of 0.56, a period of 4 px 97% of its contrast instead of 88%). It is
         // used only for such a short history: its gain above 1 at middle frequencies (1.03 at
-        // a period of 6 px) compounds too, into noise and
-        // ringing, over a wide penumbra's 32 frames (the contact shadow's orbit RMSE went 0.024
-        // -> 0.033 with it everywhere).
+        // a period of 6 px) compounds too, into noise and ringing, over a wide penumbra's 32
+        // frames (the contact shadow's orbit RMSE went 0.024 -> 0.033 with it everywhere).
         float narrow = 1.0 - smoothstep(kMinMovingHistory, 16.0, movingLength);
         history.x = mix(history.x, sharp, narrow * r.moving);
     }
     // Where this frame's 5x5 neighbourhood is uniform -- all rays blocked (an umbra) or none
     // (lit) -- the history must agree (within clampHistory()'s slack in a still view):
     // resampling drift and disocclusions the surface test missed cannot leak light or shadow
-    // there. Inside a penumbra (both seen) it is left
-    // alone; 5x5 rather than 3x3, so that a penumbra's dark end, whose few lit rays a small
-    // window often misses, is not clamped to black.
+    // there. Inside a penumbra (both seen) it is left alone; 5x5 rather than 3x3, so that a
+    // penumbra's dark end, whose few lit rays a small window often misses, is not clamped to
+    // black.
     float lo = raw.x, hi = raw.x;
     ivec2 c = ivec2(gl_LocalInvocationID.xy) + kClampRadius;
     for (int y = -kClampRadius; y <= kClampRadius; ++y)
@@ -261,8 +263,7 @@ void main() {
         }
         if (inside) {
             vec2 raw = texelFetch(stageInput, ivec3(px, int(layer)), 0).xy;
-            vec4 acc = surface ? accumulate(px, layer, hard, position.xyz, r, raw)
-                               : vec4(raw.x, raw.y * (1.0 - raw.x), 1.0 - raw.x, 1.0);
+            vec4 acc = surface ? accumulate(layer, hard, position.xyz, r, raw) : currentFrame(raw);
             imageStore(accumulation, ivec3(px, int(layer)), acc);
             if (surface) {
                 // Classified as the spatial stages will read it: at the stored half precision.
