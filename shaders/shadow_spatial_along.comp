@@ -16,7 +16,9 @@
 // normal so no shadow leaks across a geometric edge. Tiles with no penumbra near them are
 // written unfiltered straight to the denoised output, which stage 4 then leaves alone
 // (and to this stage's output, which stage 4's taps from tiles nearby read): wholly lit and
-// umbral regions stay exactly 1 and 0.
+// umbral regions stay exactly 1 and 0. One workgroup per tile loops over every light: a
+// workgroup per tile and light cost more to launch than most of them had to do (most tiles
+// of most lights only pass through).
 #include "shadow_spatial_common.glsl"
 
 layout(local_size_x = VOLTEX_DENOISE_TILE, local_size_y = VOLTEX_DENOISE_TILE) in;
@@ -48,33 +50,9 @@ vec3 surfaceStep(ivec2 px, vec3 P, vec3 n, vec2 dir) {
     return axisStep(px, P, n, ivec2(1, 0)) * dir.x + axisStep(px, P, n, ivec2(0, 1)) * dir.y;
 }
 
-void main() {
-    ivec3 id = ivec3(gl_GlobalInvocationID);
+// One light's pixel, the tile and its halo of that light in sAcc.
+void filterAlong(ivec3 id, vec4 center, vec4 position, float widest) {
     uint layer = uint(id.z);
-    if (layer >= shadowLights.counts.x) return;  // uniform per workgroup
-    float widest = hardLight(layer) ? -1.0 : widestNearbyPenumbra(layer);  // uniform too
-    bool inside = insideViewport(id.xy);
-    vec4 center = inside ? texelFetch(stageInput, id, 0) : vec4(1.0, 0.0, 0.0, 1.0);
-    if (widest < 0.0) {
-        if (inside) {
-            imageStore(denoised, id, vec4(center.x, 0.0, 0.0, 0.0));
-            // Stage 4 skips this tile but its taps from tiles nearby may land here.
-            imageStore(filtered, id, vec4(center.x, 0.0, 1.0, 0.0));
-        }
-        return;
-    }
-    // The tile and its halo into shared memory (a workgroup's pixels share most of their windows).
-    ivec2 origin = ivec2(gl_WorkGroupID.xy) * VOLTEX_DENOISE_TILE - kHalo;
-    for (uint i = gl_LocalInvocationIndex; i < uint(kSide * kSide); i += uint(VOLTEX_DENOISE_TILE * VOLTEX_DENOISE_TILE)) {
-        ivec2 local = ivec2(int(i) % kSide, int(i) / kSide);
-        ivec2 q = origin + local;
-        vec3 value = vec3(-1.0, 0.0, 0.0);
-        if (insideViewport(q) && texelFetch(gPosition, q, 0).w != 0.0) value = texelFetch(stageInput, ivec3(q, id.z), 0).xyz;
-        sAcc[local.y][local.x] = value;
-    }
-    barrier();
-    if (!inside) return;
-    vec4 position = texelFetch(gPosition, id.xy, 0);
     if (position.w == 0.0 || !withinReach(layer, position.xyz)) {
         imageStore(filtered, id, vec4(center.x, 0.0, 1.0, 0.0));
         return;
@@ -150,4 +128,37 @@ void main() {
     if (f.along >= 0.5)
         value = filterLine(id, P, n, tangent, f.along, f.perpendicular, horizon, 0.35);
     imageStore(filtered, id, vec4(value, f.across, normal));
+}
+
+void main() {
+    loadWidestNearbyPenumbrae();
+    ivec2 px = ivec2(gl_GlobalInvocationID.xy);
+    bool inside = insideViewport(px);
+    vec4 position = inside ? texelFetch(gPosition, px, 0) : vec4(0.0);
+    ivec2 origin = ivec2(gl_WorkGroupID.xy) * VOLTEX_DENOISE_TILE - kHalo;
+    for (uint layer = 0u; layer < shadowLights.counts.x; ++layer) {
+        ivec3 id = ivec3(px, int(layer));
+        float widest = hardLight(layer) ? -1.0 : widestNearbyPenumbra(layer);  // uniform per workgroup
+        vec4 center = inside ? texelFetch(stageInput, id, 0) : vec4(1.0, 0.0, 0.0, 1.0);
+        if (widest < 0.0) {
+            if (inside) {
+                imageStore(denoised, id, vec4(center.x, 0.0, 0.0, 0.0));
+                // Stage 4 skips this tile but its taps from tiles nearby may land here.
+                imageStore(filtered, id, vec4(center.x, 0.0, 1.0, 0.0));
+            }
+            continue;
+        }
+        // The tile and its halo into shared memory (a workgroup's pixels share most of their
+        // windows), once the last light's readers are done with it.
+        barrier();
+        for (uint i = gl_LocalInvocationIndex; i < uint(kSide * kSide); i += uint(VOLTEX_DENOISE_TILE * VOLTEX_DENOISE_TILE)) {
+            ivec2 local = ivec2(int(i) % kSide, int(i) / kSide);
+            ivec2 q = origin + local;
+            vec3 value = vec3(-1.0, 0.0, 0.0);
+            if (insideViewport(q) && texelFetch(gPosition, q, 0).w != 0.0) value = texelFetch(stageInput, ivec3(q, id.z), 0).xyz;
+            sAcc[local.y][local.x] = value;
+        }
+        barrier();
+        if (inside) filterAlong(id, center, position, widest);
+    }
 }

@@ -32,26 +32,33 @@ Footprint chooseFootprint(float width, float history, float coherence) {
     return f;
 }
 
-// Widest penumbra (pixels) of the 3x3 tiles around this workgroup's tile (a workgroup of
-// either spatial stage is one tile; stageAux holds the tiles), -1 if none of them holds a penumbra. Nine invocations fetch a tile each and
-// meet in shared memory (as float bits + 1: radii are >= 0, so the bits order as the floats
-// and 0 stays "none"), so the workgroup reads 9 texels, not 9 per pixel -- most tiles stop
-// right after this.
-shared uint sWidestBits;
-float widestNearbyPenumbra(uint layer) {
+// Widest penumbra (pixels) of the 3x3 tiles around this workgroup's tile, for every light
+// (a workgroup of either spatial stage is one tile and loops over the lights; stageAux holds
+// the tiles), -1 where none of them holds a penumbra. The workgroup's invocations fetch 9
+// texels per light between them and meet in shared memory (as float bits + 1: radii are >= 0,
+// so the bits order as the floats and 0 stays "none"): one round of fetches for every light,
+// not 9 texels per pixel per light, and most lights of most tiles stop right after it.
+shared uint sWidestBits[VOLTEX_MAX_SHADOW_LIGHTS];
+void loadWidestNearbyPenumbrae() {
+    const uint threads = uint(VOLTEX_DENOISE_TILE * VOLTEX_DENOISE_TILE);
     uint t = gl_LocalInvocationIndex;
-    if (t == 0u) sWidestBits = 0u;
+    for (uint l = t; l < uint(VOLTEX_MAX_SHADOW_LIGHTS); l += threads) sWidestBits[l] = 0u;
     barrier();
-    if (t < 9u) {
-        ivec2 tile = ivec2(gl_WorkGroupID.xy) + ivec2(int(t % 3u) - 1, int(t / 3u) - 1);
-        ivec2 tilesSize = (ivec2(shadowLights.viewport.xy) + VOLTEX_DENOISE_TILE - 1) / VOLTEX_DENOISE_TILE;
+    ivec2 tilesSize = (ivec2(shadowLights.viewport.xy) + VOLTEX_DENOISE_TILE - 1) / VOLTEX_DENOISE_TILE;
+    for (uint i = t; i < 9u * shadowLights.counts.x; i += threads) {
+        uint layer = i / 9u, k = i % 9u;
+        ivec2 tile = ivec2(gl_WorkGroupID.xy) + ivec2(int(k % 3u) - 1, int(k / 3u) - 1);
         if (all(greaterThanEqual(tile, ivec2(0))) && all(lessThan(tile, tilesSize))) {
             vec2 info = texelFetch(stageAux, ivec3(tile, int(layer)), 0).xy;
-            if (info.y > 0.0) atomicMax(sWidestBits, floatBitsToUint(max(info.x, 0.0)) + 1u);
+            if (info.y > 0.0) atomicMax(sWidestBits[layer], floatBitsToUint(max(info.x, 0.0)) + 1u);
         }
     }
     barrier();
-    return sWidestBits == 0u ? -1.0 : uintBitsToFloat(sWidestBits - 1u);
+}
+// After loadWidestNearbyPenumbrae(); uniform per workgroup.
+float widestNearbyPenumbra(uint layer) {
+    uint bits = sWidestBits[layer];
+    return bits == 0u ? -1.0 : uintBitsToFloat(bits - 1u);
 }
 
 // Gaussian filter of stageInput's x along the screen direction `dir` (unit) with `sigma`

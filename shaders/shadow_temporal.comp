@@ -236,6 +236,11 @@ vec4 accumulate(uint layer, bool hard, vec3 P, Reprojection r, vec2 raw) {
 // do, so one atomicMax per pixel replaces a reduction tree).
 shared uint sTileFlags[VOLTEX_MAX_SHADOW_LIGHTS];
 shared uint sTileRadiusBits[VOLTEX_MAX_SHADOW_LIGHTS];
+// Bit l: some pixel of the tile lies within light l's reach. A tile no pixel of which the
+// light can reach (beyond its range, outside its spot cone: most of the room's tiles for most
+// of 32 lights) skips that light's raw window and its barriers; its pixels store this frame's
+// 0 as accumulate() does for each of them.
+shared uint sReached[(VOLTEX_MAX_SHADOW_LIGHTS + 31) / 32];
 
 void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);
@@ -245,6 +250,7 @@ void main() {
         sTileFlags[layer] = 0u;
         sTileRadiusBits[layer] = 0u;
     }
+    if (t < uint(sReached.length())) sReached[t] = 0u;
     bool inside = insideViewport(px);
     vec4 position = inside ? texelFetch(gPosition, px, 0) : vec4(0.0);
     bool surface = position.w != 0.0;  // background needs no history
@@ -252,11 +258,20 @@ void main() {
     r.surfaceTaps = 0u;
     if (surface) r = reproject(px, position.xyz, normalize(texelFetch(gNormal, px, 0).xyz));
     barrier();  // the tiles' counters are cleared
+    if (surface)
+        for (uint word = 0u; word * 32u < shadowLights.counts.x; ++word) {
+            uint bits = 0u;
+            for (uint b = 0u; b < 32u && word * 32u + b < shadowLights.counts.x; ++b)
+                if (withinReach(word * 32u + b, position.xyz)) bits |= 1u << b;
+            if (bits != 0u) atomicOr(sReached[word], bits);
+        }
+    barrier();
 
-    // The loop and its barriers are uniform per workgroup (the light count, hardLight()).
+    // The loop and its barriers are uniform per workgroup (the light count, hardLight(),
+    // sReached).
     for (uint layer = 0u; layer < shadowLights.counts.x; ++layer) {
         bool hard = hardLight(layer);
-        if (!hard) {
+        if (!hard && (sReached[layer >> 5u] & (1u << (layer & 31u))) != 0u) {
             barrier();  // the last light's window is no longer read
             loadRawWindow(layer);
             barrier();

@@ -73,13 +73,15 @@ void ShadowDenoisePass::setInputs(const Inputs& in) {
     }
 }
 
-void ShadowDenoisePass::dispatch(CommandRecorder& rec, VkPipeline pipeline, VkDescriptorSet set, uint32_t layers) const {
+void ShadowDenoisePass::dispatch(CommandRecorder& rec, VkPipeline pipeline, VkDescriptorSet set) const {
     const uint32_t offset = in_.lights->offset(rec.frame());
     vkCmdBindPipeline(rec, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
     vkCmdBindDescriptorSets(rec, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set, 1, &offset);
-    // Every stage runs one workgroup per tile.
+    // Every stage runs one workgroup per tile, which loops over the lights: a workgroup per tile
+    // and light (until 2026-12-15 for the spatial stages) cost more to launch than most of them
+    // had to do.
     vkCmdDispatch(rec, groups(in_.gbuffer->width, VOLTEX_DENOISE_TILE), groups(in_.gbuffer->height, VOLTEX_DENOISE_TILE),
-                  layers);
+                  1);
 }
 
 void ShadowDenoisePass::record(CommandRecorder& rec, const std::function<void(const char*)>& beginStage) {
@@ -99,15 +101,15 @@ void ShadowDenoisePass::record(CommandRecorder& rec, const std::function<void(co
     rec.require({read(g.position, sampled), read(g.normal, sampled), read(g.motion, sampled),
                  read(*in_.previousPosition, sampled), read(*in_.previousNormal, sampled), read(*in_.raw, sampled),
                  read(previous, sampled), write(current, store, true), write(tileInfo_, store, true)});
-    dispatch(rec, temporal_, temporalSets_.sets[p], 1);  // every light in one invocation per pixel
+    dispatch(rec, temporal_, temporalSets_.sets[p]);  // every light in one invocation per pixel
     stage("denoise_along");
     rec.require({read(current, sampled), read(tileInfo_, sampled), write(alongImage_, store, true),
                  write(output_, store, true)});
-    dispatch(rec, along_, alongSets_.sets[p], in_.layers);
+    dispatch(rec, along_, alongSets_.sets[p]);
     stage("denoise_across");
     // The along stage wrote the output's tiles without a penumbra near them; this one the rest.
     rec.require({read(alongImage_, sampled), write(output_, store)});
-    dispatch(rec, across_, acrossSets_.sets[p], in_.layers);
+    dispatch(rec, across_, acrossSets_.sets[p]);
     parity_ = 1 - p;
 }
 

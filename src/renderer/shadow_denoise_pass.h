@@ -50,7 +50,7 @@ private:
     };
     void writeSet(VkDescriptorSet set, const Image& input, const Image& aux, const Image& output,
                   const Image& sideOutput) const;
-    void dispatch(CommandRecorder& rec, VkPipeline pipeline, VkDescriptorSet set, uint32_t layers) const;
+    void dispatch(CommandRecorder& rec, VkPipeline pipeline, VkDescriptorSet set) const;
 
     const GpuContext& ctx_;
     Inputs in_{};
