@@ -9,6 +9,7 @@
 // The figures go to build/test-output/soft_shadows.tsv (docs/soft_shadows.md).
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iomanip>
 
@@ -46,8 +47,19 @@ void PrintTo(const SoftScene& s, std::ostream* os) { *os << s.name; }
 
 enum class Motion { Static, Orbit };
 
+// VOLTEX_SOFT_RESOLUTION_SCALE=k (1-8, default 1) renders every scene at k times its width and
+// height: a measurement, not CI. At CI's resolutions most penumbrae are narrower than a pixel
+// (docs/soft_shadows.md, "Penumbrae narrower than a pixel"); the scale shows the figures where
+// they are not. The limits below are CI's, at scale 1.
+uint32_t resolutionScale() {
+    const char* v = std::getenv("VOLTEX_SOFT_RESOLUTION_SCALE");
+    const int k = v ? std::atoi(v) : 1;
+    return static_cast<uint32_t>(std::clamp(k, 1, 8));
+}
+
 DemoOptions softOptions(const SoftScene& s, uint32_t frames) {
-    DemoOptions o = test::options(s.scene, ShadowMode::RayQuery, s.width, s.height);
+    const uint32_t k = resolutionScale();
+    DemoOptions o = test::options(s.scene, ShadowMode::RayQuery, s.width * k, s.height * k);
     o.sunAngle = s.sunAngle;
     o.scale = s.scale;
     o.translate = s.translate;
@@ -73,7 +85,8 @@ test::SoftResult renderAndCheck(const GpuContext& ctx, const SoftScene& s, uint3
     std::ofstream tsv(std::filesystem::path(VOLTEX_TEST_OUTPUT_DIR) / "soft_shadows.tsv", std::ios::app);
     for (size_t i = 0; i < r.lights.size(); ++i) {
         const reference::SoftMetrics& m = r.lights[i];
-        tsv << s.name << '\t' << tag << '\t' << i << '\t' << std::fixed << std::setprecision(4) << m.rmse << '\t'
+        tsv << s.name << (resolutionScale() > 1 ? "_x" + std::to_string(resolutionScale()) : std::string()) << '\t'
+            << tag << '\t' << i << '\t' << std::fixed << std::setprecision(4) << m.rmse << '\t'
             << m.penumbraRmse << '\t' << m.penumbra << '\t' << 100.0 * m.leakShare() << '\t'
             << 100.0 * m.falseShadowShare() << '\n';
         std::cout << "[soft] " << s.name << " " << tag << " light " << i << ": rmse " << m.rmse << ", penumbra rmse "
