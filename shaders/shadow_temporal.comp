@@ -52,12 +52,14 @@ struct Reprojection {
     float moving;     // 0 still .. 1 moving a quarter pixel per frame or more
     uint surfaceTaps;  // bit i: tap i shows this surface
 };
+vec3 tapPosition[kMaxTaps];  // last frame's world position at each tap (the reach test per light)
 
-bool lastSurface(ivec2 q, vec3 P, vec3 n) {
+bool lastSurface(ivec2 q, vec3 P, vec3 n, out vec3 prevP) {
+    prevP = vec3(0.0);
     if (!insideViewport(q)) return false;
     vec4 prev = texelFetch(gPrevPosition, q, 0);
     if (prev.w == 0.0) return false;
-    vec3 prevP = prev.xyz;
+    prevP = prev.xyz;
     vec3 prevN = normalize(texelFetch(gPrevNormal, q, 0).xyz);
     float tolerance = 2.0 * pixelFootprint(P) + 1e-4 * length(P - shadowLights.camera.xyz);
     return abs(dot(n, P - prevP)) < tolerance && dot(n, prevN) > 0.9;
@@ -77,12 +79,12 @@ Reprojection reproject(ivec2 px, vec3 P, vec3 n) {
     r.sy = cubicWeights(f.y, kSharpA);
     r.surfaceTaps = 0u;
     if (r.still) {
-        if (lastSurface(px, P, n)) r.surfaceTaps = 1u;
+        if (lastSurface(px, P, n, tapPosition[0])) r.surfaceTaps = 1u;
         return r;
     }
     for (int i = 0; i < kMaxTaps; ++i) {
         int x = i % 4, y = i / 4;
-        if (r.wx[x] * r.wy[y] != 0.0 && lastSurface(r.base + ivec2(x - 1, y - 1), P, n))
+        if (r.wx[x] * r.wy[y] != 0.0 && lastSurface(r.base + ivec2(x - 1, y - 1), P, n, tapPosition[i]))
             r.surfaceTaps |= 1u << uint(i);
     }
     return r;
@@ -91,26 +93,20 @@ Reprojection reproject(ivec2 px, vec3 P, vec3 n) {
 // Last frame's accumulation of this light where this pixel's surface was, over the taps that
 // show the surface and lie on this side of the light's range or spot cone -- that cut is as
 // sharp as a geometric edge (0 by rule beyond it), and resampling across it darkens the lit
-// side under motion. False when too little of it is usable. A tap's last position is fetched
-// again per light (a cache hit) rather than kept from reproject(): 16 positions held in
-// registers across the light loop cost more occupancy than the fetches.
-bool tapWithinReach(uint layer, ivec2 q) {
-    return shadowLights.lights[layer].params.x == VOLTEX_LIGHT_DIRECTIONAL ||
-           withinReach(layer, texelFetch(gPrevPosition, q, 0).xyz);
-}
+// side under motion. False when too little of it is usable.
 bool lightHistory(Reprojection r, uint layer, out vec4 history, out float sharp) {
     history = vec4(0.0);
     sharp = 0.0;
     if (r.still) {
-        if ((r.surfaceTaps & 1u) == 0u || !tapWithinReach(layer, r.base)) return false;
+        if ((r.surfaceTaps & 1u) == 0u || !withinReach(layer, tapPosition[0])) return false;
         history = texelFetch(stageAux, ivec3(r.base, int(layer)), 0);
         sharp = history.x;
         return true;
     }
     float weights = 0.0, coverage = 0.0, sharpWeights = 0.0;
     for (int i = 0; i < kMaxTaps; ++i) {
+        if ((r.surfaceTaps & (1u << uint(i))) == 0u || !withinReach(layer, tapPosition[i])) continue;
         int x = i % 4, y = i / 4;
-        if ((r.surfaceTaps & (1u << uint(i))) == 0u || !tapWithinReach(layer, r.base + ivec2(x - 1, y - 1))) continue;
         float w = r.wx[x] * r.wy[y];
         vec4 tap = texelFetch(stageAux, ivec3(r.base + ivec2(x - 1, y - 1), int(layer)), 0);
         history += w * tap;

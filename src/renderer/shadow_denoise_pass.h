@@ -9,6 +9,7 @@
 //   across    filters across the edge, a fraction of the penumbra's width; both spatial
 //             stages stop at geometric edges, and tiles far from any penumbra pass through
 //             (along writes them to the output, across skips them)
+// Every stage is one workgroup per 8x8 tile that loops over the lights.
 //
 // Inputs : raw visibility (RtSoftShadowPass), the G-buffer (position, normal, motion), last
 //          frame's position and normal (the pipeline's history), ShadowLightsUniform.
