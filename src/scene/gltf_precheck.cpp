@@ -1,5 +1,6 @@
 #include "scene/gltf_precheck.h"
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -45,7 +46,10 @@ void checkInteger(const std::filesystem::path& path, const std::string& where, c
     if (!value.is_number()) return;  // a string or object here is tinygltf's to report
     const double v = value.get<double>();
     const char* kind = isIndex ? "index" : "size";
-    if (value.is_number_float() && v != double(int64_t(v))) {
+    // std::trunc, not a cast to int64_t: a float beyond int64_t's range (7.8e26, which a
+    // fuzzer found) would make the cast undefined. Such a value is an integer in double; the
+    // range checks below refuse it.
+    if (value.is_number_float() && (!std::isfinite(v) || std::trunc(v) != v)) {
         throw sceneError(path, where + " is " + value.dump() + ", but " + std::string(isIndex ? "an index" : "a size") +
                                    " must be an integer");
     }

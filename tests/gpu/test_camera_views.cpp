@@ -84,8 +84,11 @@ TEST(CameraViews, OrthographicGltfCameraRenders) {
     ASSERT_EQ(f.pipeline->camera().projection, Projection::Orthographic);
     EXPECT_NEAR(coveredFraction(*f.pipeline), 0.125, 0.02);
     const ImageRgb32f pos = f.pipeline->readPositions();
-    for (const glm::vec3& p : pos.pixels)
-        if (!std::isnan(p.x)) ASSERT_NEAR(p.y, 0.0f, 1e-3f) << "the triangle lies in y = 0";
+    for (const glm::vec3& p : pos.pixels) {
+        if (!std::isnan(p.x)) {
+            ASSERT_NEAR(p.y, 0.0f, 1e-3f) << "the triangle lies in y = 0";
+        }
+    }
     writePng(test::outputDir("camera_views") / "ortho.png", f.pipeline->readFinal());
     // A wider image shows more of the world across, not a stretched triangle.
     o.width = 192;

@@ -445,6 +445,12 @@ def main():
             tag = where.replace("[", "_").replace("]", "").replace(".", "_")
             gltf("index_%s_%s.gltf" % (tag, str(value).replace("-", "neg").replace(".", "p")),
                  g, 1, "%s is %s, " % (where, json.dumps(value)) if value != 1.5 else frag)
+    # Floats beyond int64_t's range (the glTF fuzzer's 7.77778e+26 once reached an undefined
+    # cast): refused by range, no undefined behaviour on the way.
+    for value, tag, frag in [(7.77778e26, "7e26", "above the largest index"),
+                             (-7.77778e26, "neg7e26", "must not be negative")]:
+        g = triangle(); g["meshes"][0]["primitives"][0]["indices"] = value
+        gltf("index_float_%s.gltf" % tag, g, 1, frag)
     g = textured("x.png"); g["textures"][0]["source"] = -3
     gltf("index_texture_source_neg3.gltf", g, 1, "textures[0].source is -3")
     g = textured("x.png"); g["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["index"] = -2
