@@ -47,14 +47,20 @@ void PrintTo(const SoftScene& s, std::ostream* os) { *os << s.name; }
 
 enum class Motion { Static, Orbit };
 
-// VOLTEX_SOFT_RESOLUTION_SCALE=k (1-8, default 1) renders every scene at k times its width and
+// VOLTEX_SOFT_RESOLUTION_SCALE=k (an integer 1-8, default 1) renders every scene at k times its width and
 // height: a measurement, not CI. At CI's resolutions most penumbrae are narrower than a pixel
 // (docs/soft_shadows.md, "Penumbrae narrower than a pixel"); the scale shows the figures where
 // they are not. The limits below are CI's, at scale 1.
+// Anything else than an integer 1-8 is an error (a measurement silently run at scale 1 would
+// be filed under the wrong resolution).
 uint32_t resolutionScale() {
     const char* v = std::getenv("VOLTEX_SOFT_RESOLUTION_SCALE");
-    const int k = v ? std::atoi(v) : 1;
-    return static_cast<uint32_t>(std::clamp(k, 1, 8));
+    if (!v || !*v) return 1;
+    char* end = nullptr;
+    const long k = std::strtol(v, &end, 10);
+    if (*end != '\0' || k < 1 || k > 8)
+        throw UserError(std::string("VOLTEX_SOFT_RESOLUTION_SCALE must be an integer from 1 to 8, not \"") + v + "\".");
+    return static_cast<uint32_t>(k);
 }
 
 DemoOptions softOptions(const SoftScene& s, uint32_t frames) {
