@@ -158,6 +158,12 @@ uint32_t readComponentAsIndex(const uint8_t* p, int componentType) {
     }
 }
 
+// The name of a point or line primitive mode (0 to 3).
+const char* pointOrLineModeName(int mode) {
+    static const char* const kNames[] = {"POINTS", "LINES", "LINE_LOOP", "LINE_STRIP"};
+    return kNames[mode];
+}
+
 bool isIndexComponent(int componentType) {
     return componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
            componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ||
@@ -186,6 +192,7 @@ public:
         scene_.hasLight = sunTaken_ || !scene_.localLights.empty();
         if (!sunTaken_ && !scene_.localLights.empty()) scene_.light.intensity = 0.0f;
         if (scene_.materials.empty()) scene_.materials.push_back(Material{});
+        reportUndrawnPrimitives();
         checkLoadedScene(path_, scene_, limits_);
         fitCameraToBounds(scene_);
         return std::move(scene_);
@@ -196,6 +203,20 @@ private:
 
     void warn(const std::string& message) const {
         std::cerr << "warning: " << path_.string() << ": " << message << "\n";
+    }
+
+    // Point and line primitives of the scene's meshes, which are not drawn: a warning, or the
+    // reason a file has nothing to draw.
+    void reportUndrawnPrimitives() const {
+        if (undrawnPrimitives_ == 0) return;
+        const size_t more = undrawnPrimitives_ - 1;
+        const std::string which =
+            firstUndrawn_ + (more == 0 ? "" : " and " + std::to_string(more) + " more point or line primitive" +
+                                                  (more == 1 ? "" : "s"));
+        if (scene_.triangleCount() == 0)
+            throw error("contains no triangles: " + which + " " + (more == 0 ? "is" : "are") +
+                        " not drawn (Voltex draws triangles only)");
+        warn(which + (more == 0 ? " is" : " are") + " not drawn: Voltex draws triangles only");
     }
 
     void parse() {
@@ -701,9 +722,13 @@ private:
         const std::string label =
             "mesh " + std::to_string(meshIndex) + " primitive " + std::to_string(primIndex);
         int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+        if (mode > TINYGLTF_MODE_TRIANGLE_FAN)
+            throw error(label + " has mode " + std::to_string(mode) + ", which is not a glTF primitive mode (0 to 6)");
         if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
             mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-            return std::nullopt;  // points and lines have no surface to draw
+            // Points and lines have no surface to draw (or shadow); reported in load().
+            if (undrawnPrimitives_++ == 0) firstUndrawn_ = label + " (" + pointOrLineModeName(mode) + ")";
+            return std::nullopt;
         }
         auto position = prim.attributes.find("POSITION");
         if (position == prim.attributes.end()) throw error(label + " has no POSITION attribute");
@@ -1519,6 +1544,8 @@ private:
     CapturedImages images_;
     Scene scene_;
     std::map<std::pair<int, int>, int> meshOfPrimitive_;
+    size_t undrawnPrimitives_ = 0;  // points and lines (convertPrimitive)
+    std::string firstUndrawn_;
     std::map<std::pair<int, ColorSpace>, int32_t> textureOfImage_;  // (image, colour space)
     std::map<int, SamplerDesc> samplers_;
     int defaultMaterial_ = -1;

@@ -220,6 +220,7 @@ public:
         convertMaterials();
         buildMeshes();
         if (scene_.materials.empty()) scene_.materials.push_back(Material{});
+        reportLinesAndPoints();
         checkLoadedScene(path_, scene_, limits_);
         scene_.name = path_.stem().string();
         fitCameraToBounds(scene_);
@@ -249,6 +250,27 @@ private:
         for (std::string line; std::getline(lines, line);) {
             if (line.find_first_not_of(" \t\r.") != std::string::npos) warn(line);
         }
+    }
+
+    // Line ('l') and point ('p') elements have no surface to draw or shadow: a warning, or the
+    // reason a file has nothing to draw.
+    void reportLinesAndPoints() const {
+        size_t lines = 0, points = 0;
+        for (const tinyobj::shape_t& shape : shapes_) {
+            lines += shape.lines.num_line_vertices.size();
+            points += shape.points.indices.size();
+        }
+        if (lines + points == 0) return;
+        auto count = [](size_t n, const char* what) {
+            return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
+        };
+        const std::string which = lines && points ? count(lines, "line") + " and " + count(points, "point")
+                                  : lines       ? count(lines, "line")
+                                                : count(points, "point");
+        const char* verb = lines + points == 1 ? "is" : "are";
+        if (scene_.triangleCount() == 0)
+            throw error("contains no triangles: its " + which + " " + verb + " not drawn (Voltex draws faces only)");
+        warn(which + " " + verb + " not drawn: Voltex draws faces only");
     }
 
     void convertMaterials() {

@@ -269,6 +269,41 @@ TEST(GltfExtensions, LoaderWarnsWithThePathAndIgnoreRequiredReachesIt) {
     EXPECT_EQ(scene.triangleCount(), 1u);
 }
 
+// Points and lines have no surface to draw or shadow: never dropped silently.
+std::string withPrimitives(const std::string& primitives) {
+    std::string gltf = triangleGltf();
+    const std::string one = R"({"primitives":[{"attributes":{"POSITION":0}}]})";
+    return gltf.replace(gltf.find(one), one.size(), R"({"primitives":[)" + primitives + "]}");
+}
+
+TEST(GltfPrimitives, PointsAndLinesAreReportedNotDropped) {
+    TempDir tmp;
+    const std::string triangle = R"({"attributes":{"POSITION":0}})";
+    const std::string points = R"({"attributes":{"POSITION":0},"mode":0})";
+    const std::string strip = R"({"attributes":{"POSITION":0},"mode":3})";
+    // Beside a triangle: drawn without them, with one warning naming the first.
+    fs::path mixed = tmp.write("mixed.gltf", withPrimitives(triangle + "," + points + "," + strip));
+    testing::internal::CaptureStderr();
+    EXPECT_EQ(loadSceneFile(mixed).triangleCount(), 1u);
+    EXPECT_EQ(testing::internal::GetCapturedStderr(),
+              "warning: " + mixed.string() + ": mesh 0 primitive 1 (POINTS) and 1 more point or line primitive are "
+                                             "not drawn: Voltex draws triangles only\n");
+    fs::path one = tmp.write("one.gltf", withPrimitives(triangle + "," + strip));
+    testing::internal::CaptureStderr();
+    loadSceneFile(one);
+    EXPECT_EQ(testing::internal::GetCapturedStderr(),
+              "warning: " + one.string() + ": mesh 0 primitive 1 (LINE_STRIP) is not drawn: Voltex draws triangles only\n");
+    // Nothing else: the error says why there is nothing to draw.
+    fs::path only = tmp.write("only.gltf", withPrimitives(points));
+    EXPECT_EQ(errorOf([&] { loadSceneFile(only); }),
+              only.string() + ": contains no triangles: mesh 0 primitive 0 (POINTS) is not drawn (Voltex draws "
+                              "triangles only)");
+    // A mode glTF does not define is an error, not a primitive skipped.
+    fs::path bad = tmp.write("bad.gltf", withPrimitives(R"({"attributes":{"POSITION":0},"mode":7})"));
+    EXPECT_EQ(errorOf([&] { loadSceneFile(bad); }),
+              bad.string() + ": mesh 0 primitive 0 has mode 7, which is not a glTF primitive mode (0 to 6)");
+}
+
 TEST(GltfExtensions, DebianModels) {
     const fs::path assimp = "/usr/share/assimp/models";
     for (const char* gltf1 : {"glTF/BoxTextured-glTF/BoxTextured.gltf", "glTF/BoxTextured-glTF-Binary/BoxTextured.glb",

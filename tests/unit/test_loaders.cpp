@@ -404,6 +404,24 @@ TEST(ObjLoader, ReadsMaterialsTexturesAndSplitsByMaterial) {
     EXPECT_EQ(quad.indices.size(), 6u);
 }
 
+// Lines and points have no surface to draw or shadow: never dropped silently.
+TEST(ObjLoader, LinesAndPointsAreReportedNotDropped) {
+    TempDir tmp;
+    fs::path mixed = tmp.write("mixed.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nl 1 4\nl 2 4 3\np 4\n");
+    testing::internal::CaptureStderr();
+    EXPECT_EQ(loadSceneFile(mixed).triangleCount(), 1u);
+    EXPECT_EQ(testing::internal::GetCapturedStderr(),
+              "warning: " + mixed.string() + ": 2 lines and 1 point are not drawn: Voltex draws faces only\n");
+    fs::path line = tmp.write("line.obj", "v 0 0 0\nv 1 0 0\nl 1 2\n");
+    try {
+        loadSceneFile(line);
+        ADD_FAILURE() << "no error";
+    } catch (const SceneError& e) {
+        EXPECT_EQ(std::string(e.what()),
+                  line.string() + ": contains no triangles: its 1 line is not drawn (Voltex draws faces only)");
+    }
+}
+
 TEST(ObjLoader, MalformedFilesThrowSceneError) {
     expectSceneError(kData / "obj/garbage_number.obj", "abc");
     expectSceneError(kData / "obj/index_out_of_range.obj", "out of range");
