@@ -538,8 +538,9 @@ private:
         pair("scale", t.scale);
         if (v.Has("rotation") && !number(v.Get("rotation"), t.rotation)) ok = false;
         if (!ok) {
+            // (The JSON types and sizes are gltf_schema's: this is a number beyond a float.)
             warn(where + " has a KHR_texture_transform whose offset, rotation or scale is not finite "
-                 "numbers (offset and scale take two); it is drawn untransformed");
+                 "as a float; it is drawn untransformed");
             t = TextureTransform{};
         }
         if (v.Has("texCoord")) {

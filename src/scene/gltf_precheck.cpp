@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scene/gltf_extensions.h"
+#include "scene/gltf_schema.h"
 #include "scene/mesh_util.h"
 
 namespace voltex {
@@ -217,6 +218,7 @@ void checkGltfJson(const std::filesystem::path& path, std::string_view text, boo
     checkVersion(path, root);
     checkGltfExtensions(path, root, ignoreRequired, warn);
     checkIndicesAndSizes(path, root);
+    checkGltfSchemaTypes(path, root);  // after the two above, which name their own cases
 }
 
 }  // namespace voltex

@@ -33,8 +33,9 @@ void checkJsonDepth(const std::filesystem::path& path, std::string_view json,
 // Parses the (depth-checked) JSON and applies the glTF 2.0 rules tinygltf does not: asset.version
 // is 2.x (a glTF 1.0 file is named as such), the extensions are ones Voltex reads or may ignore
 // (gltf_extensions.h: `warn` gets one line per ignored one, `ignoreRequired` is --ignore-required),
-// and every index or byte size is a non-negative integer that fits in 32 bits (indices) or 53 bits
-// (sizes). Malformed JSON is left for tinygltf to report.
+// every property has the JSON type of the schema (gltf_schema.h), and every index or byte size is a
+// non-negative integer that fits in 32 bits (indices) or 53 bits (sizes). Malformed JSON is left
+// for tinygltf to report.
 void checkGltfJson(const std::filesystem::path& path, std::string_view json, bool ignoreRequired = false,
                    const std::function<void(const std::string&)>& warn = [](const std::string&) {});
 

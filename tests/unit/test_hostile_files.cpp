@@ -313,6 +313,17 @@ TEST(GltfExtensions, DebianModels) {
                   p.string() + ": is a glTF 1.0 file; Voltex reads glTF 2.0 (convert it, e.g. with gltf-pipeline or "
                                "Blender)");
     }
+    // assimp's files of the wrong JSON types, which tinygltf reads without a word (gltf_schema.h).
+    for (const auto& [file, message] : std::initializer_list<std::pair<const char*, const char*>>{
+             {"badArray.gltf", "meshes[0].primitives is an object, but glTF 2.0 requires an array"},
+             {"badExtension.gltf", "materials[0].pbrMetallicRoughness.baseColorTexture.extensions."
+                                   "KHR_texture_transform is a string, but glTF 2.0 requires an object"},
+             {"badNumber.gltf", "materials[0].normalTexture.scale is a string, but glTF 2.0 requires a number"},
+             {"badObject.gltf", "materials[0].pbrMetallicRoughness is an array, but glTF 2.0 requires an object"},
+             {"badString.gltf", "scenes[0].name is a number, but glTF 2.0 requires a string"}}) {
+        const fs::path p = assimp / "glTF2/wrongTypes" / file;
+        EXPECT_EQ(errorOf([&] { loadSceneFile(p); }), p.string() + ": " + message);
+    }
     const fs::path webgl = assimp / "glTF2/BoxTextured-glTF-techniqueWebGL/BoxTextured.gltf";
     EXPECT_NE(errorOf([&] { loadSceneFile(webgl); }).find("requires extension KHR_technique_webgl, which Voltex ignores"),
               std::string::npos);

@@ -404,6 +404,31 @@ def main():
     gltf("required_not_array.gltf", g, 1, "extensionsRequired is not an array")
     g = triangle(); g["extensionsRequired"] = [5]
     gltf("required_not_string.gltf", g, 1, "non-string")
+    # JSON types of the schema (gltf_schema.h): tinygltf skipped these without a word.
+    R = ", but glTF 2.0 requires "
+    for name, edit, frag in [
+            ("pbr_array", lambda g: g["materials"][0].update(pbrMetallicRoughness=["not an object"]),
+             "materials[0].pbrMetallicRoughness is an array" + R + "an object"),
+            ("primitives_object", lambda g: g["meshes"][0].update(primitives={"attributes": {"POSITION": 0}}),
+             "meshes[0].primitives is an object" + R + "an array"),
+            ("translation_2", lambda g: g["nodes"][0].update(translation=[1, 2]),
+             "nodes[0].translation has 2 elements" + R + "3"),
+            ("matrix_string", lambda g: g["nodes"][0].update(matrix="identity"),
+             "nodes[0].matrix is a string" + R + "an array"),
+            ("scale_null", lambda g: g["nodes"][0].update(scale=[1, None, 1]),
+             "nodes[0].scale[1] is null" + R + "a number"),
+            ("double_sided_string", lambda g: g["materials"][0].update(doubleSided="true"),
+             "materials[0].doubleSided is a string" + R + "a boolean"),
+            ("name_number", lambda g: g["scenes"][0].update(name=42), "scenes[0].name is a number" + R + "a string"),
+            ("extension_string", lambda g: g["nodes"][0].update(extensions={"KHR_lights_punctual": 0}),
+             "nodes[0].extensions.KHR_lights_punctual is a number" + R + "an object"),
+            ("light_color_4", lambda g: g.update(extensions={"KHR_lights_punctual": {"lights": [
+                {"type": "point", "color": [1, 1, 1, 1]}]}}, extensionsUsed=["KHR_lights_punctual"]),
+             "extensions.KHR_lights_punctual.lights[0].color has 4 elements" + R + "3"),
+            ("scene_string", lambda g: g.update(scene="0"), "scene is a string" + R + "an integer")]:
+        g = triangle(); g["materials"] = [{}]; g["meshes"][0]["primitives"][0]["material"] = 0
+        edit(g)
+        gltf("schema_%s.gltf" % name, g, 1, frag)
     for version, frag in [("1.0", GLTF1), ("1.1", GLTF1),
                           ("3.0", 'asset.version "3.0"'), ("2", 'asset.version "2"'),
                           ("", 'asset.version ""'), ("2.0beta", '"2.0beta"'), ("two", '"two"')]:
@@ -667,11 +692,11 @@ def main():
     raw("texture_transform_1e999.gltf", textured_transform('{"offset":[0,1e999]}'), 1,
         "number overflow parsing '1e999'")
     raw("texture_transform_1e300.gltf", textured_transform('{"offset":[0,1e300],"scale":[2,2]}'), 0,
-        "KHR_texture_transform whose offset, rotation or scale is not finite numbers")
-    raw("texture_transform_string.gltf", textured_transform('{"rotation":"NaN"}'), 0,
-        "KHR_texture_transform whose offset, rotation or scale is not finite numbers")
-    raw("texture_transform_scale_3.gltf", textured_transform('{"scale":[1,2,3]}'), 0,
-        "(offset and scale take two)")
+        "KHR_texture_transform whose offset, rotation or scale is not finite as a float")
+    raw("texture_transform_string.gltf", textured_transform('{"rotation":"NaN"}'), 1,
+        "KHR_texture_transform.rotation is a string, but glTF 2.0 requires a number")
+    raw("texture_transform_scale_3.gltf", textured_transform('{"scale":[1,2,3]}'), 1,
+        "KHR_texture_transform.scale has 3 elements, but glTF 2.0 requires 2")
     raw("texture_transform_texcoord_5.gltf", textured_transform('{"texCoord":5}'), 0,
         "samples TEXCOORD_5; Voltex reads sets 0 and 1, so it samples TEXCOORD_0")
     raw("texture_transform_texcoord_neg.gltf", textured_transform('{"texCoord":-1}'), 1, "must not be negative")
