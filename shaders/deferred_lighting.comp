@@ -70,14 +70,28 @@ float pcfShadow(vec3 worldPos, vec3 ng) {
 // over a search region sets the filter width, so the PCF fallback's penumbra widens with the
 // distance to the occluder like the RT path's instead of staying one kernel wide. The map is
 // orthographic: world sizes convert to map units through the rows of lightViewProj.
+//
+// Both the search and the filter compare each tap against the receiver's own plane at that tap
+// (receiver-plane depth bias, Isidoro 2006), not against the pixel's depth: their taps reach
+// dozens of texels, and across that a floor the sun lights at a slant changes depth by far more
+// than the constant bias, so its own light-ward texels counted as blockers -- the lit floor
+// beside a shadow darkened in a dither of rings, and its penumbra came out about 1.6 times too
+// wide (the contact scene at 5 degrees against the converged reference: tests/gpu/test_soft_shadows.cpp).
 float pcssShadow(vec3 worldPos, vec3 ng, float halfAngle) {
     vec4 clip = shadow.lightViewProj * vec4(worldPos + ng * shadow.params.z, 1.0);
     vec3 ndc = clip.xyz / clip.w;
     vec2 uv = ndc.xy * 0.5 + 0.5;
     if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || ndc.z > 1.0) return 1.0;
     mat4 m = shadow.lightViewProj;
-    float uvPerWorld = 0.5 * length(vec3(m[0][0], m[1][0], m[2][0]));
-    float depthPerWorld = length(vec3(m[0][2], m[1][2], m[2][2]));
+    vec3 rowX = vec3(m[0][0], m[1][0], m[2][0]), rowY = vec3(m[0][1], m[1][1], m[2][1]);
+    vec3 rowZ = vec3(m[0][2], m[1][2], m[2][2]);
+    float uvPerWorld = 0.5 * length(rowX);
+    float depthPerWorld = length(rowZ);
+    // The receiver plane's depth slope per unit of uv, from its normal in the map's axes (a
+    // surface nearly edge-on to the light: capped, it is almost unlit anyway).
+    vec3 nl = vec3(dot(ng, normalize(rowX)), dot(ng, normalize(rowY)), dot(ng, normalize(rowZ)));
+    float nz = nl.z < 0.0 ? min(nl.z, -0.05) : max(nl.z, 0.05);
+    vec2 slope = -nl.xy / nz * depthPerWorld / vec2(uvPerWorld, 0.5 * length(rowY));
     float ref = ndc.z - shadow.params.w;
     float spread = 2.0 * tan(halfAngle);  // penumbra width per unit of occluder distance
     float texel = shadow.params.x;
@@ -88,20 +102,23 @@ float pcssShadow(vec3 worldPos, vec3 ng, float halfAngle) {
     float blockerSum = 0.0, blockers = 0.0;
     for (int y = -3; y <= 3; ++y)
         for (int x = -3; x <= 3; ++x) {
-            vec2 s = uv + vec2(x, y) * (searchUv / 3.0);
-            float d = texelFetch(t_shadow, clamp(ivec2(s * vec2(size)), ivec2(0), size - 1), 0).r;
-            if (d < ref) {
-                blockerSum += d;
+            vec2 offset = vec2(x, y) * (searchUv / 3.0);
+            float d = texelFetch(t_shadow, clamp(ivec2((uv + offset) * vec2(size)), ivec2(0), size - 1), 0).r;
+            float plane = ref + dot(slope, offset);
+            if (d < plane) {
+                blockerSum += plane - d;  // the blocker's distance above the receiver, in depth
                 blockers += 1.0;
             }
         }
     if (blockers == 0.0) return 1.0;
-    float occluderDistance = (ref - blockerSum / blockers) / depthPerWorld;
+    float occluderDistance = blockerSum / blockers / depthPerWorld;
     float filterUv = max(0.5 * occluderDistance * spread * uvPerWorld, texel);
     float sum = 0.0;
     for (int y = -3; y <= 3; ++y)
-        for (int x = -3; x <= 3; ++x)
-            sum += textureLod(sampler2DShadow(t_shadow, s_shadow), vec3(uv + vec2(x, y) * (filterUv / 3.0), ref), 0.0);
+        for (int x = -3; x <= 3; ++x) {
+            vec2 offset = vec2(x, y) * (filterUv / 3.0);
+            sum += textureLod(sampler2DShadow(t_shadow, s_shadow), vec3(uv + offset, ref + dot(slope, offset)), 0.0);
+        }
     return sum / 49.0;
 }
 

@@ -106,6 +106,9 @@ inline ReferenceResult checkAgainstReference(const DemoFrame& frame, const GpuCo
 struct SoftResult {
     std::vector<reference::SoftMetrics> lights;
     reference::DumpInfo info;
+    // Per light, and the geometric edges: to compare another image of the same view.
+    std::vector<reference::SoftReference> references;
+    std::vector<uint8_t> edges;
 };
 
 inline SoftResult checkSoftAgainstReference(const DemoFrame& frame, const GpuContext& ctx, const DemoOptions& o,
@@ -127,6 +130,7 @@ inline SoftResult checkSoftAgainstReference(const DemoFrame& frame, const GpuCon
         const reference::SoftReference ref = reference::traceSoftReference(embree, dump, lights[i], samples);
         const Image8 gpu = reference::readVisibility(dir, i, dump.width, dump.height);
         r.lights.push_back(reference::compareSoft(gpu, ref, edges));
+        r.references.push_back(ref);
         const std::string n = std::to_string(i);
         const Image8 images[] = {frame.pipeline->readRawVisibility(uint32_t(i)), gpu, reference::makeReferenceImage(ref),
                                  reference::makeErrorImage(gpu, ref, edges)};
@@ -134,6 +138,7 @@ inline SoftResult checkSoftAgainstReference(const DemoFrame& frame, const GpuCon
         writePng(dir / ("error_" + n + ".png"), images[3]);
         writePng(dir / ("side_by_side_" + n + ".png"), reference::sideBySide(images));
     }
+    r.edges = edges;
     return r;
 }
 

@@ -151,6 +151,34 @@ INSTANTIATE_TEST_SUITE_P(Scenes, SoftShadows, ::testing::ValuesIn(kScenes),
                          [](const auto& info) { return std::string(info.param.name); });
 
 // The soft path with a hard sun traces exactly the spec's mask: the same rays, bit for bit.
+// The PCF fallback's PCSS filter for a sized sun (no ray tracing, so no denoiser): not
+// hard-edged next to the RT path. Against the converged reference of a 5-degree sun over the
+// contact scene (penumbrae from 0 at the box's foot to about 3 px), its penumbra must be far closer
+// than the same shadow map filtered for a hard sun, and within the measured bound.
+TEST(SoftShadowPath, PcfFallbackIsSoftLikeTheReference) {
+    auto ctx = test::makeContext();
+    DemoOptions o = test::options("builtin:contact", ShadowMode::Pcf, 320, 180);
+    o.sunAngle = 5.0f;
+    const test::SoftResult soft = test::checkSoftAgainstReference(renderDemoFrame(*ctx, o), *ctx, o, "contact_sun_5_pcf");
+    ASSERT_EQ(soft.lights.size(), 1u);
+    o.sunAngle = 0.0f;
+    DemoFrame hardFrame = renderDemoFrame(*ctx, o);
+    const reference::SoftMetrics hard =
+        reference::compareSoft(hardFrame.pipeline->readVisibility(0), soft.references[0], soft.edges);
+    const reference::SoftMetrics& pcss = soft.lights[0];
+    std::cout << "[soft] contact_sun_5 pcf: penumbra rmse " << pcss.penumbraRmse << " (" << pcss.penumbra
+              << " px), leaks " << 100.0 * pcss.leakShare() << "%, false shadow " << 100.0 * pcss.falseShadowShare()
+              << "%; hard-filtered map: penumbra rmse " << hard.penumbraRmse << "\n";
+    // Measured (lavapipe): 0.082 against the hard filter's 0.175; leaks 0.10%, false shadow
+    // 0.04% (before the receiver-plane bias: 0.112, 0.19%, 1.37%).
+    EXPECT_GT(pcss.penumbra, 1000u);
+    EXPECT_LT(pcss.penumbraRmse, 0.6 * hard.penumbraRmse);
+    EXPECT_LE(pcss.penumbraRmse, 0.1);
+    EXPECT_LE(pcss.leakShare(), 0.002);
+    EXPECT_LE(pcss.falseShadowShare(), 0.002);
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
 TEST(SoftShadowPath, HardSunIsTheHardMaskBitForBit) {
     auto ctx = test::makeContext();
     test::requireRayTracing(*ctx);
