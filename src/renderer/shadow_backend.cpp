@@ -13,6 +13,13 @@ const char* backendName(ShadowBackend backend) {
     return "?";
 }
 
+std::string unshadowedLights(ShadowBackend backend, size_t localLights) {
+    if (backend != ShadowBackend::Pcf || localLights == 0) return "";
+    return "shadows: pcf shadows the sun only; the scene's " +
+           (localLights == 1 ? std::string("point or spot light lights") : std::to_string(localLights) + " point and spot lights light") +
+           " it unshadowed (ray tracing shadows them)";
+}
+
 ShadowMode parseShadowMode(const std::string& t) {
     if (t == "auto") return ShadowMode::Auto;
     if (t == "rayquery") return ShadowMode::RayQuery;

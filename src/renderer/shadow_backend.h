@@ -19,6 +19,10 @@ struct BackendChoice {
 // UserError (exit code 2) naming the device and the missing extension.
 BackendChoice chooseShadowBackend(ShadowMode requested, const GpuContext& ctx);
 
+// What `backend` leaves unshadowed of a scene with `localLights` point and spot lights, as one
+// line for the apps' "warning: " ("" when nothing): the PCF fallback shadows the sun only.
+std::string unshadowedLights(ShadowBackend backend, size_t localLights);
+
 const char* backendName(ShadowBackend backend);
 ShadowMode parseShadowMode(const std::string& text);  // throws UserError (exit 2)
 

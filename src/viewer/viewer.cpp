@@ -317,6 +317,8 @@ Viewer::Viewer(DemoOptions o, ViewerFlags f, std::ostream& out, std::ostream& er
          << (swapchain_->presentMode() == VK_PRESENT_MODE_FIFO_KHR ? "vsync" : "no vsync") << "\n";
     out_ << "gpu: " << ctx_->deviceName() << " [" << ctx_->driverInfo() << "]\n";
     out_ << "shadows: " << backendName(current_.backend) << " (" << choice.reason << ")\n";
+    if (const std::string w = unshadowedLights(current_.backend, scene_.localLights.size()); !w.empty())
+        out_ << "warning: " << w << "\n";
     out_.flush();
 }
 
@@ -877,6 +879,8 @@ int Viewer::run() {
             rebuildPipeline(want);
             out_ << "shadows: " << backendName(current_.backend) << ", view " << kViewNames[current_.viewMode]
                  << ", ibl " << (current_.ibl ? "on" : "off") << ", ssgi " << (current_.ssgi ? "on" : "off") << "\n";
+            if (const std::string w = unshadowedLights(current_.backend, scene_.localLights.size()); !w.empty())
+                out_ << "warning: " << w << "\n";
             out_.flush();
         }
 

@@ -166,6 +166,26 @@ TEST(DemoCli, PcfDumpHasShadowToo) {
     EXPECT_TRUE(std::any_of(shadow.pixels.begin(), shadow.pixels.end(), [](uint8_t v) { return v < 64; }));
 }
 
+// The PCF fallback shadows the sun only: local lights it leaves unshadowed are said, not
+// dropped silently; ray tracing shadows them, so there it says nothing.
+TEST(DemoCli, PcfSaysItLeavesLocalLightsUnshadowed) {
+    const std::string out = (test::outputDir("cli_pcf_room") / "x.png").string();
+    DemoRun pcf = runDemo({"--scene", "builtin:room", "--width", "32", "--height", "18", "--out", out, "--shadows", "pcf"});
+    ASSERT_EQ(pcf.code, 0) << pcf.err;
+    EXPECT_NE(pcf.err.find("warning: shadows: pcf shadows the sun only; the scene's 10 point and spot lights light it "
+                           "unshadowed (ray tracing shadows them)\n"),
+              std::string::npos)
+        << pcf.err;
+    DemoRun sun = runDemo({"--width", "32", "--height", "18", "--out", out, "--shadows", "pcf"});
+    ASSERT_EQ(sun.code, 0) << sun.err;
+    EXPECT_EQ(sun.err.find("unshadowed"), std::string::npos) << sun.err;
+    auto ctx = test::makeContext();
+    test::requireRayTracing(*ctx);
+    DemoRun rt = runDemo({"--scene", "builtin:room", "--width", "32", "--height", "18", "--out", out});
+    ASSERT_EQ(rt.code, 0) << rt.err;
+    EXPECT_EQ(rt.err.find("unshadowed"), std::string::npos) << rt.err;
+}
+
 TEST(DemoCli, BadInputGivesOneLineAndExitCode) {
     struct Case {
         std::vector<std::string> args;
