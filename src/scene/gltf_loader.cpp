@@ -939,30 +939,55 @@ private:
     // JOINTS_0 / WEIGHTS_0 (skinning) and morph targets (POSITION / NORMAL / TANGENT deltas).
     void readDeformation(const tinygltf::Mesh& gmesh, const tinygltf::Primitive& prim, const std::string& label,
                          size_t vertexCount, const std::string& perVertex, MeshDeformation& d) const {
-        auto joints = prim.attributes.find("JOINTS_0");
-        auto weights = prim.attributes.find("WEIGHTS_0");
-        if (joints != prim.attributes.end() && weights != prim.attributes.end()) {
-            accessorCount(joints->second, vertexCount, label + " JOINTS_0", perVertex);
-            accessorCount(weights->second, vertexCount, label + " WEIGHTS_0", perVertex);
-            std::vector<uint32_t> j = readAccessor<uint32_t>(joints->second, 4, label + " JOINTS_0", true,
-                                                             [](const uint8_t* p, int type, bool) {
-                                                                 return readComponentAsIndex(p, type);
-                                                             });
-            std::vector<float> w = readFloats(weights->second, 4, label + " WEIGHTS_0");
-            requireCount(j.size() / 4, vertexCount, label, "JOINTS_0");
-            requireCount(w.size() / 4, vertexCount, label, "WEIGHTS_0");
+        // Every JOINTS_n / WEIGHTS_n pair (glTF 3.7.3.3: they come in pairs); beyond one set of
+        // four, each vertex keeps its four largest influences, renormalised (as engines that skin
+        // with four do), and the file is told how many vertices lost a weight.
+        std::vector<std::vector<uint32_t>> jointSets;
+        std::vector<std::vector<float>> weightSets;
+        for (int n = 0;; ++n) {
+            const std::string js = "JOINTS_" + std::to_string(n), ws = "WEIGHTS_" + std::to_string(n);
+            auto joints = prim.attributes.find(js);
+            auto weights = prim.attributes.find(ws);
+            if (joints == prim.attributes.end() && weights == prim.attributes.end()) break;
+            if (joints == prim.attributes.end() || weights == prim.attributes.end())
+                throw error(label + " has " + (joints == prim.attributes.end() ? ws + " but no " + js : js + " but no " + ws) +
+                            " (glTF pairs them)");
+            accessorCount(joints->second, vertexCount, label + " " + js, perVertex);
+            accessorCount(weights->second, vertexCount, label + " " + ws, perVertex);
+            jointSets.push_back(readAccessor<uint32_t>(joints->second, 4, label + " " + js, true,
+                                                       [](const uint8_t* p, int type, bool) {
+                                                           return readComponentAsIndex(p, type);
+                                                       }));
+            weightSets.push_back(readFloats(weights->second, 4, label + " " + ws));
+            requireCount(jointSets.back().size() / 4, vertexCount, label, js.c_str());
+            requireCount(weightSets.back().size() / 4, vertexCount, label, ws.c_str());
+        }
+        if (!jointSets.empty()) {
             d.joints.resize(vertexCount);
             d.weights.resize(vertexCount);
+            size_t truncated = 0;
+            std::vector<std::pair<float, uint32_t>> influences;  // (weight, joint), largest first
             for (size_t v = 0; v < vertexCount; ++v) {
-                glm::vec4 wv = glm::max(glm::make_vec4(&w[v * 4]), glm::vec4(0.0f));
+                influences.clear();
+                for (size_t set = 0; set < jointSets.size(); ++set)
+                    for (size_t k = 0; k < 4; ++k)
+                        influences.emplace_back(std::max(weightSets[set][v * 4 + k], 0.0f), jointSets[set][v * 4 + k]);
+                std::stable_sort(influences.begin(), influences.end(),
+                                 [](const auto& a, const auto& b) { return a.first > b.first; });
+                if (influences.size() > 4 && influences[4].first > 0.0f) ++truncated;
+                glm::vec4 wv(0.0f);
+                for (int k = 0; k < 4; ++k) {
+                    wv[k] = influences[size_t(k)].first;
+                    if (influences[size_t(k)].second > 0xFFFF) throw error(label + " has a joint index above 65535");
+                    d.joints[v][k] = uint16_t(influences[size_t(k)].second);
+                }
                 const float sum = wv.x + wv.y + wv.z + wv.w;
                 // Weights must sum to 1 (glTF 3.7.3.3); renormalise what quantisation left off.
                 d.weights[v] = sum > 0.0f ? wv / sum : glm::vec4(1, 0, 0, 0);
-                for (int k = 0; k < 4; ++k) {
-                    if (j[v * 4 + size_t(k)] > 0xFFFF) throw error(label + " JOINTS_0 has an index above 65535");
-                    d.joints[v][k] = uint16_t(j[v * 4 + size_t(k)]);
-                }
             }
+            if (truncated > 0)
+                warn(label + " has " + std::to_string(truncated) + (truncated == 1 ? " vertex" : " vertices") +
+                     " with more than 4 joint influences; Voltex skins each with its 4 largest, renormalised");
         }
         for (size_t t = 0; t < prim.targets.size(); ++t) {
             const std::string target = label + " morph target " + std::to_string(t);

@@ -341,6 +341,70 @@ TEST(GltfLoader, ReadsStridedAndSparseAccessors) {
     expectVec3Near(v[2].position, glm::vec3(0, 3, 0));  // replaced by the sparse value
 }
 
+// A skinned triangle with two sets of four influences (JOINTS_0/1, WEIGHTS_0/1) over eight
+// joints: every vertex keeps its four largest, renormalised, and the file is told.
+TEST(GltfLoader, SkinsWithMoreThanFourInfluencesKeepTheLargestFour) {
+    TempDir tmp;
+    std::string bin;
+    auto put = [&](const void* p, size_t n) { bin.append(static_cast<const char*>(p), n); };
+    const float positions[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    put(positions, sizeof positions);
+    const uint8_t joints0[12] = {0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3};
+    const uint8_t joints1[12] = {4, 5, 6, 7, 4, 5, 6, 7, 4, 5, 6, 7};
+    put(joints0, 12);
+    put(joints1, 12);
+    // Vertex 0: the largest four are joints 4, 1, 6, 3 (0.3, 0.2, 0.2, 0.1: sum 0.8); vertex 1
+    // all in set 0; vertex 2 all in set 1.
+    const float weights0[12] = {0.05f, 0.2f, 0.05f, 0.1f, 0.4f, 0.3f, 0.2f, 0.1f, 0, 0, 0, 0};
+    const float weights1[12] = {0.3f, 0.05f, 0.2f, 0.05f, 0, 0, 0, 0, 0.25f, 0.25f, 0.25f, 0.25f};
+    put(weights0, sizeof weights0);
+    put(weights1, sizeof weights1);
+    tmp.write("skin.bin", bin);
+    std::string nodes = R"([{"mesh":0,"skin":0})";
+    for (int j = 0; j < 8; ++j) nodes += R"(,{"translation":[0,0,0]})";
+    nodes += "]";
+    const std::string gltf = std::string(R"({"asset":{"version":"2.0"},"buffers":[{"byteLength":)") +
+                             std::to_string(bin.size()) + R"(,"uri":"skin.bin"}],"bufferViews":[)" +
+                             R"({"buffer":0,"byteOffset":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":12},)" +
+                             R"({"buffer":0,"byteOffset":48,"byteLength":12},{"buffer":0,"byteOffset":60,"byteLength":48},)" +
+                             R"({"buffer":0,"byteOffset":108,"byteLength":48}],"accessors":[)" +
+                             R"({"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"},)" +
+                             R"({"bufferView":1,"componentType":5121,"count":3,"type":"VEC4"},)" +
+                             R"({"bufferView":2,"componentType":5121,"count":3,"type":"VEC4"},)" +
+                             R"({"bufferView":3,"componentType":5126,"count":3,"type":"VEC4"},)" +
+                             R"({"bufferView":4,"componentType":5126,"count":3,"type":"VEC4"}],)" +
+                             R"("meshes":[{"primitives":[{"attributes":{"POSITION":0,"JOINTS_0":1,"JOINTS_1":2,)" +
+                             R"("WEIGHTS_0":3,"WEIGHTS_1":4}}]}],"skins":[{"joints":[1,2,3,4,5,6,7,8]}],)" +
+                             R"("nodes":)" + nodes + R"(,"scenes":[{"nodes":[0,1,2,3,4,5,6,7,8]}]})";
+    const fs::path file = tmp.write("skin.gltf", gltf);
+    testing::internal::CaptureStderr();
+    const Scene scene = loadSceneFile(file);
+    EXPECT_EQ(testing::internal::GetCapturedStderr(),
+              "warning: " + file.string() + ": mesh 0 primitive 0 has 1 vertex with more than 4 joint influences; "
+                                            "Voltex skins each with its 4 largest, renormalised\n");
+    ASSERT_EQ(scene.meshes.size(), 1u);
+    const MeshDeformation& d = scene.meshes[0].deformation;
+    ASSERT_EQ(d.joints.size(), 3u);
+    EXPECT_EQ(d.joints[0], glm::u16vec4(4, 1, 6, 3));
+    EXPECT_NEAR(d.weights[0].x, 0.3f / 0.8f, 1e-6f);
+    EXPECT_NEAR(d.weights[0].y, 0.2f / 0.8f, 1e-6f);
+    EXPECT_NEAR(d.weights[0].w, 0.1f / 0.8f, 1e-6f);
+    EXPECT_EQ(d.joints[1], glm::u16vec4(0, 1, 2, 3));
+    EXPECT_NEAR(d.weights[1].x, 0.4f, 1e-6f);
+    EXPECT_EQ(d.joints[2], glm::u16vec4(4, 5, 6, 7));
+    EXPECT_NEAR(d.weights[2].x, 0.25f, 1e-6f);
+    // The sets come in pairs.
+    std::string unpaired = gltf;
+    unpaired.replace(unpaired.find(R"("WEIGHTS_1":4)"), 13, R"("_SPARE":4)");
+    const fs::path bad = tmp.write("unpaired.gltf", unpaired);
+    try {
+        loadSceneFile(bad);
+        ADD_FAILURE() << "no error";
+    } catch (const SceneError& e) {
+        EXPECT_EQ(std::string(e.what()), bad.string() + ": mesh 0 primitive 0 has JOINTS_1 but no WEIGHTS_1 (glTF pairs them)");
+    }
+}
+
 TEST(GltfLoader, MalformedFilesThrowSceneError) {
     expectSceneError(kData / "gltf/truncated.gltf");
     expectSceneError(kData / "gltf/accessor_out_of_bounds.gltf", "accessor 0");
