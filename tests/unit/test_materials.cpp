@@ -743,7 +743,9 @@ TEST(ObjMaterials, SweetHome3dBushLeavesAreAlphaTested) {
     Scene scene = loadSceneFile(obj);
     bool leaves = false;
     for (const Material& m : scene.materials) {
-        if (m.name == "trunk") EXPECT_EQ(m.alphaMode, AlphaMode::Opaque);
+        if (m.name == "trunk") {
+            EXPECT_EQ(m.alphaMode, AlphaMode::Opaque);
+        }
         if (m.name != "leaves") continue;
         leaves = true;
         EXPECT_EQ(m.alphaMode, AlphaMode::Mask);
