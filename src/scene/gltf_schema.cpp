@@ -79,14 +79,17 @@ public:
         auto it = e->find(name);
         return it == e->end() ? std::nullopt : std::optional<Object>(Object(path_, *it, at("extensions") + "." + name));
     }
-    // An array of `kind`, of exactly `size` elements unless 0.
-    void array(const char* key, Kind kind, size_t size = 0) const {
+    bool has(const char* key) const { return value_.contains(key); }
+    [[noreturn]] void refuse(const std::string& reason) const { throw sceneError(path_, where_ + " " + reason); }
+    // An array of `kind`, of exactly `size` elements unless 0; whether it is present.
+    bool array(const char* key, Kind kind, size_t size = 0) const {
         const json* v = get(key, Kind::Array);
-        if (!v) return;
+        if (!v) return false;
         if (size != 0 && v->size() != size)
             throw sceneError(path_, at(key) + " has " + std::to_string(v->size()) + " elements, but glTF 2.0 requires " +
                                         std::to_string(size));
         for (size_t i = 0; i < v->size(); ++i) require((*v)[i], kind, at(key) + "[" + std::to_string(i) + "]");
+        return true;
     }
     // An array of objects, each checked by `check`.
     template <class Check>
@@ -198,7 +201,11 @@ void mesh(const Object& m) {
 void node(const Object& n) {
     for (const char* k : {"camera", "skin", "mesh"}) n.get(k, Kind::Integer);
     n.array("children", Kind::Integer);
-    n.array("matrix", Kind::Number, 16);
+    // Either a matrix or TRS (the schema's "not anyOf"): with both, which one a reader uses is
+    // a guess, and the loader's would drop the other silently.
+    if (n.array("matrix", Kind::Number, 16))
+        for (const char* k : {"translation", "rotation", "scale"})
+            if (n.has(k)) n.refuse(std::string("has both a matrix and a ") + k + "; glTF 2.0 allows one or the other");
     n.array("rotation", Kind::Number, 4);
     n.array("scale", Kind::Number, 3);
     n.array("translation", Kind::Number, 3);

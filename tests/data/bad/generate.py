@@ -425,7 +425,10 @@ def main():
             ("light_color_4", lambda g: g.update(extensions={"KHR_lights_punctual": {"lights": [
                 {"type": "point", "color": [1, 1, 1, 1]}]}}, extensionsUsed=["KHR_lights_punctual"]),
              "extensions.KHR_lights_punctual.lights[0].color has 4 elements" + R + "3"),
-            ("scene_string", lambda g: g.update(scene="0"), "scene is a string" + R + "an integer")]:
+            ("scene_string", lambda g: g.update(scene="0"), "scene is a string" + R + "an integer"),
+            ("matrix_and_translation", lambda g: g["nodes"][0].update(matrix=[1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1],
+                                                                      translation=[5, 0, 0]),
+             "nodes[0] has both a matrix and a translation; glTF 2.0 allows one or the other")]:
         g = triangle(); g["materials"] = [{}]; g["meshes"][0]["primitives"][0]["material"] = 0
         edit(g)
         gltf("schema_%s.gltf" % name, g, 1, frag)
