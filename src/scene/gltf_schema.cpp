@@ -51,13 +51,12 @@ bool matches(const json& v, Kind kind) {
 }
 
 // One JSON object of the schema, at `where` (its JSON path, "" for the root). Constructing it
-// checks what every glTF object may have: a string `name`, and `extensions` whose members are
-// objects. The accessors check a member if it is present and return it if it is of its kind.
+// checks what every glTF object may have: `extensions` whose members are objects. The accessors
+// check a member if it is present and return it if it is of its kind.
 class Object {
 public:
     Object(const std::filesystem::path& path, const json& value, std::string where)
         : path_(path), value_(value), where_(std::move(where)) {
-        get("name", Kind::String);
         if (const json* e = get("extensions", Kind::Object))
             for (auto it = e->begin(); it != e->end(); ++it) require(it.value(), Kind::Object, at("extensions") + "." + it.key());
     }
@@ -93,14 +92,22 @@ public:
     }
     // An array of objects, each checked by `check`.
     template <class Check>
-    void objects(const char* key, Check check) const {
+    void objects(const char* key, Check check, bool named = false) const {
         const json* v = get(key, Kind::Array);
         if (!v) return;
         for (size_t i = 0; i < v->size(); ++i) {
             const std::string where = at(key) + "[" + std::to_string(i) + "]";
             require((*v)[i], Kind::Object, where);
-            check(Object(path_, (*v)[i], where));
+            const Object o(path_, (*v)[i], where);
+            if (named) o.get("name", Kind::String);
+            check(o);
         }
+    }
+    // The same for objects of the kinds the schema gives a `name` (the root's arrays, and
+    // lights), which must then be a string.
+    template <class Check>
+    void namedObjects(const char* key, Check check) const {
+        objects(key, check, true);
     }
     // An object whose every member is `kind` (a primitive's attributes, a morph target).
     void members(Kind kind) const {
@@ -231,38 +238,38 @@ void checkGltfSchemaTypes(const std::filesystem::path& path, const json& root) {
     if (std::optional<Object> a = r.object("asset"))
         for (const char* k : {"copyright", "generator", "version", "minVersion"}) a->get(k, Kind::String);
     r.get("scene", Kind::Integer);
-    r.objects("accessors", accessor);
-    r.objects("animations", animation);
-    r.objects("buffers", [](const Object& b) {
+    r.namedObjects("accessors", accessor);
+    r.namedObjects("animations", animation);
+    r.namedObjects("buffers", [](const Object& b) {
         b.get("uri", Kind::String);
         b.get("byteLength", Kind::Integer);
     });
-    r.objects("bufferViews", [](const Object& v) {
+    r.namedObjects("bufferViews", [](const Object& v) {
         for (const char* k : {"buffer", "byteOffset", "byteLength", "byteStride", "target"}) v.get(k, Kind::Integer);
     });
-    r.objects("cameras", camera);
-    r.objects("images", [](const Object& i) {
+    r.namedObjects("cameras", camera);
+    r.namedObjects("images", [](const Object& i) {
         i.get("uri", Kind::String);
         i.get("mimeType", Kind::String);
         i.get("bufferView", Kind::Integer);
     });
-    r.objects("materials", material);
-    r.objects("meshes", mesh);
-    r.objects("nodes", node);
-    r.objects("samplers", [](const Object& s) {
+    r.namedObjects("materials", material);
+    r.namedObjects("meshes", mesh);
+    r.namedObjects("nodes", node);
+    r.namedObjects("samplers", [](const Object& s) {
         for (const char* k : {"magFilter", "minFilter", "wrapS", "wrapT"}) s.get(k, Kind::Integer);
     });
-    r.objects("scenes", [](const Object& s) { s.array("nodes", Kind::Integer); });
-    r.objects("skins", [](const Object& s) {
+    r.namedObjects("scenes", [](const Object& s) { s.array("nodes", Kind::Integer); });
+    r.namedObjects("skins", [](const Object& s) {
         s.get("inverseBindMatrices", Kind::Integer);
         s.get("skeleton", Kind::Integer);
         s.array("joints", Kind::Integer);
     });
-    r.objects("textures", [](const Object& t) {
+    r.namedObjects("textures", [](const Object& t) {
         t.get("sampler", Kind::Integer);
         t.get("source", Kind::Integer);
     });
-    if (std::optional<Object> l = r.extension("KHR_lights_punctual")) l->objects("lights", light);
+    if (std::optional<Object> l = r.extension("KHR_lights_punctual")) l->namedObjects("lights", light);
 }
 
 }  // namespace voltex
