@@ -3,7 +3,7 @@
 //
 // tinygltf skips a property of the wrong JSON type without a word, and the loader ignores a
 // vector of the wrong length: `"pbrMetallicRoughness": ["not an object"]` drew a textured
-// material plain white, a `translation` of two numbers left its node at the origin. These are
+// material plain white, a `translation` of two numbers left its node untranslated. These are
 // broken files, so they are refused with the property's JSON path. Internal to voltex_scene
 // (gltf_precheck.cpp calls it; tests).
 #pragma once
