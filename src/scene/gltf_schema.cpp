@@ -231,6 +231,10 @@ void light(const Object& l) {
 
 }  // namespace
 
+// The whole core schema, as it reads. gltf_precheck runs checkGltfExtensions and
+// checkIndicesAndSizes first, which refuse a wrong extensionsUsed/Required and a non-integer
+// index or size in their own words, so those rows never fire here; they stay so that this is
+// the schema, not the schema minus what another check happens to cover.
 void checkGltfSchemaTypes(const std::filesystem::path& path, const json& root) {
     const Object r(path, root, "");
     r.array("extensionsUsed", Kind::String);

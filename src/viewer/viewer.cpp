@@ -122,6 +122,7 @@ private:
     void recreateSwapchain();
     void rebuildPipeline(const Wanted& w);
     void loadScene(const std::string& path);
+    void warnUnshadowedLights();
     void runScript();
     void scriptCommand(const ScriptCommand& c);
     void buildPanel();
@@ -317,8 +318,7 @@ Viewer::Viewer(DemoOptions o, ViewerFlags f, std::ostream& out, std::ostream& er
          << (swapchain_->presentMode() == VK_PRESENT_MODE_FIFO_KHR ? "vsync" : "no vsync") << "\n";
     out_ << "gpu: " << ctx_->deviceName() << " [" << ctx_->driverInfo() << "]\n";
     out_ << "shadows: " << backendName(current_.backend) << " (" << choice.reason << ")\n";
-    if (const std::string w = unshadowedLights(current_.backend, scene_.localLights.size()); !w.empty())
-        out_ << "warning: " << w << "\n";
+    warnUnshadowedLights();
     out_.flush();
 }
 
@@ -413,6 +413,12 @@ void Viewer::rebuildPipeline(const Wanted& w) {
     }
 }
 
+// After each line that names the backend or the scene: the PCF fallback's unshadowed lights.
+void Viewer::warnUnshadowedLights() {
+    if (const std::string w = unshadowedLights(current_.backend, scene_.localLights.size()); !w.empty())
+        out_ << "warning: " << w << "\n";
+}
+
 void Viewer::loadScene(const std::string& path) {
     DemoOptions o = options_;
     o.scene = path;
@@ -443,6 +449,7 @@ void Viewer::loadScene(const std::string& path) {
         fly_ = FlyCamera(scene_.camera, glm::length(scene_.bounds().max - scene_.bounds().min));
         resetSceneControls();
         out_ << "loaded: " << path << " (" << scene_.triangleCount() << " triangles)\n";
+        warnUnshadowedLights();
     } catch (const std::exception& e) {
         lastError_ = e.what();
         err_ << "error: " << e.what() << "\n";
@@ -879,8 +886,7 @@ int Viewer::run() {
             rebuildPipeline(want);
             out_ << "shadows: " << backendName(current_.backend) << ", view " << kViewNames[current_.viewMode]
                  << ", ibl " << (current_.ibl ? "on" : "off") << ", ssgi " << (current_.ssgi ? "on" : "off") << "\n";
-            if (const std::string w = unshadowedLights(current_.backend, scene_.localLights.size()); !w.empty())
-                out_ << "warning: " << w << "\n";
+            warnUnshadowedLights();
             out_.flush();
         }
 
