@@ -173,10 +173,10 @@ float rayTMax(LightView v, vec3 dir) {
     return b - sqrt(max(0.0, b * b - c));
 }
 
-// Visibility of light `layer` from pixel px: the unoccluded fraction of the samples, and the
-// mean hit distance of the occluded ones (0 if none), which the denoiser turns into a
-// penumbra width.
-vec2 lightVisibility(ivec2 px, uint layer, vec3 P, vec3 n) {
+// Visibility of light `layer` from pixel px over `samples` rays (a point light or the hard sun
+// takes one): the unoccluded fraction, and the mean hit distance of the occluded ones (0 if
+// none), which the denoiser turns into a penumbra width.
+vec2 lightVisibility(ivec2 px, uint layer, vec3 P, vec3 n, uint samples) {
     LightView v;
     if (!viewLight(layer, P, n, v)) return vec2(0.0);
     // A sized light's samples include directions that graze the surface (a low sun, a light
@@ -188,7 +188,6 @@ vec2 lightVisibility(ivec2 px, uint layer, vec3 P, vec3 n) {
     // ~0.02 darker in its penumbrae. A point or hard light keeps the hard mask's origin
     // exactly (SoftShadowPath.HardSunIsTheHardMaskBitForBit).
     vec3 origin = v.cosMax < 1.0 ? P + n * max(rayOriginOffset(P), shadowLights.rays.x) : offsetRayOrigin(P, n);
-    uint samples = shadowLights.counts.y;
     // A point (or the hard sun) has one direction: one ray, whatever --shadow-rays says.
     if (v.cosMax == 1.0) samples = 1u;
     float visible = 0.0, hitSum = 0.0, hits = 0.0;
@@ -210,6 +209,12 @@ vec2 lightVisibility(ivec2 px, uint layer, vec3 P, vec3 n) {
         }
     }
     return vec2(visible / float(samples), hits > 0.0 ? hitSum / hits : 0.0);
+}
+
+// The soft pass's rays: --shadow-rays per light per pixel per frame, which the denoiser
+// accumulates.
+vec2 lightVisibility(ivec2 px, uint layer, vec3 P, vec3 n) {
+    return lightVisibility(px, layer, P, n, shadowLights.counts.y);
 }
 
 #endif

@@ -153,9 +153,27 @@ LayerSurface layerSurface(LayerHit h, vec3 o, vec3 d, vec3 ox, vec3 dx, vec3 oy,
     return s;
 }
 
+// Shadow rays per sized light for a layer at P. An opaque surface's one ray per light per frame
+// is accumulated and filtered by the denoiser; a blended layer has no history to accumulate
+// into (nothing says where it was last frame, and several may cover a pixel), so one ray would
+// show on it as binary noise that changes every frame. It traces the light's average itself
+// instead: VOLTEX_TRANSPARENT_SHADOW_RAY_BUDGET rays shared among the sized lights that reach
+// it, at most VOLTEX_TRANSPARENT_SHADOW_RAYS each (16 consecutive indices of the sample
+// sequence: a net, well stratified over the light), never fewer than --shadow-rays. A point
+// light or the hard sun keeps its one exact ray.
+uint layerShadowSamples(vec3 P, vec3 n) {
+    uint sized = 0u;
+    for (uint i = 0u; i < shadowLights.counts.x; ++i) {
+        LightView v;
+        if (viewLight(i, P, n, v) && v.cosMax < 1.0) ++sized;
+    }
+    uint share = sized > 0u ? VOLTEX_TRANSPARENT_SHADOW_RAY_BUDGET / sized : 0u;
+    return max(shadowLights.counts.y, min(share, VOLTEX_TRANSPARENT_SHADOW_RAYS));
+}
+
 // The layer's outgoing radiance, as deferred_lighting.comp computes it for an opaque surface
-// of the same material -- except that its shadows are traced here, undenoised (the samples
-// of the soft pass, --shadow-rays of them per light), and there is no SSGI or SSAO for it.
+// of the same material -- except that its shadows are traced here, undenoised
+// (layerShadowSamples), and there is no SSGI or SSAO for it.
 vec3 shadeLayer(ivec2 px, LayerSurface s) {
     vec3 N = s.ns;
     vec3 V = normalize(VOLTEX_TOWARDS_VIEWER(frame, s.P));
@@ -163,14 +181,15 @@ vec3 shadeLayer(ivec2 px, LayerSurface s) {
     float roughness = clamp(s.roughness, 0.04, 1.0);
     vec3 F0 = mix(vec3(0.04), albedo, s.metallic);
     bool sunListed = shadowLights.counts.w != 0u;
-    float sunVisibility = sunListed ? lightVisibility(px, 0u, s.P, s.ng).x : 1.0;
+    uint samples = layerShadowSamples(s.P, s.ng);
+    float sunVisibility = sunListed ? lightVisibility(px, 0u, s.P, s.ng, samples).x : 1.0;
     vec3 direct = brdfTimesCosine(N, V, -normalize(frame.lightDir.xyz), albedo, s.metallic, roughness, F0) *
                   frame.lightColor.rgb * sunVisibility;
     for (uint i = sunListed ? 1u : 0u; i < shadowLights.counts.x; ++i) {
         vec3 Ll;
         float attenuation = localLightAttenuation(i, s.P, Ll);
         if (attenuation <= 0.0) continue;
-        float visibility = lightVisibility(px, i, s.P, s.ng).x;
+        float visibility = lightVisibility(px, i, s.P, s.ng, samples).x;
         direct += brdfTimesCosine(N, V, Ll, albedo, s.metallic, roughness, F0) * shadowLights.lights[i].colorRange.rgb *
                   attenuation * visibility;
     }

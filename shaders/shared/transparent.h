@@ -27,4 +27,10 @@
 // reached only through it (its transmittance is applied to the opaque image).
 #define VOLTEX_TRANSPARENT_MAX_LAYERS 8
 
+// A blended layer's shadow rays per sized light per frame (at most), and per layer pixel over
+// all of them (shared among the sized lights that reach it): it has no denoiser, so it traces
+// the light's average itself (transparent_common.glsl, layerShadowSamples).
+#define VOLTEX_TRANSPARENT_SHADOW_RAYS 16u
+#define VOLTEX_TRANSPARENT_SHADOW_RAY_BUDGET 64u
+
 #endif

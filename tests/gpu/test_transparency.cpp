@@ -254,6 +254,78 @@ TEST_P(Transparency, TexturesFilterByTheRayFootprint) {
     EXPECT_VALIDATION_CLEAN(*ctx);
 }
 
+// A blended layer has no denoiser: under a sized sun it traces the light's average itself
+// (transparent_common.glsl, layerShadowSamples). The glass in the penumbra of a straight edge
+// must show the visible fraction of the sun's disc -- computed here in closed form, not by
+// the renderer -- in each frame, not one frame's binary ray.
+TEST_P(Transparency, BlendedLayersAverageASizedSunInEveryFrame) {
+    auto ctx = test::makeContext();
+    test::requireRayTracing(*ctx);
+    // No wall: behind the glass is the sky, the same in every render, so that the layer's
+    // shading can be read from the composite. The occluder (turned away, culled by the
+    // G-buffer) covers x < 0 at z = 1; `dark` covers the whole glass.
+    const float angle = 10.0f, alpha = 0.3f;
+    auto glassScene = [&](float occluderHalfWidth, float occluderCentre) {
+        Scene s = wallScene();
+        s.localLights.clear();
+        s.meshes.clear();
+        s.materials.clear();
+        s.instances.clear();
+        s.light.direction = glm::vec3(0, 0, -1);
+        s.light.angularDiameter = glm::radians(angle);
+        Material occluder = colour({0.5f, 0.5f, 0.5f, 1.0f});
+        occluder.doubleSided = false;
+        Mesh strip = square(2.0f, 0.0f);
+        for (Vertex& v : strip.vertices) v.position.x *= occluderHalfWidth / 2.0f;
+        s.materials.push_back(occluder);
+        strip.material = 0;
+        s.meshes.push_back(strip);
+        s.instances.push_back({0, glm::translate(glm::mat4(1.0f), {occluderCentre, 0, 1.0f}) *
+                                      glm::rotate(glm::mat4(1.0f), glm::pi<float>(), glm::vec3(0, 1, 0))});
+        addSquare(s, 1.0f, 0.0f, colour({0.2f, 0.9f, 0.3f, alpha}, AlphaMode::Blend));
+        return s;
+    };
+    const Scene edge = glassScene(1.5f, -1.5f), lit = glassScene(0.5f, -3.0f), dark = glassScene(3.0f, 0.0f);
+    const ShadowBackend be = GetParam();
+    const Render l = render(*ctx, lit, be), d = render(*ctx, dark, be);
+    RenderSettings rs;
+    rs.width = rs.height = kSize;
+    rs.backend = be;
+    DeferredPipeline p(*ctx, edge, rs);
+    // The sun's cone seen from the glass: a disc of radius tan(5 deg) on the occluder's plane,
+    // 1 above; the visible fraction is the disc's part beyond the edge x = 0.
+    const float radius = std::tan(glm::radians(0.5f * angle));
+    const float half = 2.5f * std::tan(glm::radians(25.0f));
+    for (int frame = 0; frame < 2; ++frame) {
+        p.renderFrame();
+        const std::vector<glm::vec4> hdr = p.readHdr();
+        double squares = 0.0, worst = 0.0;
+        int penumbra = 0;
+        for (int y = pixelAt(0, 0.8f).y; y <= pixelAt(0, -0.8f).y; ++y)
+            for (int x = pixelAt(-0.5f, 0).x; x <= pixelAt(0.5f, 0).x; ++x) {
+                const float u = std::clamp(((float(x) + 0.5f) / float(kSize) * 2.0f - 1.0f) * half / radius, -1.0f, 1.0f);
+                const float want = (std::acos(-u) + u * std::sqrt(1.0f - u * u)) / glm::pi<float>();
+                const glm::ivec2 px(x, y);
+                const float got = (hdr[size_t(y) * kSize + size_t(x)].g - d.at(px).g) / (l.at(px).g - d.at(px).g);
+                const double e = std::abs(double(got) - want);
+                if (want > 0.02f && want < 0.98f) {
+                    squares += e * e;
+                    ++penumbra;
+                    worst = std::max(worst, e);
+                } else {
+                    EXPECT_LT(e, 0.02) << "outside the penumbra at (" << x << ", " << y << "), frame " << frame;
+                }
+            }
+        ASSERT_GT(penumbra, 60) << "the penumbra spans a few pixels of each row";
+        const double rmse = std::sqrt(squares / penumbra);
+        RecordProperty("penumbra_rmse_frame_" + std::to_string(frame), std::to_string(rmse));
+        std::printf("blended layer, frame %d: penumbra RMSE %.4f, worst %.4f over %d pixels\n", frame, rmse, worst, penumbra);
+        EXPECT_LT(rmse, 0.06) << "frame " << frame << ": one binary ray per pixel would be about 0.4";
+        EXPECT_LT(worst, 0.2) << "frame " << frame;
+    }
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
 // Frames in flight, every extra pass on, a soft sun, a resize: the transparent pass's
 // barriers (the HDR image read and written in place between lighting and exposure) are
 // derived like every other pass's, and synchronization validation finds nothing.
@@ -261,7 +333,7 @@ TEST_P(Transparency, ContinuousFramesAndAResizeAreSyncClean) {
     auto ctx = test::makeContext();
     test::requireRayTracing(*ctx);
     Scene s = loadScene("builtin:fence_blend");
-    s.light.angularDiameter = 0.53f;
+    s.light.angularDiameter = glm::radians(0.53f);
     RenderSettings rs;
     rs.width = 48;
     rs.height = 32;
