@@ -181,9 +181,8 @@ void loadRawWindow(uint layer) {
 // occlusion, occlusion, 1).
 vec4 currentFrame(vec2 raw) { return vec4(raw.x, raw.y * (1.0 - raw.x), 1.0 - raw.x, 1.0); }
 
-// This frame's accumulation of one light at a pixel on a surface; `reached`: withinReach() of
-// the pixel, which main() has evaluated once for every light.
-vec4 accumulate(uint layer, bool hard, bool reached, vec3 P, Reprojection r, vec2 raw) {
+// This frame's accumulation of one light at a pixel on a surface.
+vec4 accumulate(uint layer, bool hard, vec3 P, Reprojection r, vec2 raw) {
     vec4 current = currentFrame(raw);
     // Hard lights (deterministic rays) need no history. Nor does a pixel beyond a local
     // light's range or outside its spot cone: the soft pass gave it 0 by rule, without a ray,
@@ -191,7 +190,7 @@ vec4 accumulate(uint layer, bool hard, bool reached, vec3 P, Reprojection r, vec
     // are such.) It keeps a history length of 1: a neighbour that reprojects onto it across
     // the cut must not believe 0 is a long-converged value -- claiming the full length there
     // left false shadow inside a moving spot's cone.
-    if (hard || !reached) return current;
+    if (hard || !withinReach(layer, P)) return current;
     vec4 history;
     float sharp;
     if ((shadowLights.lights[layer].params.y & VOLTEX_LIGHT_FLAG_RESET_HISTORY) != 0u ||
@@ -259,15 +258,13 @@ void main() {
     r.surfaceTaps = 0u;
     if (surface) r = reproject(px, position.xyz, normalize(texelFetch(gNormal, px, 0).xyz));
     barrier();  // the tiles' counters are cleared
-    uint reachedBits[(VOLTEX_MAX_SHADOW_LIGHTS + 31) / 32];  // this pixel's; sReached: the tile's
-    for (uint word = 0u; word < uint(reachedBits.length()); ++word) {
-        uint bits = 0u;
-        if (surface)
+    if (surface)
+        for (uint word = 0u; word * 32u < shadowLights.counts.x; ++word) {
+            uint bits = 0u;
             for (uint b = 0u; b < 32u && word * 32u + b < shadowLights.counts.x; ++b)
                 if (withinReach(word * 32u + b, position.xyz)) bits |= 1u << b;
-        reachedBits[word] = bits;
-        if (bits != 0u) atomicOr(sReached[word], bits);
-    }
+            if (bits != 0u) atomicOr(sReached[word], bits);
+        }
     barrier();
 
     // The loop and its barriers are uniform per workgroup (the light count, hardLight(),
@@ -281,8 +278,7 @@ void main() {
         }
         if (inside) {
             vec2 raw = texelFetch(stageInput, ivec3(px, int(layer)), 0).xy;
-            bool reached = (reachedBits[layer >> 5u] & (1u << (layer & 31u))) != 0u;
-            vec4 acc = surface ? accumulate(layer, hard, reached, position.xyz, r, raw) : currentFrame(raw);
+            vec4 acc = surface ? accumulate(layer, hard, position.xyz, r, raw) : currentFrame(raw);
             imageStore(accumulation, ivec3(px, int(layer)), acc);
             if (surface) {
                 // Classified as the spatial stages will read it: at the stored half precision.
