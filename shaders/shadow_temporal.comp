@@ -190,6 +190,9 @@ vec4 accumulate(uint layer, bool hard, vec3 P, Reprojection r, vec2 raw) {
     // are such.) It keeps a history length of 1: a neighbour that reprojects onto it across
     // the cut must not believe 0 is a long-converged value -- claiming the full length there
     // left false shadow inside a moving spot's cone.
+    // (main() has tested every light's reach for the tile already; keeping the pixel's bits in
+    // a local array for this instead cost the H100 0.161 -> 0.188 ms with one light, run 12:
+    // the recomputation is cheaper.)
     if (hard || !withinReach(layer, P)) return current;
     vec4 history;
     float sharp;
