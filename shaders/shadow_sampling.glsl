@@ -173,21 +173,25 @@ float rayTMax(LightView v, vec3 dir) {
     return b - sqrt(max(0.0, b * b - c));
 }
 
+// A sized light's samples include directions that graze the surface (a low sun, a light
+// straddling the horizon); whether such a ray clears the neighbouring faces of a curved
+// surface depends on how high above the surface it starts, well beyond float error. Those
+// rays start at least 1e-4 of the scene's radius up, the offset of the Embree reference
+// this is measured against (src/reference/embree_reference.cpp, shadowRayOffset): with
+// only the 256-ULP offset, a 40 m terrain (0.6 mm against the reference's 2.8 mm) read
+// ~0.02 darker in its penumbrae. A point or hard light keeps the hard mask's origin
+// exactly (SoftShadowPath.HardSunIsTheHardMaskBitForBit).
+vec3 shadowRayOrigin(LightView v, vec3 P, vec3 n) {
+    return v.cosMax < 1.0 ? P + n * max(rayOriginOffset(P), shadowLights.rays.x) : offsetRayOrigin(P, n);
+}
+
 // Visibility of light `layer` from pixel px over `samples` rays (a point light or the hard sun
 // takes one): the unoccluded fraction, and the mean hit distance of the occluded ones (0 if
 // none), which the denoiser turns into a penumbra width.
 vec2 lightVisibility(ivec2 px, uint layer, vec3 P, vec3 n, uint samples) {
     LightView v;
     if (!viewLight(layer, P, n, v)) return vec2(0.0);
-    // A sized light's samples include directions that graze the surface (a low sun, a light
-    // straddling the horizon); whether such a ray clears the neighbouring faces of a curved
-    // surface depends on how high above the surface it starts, well beyond float error. Those
-    // rays start at least 1e-4 of the scene's radius up, the offset of the Embree reference
-    // this is measured against (src/reference/embree_reference.cpp, shadowRayOffset): with
-    // only the 256-ULP offset, a 40 m terrain (0.6 mm against the reference's 2.8 mm) read
-    // ~0.02 darker in its penumbrae. A point or hard light keeps the hard mask's origin
-    // exactly (SoftShadowPath.HardSunIsTheHardMaskBitForBit).
-    vec3 origin = v.cosMax < 1.0 ? P + n * max(rayOriginOffset(P), shadowLights.rays.x) : offsetRayOrigin(P, n);
+    vec3 origin = shadowRayOrigin(v, P, n);
     // A point (or the hard sun) has one direction: one ray, whatever --shadow-rays says.
     if (v.cosMax == 1.0) samples = 1u;
     float visible = 0.0, hitSum = 0.0, hits = 0.0;

@@ -160,7 +160,8 @@ LayerSurface layerSurface(LayerHit h, vec3 o, vec3 d, vec3 ox, vec3 dx, vec3 oy,
 // instead: VOLTEX_TRANSPARENT_SHADOW_RAY_BUDGET rays shared among the sized lights that reach
 // it, at most VOLTEX_TRANSPARENT_SHADOW_RAYS each (16 consecutive indices of the sample
 // sequence: a net, well stratified over the light), never fewer than --shadow-rays. A point
-// light or the hard sun keeps its one exact ray.
+// light or the hard sun keeps its one exact ray. They are traced only in a penumbra
+// (layerLightVisibility).
 uint layerShadowSamples(vec3 P, vec3 n) {
     uint sized = 0u;
     for (uint i = 0u; i < shadowLights.counts.x; ++i) {
@@ -169,6 +170,29 @@ uint layerShadowSamples(vec3 P, vec3 n) {
     }
     uint share = sized > 0u ? VOLTEX_TRANSPARENT_SHADOW_RAY_BUDGET / sized : 0u;
     return max(shadowLights.counts.y, min(share, VOLTEX_TRANSPARENT_SHADOW_RAYS));
+}
+
+// Light `layer`'s visibility from a layer at P: its average over layerShadowSamples() rays
+// where the light may be partly hidden, else 0 or 1 from five probe rays. Only a penumbra
+// needs the average, and most of a layer lies outside any: the rays to the light's centre and
+// to four points of its rim (the cone's edge, a quarter turn apart) decide. If they all agree
+// the whole light is taken as seen (or hidden) alike; that misses an occluder's edge that cuts
+// the light no deeper than 0.29 of its radius between two rim points (at most ~10% of it) and
+// an occluder thinner than the probes' spacing. 16 rays everywhere cost the H100 0.6 ms more
+// on a card over a third of a 1080p image (run 12).
+float layerLightVisibility(ivec2 px, uint layer, vec3 P, vec3 n, uint samples) {
+    LightView v;
+    if (!viewLight(layer, P, n, v)) return 0.0;
+    if (v.cosMax == 1.0) return lightVisibility(px, layer, P, n, 1u).x;
+    vec3 origin = shadowRayOrigin(v, P, n);
+    float seen = 0.0;
+    for (uint k = 0u; k < 5u; ++k) {
+        vec3 dir = k == 0u ? v.axis : sampleCone(v.axis, v.cosMax, vec2(1.0, 0.25 * float(k - 1u)));
+        float hitT;
+        if (dot(n, dir) > 0.0 && !traceOccluded(origin, dir, rayTMax(v, dir), hitT)) seen += 1.0;
+    }
+    if (seen == 0.0 || seen == 5.0) return seen / 5.0;
+    return lightVisibility(px, layer, P, n, samples).x;
 }
 
 // The layer's outgoing radiance, as deferred_lighting.comp computes it for an opaque surface
@@ -182,14 +206,14 @@ vec3 shadeLayer(ivec2 px, LayerSurface s) {
     vec3 F0 = mix(vec3(0.04), albedo, s.metallic);
     bool sunListed = shadowLights.counts.w != 0u;
     uint samples = layerShadowSamples(s.P, s.ng);
-    float sunVisibility = sunListed ? lightVisibility(px, 0u, s.P, s.ng, samples).x : 1.0;
+    float sunVisibility = sunListed ? layerLightVisibility(px, 0u, s.P, s.ng, samples) : 1.0;
     vec3 direct = brdfTimesCosine(N, V, -normalize(frame.lightDir.xyz), albedo, s.metallic, roughness, F0) *
                   frame.lightColor.rgb * sunVisibility;
     for (uint i = sunListed ? 1u : 0u; i < shadowLights.counts.x; ++i) {
         vec3 Ll;
         float attenuation = localLightAttenuation(i, s.P, Ll);
         if (attenuation <= 0.0) continue;
-        float visibility = lightVisibility(px, i, s.P, s.ng, samples).x;
+        float visibility = layerLightVisibility(px, i, s.P, s.ng, samples);
         direct += brdfTimesCosine(N, V, Ll, albedo, s.metallic, roughness, F0) * shadowLights.lights[i].colorRange.rgb *
                   attenuation * visibility;
     }
