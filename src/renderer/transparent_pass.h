@@ -9,7 +9,9 @@
 // first, up to VOLTEX_TRANSPARENT_MAX_LAYERS before the opaque surface. Each layer is shaded
 // as the deferred pass shades the G-buffer (lighting_common.glsl: one BRDF and ambient) and
 // shadowed by rays toward every light, sampled as the soft shadow pass samples them
-// (shadow_sampling.glsl); the layers are composited front to back with the "over" operator.
+// (shadow_sampling.glsl) but averaged in the frame -- a layer has no history to denoise --
+// where five probe rays find a penumbra (transparent_common.glsl, layerLightVisibility); the
+// layers are composited front to back with the "over" operator.
 // The order is therefore exact per pixel -- intersecting or self-overlapping blended meshes
 // included -- where a rasterised forward pass sorts whole objects.
 //
