@@ -191,7 +191,7 @@ vec4 accumulate(uint layer, bool hard, vec3 P, Reprojection r, vec2 raw) {
     // the cut must not believe 0 is a long-converged value -- claiming the full length there
     // left false shadow inside a moving spot's cone.
     // (main() has tested every light's reach for the tile already; keeping the pixel's bits in
-    // a local array for this instead cost the H100 0.161 -> 0.188 ms with one light, run 12:
+    // a local array for this instead cost the H100 0.161 -> 0.188 ms with one light, run 12a:
     // the recomputation is cheaper.)
     if (hard || !withinReach(layer, P)) return current;
     vec4 history;

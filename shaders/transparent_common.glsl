@@ -179,7 +179,7 @@ uint layerShadowSamples(vec3 P, vec3 n) {
 // the whole light is taken as seen (or hidden) alike; that misses an occluder's edge that cuts
 // the light no deeper than 0.29 of its radius between two rim points (at most ~10% of it) and
 // an occluder thinner than the probes' spacing. 16 rays everywhere cost the H100 0.6 ms more
-// on a card over a third of a 1080p image (run 12).
+// on a card over a third of a 1080p image (docs/benchmarks.md, run 12a).
 float layerLightVisibility(ivec2 px, uint layer, vec3 P, vec3 n, uint samples) {
     LightView v;
     if (!viewLight(layer, P, n, v)) return 0.0;
