@@ -19,6 +19,9 @@ layout(std140, set = VOLTEX_SET_TRANSPARENT_DATA, binding = VOLTEX_BINDING_TRANS
 layout(set = VOLTEX_SET_TRANSPARENT_DATA, binding = VOLTEX_BINDING_TRANSPARENT_TLAS) uniform accelerationStructureEXT tlas;
 layout(set = VOLTEX_SET_TRANSPARENT_DATA, binding = VOLTEX_BINDING_TRANSPARENT_POSITION) uniform texture2D gPosition;
 layout(set = VOLTEX_SET_TRANSPARENT_DATA, binding = VOLTEX_BINDING_TRANSPARENT_HDR, rgba16f) uniform image2D hdr;
+layout(std430, set = VOLTEX_SET_TRANSPARENT_DATA, binding = VOLTEX_BINDING_TRANSPARENT_STATS) buffer StatsBlock {
+    TransparentStats stats;
+};
 layout(set = VOLTEX_SET_TRANSPARENT_AMBIENT, binding = VOLTEX_BINDING_TRANSPARENT_IRRADIANCE) uniform samplerCube t_irradiance;
 layout(set = VOLTEX_SET_TRANSPARENT_AMBIENT, binding = VOLTEX_BINDING_TRANSPARENT_PREFILTERED) uniform samplerCube t_prefiltered;
 layout(set = VOLTEX_SET_TRANSPARENT_AMBIENT, binding = VOLTEX_BINDING_TRANSPARENT_BRDF_LUT) uniform sampler2D t_brdf_lut;
@@ -239,22 +242,35 @@ void compositeTransparent(ivec2 px) {
     vec3 sum = vec3(0.0);
     float transmittance = 1.0;
     float tMin = 0.0;
-    for (uint layer = 0u; layer < VOLTEX_TRANSPARENT_MAX_LAYERS && tMin < tMax; ++layer) {
+    uint drawn = 0u;
+    bool dropped = false;  // a blended surface lies beyond what this pixel composites
+    for (uint hits = 0u; tMin < tMax; ++hits) {
         LayerHit h;
         if (!traceLayer(o, d, tMin, tMax, h)) break;
+        if (hits == VOLTEX_TRANSPARENT_MAX_HITS) {
+            dropped = true;  // not looked at: it may be drawn or not, so it is counted
+            break;
+        }
         // Past this hit: far enough that the same triangle, or its neighbour across a shared
         // edge, is not found again at a few ulps' distance.
         tMin = h.t + max(h.t * 1e-5, 1e-9);
         LayerSurface s = layerSurface(h, o, d, ox, dx, oy, dy);
         float alpha = clamp(s.baseColor.a, 0.0, 1.0);
+        // A single-sided layer's back and zero coverage are not drawn and take no layer.
         if (!s.seen || alpha <= 0.0) continue;
+        if (drawn == VOLTEX_TRANSPARENT_MAX_LAYERS) {
+            dropped = true;
+            break;
+        }
+        ++drawn;
         sum += transmittance * alpha * shadeLayer(px, s);
         transmittance *= 1.0 - alpha;
         if (transmittance < 1.0 / 1024.0) {
-            transmittance = 0.0;
+            transmittance = 0.0;  // nothing behind shows: nothing is dropped
             break;
         }
     }
+    if (dropped) atomicAdd(stats.droppedPixels, 1u);
     if (transmittance == 1.0) return;  // nothing blended in this pixel: leave it as it is
     vec4 behind = imageLoad(hdr, px);
     imageStore(hdr, px, vec4(sum + transmittance * behind.rgb, behind.a));

@@ -314,6 +314,8 @@ int demoMain(const std::vector<std::string>& args, std::ostream& out, std::ostre
         out << "shadows: " << backendName(f.choice.backend) << " (" << f.choice.reason << ")\n";
         if (const std::string w = unshadowedLights(f.choice.backend, f.scene.localLights.size()); !w.empty())
             err << "warning: " << w << "\n";
+        if (const std::string w = droppedBlendedLayersWarning(f.pipeline->blendedPixelsDropped()); !w.empty())
+            err << "warning: " << w << "\n";
         if (const RtAccelStats* a = f.pipeline->accelStats())
             out << std::fixed << std::setprecision(2) << "accel: " << a->blasCount << " BLAS "
                 << a->blasBytes / 1024.0 << " KiB -> " << a->blasCompactedBytes / 1024.0

@@ -43,6 +43,7 @@ DescriptorPool::DescriptorPool(const GpuContext& ctx, uint32_t maxSets, uint32_t
         {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 8 * maxSets},
         {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, 4 * maxSets},
         {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 8 * maxSets},
+        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, 2 * maxSets},
     };
     if (ctx.features().accelerationStructure)
         sizes.push_back({VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, 2 * maxSets});
@@ -119,6 +120,7 @@ void DescriptorWriter::update(VkDevice device, VkDescriptorSet set) {
             case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER:
             case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER:
             case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC:
+            case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC:
                 w.pBufferInfo = &buffers_[p.info];
                 break;
             case VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR: {

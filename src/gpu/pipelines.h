@@ -62,6 +62,10 @@ public:
     DescriptorWriter& perFrame(uint32_t binding, const PerFrameUniform& uniform) {
         return buffer(binding, uniform.buffer(), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, uniform.range());
     }
+    // A per-frame readback, as STORAGE_BUFFER_DYNAMIC over one slice (bound with its offset).
+    DescriptorWriter& perFrame(uint32_t binding, const PerFrameReadback& readback) {
+        return buffer(binding, readback.buffer(), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, readback.range());
+    }
     void update(VkDevice device, VkDescriptorSet set);
 
 private:

@@ -135,6 +135,10 @@ constexpr Access kHostRead{VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_B
 // Storage buffers read by shaders (the G-buffer's triangle fetch).
 constexpr Access bufferRead(VkPipelineStageFlags2 stages) { return {stages, VK_ACCESS_2_SHADER_STORAGE_READ_BIT}; }
 constexpr Access bufferWrite(VkPipelineStageFlags2 stages) { return {stages, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT}; }
+// Atomics on a storage buffer (counters).
+constexpr Access bufferReadWrite(VkPipelineStageFlags2 stages) {
+    return {stages, VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT};
+}
 // Acceleration structures are tracked through their storage buffers.
 constexpr Access kAccelBuildWrite{kAccelBuild, VK_ACCESS_2_ACCELERATION_STRUCTURE_WRITE_BIT_KHR};
 constexpr Access kAccelBuildRead{kAccelBuild, VK_ACCESS_2_ACCELERATION_STRUCTURE_READ_BIT_KHR};

@@ -62,6 +62,13 @@ PerFrameUniform::PerFrameUniform(const GpuContext& ctx, VkDeviceSize size, uint3
                      VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT, name);
 }
 
+PerFrameReadback::PerFrameReadback(const GpuContext& ctx, VkDeviceSize size, uint32_t frames, const char* name)
+    : size_(size), stride_(alignUp(size, ctx.properties().limits.minStorageBufferOffsetAlignment)) {
+    buffer_ = Buffer(ctx, stride_ * frames, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                     VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT, name);
+    memset(buffer_.data(), 0, size_t(stride_ * frames));
+}
+
 Buffer createDeviceBuffer(const GpuContext& ctx, const void* data, VkDeviceSize size,
                           VkBufferUsageFlags usage, const char* name) {
     Buffer buffer(ctx, size, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT,

@@ -85,6 +85,37 @@ private:
     VkDeviceSize size_ = 0, stride_ = 0;
 };
 
+// A host-visible storage buffer with one slice per frame in flight, bound as
+// STORAGE_BUFFER_DYNAMIC: frame f's shaders write (count into) slice f, and the host reads it
+// back once that frame has completed -- FrameRing::begin() of the slot's next frame, or after
+// waitIdle() -- then zeroes it for the next. The frame must end with a barrier to the host
+// (access::kHostRead): a fence wait alone does not make the device's writes visible to it.
+class PerFrameReadback {
+public:
+    PerFrameReadback() = default;
+    PerFrameReadback(const GpuContext& ctx, VkDeviceSize size, uint32_t frames, const char* name);
+
+    // The slice's contents, then zeroed. Only for a frame that is not in flight.
+    template <typename T>
+    T take(uint32_t frame) {
+        static_assert(std::is_trivially_copyable_v<T>);
+        if (sizeof(T) > size_) throw std::logic_error("PerFrameReadback: value larger than its slice");
+        T value;
+        char* slice = static_cast<char*>(buffer_.data()) + stride_ * frame;
+        memcpy(&value, slice, sizeof(T));
+        memset(slice, 0, size_t(size_));
+        return value;
+    }
+    uint32_t offset(uint32_t frame) const { return uint32_t(stride_ * frame); }
+    VkDeviceSize range() const { return size_; }
+    const Buffer& buffer() const { return buffer_; }
+    explicit operator bool() const { return bool(buffer_); }
+
+private:
+    Buffer buffer_;
+    VkDeviceSize size_ = 0, stride_ = 0;
+};
+
 // Device-local buffer filled through a staging copy.
 Buffer createDeviceBuffer(const GpuContext& ctx, const void* data, VkDeviceSize size,
                           VkBufferUsageFlags usage, const char* name);

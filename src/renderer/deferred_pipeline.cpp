@@ -274,6 +274,7 @@ void DeferredPipeline::submitFrame() {
     prepareSoftShadows();
     CommandRecorder rec = frames_.begin();
     const uint32_t frame = rec.frame();
+    collectFrameStats(frame);  // begin() waited for the slot's last frame
     writeFrameUniform(frame);
     writeShadowLights(frame);
     scene_->latchPreviousTransforms(frame);
@@ -360,8 +361,14 @@ std::vector<FrameTimings> DeferredPipeline::takeCompletedTimings() {
     return std::exchange(completed_, {});
 }
 
+void DeferredPipeline::collectFrameStats(uint32_t frame) {
+    if (transparentPass_)
+        blendedPixelsDropped_ = std::max(blendedPixelsDropped_, transparentPass_->takeDroppedPixels(frame));
+}
+
 FrameTimings DeferredPipeline::finish() {
     frames_.waitIdle();
+    for (uint32_t f = 0; f < kFramesInFlight; ++f) collectFrameStats(f);
     collectTimings();
     return lastTimings_;
 }

@@ -128,6 +128,10 @@ public:
     // Timings of every frame that completed since the last call, oldest first.
     std::vector<FrameTimings> takeCompletedTimings();
     uint64_t framesSubmitted() const { return frames_.framesSubmitted(); }
+    // The most pixels of one completed frame that left a blended surface undrawn, beyond the
+    // layers a pixel composites (transparent_pass.h); 0 when none did. The demo and the viewer
+    // report it: what a file asks for is drawn or said to be missing.
+    uint32_t blendedPixelsDropped() const { return blendedPixelsDropped_; }
     // The next frame rebuilds the deforming BLASes (and re-deforms) whatever the interval says.
     void requestBlasRebuild() {
         refitsSinceRebuild_ = 0;
@@ -180,6 +184,7 @@ private:
     void bindPasses();
     void writeFrameUniform(uint32_t frame);
     void collectTimings();
+    void collectFrameStats(uint32_t frame);  // slot `frame`'s completed frame's counts
     void prepareSoftShadows();  // history, soft pass and denoiser bound for this light count
     void writeShadowLights(uint32_t frame);  // the FrameRing's completed frames into completed_ / lastTimings_
     static FrameTimings toTimings(std::vector<std::pair<std::string, double>> passes);
@@ -229,6 +234,7 @@ private:
     UniqueSampler clampSampler_;
     FrameTimings lastTimings_;
     std::vector<FrameTimings> completed_;
+    uint32_t blendedPixelsDropped_ = 0;
 };
 
 }  // namespace voltex

@@ -6,7 +6,7 @@
 namespace voltex {
 
 TransparentPass::TransparentPass(const GpuContext& ctx, RtShadowVariant variant, VkDescriptorSetLayout sceneSetLayout)
-    : ctx_(ctx), variant_(variant) {
+    : ctx_(ctx), variant_(variant), stats_(ctx, sizeof(gpu::TransparentStats), kFramesInFlight, "transparent stats") {
     const bool rq = variant == RtShadowVariant::RayQuery;
     const VkShaderStageFlags stage = rq ? VK_SHADER_STAGE_COMPUTE_BIT : VK_SHADER_STAGE_RAYGEN_BIT_KHR;
     bindPoint_ = rq ? VK_PIPELINE_BIND_POINT_COMPUTE : VK_PIPELINE_BIND_POINT_RAY_TRACING_KHR;
@@ -17,7 +17,8 @@ TransparentPass::TransparentPass(const GpuContext& ctx, RtShadowVariant variant,
                                    {VOLTEX_BINDING_TRANSPARENT_LIGHTS, perFrame, stage},
                                    {VOLTEX_BINDING_TRANSPARENT_TLAS, VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, stage},
                                    {VOLTEX_BINDING_TRANSPARENT_POSITION, VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, stage},
-                                   {VOLTEX_BINDING_TRANSPARENT_HDR, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, stage}},
+                                   {VOLTEX_BINDING_TRANSPARENT_HDR, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, stage},
+                                   {VOLTEX_BINDING_TRANSPARENT_STATS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, stage}},
                                   "transparent data");
     ambientLayout_ = createSetLayout(ctx,
                                      {{VOLTEX_BINDING_TRANSPARENT_IRRADIANCE, cis, stage},
@@ -47,6 +48,7 @@ void TransparentPass::setInputs(const Inputs& in) {
         .accelerationStructure(VOLTEX_BINDING_TRANSPARENT_TLAS, in.accel->tlas())
         .image(VOLTEX_BINDING_TRANSPARENT_POSITION, in.gbuffer->position.view(), ro)
         .image(VOLTEX_BINDING_TRANSPARENT_HDR, in.hdr->view(), VK_IMAGE_LAYOUT_GENERAL, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)
+        .perFrame(VOLTEX_BINDING_TRANSPARENT_STATS, stats_)
         .update(ctx_.device(), sets_[0]);
     const Ibl& ibl = *in.ibl;
     DescriptorWriter()
@@ -66,14 +68,16 @@ void TransparentPass::record(CommandRecorder& rec) const {
                                   read(ibl.irradianceImage(), sampledRead(stage)),
                                   read(ibl.prefilteredImage(), sampledRead(stage)),
                                   read(ibl.brdfLutImage(), sampledRead(stage)),
-                                  write(*in_.hdr, storageReadWrite(stage))};
+                                  write(*in_.hdr, storageReadWrite(stage)),
+                                  write(stats_.buffer(), bufferReadWrite(stage))};
     in_.accel->scene().declareSceneSetReads(uses, stage);
     rec.require(uses);
-    // Dynamic offsets in binding order: the frame uniform, then the light list.
-    const uint32_t offsets[2] = {in_.frameUniform->offset(rec.frame()), in_.shadowLights->offset(rec.frame())};
+    // Dynamic offsets in binding order: the frame uniform, the light list, the stats slice.
+    const uint32_t offsets[3] = {in_.frameUniform->offset(rec.frame()), in_.shadowLights->offset(rec.frame()),
+                                 stats_.offset(rec.frame())};
     vkCmdBindPipeline(rec, bindPoint_, rtPipeline_ ? rtPipeline_.pipeline() : pipeline_.get());
     const VkDescriptorSet sets[3] = {sets_[0], sets_[1], in_.accel->scene().sceneSet()};
-    vkCmdBindDescriptorSets(rec, bindPoint_, layout_, 0, 3, sets, 2, offsets);
+    vkCmdBindDescriptorSets(rec, bindPoint_, layout_, 0, 3, sets, 3, offsets);
     const uint32_t w = in_.gbuffer->width, h = in_.gbuffer->height;
     if (variant_ == RtShadowVariant::RayQuery) {
         const uint32_t g = VOLTEX_SCREEN_WORKGROUP;
@@ -81,6 +85,20 @@ void TransparentPass::record(CommandRecorder& rec) const {
     } else {
         rtPipeline_.traceRays(rec, w, h);
     }
+    // The count is read by the host after the frame's fence (takeDroppedPixels).
+    rec.require({read(stats_.buffer(), kHostRead)});
+}
+
+uint32_t TransparentPass::takeDroppedPixels(uint32_t frame) {
+    return stats_.take<gpu::TransparentStats>(frame).droppedPixels;
+}
+
+std::string droppedBlendedLayersWarning(uint32_t pixels) {
+    if (pixels == 0) return {};
+    return "transparent: " + std::to_string(pixels) + (pixels == 1 ? " pixel has" : " pixels have") +
+           " blended surfaces behind the " + std::to_string(VOLTEX_TRANSPARENT_MAX_LAYERS) +
+           " layers (or " + std::to_string(VOLTEX_TRANSPARENT_MAX_HITS) +
+           " blended hits) a pixel composites; those surfaces are not drawn";
 }
 
 }  // namespace voltex

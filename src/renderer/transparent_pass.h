@@ -3,7 +3,9 @@
 //
 // Inputs : FrameUniform and ShadowLightsUniform (per frame), the TLAS, the G-buffer's position
 //          (where the opaque surface lies), the IBL, GpuScene's scene set (set 2).
-// Outputs: the lighting pass's HDR image (RGBA16F), blended layers composited in place.
+// Outputs: the lighting pass's HDR image (RGBA16F), blended layers composited in place; per
+//          frame, the pixels where blended surfaces lay beyond what a pixel composites
+//          (VOLTEX_TRANSPARENT_MAX_LAYERS drawn, VOLTEX_TRANSPARENT_MAX_HITS looked at).
 //
 // Per pixel, a view ray that sees only the blended instances (TLAS mask) finds them nearest
 // first, up to VOLTEX_TRANSPARENT_MAX_LAYERS before the opaque surface. Each layer is shaded
@@ -53,6 +55,9 @@ public:
     // Writes fresh descriptor sets (the previous ones are retired with their pool).
     void setInputs(const Inputs& inputs);
     void record(CommandRecorder& rec) const;
+    // Pixels of frame-in-flight slot `frame`'s last frame with a blended surface left out
+    // (0 if the pass did not run); the slot's frame must have completed. Resets the count.
+    uint32_t takeDroppedPixels(uint32_t frame);
 
 private:
     const GpuContext& ctx_;
@@ -62,9 +67,13 @@ private:
     UniquePipelineLayout layout_;
     UniquePipeline pipeline_;           // RayQuery
     VisibilityRayPipeline rtPipeline_;  // Pipeline
+    PerFrameReadback stats_;            // gpu::TransparentStats
     DescriptorPool pool_;
     VkDescriptorSet sets_[2] = {};
     Inputs in_{};
 };
+
+// The warning for `pixels` pixels of a frame that left blended surfaces undrawn (empty for 0).
+std::string droppedBlendedLayersWarning(uint32_t pixels);
 
 }  // namespace voltex

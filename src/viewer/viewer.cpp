@@ -206,6 +206,7 @@ private:
     // ui state
     bool panel_ = true;
     std::string lastError_;
+    bool droppedReported_ = false;  // this pipeline's undrawn blended surfaces were reported
     std::vector<std::string> screenshotRequests_;
     std::string lastScreenshot_;
     int screenshotCount_ = 0;
@@ -402,6 +403,7 @@ void Viewer::rebuildPipeline(const Wanted& w) {
         auto fresh = std::make_unique<DeferredPipeline>(*ctx_, scene_, rs);
         ctx_->waitIdle();  // the old pipeline's final image may still be blitted
         pipeline_ = std::move(fresh);
+        droppedReported_ = false;
         current_ = w;
         timings_ = {};  // the old pipeline's passes
         gpuHistory_.clear();
@@ -640,6 +642,13 @@ void Viewer::collectTimings() {
         gpuHistory_.push_back(float(t.frameMs));
         if (gpuHistory_.size() > 120) gpuHistory_.pop_front();
         timings_ = std::move(t);
+    }
+    // Once per pipeline: the first frame that left blended surfaces undrawn.
+    if (!droppedReported_) {
+        if (const std::string w = droppedBlendedLayersWarning(pipeline_->blendedPixelsDropped()); !w.empty()) {
+            out_ << "warning: " << w << "\n";
+            droppedReported_ = true;
+        }
     }
 }
 

@@ -186,6 +186,29 @@ TEST(DemoCli, PcfSaysItLeavesLocalLightsUnshadowed) {
     EXPECT_EQ(rt.err.find("unshadowed"), std::string::npos) << rt.err;
 }
 
+// More blended layers over a pixel than the transparent pass composites: the demo says how
+// many pixels lost some, and says nothing where every layer was drawn.
+TEST(DemoCli, DroppedBlendedLayersAreReported) {
+    auto ctx = test::makeContext();
+    test::requireRayTracing(*ctx);
+    const std::string out = (test::outputDir("cli_stacked_blend") / "x.png").string();
+    const std::string data = VOLTEX_TEST_DATA_DIR "/gltf/materials/";
+    DemoRun stacked = runDemo({"--scene", data + "stacked_blend.gltf", "--width", "64", "--height", "36", "--out", out});
+    ASSERT_EQ(stacked.code, 0) << stacked.err;
+    const std::string want = " have blended surfaces behind the 8 layers (or 32 blended hits) a pixel composites; "
+                             "those surfaces are not drawn\n";
+    const size_t at = stacked.err.find(want);
+    ASSERT_NE(at, std::string::npos) << stacked.err;
+    const size_t from = stacked.err.rfind("warning: transparent: ", at);
+    ASSERT_NE(from, std::string::npos) << stacked.err;
+    const int pixels = std::stoi(stacked.err.substr(from + 22, at - from - 22 - 7));  // before " pixels"
+    EXPECT_GT(pixels, 64 * 36 / 10) << "the cards cover a good part of the view";
+    EXPECT_LT(pixels, 64 * 36) << "not the wall around them";
+    DemoRun single = runDemo({"--scene", data + "alpha_blend.gltf", "--width", "64", "--height", "36", "--out", out});
+    ASSERT_EQ(single.code, 0) << single.err;
+    EXPECT_EQ(single.err, "");
+}
+
 TEST(DemoCli, BadInputGivesOneLineAndExitCode) {
     struct Case {
         std::vector<std::string> args;

@@ -13,6 +13,7 @@
 #include "gpu_test_support.h"
 #include "renderer/deferred_pipeline.h"
 #include "shaders/shared/frame.h"
+#include "shaders/shared/transparent.h"
 
 namespace voltex {
 namespace {
@@ -217,6 +218,62 @@ TEST_P(Transparency, SingleSidedBlendedBackFacesAreCulled) {
     EXPECT_GT(glm::length(render(*ctx, mirrored, be).at(px) - wall), 0.05f) << "a mirrored front face is drawn";
     expectNear(render(*ctx, back, be).at(px), wall, 1e-4f, "a single-sided back face is culled");
     EXPECT_GT(glm::length(render(*ctx, both, be).at(px) - wall), 0.05f) << "a double-sided back face is drawn";
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
+// A single-sided layer's back is culled without taking one of the pixel's layers: eight
+// glass panes, each with a culled back face in front of it (16 blended hits), all composite.
+TEST_P(Transparency, CulledBackFacesTakeNoLayer) {
+    auto ctx = test::makeContext();
+    test::requireRayTracing(*ctx);
+    Material m = colour({0.9f, 0.3f, 0.1f, 0.2f}, AlphaMode::Blend);  // casts no shadow (< 0.5)
+    m.doubleSided = false;
+    const glm::mat4 turned = glm::rotate(glm::mat4(1.0f), glm::pi<float>(), glm::vec3(0, 1, 0));
+    Scene panes = wallScene(), withBacks = wallScene();
+    for (int i = 0; i < VOLTEX_TRANSPARENT_MAX_LAYERS; ++i) {
+        const float z = 0.1f * float(i);
+        addSquare(panes, 1.0f, z, m);
+        addSquare(withBacks, 1.0f, z, m);
+        addSquare(withBacks, 1.0f, 0.0f, m, glm::translate(glm::mat4(1.0f), {0, 0, z + 0.05f}) * turned);
+    }
+    Scene fewer = wallScene();  // one pane less: the test can tell a dropped pane
+    for (int i = 0; i + 1 < VOLTEX_TRANSPARENT_MAX_LAYERS; ++i) addSquare(fewer, 1.0f, 0.1f * float(i), m);
+    const ShadowBackend be = GetParam();
+    const glm::ivec2 px = pixelAt(0.1f, 0.2f);
+    const glm::vec3 want = render(*ctx, panes, be).at(px);
+    expectNear(render(*ctx, withBacks, be).at(px), want, 1e-4f, "eight panes behind eight culled backs");
+    EXPECT_GT(glm::length(render(*ctx, fewer, be).at(px) - want), 0.01f * glm::length(want));
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
+// Past VOLTEX_TRANSPARENT_MAX_LAYERS drawn layers the rest of a pixel's blended surfaces are
+// not drawn; every frame counts the pixels where that happened, so the demo and the viewer
+// can say so (DemoCli.DroppedBlendedLayersAreReported): never dropped silently.
+TEST_P(Transparency, PixelsWithLayersBeyondTheLimitAreCounted) {
+    auto ctx = test::makeContext();
+    test::requireRayTracing(*ctx);
+    // Cards larger than the view at every depth: each pixel's ray meets all of them.
+    auto stack = [](int cards, float alpha) {
+        Scene s = wallScene();
+        for (int i = 0; i < cards; ++i) addSquare(s, 4.0f, 0.1f * float(i), colour({0.2f, 0.5f, 0.9f, alpha}, AlphaMode::Blend));
+        return s;
+    };
+    auto dropped = [&](const Scene& s, int frames) {
+        RenderSettings rs;
+        rs.width = rs.height = kSize;
+        rs.backend = GetParam();
+        DeferredPipeline p(*ctx, s, rs);
+        for (int i = 0; i < frames; ++i) p.submitFrame();
+        p.finish();
+        return p.blendedPixelsDropped();
+    };
+    const uint32_t all = kSize * kSize;
+    EXPECT_EQ(dropped(stack(VOLTEX_TRANSPARENT_MAX_LAYERS, 0.1f), 1), 0u) << "as many cards as layers";
+    EXPECT_EQ(dropped(stack(VOLTEX_TRANSPARENT_MAX_LAYERS + 1, 0.1f), 1), all) << "one card more, in every pixel";
+    // Over several frames in flight: each frame's count is its own (reset per slot), not a sum.
+    EXPECT_EQ(dropped(stack(VOLTEX_TRANSPARENT_MAX_LAYERS + 2, 0.1f), 5), all);
+    // Eight cards of 0.6 let through 0.4^8 < 1/1024: what lies behind cannot show, nothing is lost.
+    EXPECT_EQ(dropped(stack(VOLTEX_TRANSPARENT_MAX_LAYERS + 2, 0.6f), 1), 0u);
     EXPECT_VALIDATION_CLEAN(*ctx);
 }
 

@@ -395,6 +395,20 @@ def alpha(mode):
     d.write("alpha_%s.gltf" % mode.lower())
 
 
+def stacked_blend():
+    """Ten blended cards one behind another: two more than the transparent pass composites."""
+    d = Doc()
+    wall = d.material({"name": "wall", "pbrMetallicRoughness": {"baseColorFactor": [0.7, 0.7, 0.75, 1],
+                                                                "metallicFactor": 0}})
+    d.quad("wall", wall, (0, 0, -0.6), size=3.0)
+    for i in range(10):
+        card = d.material({"name": "card %d" % i, "alphaMode": "BLEND", "doubleSided": True,
+                           "pbrMetallicRoughness": {"baseColorFactor": [0.9, 0.5 + 0.04 * i, 0.2, 0.12],
+                                                    "metallicFactor": 0}})
+        d.quad("card %d" % i, card, (0, 0, 0.05 * i), size=1.2)
+    d.write("stacked_blend.gltf")
+
+
 def obj_pair():
     """cube.obj + cube.mtl: vertex colours, d, map_d, a height-map bump, Ke and map_Ke."""
     # 8x8 images: a grey checker (map_Kd), a circle alpha (map_d, grey), a height ramp (bump)
@@ -467,4 +481,5 @@ if __name__ == "__main__":
     double_sided()
     alpha("MASK")
     alpha("BLEND")
+    stacked_blend()
     obj_pair()
