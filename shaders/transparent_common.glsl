@@ -183,7 +183,9 @@ uint layerShadowSamples(vec3 P, vec3 n) {
 // the light no deeper than 0.29 of its radius between two rim points (at most ~10% of it) and
 // an occluder thinner than the probes' spacing. 16 rays everywhere cost the H100 0.6 ms more
 // on a card over a third of a 1080p image (docs/benchmarks.md, run 12a).
-float layerLightVisibility(ivec2 px, uint layer, vec3 P, vec3 n, uint samples) {
+// `samples`: layerShadowSamples(P, n), or 0 until a light first needs it (computed here then:
+// most layer pixels lie in no penumbra and never do).
+float layerLightVisibility(ivec2 px, uint layer, vec3 P, vec3 n, inout uint samples) {
     LightView v;
     if (!viewLight(layer, P, n, v)) return 0.0;
     if (v.cosMax == 1.0) return lightVisibility(px, layer, P, n, 1u).x;
@@ -195,6 +197,7 @@ float layerLightVisibility(ivec2 px, uint layer, vec3 P, vec3 n, uint samples) {
         if (dot(n, dir) > 0.0 && !traceOccluded(origin, dir, rayTMax(v, dir), hitT)) seen += 1.0;
     }
     if (seen == 0.0 || seen == 5.0) return seen / 5.0;
+    if (samples == 0u) samples = layerShadowSamples(P, n);
     return lightVisibility(px, layer, P, n, samples).x;
 }
 
@@ -208,7 +211,7 @@ vec3 shadeLayer(ivec2 px, LayerSurface s) {
     float roughness = clamp(s.roughness, 0.04, 1.0);
     vec3 F0 = mix(vec3(0.04), albedo, s.metallic);
     bool sunListed = shadowLights.counts.w != 0u;
-    uint samples = layerShadowSamples(s.P, s.ng);
+    uint samples = 0u;  // layerShadowSamples(), once a penumbra needs it
     float sunVisibility = sunListed ? layerLightVisibility(px, 0u, s.P, s.ng, samples) : 1.0;
     vec3 direct = brdfTimesCosine(N, V, -normalize(frame.lightDir.xyz), albedo, s.metallic, roughness, F0) *
                   frame.lightColor.rgb * sunVisibility;
