@@ -1,0 +1,245 @@
+// GltfLoader's node hierarchy (scene/gltf_loader.h): references checked and the expansion
+// counted before anything is expanded, then walked with an explicit stack into instances (and,
+// for animated files, Scene::nodes).
+#include "scene/gltf_loader.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+namespace voltex {
+namespace {
+
+// Nodes visited while expanding the hierarchy, instances or not: a DAG of 40 empty nodes that
+// each list the next twice would otherwise be walked 2^40 times.
+constexpr uint64_t kMaxNodeVisits = 10'000'000;
+
+bool isFiniteMatrix(const glm::mat4& m) {
+    for (int c = 0; c < 4; ++c) {
+        for (int r = 0; r < 4; ++r) {
+            if (!std::isfinite(m[c][r])) return false;
+        }
+    }
+    return true;
+}
+
+}  // namespace
+
+glm::mat4 GltfLoader::localTransform(const tinygltf::Node& node, int index) const {
+    glm::mat4 m(1.0f);
+    if (node.matrix.size() == 16) {
+        m = glm::mat4(glm::make_mat4(node.matrix.data()));  // both column-major
+    } else {
+        if (node.translation.size() == 3) {
+            m = glm::translate(m,
+                               glm::vec3(float(node.translation[0]), float(node.translation[1]),
+                                         float(node.translation[2])));
+        }
+        if (node.rotation.size() == 4) {
+            // glTF stores (x, y, z, w); glm::quat's constructor takes w first.
+            glm::quat q(float(node.rotation[3]), float(node.rotation[0]),
+                        float(node.rotation[1]), float(node.rotation[2]));
+            float len = glm::length(q);
+            if (len > 0.0f && std::isfinite(len)) m *= glm::mat4_cast(q / len);
+        }
+        if (node.scale.size() == 3) {
+            m = glm::scale(
+                m, glm::vec3(float(node.scale[0]), float(node.scale[1]), float(node.scale[2])));
+        }
+    }
+    if (!isFiniteMatrix(m)) {
+        throw error("node " + std::to_string(index) + " has a non-finite transform");
+    }
+    return m;
+}
+
+std::vector<int> GltfLoader::rootNodes() const {
+    std::vector<int> roots;
+    if (!model_.scenes.empty()) {
+        size_t s =
+            (model_.defaultScene >= 0 && size_t(model_.defaultScene) < model_.scenes.size())
+                ? size_t(model_.defaultScene)
+                : 0;
+        return model_.scenes[s].nodes;
+    }
+    // No scene: every node that is nobody's child is a root.
+    std::vector<bool> isChild(model_.nodes.size(), false);
+    for (const tinygltf::Node& node : model_.nodes) {
+        for (int child : node.children) {
+            if (child >= 0 && size_t(child) < isChild.size()) isChild[size_t(child)] = true;
+        }
+    }
+    for (size_t i = 0; i < model_.nodes.size(); ++i) {
+        if (!isChild[i]) roots.push_back(int(i));
+    }
+    return roots;
+}
+
+void GltfLoader::checkNodeIndex(int index) const {
+    if (index < 0 || size_t(index) >= model_.nodes.size()) {
+        throw error("the node hierarchy refers to missing node " + std::to_string(index));
+    }
+}
+
+void GltfLoader::countHierarchy(const std::vector<int>& roots) const {
+    struct Count {
+        uint64_t instances = 0, visits = 0;
+    };
+    static constexpr uint64_t kSaturated = uint64_t(1) << 62;
+    auto add = [](uint64_t a, uint64_t b) { return std::min(a + b, kSaturated); };
+    enum : char { kNew, kOnPath, kDone };
+    std::vector<char> state(model_.nodes.size(), kNew);
+    std::vector<Count> count(model_.nodes.size());
+    // Iterative post-order walk: (node, next child to look at).
+    std::vector<std::pair<int, size_t>> stack;
+    Count total;
+    for (int root : roots) {
+        checkNodeIndex(root);
+        if (state[size_t(root)] == kNew) {
+            state[size_t(root)] = kOnPath;
+            stack.push_back({root, 0});
+        }
+        while (!stack.empty()) {
+            auto& [index, next] = stack.back();
+            const tinygltf::Node& node = model_.nodes[size_t(index)];
+            if (next < node.children.size()) {
+                const int child = node.children[next++];
+                checkNodeIndex(child);
+                if (state[size_t(child)] == kOnPath) {
+                    throw error("node " + std::to_string(child) +
+                                " is its own ancestor (the node hierarchy has a cycle)");
+                }
+                if (state[size_t(child)] == kNew) {
+                    state[size_t(child)] = kOnPath;
+                    stack.push_back({child, 0});
+                }
+                continue;
+            }
+            Count c;
+            c.visits = 1;
+            if (node.mesh >= 0 && size_t(node.mesh) < model_.meshes.size()) {
+                c.instances = model_.meshes[size_t(node.mesh)].primitives.size();
+            }
+            for (int child : node.children) {
+                c.instances = add(c.instances, count[size_t(child)].instances);
+                c.visits = add(c.visits, count[size_t(child)].visits);
+            }
+            count[size_t(index)] = c;
+            state[size_t(index)] = kDone;
+            stack.pop_back();
+        }
+        total.instances = add(total.instances, count[size_t(root)].instances);
+        total.visits = add(total.visits, count[size_t(root)].visits);
+    }
+    if (total.instances > limits_.maxInstances) {
+        throw error("the node hierarchy expands to " + countText(total.instances, kSaturated) +
+                    " mesh instances, above the limit of " +
+                    std::to_string(limits_.maxInstances));
+    }
+    if (total.visits > kMaxNodeVisits) {
+        throw error("the node hierarchy expands to " + countText(total.visits, kSaturated) +
+                    " nodes, above the limit of " + std::to_string(kMaxNodeVisits));
+    }
+}
+
+std::string GltfLoader::countText(uint64_t count, uint64_t saturated) {
+    return count >= saturated ? "more than 2^62" : std::to_string(count);
+}
+
+void GltfLoader::traverseScene() {
+    const std::vector<int> roots = rootNodes();
+    countHierarchy(roots);
+    struct Pending {
+        int index;
+        glm::mat4 parent;
+        int32_t parentVisit;
+    };
+    std::vector<Pending> stack;
+    for (auto root = roots.rbegin(); root != roots.rend(); ++root) {
+        stack.push_back({*root, glm::mat4(1.0f), -1});
+    }
+    while (!stack.empty()) {
+        const Pending top = stack.back();
+        stack.pop_back();
+        const int32_t visit = recordNode(top.index, top.parentVisit);
+        const glm::mat4 world = visitNode(top.index, top.parent, visit);
+        const std::vector<int>& children = model_.nodes[size_t(top.index)].children;
+        // Reversed so that children are visited in file order, as a recursive walk would.
+        for (auto child = children.rbegin(); child != children.rend(); ++child) {
+            stack.push_back({*child, world, visit});
+        }
+    }
+    if (animated()) {
+        convertSkins();
+        convertAnimations();
+    }
+}
+
+int32_t GltfLoader::recordNode(int index, int32_t parentVisit) {
+    if (!animated()) return -1;
+    const tinygltf::Node& n = model_.nodes[size_t(index)];
+    Node node;
+    node.parent = parentVisit;
+    node.source = uint32_t(index);
+    if (n.matrix.size() == 16) {
+        node.matrix = localTransform(n, index);
+    } else {
+        if (n.translation.size() == 3)
+            node.translation = glm::vec3(float(n.translation[0]), float(n.translation[1]), float(n.translation[2]));
+        if (n.rotation.size() == 4) {
+            glm::quat q(float(n.rotation[3]), float(n.rotation[0]), float(n.rotation[1]), float(n.rotation[2]));
+            const float len = glm::length(q);
+            if (len > 0.0f && std::isfinite(len)) node.rotation = q / len;
+        }
+        if (n.scale.size() == 3) node.scale = glm::vec3(float(n.scale[0]), float(n.scale[1]), float(n.scale[2]));
+    }
+    if (firstVisit_.size() < model_.nodes.size()) firstVisit_.assign(model_.nodes.size(), -1);
+    if (firstVisit_[size_t(index)] < 0) firstVisit_[size_t(index)] = int32_t(scene_.nodes.size());
+    scene_.nodes.push_back(node);
+    return int32_t(scene_.nodes.size() - 1);
+}
+
+glm::mat4 GltfLoader::visitNode(int index, const glm::mat4& parent, int32_t visit) {
+    const tinygltf::Node& node = model_.nodes[size_t(index)];
+    const glm::mat4 world = parent * localTransform(node, index);
+    const std::string name = "node " + std::to_string(index);
+    if (!isFiniteMatrix(world)) {
+        throw error(name + "'s world transform overflows (the product of its ancestors' "
+                    "transforms is not finite)");
+    }
+
+    if (node.mesh >= 0) {
+        if (size_t(node.mesh) >= model_.meshes.size()) {
+            throw error(name + " refers to missing mesh " + std::to_string(node.mesh));
+        }
+        const size_t primitives = model_.meshes[size_t(node.mesh)].primitives.size();
+        for (size_t p = 0; p < primitives; ++p) {
+            int mesh = meshFor(node.mesh, int(p));
+            if (mesh < 0) continue;
+            Instance inst{uint32_t(mesh), world, visit, -1};
+            const MeshDeformation& d = scene_.meshes[size_t(mesh)].deformation;
+            if (visit >= 0 && node.skin >= 0 && d.skinned()) {
+                if (size_t(node.skin) >= model_.skins.size())
+                    throw error(name + " refers to missing skin " + std::to_string(node.skin));
+                inst.skin = node.skin;
+                inst.transform = glm::mat4(1.0f);  // glTF: a skinned mesh ignores its node's transform
+                // (the bind-pose vertices are drawn as stored until a Pose deforms them)
+            }
+            // Each deforming instance gets its own mesh: the GPU deforms meshes, not instances.
+            if (visit >= 0 && d.deforms() && !deformingUsed_.insert(uint32_t(mesh)).second) {
+                inst.mesh = uint32_t(scene_.meshes.size());
+                scene_.meshes.push_back(scene_.meshes[size_t(mesh)]);
+                deformingUsed_.insert(inst.mesh);
+            }
+            scene_.instances.push_back(inst);
+        }
+    }
+    if (node.camera >= 0 && !scene_.hasCamera) takeCamera(node, world, name);
+    takeLight(node, world, name, visit);
+    return world;
+}
+
+}  // namespace voltex
