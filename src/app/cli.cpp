@@ -57,6 +57,8 @@ Renders a scene with the Voltex deferred renderer and writes a PNG (headless).
   --view MODE                 final | albedo | normal | position | depth | shadow | ssgi | ao
   --shadow-map-size N         PCF shadow map resolution           [2048]
   --frames N                  render N frames, write the last     [1]
+  --orbit DEG                 turn the camera DEG degrees per frame (after the first) about
+                              the vertical through its target (-45 to 45) [0]
   --max-triangles N           refuse scenes that draw more triangles [268435456]
   --time T --animation NAME|INDEX  animated glTF: seconds into which animation [0, the first]
   --fps F                     frames per second of animation time [30]
@@ -129,6 +131,11 @@ DemoOptions parseDemoArgs(const std::vector<std::string>& args) {
     cl.option("--shadow-map-size",
               [&](const std::string& v) { o.shadowMapSize = parseUint("--shadow-map-size", v, 64, 16384); });
     cl.option("--frames", [&](const std::string& v) { o.frames = parseUint("--frames", v, 1, 100000); });
+    cl.option("--orbit", [&](const std::string& v) {
+        o.orbitDegrees = parseFloat("--orbit", v);
+        if (!(o.orbitDegrees >= -45.0f && o.orbitDegrees <= 45.0f))
+            bad("--orbit must be from -45 to 45 degrees per frame, not '" + v + "'");
+    });
     cl.option("--max-triangles", [&](const std::string& v) {
         o.maxTriangles = parseUint("--max-triangles", v, 1, std::numeric_limits<uint32_t>::max());
     });

@@ -40,6 +40,8 @@ struct DemoOptions {
     uint32_t viewMode = 0;
     uint32_t shadowMapSize = 2048;
     uint32_t frames = 1;  // render this many frames, write the last
+    float orbitDegrees = 0.0f;  // --orbit DEG: each frame after the first turns the camera by
+                                // this much about the vertical through its target
     uint64_t maxTriangles = LoadLimits{}.maxTriangles;  // drawn triangles a scene may have
     float time = 0.0f;        // animated scenes: seconds into the animation of the first frame
     std::string animation;    // its name or index; empty = the first

@@ -77,16 +77,9 @@ DemoOptions softOptions(const SoftScene& s, uint32_t frames) {
 // its target if asked) and checks every light against the reference.
 test::SoftResult renderAndCheck(const GpuContext& ctx, const SoftScene& s, uint32_t frames, Motion motion,
                                 const std::string& tag) {
-    DemoOptions o = softOptions(s, motion == Motion::Static ? frames : 1);
+    DemoOptions o = softOptions(s, frames);
+    if (motion == Motion::Orbit) o.orbitDegrees = 1.0f;  // deferred_demo --orbit 1
     DemoFrame f = renderDemoFrame(ctx, o);
-    for (uint32_t i = 1; motion == Motion::Orbit && i < frames; ++i) {
-        Camera c = f.pipeline->camera();
-        const glm::mat4 turn = glm::rotate(glm::mat4(1.0f), glm::radians(1.0f), glm::vec3(0, 1, 0));
-        c.eye = c.target + glm::vec3(turn * glm::vec4(c.eye - c.target, 0.0f));
-        f.pipeline->update({.camera = c});
-        f.pipeline->submitFrame();
-    }
-    f.pipeline->finish();
     test::SoftResult r = test::checkSoftAgainstReference(f, ctx, o, std::string(s.name) + "_" + tag);
     std::ofstream tsv(std::filesystem::path(VOLTEX_TEST_OUTPUT_DIR) / "soft_shadows.tsv", std::ios::app);
     for (size_t i = 0; i < r.lights.size(); ++i) {

@@ -30,6 +30,7 @@ TEST(DemoCli, Defaults) {
     EXPECT_TRUE(o.ibl);
     EXPECT_TRUE(o.ssgi);
     EXPECT_EQ(o.frames, 1u);
+    EXPECT_EQ(o.orbitDegrees, 0.0f);  // a still camera
     EXPECT_FALSE(o.sunAngle.has_value());  // the scene's sizes
     EXPECT_FALSE(o.lightRadius.has_value());
     EXPECT_EQ(o.shadowRays, 1u);
@@ -98,7 +99,7 @@ TEST(DemoCli, ParsesEveryFlag) {
                                    "1,2,3,4,5,6", "--gpu", "nvidia", "--validation", "--mask-features",
                                    "rayquery", "--dump-dir", "d", "--scale", "0.01", "--translate",
                                    "20000,0,0", "--ibl", "off", "--ssgi", "off", "--env", "e.exr", "--view",
-                                   "shadow", "--shadow-map-size", "1024", "--frames", "100000"});
+                                   "shadow", "--shadow-map-size", "1024", "--frames", "100000", "--orbit", "-1.5"});
     EXPECT_EQ(o.scene, "a.glb");
     EXPECT_EQ(o.width, 64u);
     EXPECT_EQ(o.height, 48u);
@@ -119,6 +120,7 @@ TEST(DemoCli, ParsesEveryFlag) {
     EXPECT_EQ(o.viewMode, uint32_t(VOLTEX_VIEW_SHADOW));
     EXPECT_EQ(o.shadowMapSize, 1024u);
     EXPECT_EQ(o.frames, 100000u);
+    EXPECT_FLOAT_EQ(o.orbitDegrees, -1.5f);
 }
 
 TEST(DemoCli, LaterFlagsOverrideEarlierOnesAndEqualsWorks) {
@@ -148,6 +150,7 @@ TEST(DemoCli, BadValuesAreUsageErrors) {
         {"--ground", "yes"}, {"--ground", ""}, {"--exposure", "31"}, {"--exposure", "-11"}, {"--exposure", "nan"},
         {"--exposure", "auto"}, {"--sun-intensity", "-1"}, {"--sun-intensity", "1e7"}, {"--sun-intensity", "inf"},
         {"--sun-intensity", "100klux"}, {"--aa", "smaa"}, {"--aa", "on"},
+        {"--orbit", "46"}, {"--orbit", "-90"}, {"--orbit", "nan"}, {"--orbit", "1deg"},
         {"stray"}};
     for (const auto& args : bad) {
         try {
