@@ -11,6 +11,12 @@ Embree reference_0.png. Penumbra pixels: reference in (0.02, 0.98), away from th
                                      one-ray samples (posterior mean over 64 angles x 81 offsets)
   own-sample DIR                     the first frame's leaks, and out = s + k (denoised - s)
                                      toward the pixel's own sample s, for k = 1 .. 0
+  calibration DUMP IMAGES            any dump (deferred_demo --dump-dir DUMP, then
+                                     voltex_reference --dump-dir DUMP --images IMAGES): the
+                                     reference's mean per bin of the denoised value over the
+                                     penumbra, away from the edges voltex_reference excludes, and
+                                     the RMSE left if each output were replaced by its bin's
+                                     mean (the best any tone curve of the output could do)
 Needs python3-numpy and python3-pil (not installed by scripts/setup: a measurement, not CI).
 """
 import sys
@@ -80,10 +86,27 @@ def own_sample(d):
               f"false shadow {100 * np.mean(out[lit] < 0.8):.2f}%")
 
 
+def calibration(dump, images):
+    ours = np.asarray(Image.open(dump + "/visibility_0.png").convert("L"), dtype=np.float64) / 255
+    ref = np.asarray(Image.open(images + "/reference_0.png").convert("L"), dtype=np.float64) / 255
+    err = np.asarray(Image.open(images + "/error_0.png").convert("RGB")).astype(int)
+    # error_0.png: edge-excluded and background pixels are grey, compared ones black or tinted.
+    grey = (err[..., 0] == err[..., 1]) & (err[..., 1] == err[..., 2]) & (err[..., 0] > 0)
+    pen = ~grey & (ref > 0.02) & (ref < 0.98)
+    b, r = ours[pen], ref[pen]
+    k = np.clip((b * 20).astype(int), 0, 19)
+    mean = np.array([r[k == i].mean() if (k == i).any() else 0.0 for i in range(20)])
+    print("penumbra pixels %d, penumbra RMSE %.4f" % (pen.sum(), np.sqrt(np.mean((b - r) ** 2))))
+    print("reference mean per output bin of 0.05:", " ".join("%.2f" % m for m in mean))
+    print("RMSE with each output replaced by its bin's mean: %.4f" % np.sqrt(np.mean((mean[k] - r) ** 2)))
+
+
 if __name__ == "__main__":
     if len(sys.argv) >= 4 and sys.argv[1] == "edge-fit":
         edge_fit(sys.argv[2], float(sys.argv[3]), *(f(a) for f, a in zip((int, float), sys.argv[4:6])))
     elif len(sys.argv) == 3 and sys.argv[1] == "own-sample":
         own_sample(sys.argv[2])
+    elif len(sys.argv) == 4 and sys.argv[1] == "calibration":
+        calibration(sys.argv[2], sys.argv[3])
     else:
         sys.exit(__doc__)
