@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
-"""Two offline tries at the soft-shadow suite's one-frame figures (docs/soft_shadows.md,
-"Penumbrae narrower than a pixel"), neither kept, from the 1-frame dumps that
+"""Offline looks at soft-shadow dumps against the Embree reference (docs/soft_shadows.md).
+
+The first two are tries at the suite's one-frame figures ("Penumbrae narrower than a pixel"),
+neither kept, from the 1-frame dumps that
 tests/gpu/test_soft_shadows.cpp leaves in build/test-output/<scene>_1_frame/: the raw one-ray
 visibility (the first panel of side_by_side_0.png), the denoised visibility_0.png and the
 Embree reference_0.png. Penumbra pixels: reference in (0.02, 0.98), away from the background
@@ -11,12 +13,17 @@ Embree reference_0.png. Penumbra pixels: reference in (0.02, 0.98), away from th
                                      one-ray samples (posterior mean over 64 angles x 81 offsets)
   own-sample DIR                     the first frame's leaks, and out = s + k (denoised - s)
                                      toward the pixel's own sample s, for k = 1 .. 0
+The last two take any dump ("At 1920x1080 on the H100"):
+
   calibration DUMP IMAGES            any dump (deferred_demo --dump-dir DUMP, then
                                      voltex_reference --dump-dir DUMP --images IMAGES): the
                                      reference's mean per bin of the denoised value over the
                                      penumbra, away from the edges voltex_reference excludes, and
                                      the RMSE left if each output were replaced by its bin's
                                      mean (the best any tone curve of the output could do)
+  leaks DUMP IMAGES                  where the leaks are (umbra shown above 0.2): how far each
+                                     lies from the nearest lit pixel (reference > 0.5), and
+                                     their values
 Needs python3-numpy and python3-pil (not installed by scripts/setup: a measurement, not CI).
 """
 import sys
@@ -101,6 +108,24 @@ def calibration(dump, images):
     print("RMSE with each output replaced by its bin's mean: %.4f" % np.sqrt(np.mean((mean[k] - r) ** 2)))
 
 
+def leaks(dump, images):
+    ours = np.asarray(Image.open(dump + "/visibility_0.png").convert("L"), dtype=np.float64) / 255
+    ref = np.asarray(Image.open(images + "/reference_0.png").convert("L"), dtype=np.float64) / 255
+    err = np.asarray(Image.open(images + "/error_0.png").convert("RGB")).astype(int)
+    grey = (err[..., 0] == err[..., 1]) & (err[..., 1] == err[..., 2]) & (err[..., 0] > 0)
+    leak = ~grey & (ref < 0.02) & (ours > 0.2)
+    lit = ref > 0.5
+    ys, xs = np.nonzero(leak)
+    distance = {}
+    for y, x in zip(ys, xs):
+        r = next((r for r in range(1, 8) if lit[max(0, y - r):y + r + 1, max(0, x - r):x + r + 1].any()), None)
+        distance[r] = distance.get(r, 0) + 1
+    print("%d leak pixels" % len(ys))
+    print("Chebyshev distance to the nearest lit pixel (None: beyond 7):",
+          ", ".join("%s: %d" % (k, v) for k, v in sorted(distance.items(), key=lambda kv: (kv[0] is None, kv[0] or 0))))
+    print("their values in bins of 0.1 from 0.2:", np.histogram(ours[leak], bins=8, range=(0.2, 1.0))[0])
+
+
 if __name__ == "__main__":
     if len(sys.argv) >= 4 and sys.argv[1] == "edge-fit":
         edge_fit(sys.argv[2], float(sys.argv[3]), *(f(a) for f, a in zip((int, float), sys.argv[4:6])))
@@ -108,5 +133,7 @@ if __name__ == "__main__":
         own_sample(sys.argv[2])
     elif len(sys.argv) == 4 and sys.argv[1] == "calibration":
         calibration(sys.argv[2], sys.argv[3])
+    elif len(sys.argv) == 4 and sys.argv[1] == "leaks":
+        leaks(sys.argv[2], sys.argv[3])
     else:
         sys.exit(__doc__)
