@@ -103,7 +103,6 @@ LayerSurface layerSurface(LayerHit h, vec3 o, vec3 d, vec3 ox, vec3 dx, vec3 oy,
     vec3 front = determinant(M) < 0.0 ? -faceNormal : faceNormal;
     bool doubleSided = (materials[mat].textures2.y & VOLTEX_MATERIAL_DOUBLE_SIDED) != 0u;
     s.seen = doubleSided || dot(front, d) < 0.0;
-    if (!s.seen) return s;  // culled: the caller reads nothing else, so nothing else is fetched
 
     vec3 wc = vec3(1.0 - h.bary.x - h.bary.y, h.bary);
     vec2 bx = planeBarycentrics(w0, e1, e2, ox, dx, h.bary), by = planeBarycentrics(w0, e1, e2, oy, dy, h.bary);
