@@ -102,6 +102,9 @@ LayerSurface layerSurface(LayerHit h, vec3 o, vec3 d, vec3 ox, vec3 dx, vec3 oy,
     vec3 faceNormal = cross(e1, e2);
     vec3 front = determinant(M) < 0.0 ? -faceNormal : faceNormal;
     bool doubleSided = (materials[mat].textures2.y & VOLTEX_MATERIAL_DOUBLE_SIDED) != 0u;
+    // No early return for a culled face here: the caller skips it, and returning before the
+    // material is fetched measured slower on the H100 on scenes without one (run 15:
+    // stacked_blend 4.92 -> 5.31 ms, alpha_blend 0.362 -> 0.372 ms; docs/benchmarks.md).
     s.seen = doubleSided || dot(front, d) < 0.0;
 
     vec3 wc = vec3(1.0 - h.bary.x - h.bary.y, h.bary);
