@@ -133,6 +133,8 @@ DemoFrame renderDemoFrame(const GpuContext& ctx, const DemoOptions& o) {
         f.pipeline->submitFrame();
         collect(f.pipeline->takeCompletedTimings());
         if (!o.outDir.empty() || perFrameDump) {  // each waits for its frame (readback)
+            f.pipeline->finish();  // this frame's timings and counts, for the dump
+            collect(f.pipeline->takeCompletedTimings());
             if (!o.outDir.empty()) {
                 char name[32];
                 snprintf(name, sizeof name, "frame_%05u.png", i);
@@ -261,6 +263,9 @@ void writeDump(const std::filesystem::path& dir, const DemoFrame& f, const GpuCo
            << ", \"blas_compact_ms\": " << a->blasCompactMs << ", \"tlas_build_ms\": " << a->tlasBuildMs
            << "},\n";
     }
+    // The most pixels of any frame so far that left blended surfaces undrawn (the demo's
+    // warning; 0 without a transparent pass).
+    js << "  \"blended_pixels_dropped\": " << p.blendedPixelsDropped() << ",\n";
     js << "  \"ibl\": " << (p.ibl().enabled() ? "true" : "false") << ",\n";
     js << "  \"ssgi\": " << (p.settings().ssgi ? "true" : "false") << ",\n";
     if (p.ibl().enabled()) js << "  \"ibl_precompute_ms\": " << p.ibl().precomputeMs() << ",\n";

@@ -87,6 +87,7 @@ TEST(DemoCli, DumpContract) {
     // The default sun is sized (0.53 deg): soft shadows and their denoiser ran.
     for (const char* key : {"\"device\"", "\"camera\"", "\"gpu_ms\"", "\"rt_soft_shadow\"", "\"shadow_denoise\"", "\"gbuffer\"", "\"lights\""})
         EXPECT_NE(text.find(key), std::string::npos) << key;
+    EXPECT_NE(text.find("\"blended_pixels_dropped\": 0,"), std::string::npos) << "no blended material, nothing dropped";
 }
 
 nlohmann::json readInfo(const std::filesystem::path& dir) {
@@ -193,7 +194,9 @@ TEST(DemoCli, DroppedBlendedLayersAreReported) {
     test::requireRayTracing(*ctx);
     const std::string out = (test::outputDir("cli_stacked_blend") / "x.png").string();
     const std::string data = VOLTEX_TEST_DATA_DIR "/gltf/materials/";
-    DemoRun stacked = runDemo({"--scene", data + "stacked_blend.gltf", "--width", "64", "--height", "36", "--out", out});
+    const std::filesystem::path dump = test::outputDir("cli_stacked_blend") / "dump";
+    DemoRun stacked = runDemo({"--scene", data + "stacked_blend.gltf", "--width", "64", "--height", "36", "--out", out,
+                               "--dump-dir", dump.string()});
     ASSERT_EQ(stacked.code, 0) << stacked.err;
     const std::string want = " have blended surfaces behind the 8 layers (or 32 blended hits) a pixel composites; "
                              "those surfaces are not drawn\n";
@@ -204,6 +207,7 @@ TEST(DemoCli, DroppedBlendedLayersAreReported) {
     const int pixels = std::stoi(stacked.err.substr(from + 22, at - from - 22 - 7));  // before " pixels"
     EXPECT_GT(pixels, 64 * 36 / 10) << "the cards cover a good part of the view";
     EXPECT_LT(pixels, 64 * 36) << "not the wall around them";
+    EXPECT_EQ(readInfo(dump).at("blended_pixels_dropped").get<int>(), pixels) << "the dump says it too";
     DemoRun single = runDemo({"--scene", data + "alpha_blend.gltf", "--width", "64", "--height", "36", "--out", out});
     ASSERT_EQ(single.code, 0) << single.err;
     EXPECT_EQ(single.err, "");
