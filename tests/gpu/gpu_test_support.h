@@ -111,6 +111,35 @@ struct SoftResult {
     std::vector<uint8_t> edges;
 };
 
+// Compares every light's visibility in the dump DIR with `ref`'s references and leaves the
+// images named above; `ref` comes back with those metrics.
+inline SoftResult compareDumpWithReference(const std::filesystem::path& dir, const DemoFrame& frame, SoftResult ref) {
+    const reference::DumpData dump = reference::readDump(dir);
+    ref.lights.clear();
+    for (size_t i = 0; i < ref.references.size(); ++i) {
+        const Image8 gpu = reference::readVisibility(dir, i, dump.width, dump.height);
+        ref.lights.push_back(reference::compareSoft(gpu, ref.references[i], ref.edges));
+        const std::string n = std::to_string(i);
+        const Image8 images[] = {frame.pipeline->readRawVisibility(uint32_t(i)), gpu,
+                                 reference::makeReferenceImage(ref.references[i]),
+                                 reference::makeErrorImage(gpu, ref.references[i], ref.edges)};
+        writePng(dir / ("reference_" + n + ".png"), images[2]);
+        writePng(dir / ("error_" + n + ".png"), images[3]);
+        writePng(dir / ("side_by_side_" + n + ".png"), reference::sideBySide(images));
+    }
+    return ref;
+}
+
+// Dumps `frame` to DIR and compares it with `ref`, the references of an earlier frame of the
+// same view (neither the camera nor the scene moved since): a longer accumulation checked
+// without tracing the reference again.
+inline SoftResult compareSoftWithReference(const DemoFrame& frame, const GpuContext& ctx, const DemoOptions& o,
+                                           const std::string& name, SoftResult ref) {
+    std::filesystem::path dir = outputDir(name);
+    writeDump(dir, frame, ctx, o);
+    return compareDumpWithReference(dir, frame, std::move(ref));
+}
+
 inline SoftResult checkSoftAgainstReference(const DemoFrame& frame, const GpuContext& ctx, const DemoOptions& o,
                                             const std::string& name, uint32_t samples = 512) {
     std::filesystem::path dir = outputDir(name);
@@ -124,22 +153,10 @@ inline SoftResult checkSoftAgainstReference(const DemoFrame& frame, const GpuCon
     scene = sceneAtTime(scene, r.info.animation.value_or(""), float(r.info.time.value_or(0.0)));
     if (r.info.ground) addGroundPlane(scene, *r.info.ground);  // as voltex_reference does
     reference::EmbreeScene embree(scene);
-    const std::vector<uint8_t> edges = reference::geometricEdges(dump);
-    const std::vector<reference::DumpLight>& lights = r.info.lights.value();
-    for (size_t i = 0; i < lights.size(); ++i) {
-        const reference::SoftReference ref = reference::traceSoftReference(embree, dump, lights[i], samples);
-        const Image8 gpu = reference::readVisibility(dir, i, dump.width, dump.height);
-        r.lights.push_back(reference::compareSoft(gpu, ref, edges));
-        r.references.push_back(ref);
-        const std::string n = std::to_string(i);
-        const Image8 images[] = {frame.pipeline->readRawVisibility(uint32_t(i)), gpu, reference::makeReferenceImage(ref),
-                                 reference::makeErrorImage(gpu, ref, edges)};
-        writePng(dir / ("reference_" + n + ".png"), images[2]);
-        writePng(dir / ("error_" + n + ".png"), images[3]);
-        writePng(dir / ("side_by_side_" + n + ".png"), reference::sideBySide(images));
-    }
-    r.edges = edges;
-    return r;
+    r.edges = reference::geometricEdges(dump);
+    for (const reference::DumpLight& light : r.info.lights.value())
+        r.references.push_back(reference::traceSoftReference(embree, dump, light, samples));
+    return compareDumpWithReference(dir, frame, std::move(r));
 }
 
 }  // namespace voltex::test

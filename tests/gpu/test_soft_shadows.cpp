@@ -73,6 +73,21 @@ DemoOptions softOptions(const SoftScene& s, uint32_t frames) {
     return o;
 }
 
+// Appends each light's figures to soft_shadows.tsv and prints them.
+test::SoftResult report(test::SoftResult r, const std::string& scene, const std::string& tag) {
+    std::ofstream tsv(std::filesystem::path(VOLTEX_TEST_OUTPUT_DIR) / "soft_shadows.tsv", std::ios::app);
+    for (size_t i = 0; i < r.lights.size(); ++i) {
+        const reference::SoftMetrics& m = r.lights[i];
+        tsv << scene << '\t' << tag << '\t' << i << '\t' << std::fixed << std::setprecision(4) << m.rmse << '\t'
+            << m.penumbraRmse << '\t' << m.penumbra << '\t' << 100.0 * m.leakShare() << '\t'
+            << 100.0 * m.falseShadowShare() << '\n';
+        std::cout << "[soft] " << scene << " " << tag << " light " << i << ": rmse " << m.rmse << ", penumbra rmse "
+                  << m.penumbraRmse << " (" << m.penumbra << " px), leaks " << 100.0 * m.leakShare() << "% of "
+                  << m.umbra << ", false shadow " << 100.0 * m.falseShadowShare() << "% of " << m.lit << "\n";
+    }
+    return r;
+}
+
 // Renders `frames` frames (orbiting the camera 1 degree per frame about the vertical through
 // its target if asked) and checks every light against the reference.
 test::SoftResult renderAndCheck(const GpuContext& ctx, const SoftScene& s, uint32_t frames, Motion motion,
@@ -80,19 +95,8 @@ test::SoftResult renderAndCheck(const GpuContext& ctx, const SoftScene& s, uint3
     DemoOptions o = softOptions(s, frames);
     if (motion == Motion::Orbit) o.orbitDegrees = 1.0f;  // deferred_demo --orbit 1
     DemoFrame f = renderDemoFrame(ctx, o);
-    test::SoftResult r = test::checkSoftAgainstReference(f, ctx, o, std::string(s.name) + "_" + tag);
-    std::ofstream tsv(std::filesystem::path(VOLTEX_TEST_OUTPUT_DIR) / "soft_shadows.tsv", std::ios::app);
-    for (size_t i = 0; i < r.lights.size(); ++i) {
-        const reference::SoftMetrics& m = r.lights[i];
-        tsv << s.name << (resolutionScale() > 1 ? "_x" + std::to_string(resolutionScale()) : std::string()) << '\t'
-            << tag << '\t' << i << '\t' << std::fixed << std::setprecision(4) << m.rmse << '\t'
-            << m.penumbraRmse << '\t' << m.penumbra << '\t' << 100.0 * m.leakShare() << '\t'
-            << 100.0 * m.falseShadowShare() << '\n';
-        std::cout << "[soft] " << s.name << " " << tag << " light " << i << ": rmse " << m.rmse << ", penumbra rmse "
-                  << m.penumbraRmse << " (" << m.penumbra << " px), leaks " << 100.0 * m.leakShare() << "% of "
-                  << m.umbra << ", false shadow " << 100.0 * m.falseShadowShare() << "% of " << m.lit << "\n";
-    }
-    return r;
+    const std::string scale = resolutionScale() > 1 ? "_x" + std::to_string(resolutionScale()) : std::string();
+    return report(test::checkSoftAgainstReference(f, ctx, o, std::string(s.name) + "_" + tag), s.name + scale, tag);
 }
 
 struct Limits {
@@ -141,6 +145,59 @@ TEST_P(SoftShadows, ConvergeToTheReference) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, SoftShadows, ::testing::ValuesIn(kScenes),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+// At the issue's own resolution, 1920x1080, CI holds the two scenes the issue names first
+// that meet every target there to the targets themselves (the scenes above, at what lavapipe
+// and Embree cover in a minute each, have penumbrae mostly narrower than a pixel; there the
+// one-frame and orbit limits guard the measured figures). Measured on lavapipe (as on the H100,
+// docs/soft_shadows.md "At 1920x1080 on the H100"), penumbra RMSE after 1 frame / 16 still /
+// 16 orbiting: the 5-degree default 0.100 / 0.024 / 0.037, contact 0.063 / 0.014 / 0.022;
+// leaks and false shadow at most 0.04%, orbiting too (the issue sets its leak target for the
+// still camera; it holds for these two moving as well). The 0.53-degree sun is not among them:
+// it misses two targets at this size too (0.210 after one frame, 0.139 orbiting: a penumbra
+// 0.36 px wide, docs/soft_shadows.md "Penumbrae narrower than a pixel"). About a minute a scene
+// on two cores: the 16 still frames continue the first frame's pipeline and reuse its
+// reference.
+const SoftScene kIssueResolutionScenes[] = {
+    {"default_sun_5", "builtin:default", 5.0f, 1.0f, {0, 0, 0}, 1920, 1080},
+    {"contact_sun_5", "builtin:contact", 5.0f, 1.0f, {0, 0, 0}, 1920, 1080},
+};
+const Limits kTargetOneFrame{0.15, 0.001, 0.001};
+const Limits kTargetStatic16{0.05, 0.001, 0.001};
+const Limits kTargetOrbit16{0.10, 0.001, 0.001};
+
+class SoftShadowsAt1080p : public ::testing::TestWithParam<SoftScene> {};
+
+TEST_P(SoftShadowsAt1080p, MeetTheIssuesTargets) {
+    const SoftScene& s = GetParam();
+    auto ctx = test::makeContext();
+    test::requireRayTracing(*ctx);
+    const std::string name = std::string(s.name) + "_1080p";
+    DemoOptions o = test::options(s.scene, ShadowMode::RayQuery, s.width, s.height);
+    o.sunAngle = s.sunAngle;
+    DemoFrame still = renderDemoFrame(*ctx, o);
+    const test::SoftResult first =
+        report(test::checkSoftAgainstReference(still, *ctx, o, name + "_1_frame"), name, "1_frame");
+    expectWithin(first, kTargetOneFrame, "1 frame");
+    // Fifteen more frames of the same still view: the one the reference above was traced for.
+    for (uint32_t i = 1; i < 16; ++i) {
+        still.pipeline->submitFrame();
+        (void)still.pipeline->takeCompletedTimings();
+    }
+    still.pipeline->finish();
+    still.frames = o.frames = 16;
+    expectWithin(report(test::compareSoftWithReference(still, *ctx, o, name + "_16_frames", first), name, "16_frames"),
+                 kTargetStatic16, "16 static frames");
+    o.orbitDegrees = 1.0f;
+    const DemoFrame orbit = renderDemoFrame(*ctx, o);
+    expectWithin(report(test::checkSoftAgainstReference(orbit, *ctx, o, name + "_16_frames_orbit"), name,
+                        "16_frames_orbit"),
+                 kTargetOrbit16, "16 orbiting frames");
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, SoftShadowsAt1080p, ::testing::ValuesIn(kIssueResolutionScenes),
                          [](const auto& info) { return std::string(info.param.name); });
 
 // The soft path with a hard sun traces exactly the spec's mask: the same rays, bit for bit.
