@@ -56,18 +56,26 @@ Buffer::Buffer(const GpuContext& ctx, VkDeviceSize size, VkBufferUsageFlags usag
     }
 }
 
-PerFrameUniform::PerFrameUniform(const GpuContext& ctx, VkDeviceSize size, uint32_t frames, const char* name)
-    : size_(size), stride_(alignUp(size, ctx.properties().limits.minUniformBufferOffsetAlignment)) {
-    buffer_ = Buffer(ctx, stride_ * frames, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                     VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT, name);
-}
-
-PerFrameReadback::PerFrameReadback(const GpuContext& ctx, VkDeviceSize size, uint32_t frames, const char* name)
-    : size_(size), stride_(alignUp(size, ctx.properties().limits.minStorageBufferOffsetAlignment)) {
-    buffer_ = Buffer(ctx, stride_ * frames, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+PerFrameSlices::PerFrameSlices(const GpuContext& ctx, VkDeviceSize size, uint32_t frames, VkDeviceSize alignment,
+                               VkBufferUsageFlags usage, const char* name)
+    : size_(size), stride_(alignUp(size, alignment)) {
+    buffer_ = Buffer(ctx, stride_ * frames, usage,
                      VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT, name);
     memset(buffer_.data(), 0, size_t(stride_ * frames));
 }
+
+char* PerFrameSlices::slice(uint32_t frame, size_t bytes, const char* what) {
+    if (bytes > size_) throw std::logic_error(std::string(what) + ": value larger than its slice");
+    return static_cast<char*>(buffer_.data()) + stride_ * frame;
+}
+
+PerFrameUniform::PerFrameUniform(const GpuContext& ctx, VkDeviceSize size, uint32_t frames, const char* name)
+    : PerFrameSlices(ctx, size, frames, ctx.properties().limits.minUniformBufferOffsetAlignment,
+                     VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, name) {}
+
+PerFrameReadback::PerFrameReadback(const GpuContext& ctx, VkDeviceSize size, uint32_t frames, const char* name)
+    : PerFrameSlices(ctx, size, frames, ctx.properties().limits.minStorageBufferOffsetAlignment,
+                     VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, name) {}
 
 Buffer createDeviceBuffer(const GpuContext& ctx, const void* data, VkDeviceSize size,
                           VkBufferUsageFlags usage, const char* name) {

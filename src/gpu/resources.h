@@ -62,10 +62,31 @@ private:
 // N runs. Two is the usual latency/throughput balance.
 inline constexpr uint32_t kFramesInFlight = 2;
 
-// A host-visible uniform buffer with one slice per frame in flight, bound as
-// UNIFORM_BUFFER_DYNAMIC: the host writes frame f's slice while the GPU may still be reading
-// the other frame's. Slices are minUniformBufferOffsetAlignment apart.
-class PerFrameUniform {
+// A host-visible, host-coherent buffer with one slice per frame in flight, bound as a
+// dynamic descriptor over one slice and offset per frame (DescriptorWriter::perFrame). Slices
+// are `alignment` apart (the device's minimum dynamic offset alignment for the usage).
+class PerFrameSlices {
+public:
+    uint32_t offset(uint32_t frame) const { return uint32_t(stride_ * frame); }
+    VkDeviceSize range() const { return size_; }
+    const Buffer& buffer() const { return buffer_; }
+    explicit operator bool() const { return bool(buffer_); }
+
+protected:
+    PerFrameSlices() = default;
+    PerFrameSlices(const GpuContext& ctx, VkDeviceSize size, uint32_t frames, VkDeviceSize alignment,
+                   VkBufferUsageFlags usage, const char* name);
+    // Frame f's slice, for a value of `bytes` bytes (which must fit: a logic error otherwise).
+    char* slice(uint32_t frame, size_t bytes, const char* what);
+
+private:
+    Buffer buffer_;
+    VkDeviceSize size_ = 0, stride_ = 0;
+};
+
+// Bound as UNIFORM_BUFFER_DYNAMIC: the host writes frame f's slice while the GPU may still
+// be reading the other frame's.
+class PerFrameUniform : public PerFrameSlices {
 public:
     PerFrameUniform() = default;
     PerFrameUniform(const GpuContext& ctx, VkDeviceSize size, uint32_t frames, const char* name);
@@ -73,24 +94,15 @@ public:
     template <typename T>
     void write(uint32_t frame, const T& value) {
         static_assert(std::is_trivially_copyable_v<T>);
-        if (sizeof(T) > size_) throw std::logic_error("PerFrameUniform: value larger than its slice");
-        buffer_.write(value, stride_ * frame);
+        memcpy(slice(frame, sizeof(T), "PerFrameUniform"), &value, sizeof(T));
     }
-    uint32_t offset(uint32_t frame) const { return uint32_t(stride_ * frame); }
-    VkDeviceSize range() const { return size_; }
-    const Buffer& buffer() const { return buffer_; }
-
-private:
-    Buffer buffer_;
-    VkDeviceSize size_ = 0, stride_ = 0;
 };
 
-// A host-visible storage buffer with one slice per frame in flight, bound as
-// STORAGE_BUFFER_DYNAMIC: frame f's shaders write (count into) slice f, and the host reads it
-// back once that frame has completed -- FrameRing::begin() of the slot's next frame, or after
-// waitIdle() -- then zeroes it for the next. The frame must end with a barrier to the host
-// (access::kHostRead): a fence wait alone does not make the device's writes visible to it.
-class PerFrameReadback {
+// Bound as STORAGE_BUFFER_DYNAMIC: frame f's shaders write (count into) slice f, and the host
+// reads it back once that frame has completed -- FrameRing::begin() of the slot's next frame,
+// or after waitIdle() -- then zeroes it for the next. The frame must end with a barrier to the
+// host (access::kHostRead): a fence wait alone does not make the device's writes visible to it.
+class PerFrameReadback : public PerFrameSlices {
 public:
     PerFrameReadback() = default;
     PerFrameReadback(const GpuContext& ctx, VkDeviceSize size, uint32_t frames, const char* name);
@@ -99,21 +111,12 @@ public:
     template <typename T>
     T take(uint32_t frame) {
         static_assert(std::is_trivially_copyable_v<T>);
-        if (sizeof(T) > size_) throw std::logic_error("PerFrameReadback: value larger than its slice");
+        char* data = slice(frame, sizeof(T), "PerFrameReadback");
         T value;
-        char* slice = static_cast<char*>(buffer_.data()) + stride_ * frame;
-        memcpy(&value, slice, sizeof(T));
-        memset(slice, 0, size_t(size_));
+        memcpy(&value, data, sizeof(T));
+        memset(data, 0, size_t(range()));
         return value;
     }
-    uint32_t offset(uint32_t frame) const { return uint32_t(stride_ * frame); }
-    VkDeviceSize range() const { return size_; }
-    const Buffer& buffer() const { return buffer_; }
-    explicit operator bool() const { return bool(buffer_); }
-
-private:
-    Buffer buffer_;
-    VkDeviceSize size_ = 0, stride_ = 0;
 };
 
 // Device-local buffer filled through a staging copy.
