@@ -55,6 +55,13 @@ void FrameRing::submit() {
     ++submitted_;
 }
 
+void FrameRing::abandon() noexcept {
+    if (!recording_) return;
+    // Its result does not matter: begin() resets the pool, which any state the buffer is in allows.
+    (void)vkEndCommandBuffer(slots_[current_].cmd);
+    recording_ = false;
+}
+
 void FrameRing::waitIdle() {
     // Oldest first, so completed_ stays in frame order.
     for (uint64_t i = 0; i < kFramesInFlight; ++i) complete(slots_[(submitted_ + i) % kFramesInFlight]);

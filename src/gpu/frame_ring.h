@@ -33,6 +33,9 @@ public:
     GpuTimer& timer() { return slots_[current_].timer; }
     // Ends and submits the frame begun last.
     void submit();
+    // Ends the frame begun last without submitting it, if it is still open (its recording
+    // threw): the next begin() reuses the slot. Does nothing after submit().
+    void abandon() noexcept;
     // Waits for every frame in flight (their timings become available).
     void waitIdle();
 

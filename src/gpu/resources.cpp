@@ -255,6 +255,9 @@ void uploadImageWithMips(const GpuContext& ctx, const Image& image, const void* 
 }
 
 std::vector<uint8_t> readbackImage(const GpuContext& ctx, const Image& image, uint32_t layer) {
+    if (layer >= image.layers())
+        throw std::out_of_range("readbackImage: layer " + std::to_string(layer) + " of an image of " +
+                                std::to_string(image.layers()));
     size_t bytes = size_t(image.width()) * image.height() * formatBytesPerPixel(image.format());
     Buffer staging(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                    VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,

@@ -163,6 +163,7 @@ public:
     uint32_t width() const { return desc_.width; }
     uint32_t height() const { return desc_.height; }
     uint32_t mipLevels() const { return desc_.mipLevels; }
+    uint32_t layers() const { return desc_.layers; }
     VkExtent2D extent() const { return {desc_.width, desc_.height}; }
     VkImageAspectFlags aspect() const;
     explicit operator bool() const { return bool(image_); }

@@ -168,21 +168,44 @@ void DeferredPipeline::resize(uint32_t width, uint32_t height) {
     if (width == settings_.width && height == settings_.height) return;
     settings_.width = width;
     settings_.height = height;
-    if (ssgiPass_) ssgiPass_->resize(width, height);
-    if (rtResources_) rtResources_->resize(ctx_, width, height);
-    lightingPass_->resize(width, height);
-    tonemapPass_->resize(width, height);
-    if (fxaaPass_) fxaaPass_->resize(width, height);
-    createSizeDependent();
+    try {
+        if (ssgiPass_) ssgiPass_->resize(width, height);
+        if (rtResources_) rtResources_->resize(ctx_, width, height);
+        lightingPass_->resize(width, height);
+        tonemapPass_->resize(width, height);
+        if (fxaaPass_) fxaaPass_->resize(width, height);
+        createSizeDependent();
+    } catch (...) {
+        // Out of memory part way: some passes hold images of the new size, and others'
+        // descriptor sets still name images just retired. Nothing may be rendered until a
+        // resize succeeds; the size 0 makes the next one, even to this size, redo all of it.
+        settings_.width = settings_.height = 0;
+        throw;
+    }
 }
 
 void DeferredPipeline::update(const SceneUpdate& change) {
+    // All or nothing: what can be refused is checked before anything changes, so that a refused
+    // update leaves the pipeline rendering what it did (a light list that became too long
+    // would otherwise throw from inside the next frame).
+    const size_t instances = scene_->scene().instances.size();
+    for (const auto& [instance, transform] : change.instanceTransforms)
+        if (instance >= instances)
+            throw std::out_of_range("update: no instance " + std::to_string(instance) + " of " + std::to_string(instances));
+    if (change.pose && change.pose->instanceTransforms.size() > instances)
+        throw std::out_of_range("update: a pose of " + std::to_string(change.pose->instanceTransforms.size()) +
+                                " instances for a scene of " + std::to_string(instances));
+    DirectionalLight sun = change.light.value_or(light_);
+    const std::vector<LocalLight>* locals = change.localLights ? &*change.localLights : &localLights_;
+    if (change.pose) {
+        if (scene_->scene().lightNode >= 0) sun = change.pose->light;
+        locals = &change.pose->localLights;
+    }
+    checkLightCount(sun, *locals);
+
     if (change.camera) camera_ = *change.camera;
     if (change.light) light_ = *change.light;
-    if (change.localLights) {
-        checkLightCount(light_, *change.localLights);
-        localLights_ = *change.localLights;
-    }
+    if (change.localLights) localLights_ = *change.localLights;
     for (const auto& [instance, transform] : change.instanceTransforms) {
         scene_->setInstanceTransform(instance, transform);
         tlasDirty_ = true;
@@ -271,8 +294,14 @@ void DeferredPipeline::writeShadowLights(uint32_t frame) {
 }
 
 void DeferredPipeline::submitFrame() {
+    if (settings_.width == 0) throw std::logic_error("submitFrame: the last resize() failed; resize again first");
     prepareSoftShadows();
     CommandRecorder rec = frames_.begin();
+    // A frame whose recording throws is ended unsubmitted, not left open: the next one can begin.
+    struct AbandonUnlessSubmitted {
+        FrameRing& ring;
+        ~AbandonUnlessSubmitted() { ring.abandon(); }
+    } abandonUnlessSubmitted{frames_};
     const uint32_t frame = rec.frame();
     collectFrameStats(frame);  // begin() waited for the slot's last frame
     writeFrameUniform(frame);
@@ -299,6 +328,10 @@ void DeferredPipeline::submitFrame() {
             const bool rebuild = refitsSinceRebuild_ == 0 || refitsSinceRebuild_ >= settings_.blasRebuildInterval;
             pass(rebuild ? "blas_rebuild" : "blas_refit", [&] { accel_->recordBlasRefit(rec, rebuild); });
             refitsSinceRebuild_ = rebuild ? 1 : refitsSinceRebuild_ + 1;
+            // The TLAS holds its instances' bounds from their BLASes as they were: deformed
+            // geometry outside them is never traced. A pose moves instances too and marks it
+            // already; a file's morph targets at rest (no pose) and requestBlasRebuild() do not.
+            tlasDirty_ = true;
         }
         deformDirty_ = false;
     }
@@ -331,6 +364,7 @@ void DeferredPipeline::submitFrame() {
     frames_.submit();
     historyValid_ = history_ != nullptr;
     softWasActive_ = softActive_;
+    lightsRendered_ = lightCount();
 }
 
 FrameTimings DeferredPipeline::toTimings(std::vector<std::pair<std::string, double>> passes) {
@@ -408,15 +442,18 @@ Image8 DeferredPipeline::readShadowFactor() const {
 }
 
 Image8 DeferredPipeline::readVisibility(uint32_t index) const {
-    if (index >= lightCount())
-        throw std::out_of_range("light " + std::to_string(index) + " of " + std::to_string(lightCount()));
+    // The images hold the lights of the last frame submitted; an update() since may have
+    // changed the list without a frame that renders it.
+    if (index >= lightsRendered_)
+        throw std::out_of_range("light " + std::to_string(index) + " of the " + std::to_string(lightsRendered_) +
+                                " the last frame rendered");
     // Hard shadows from the sun alone: the visibility is the shadow factor.
     if (!softWasActive_) return readShadowFactor();
     return readVisibilityLayer(ctx_, denoisePass_->output(), index);
 }
 
 Image8 DeferredPipeline::readRawVisibility(uint32_t index) const {
-    if (!softWasActive_ || index >= lightCount()) return readVisibility(index);  // the same answer or error
+    if (!softWasActive_ || index >= lightsRendered_) return readVisibility(index);  // the same answer or error
     return readVisibilityLayer(ctx_, softPass_->rawVisibility(), index);
 }
 

@@ -219,6 +219,7 @@ private:
     gpu::ShadowLightsUniform lastShadowLights_{};
     bool softActive_ = false;      // this frame takes the soft path
     bool softWasActive_ = false;   // the last frame did (its accumulation is usable)
+    uint32_t lightsRendered_ = 0;  // lightCount() of the last frame submitted: its images' layers
     Image litVisibility_;          // 1x1x1 RG16F = 1, bound at binding 9 when soft is off
     std::unique_ptr<DeferredLightingPass> lightingPass_;
     std::unique_ptr<TransparentPass> transparentPass_;

@@ -87,6 +87,55 @@ TEST(AnimatedDebianModels, SkinAndMorphDeformOnTheGpu) {
     }
 }
 
+// Morph targets at rest (a file with morph targets and no animation: the mesh takes its
+// default weights, deformed once on the GPU, no pose) cast the deformed mesh's shadow: the
+// TLAS is rebuilt over the deformed BLASes' bounds. Every object of the default scene is
+// collapsed to its centroid in its base vertices and restored by one target at weight 1, so
+// its shadow must be the rigid scene's. (Until 2026-12-22 the TLAS kept the collapsed
+// bounds: 1280 of the rigid scene's 2905 shadowed pixels at 320x180.)
+TEST(MorphAtRest, CastsTheDeformedMeshesShadowInBothVariants) {
+    auto ctx = test::makeContext();
+    test::requireRayTracing(*ctx);
+    const Scene rigid = test::hardSunScene("builtin:default");
+    Scene morphed = rigid;
+    for (Mesh& m : morphed.meshes) {
+        if (m.name == "ground") continue;
+        glm::vec3 centroid(0.0f);
+        for (const Vertex& v : m.vertices) centroid += v.position;
+        centroid /= float(m.vertices.size());
+        std::vector<glm::vec3> deltas;
+        for (Vertex& v : m.vertices) {
+            deltas.push_back(v.position - centroid);
+            v.position = centroid;
+        }
+        m.deformation.targetPositions = {deltas};
+        m.deformation.targetNormals = {{}};  // one (empty: no normal deltas) per target
+        m.deformation.defaultWeights = {1.0f};
+    }
+    for (ShadowBackend backend : {ShadowBackend::RayQuery, ShadowBackend::Pipeline}) {
+        RenderSettings rs;
+        rs.width = 320;
+        rs.height = 180;
+        rs.backend = backend;
+        rs.ibl.enabled = false;
+        DeferredPipeline a(*ctx, rigid, rs);
+        a.renderFrame();
+        DeferredPipeline b(*ctx, morphed, rs);
+        b.renderFrame();
+        const Image8 ma = a.readShadowFactor(), mb = b.readShadowFactor();
+        ASSERT_EQ(ma.pixels.size(), mb.pixels.size());
+        size_t shadowed = 0, differing = 0;
+        for (size_t i = 0; i < ma.pixels.size(); ++i) {
+            shadowed += ma.pixels[i] < 128;
+            differing += (ma.pixels[i] < 128) != (mb.pixels[i] < 128);
+        }
+        EXPECT_GT(shadowed, 1000u);
+        // The restored vertices are centroid + (v - centroid): equal to v but for rounding.
+        EXPECT_LE(differing, shadowed / 200) << "backend " << int(backend);
+    }
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
 // Motion vectors (G-buffer target 5): pixels from each pixel to where its surface was the
 // frame before, for camera motion (checked against the reprojection of the G-buffer's world
 // positions), instance motion and skinning.

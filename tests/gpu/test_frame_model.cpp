@@ -6,6 +6,8 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "common/errors.h"
+#include "gpu/frame_ring.h"
 #include "gpu_test_support.h"
 #include "scene/image_io.h"
 
@@ -213,6 +215,66 @@ TEST(SyncValidation, IsOnAndCatchesAMissingBarrier) {
 
 // Deferred destruction: an object retired while work is in flight lives until that work
 // completes; with nothing in flight it goes at once.
+// A refused update changes nothing. The sun turned on over a scene that already has the most
+// point and spot lights a frame holds would make the light list one too long: update()
+// refuses it before it changes anything (until 2026-12-22 it took the camera and the sun and
+// the next frame threw from inside its recording, which left the frame ring open, so every
+// frame after threw too). Then the pipeline renders on, and the lights the last frame drew
+// are what readVisibility() may read: a light added since is refused, not read from a layer
+// its images do not have.
+TEST(FrameModelUpdates, ARefusedUpdateChangesNothing) {
+    auto ctx = test::makeContext();
+    test::requireRayTracing(*ctx);
+    Scene scene = loadScene("builtin:room");
+    ASSERT_FALSE(scene.light.enabled());
+    const std::vector<LocalLight> few(scene.localLights.begin(), scene.localLights.begin() + 2);
+    std::vector<LocalLight> most = scene.localLights;
+    while (most.size() < VOLTEX_MAX_SHADOW_LIGHTS) most.push_back(scene.localLights[most.size() % scene.localLights.size()]);
+    scene.localLights = most;
+    DeferredPipeline p(*ctx, scene, settings(ShadowBackend::RayQuery, 64, 48));
+    p.renderFrame();
+
+    DirectionalLight sun;
+    sun.angularDiameter = glm::radians(1.0f);
+    Camera moved = p.camera();
+    moved.eye += glm::vec3(1.0f, 0.0f, 0.0f);
+    EXPECT_THROW(p.update({.camera = moved, .light = sun}), UserError);
+    EXPECT_FALSE(p.light().enabled());
+    EXPECT_EQ(p.camera().eye, scene.camera.eye);
+    EXPECT_THROW(p.update({.instanceTransforms = {{uint32_t(scene.instances.size()), glm::mat4(1.0f)}}}),
+                 std::out_of_range);
+    EXPECT_NO_THROW(p.renderFrame());
+    EXPECT_EQ(p.lightCount(), VOLTEX_MAX_SHADOW_LIGHTS);
+
+    p.update({.localLights = few});
+    p.renderFrame();
+    p.update({.localLights = most});
+    EXPECT_THROW((void)p.readVisibility(2), std::out_of_range);  // the last frame drew 2 lights
+    EXPECT_NO_THROW((void)p.readVisibility(1));
+    p.renderFrame();
+    EXPECT_NO_THROW((void)p.readVisibility(VOLTEX_MAX_SHADOW_LIGHTS - 1));
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
+// A frame whose recording throws is ended without being submitted (FrameRing::abandon()), and
+// the ring begins the next one in the same slot.
+TEST(FrameModelUpdates, AnAbandonedFrameLeavesTheRingUsable) {
+    auto ctx = test::makeContext();
+    FrameRing ring(*ctx, 4);
+    (void)ring.begin();
+    EXPECT_THROW((void)ring.begin(), std::logic_error);  // still open
+    ring.abandon();
+    EXPECT_EQ(ring.framesSubmitted(), 0u);
+    (void)ring.begin();
+    ring.submit();
+    ring.abandon();  // nothing open: nothing to do
+    (void)ring.begin();
+    ring.submit();
+    ring.waitIdle();
+    EXPECT_EQ(ring.framesSubmitted(), 2u);
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
 TEST(DeferredDestruction, RetiredObjectsOutliveTheirSubmissions) {
     auto ctx = test::makeContext();
     ctx->retire(Buffer(*ctx, 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "idle"));
