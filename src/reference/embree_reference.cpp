@@ -363,6 +363,8 @@ voltex::Image8 readGreyImage(const std::filesystem::path& path, uint32_t width,
 
 }  // namespace
 
+constexpr float kMaxDumpCoordinate = 1e15f;
+
 DumpData readDump(const std::filesystem::path& dir) {
     std::error_code ec;
     if (!std::filesystem::is_directory(dir, ec)) {
@@ -391,6 +393,16 @@ DumpData readDump(const std::filesystem::path& dir) {
                                  sizeText(normal.width, normal.height) +
                                  " but position.pfm is " +
                                  sizeText(position.width, position.height) + ".");
+    }
+    // A ray from beyond ~1.8e18 is outside what Embree traces (it asserts); no float scene
+    // Voltex renders has surfaces out there, so such a value is a corrupt or foreign file.
+    for (size_t i = 0; i < position.pixels.size(); ++i) {
+        const glm::vec3 p = position.pixels[i];
+        if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) &&
+            std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) > kMaxDumpCoordinate)
+            throw std::runtime_error(positionPath.string() + ": pixel (" + std::to_string(i % position.width) + ", " +
+                                     std::to_string(i / position.width) + ") lies farther than 1e15 from the origin; " +
+                                     "not a position Voltex writes.");
     }
     voltex::Image8 shadow = readGreyImage(shadowPath, position.width, position.height);
 

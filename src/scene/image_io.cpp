@@ -171,10 +171,22 @@ void writePng(const std::filesystem::path& path, const Image8& image) {
                                    " bytes, expected " + std::to_string(expected));
     }
     int stride = int(image.width * image.channels);
-    if (!stbi_write_png(path.string().c_str(), int(image.width), int(image.height),
-                        int(image.channels), image.pixels.data(), stride)) {
-        throw imageError(path, "cannot write PNG file");
+    // Encoded in memory and written here: stbi_write_png() reports only a failed open, not a
+    // failed write (a full disk, /proc), which would leave a broken file reported as written.
+    std::vector<char> encoded;
+    auto append = [](void* context, void* data, int size) {
+        auto* out = static_cast<std::vector<char>*>(context);
+        out->insert(out->end(), static_cast<char*>(data), static_cast<char*>(data) + size);
+    };
+    if (!stbi_write_png_to_func(append, &encoded, int(image.width), int(image.height), int(image.channels),
+                                image.pixels.data(), stride)) {
+        throw imageError(path, "cannot encode the PNG");
     }
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    if (!out) throw imageError(path, "cannot open file for writing");
+    out.write(encoded.data(), std::streamsize(encoded.size()));
+    out.close();
+    if (!out) throw imageError(path, "write error");
 }
 
 Image8 readPng(const std::filesystem::path& path) {

@@ -630,6 +630,26 @@ TEST(ReferenceReadDump, ReportsMissingAndMismatchedFiles) {
     EXPECT_NE(message(tmp.path).find("normal.pfm"), std::string::npos);
 }
 
+// A position Embree could not start a ray from (it asserts beyond ~1.8e18: a corrupt file, or
+// a big-endian PFM read as little-endian) is refused with the file and pixel named.
+TEST(ReferenceReadDump, RefusesPositionsNoRendererWrote) {
+    TempDir tmp;
+    writeTestDump(tmp.path, 4, 3, 4);
+    voltex::ImageRgb32f pos = voltex::readPfm(tmp.path / "position.pfm");
+    pos.pixels[6] = glm::vec3(1e20f, 0.0f, 0.0f);
+    voltex::writePfm(tmp.path / "position.pfm", pos);
+    try {
+        ref::readDump(tmp.path);
+        ADD_FAILURE() << "no error";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("position.pfm: pixel (2, 1) lies farther than 1e15"), std::string::npos)
+            << e.what();
+    }
+    pos.pixels[6] = glm::vec3(1e14f, 0.0f, 0.0f);  // far, but traceable
+    voltex::writePfm(tmp.path / "position.pfm", pos);
+    EXPECT_NO_THROW(ref::readDump(tmp.path));
+}
+
 TEST(ReferenceDumpInfo, ParsesTheFieldsItNeeds) {
     const ref::DumpInfo info = ref::parseDumpInfo(R"({
         "backend": "rayquery", "scene": "builtin:default \u00e9", "scale": 100,

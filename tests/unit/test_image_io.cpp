@@ -103,6 +103,18 @@ TEST_F(ImageIoTest, PngRejectsBadInput) {
     expectErrorNaming(file("not_a.png"), [&] { readPng(file("not_a.png")); });
 }
 
+// A write that fails after the file opened (a full disk) is an error, not a PNG reported
+// written: /dev/full opens and then refuses every byte.
+TEST_F(ImageIoTest, PngWriteErrorsAreReported) {
+    Image8 image{4, 4, 1, std::vector<uint8_t>(16, 7)};
+    try {
+        writePng("/dev/full", image);
+        ADD_FAILURE() << "no error";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("/dev/full: write error"), std::string::npos) << e.what();
+    }
+}
+
 TEST_F(ImageIoTest, PfmRoundTripIsExact) {
     ImageRgb32f image;
     image.width = 4;
