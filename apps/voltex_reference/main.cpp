@@ -128,9 +128,15 @@ Options parseArguments(const std::vector<std::string>& args) {
     cl.option("--scene", [&](const std::string& v) { o.scene = parsePath("--scene", v); });
     cl.option("--scale", [&](const std::string& v) {
         o.scale = parseDouble("--scale", v);
-        if (!(*o.scale > 0.0)) throw UsageError("--scale must be positive, not '" + v + "'.");
+        if (!(*o.scale >= voltex::kMinSceneScale && *o.scale <= voltex::kMaxSceneScale))
+            throw UsageError("--scale must be from 0.0001 to 10000 (deferred_demo's range), not '" + v + "'.");
     });
-    cl.option("--translate", [&](const std::string& v) { o.translate = parseDVec3("--translate", v); });
+    cl.option("--translate", [&](const std::string& v) {
+        o.translate = parseDVec3("--translate", v);
+        for (int i = 0; i < 3; ++i)
+            if (!(std::abs((*o.translate)[i]) <= voltex::kMaxSceneCoordinate))
+                throw UsageError("--translate coordinates must be within 1e7 of the origin, not '" + v + "'.");
+    });
     cl.option("--light", [&](const std::string& v) { o.light = parseDVec3("--light", v); });
     cl.option("--min-agreement", [&](const std::string& v) { o.minAgreement = fraction("--min-agreement", v); });
     cl.option("--edge-radius", [&](const std::string& v) { o.edgeRadius = int(parseUint("--edge-radius", v, 0, 64)); });

@@ -1,5 +1,7 @@
 #include "app/cli.h"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "common/cli_parse.h"
@@ -12,6 +14,12 @@ namespace voltex {
 namespace {
 
 [[noreturn]] void bad(const std::string& msg) { throw UserError(msg, 2); }
+
+// One component of --camera or --translate, within kMaxSceneCoordinate.
+void checkCoordinate(const char* flag, float c, const std::string& text) {
+    if (!(std::abs(c) <= kMaxSceneCoordinate))
+        bad(std::string(flag) + " coordinates must be within 1e7 of the origin, not '" + text + "'");
+}
 
 // Indexed by VOLTEX_VIEW_*.
 constexpr std::string_view kViewModes[] = {"final", "albedo", "normal", "position", "depth", "shadow", "ssgi", "ao"};
@@ -85,9 +93,12 @@ DemoOptions parseDemoArgs(const std::vector<std::string>& args) {
     cl.option("--out", [&](const std::string& v) { o.out = parsePath("--out", v); });
     cl.option("--shadows", [&](const std::string& v) { o.shadows = parseShadowMode(v); });
     cl.option("--light-dir", [&](const std::string& v) {
-        const glm::vec3 d = parseVec3("--light-dir", v);
-        if (glm::length(d) < 1e-6f) bad("--light-dir must not be the zero vector");
-        o.lightDir = glm::normalize(d);
+        // Only the direction counts: normalized in double, over its largest component first,
+        // so that 1e20,0,0 is +X rather than a NaN (float's square of 1e20 overflows).
+        glm::dvec3 d = parseDVec3("--light-dir", v);
+        const double largest = std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)});
+        if (largest == 0.0) bad("--light-dir must not be the zero vector");
+        o.lightDir = glm::vec3(glm::normalize(d / largest));
     });
     cl.option("--sun-angle", [&](const std::string& v) {
         const float deg = parseFloat("--sun-angle", v);
@@ -103,6 +114,7 @@ DemoOptions parseDemoArgs(const std::vector<std::string>& args) {
     cl.option("--shadow-rays", [&](const std::string& v) { o.shadowRays = parseUint("--shadow-rays", v, 1, 64); });
     cl.option("--camera", [&](const std::string& v) {
         const std::vector<float> f = parseFloats("--camera", v, 6);
+        for (float c : f) checkCoordinate("--camera", c, v);
         const glm::vec3 eye{f[0], f[1], f[2]}, target{f[3], f[4], f[5]};
         if (glm::length(eye - target) < 1e-9f) bad("--camera eye and target must differ");
         o.camera = std::make_pair(eye, target);
@@ -121,9 +133,13 @@ DemoOptions parseDemoArgs(const std::vector<std::string>& args) {
     cl.option("--dump-dir", [&](const std::string& v) { o.dumpDir = parsePath("--dump-dir", v); });
     cl.option("--scale", [&](const std::string& v) {
         o.scale = parseFloat("--scale", v);
-        if (o.scale <= 0.0f) bad("--scale must be positive, not '" + v + "'");
+        if (!(o.scale >= kMinSceneScale && o.scale <= kMaxSceneScale))
+            bad("--scale must be from 0.0001 to 10000, not '" + v + "'");
     });
-    cl.option("--translate", [&](const std::string& v) { o.translate = parseVec3("--translate", v); });
+    cl.option("--translate", [&](const std::string& v) {
+        o.translate = parseVec3("--translate", v);
+        for (int i = 0; i < 3; ++i) checkCoordinate("--translate", o.translate[i], v);
+    });
     cl.option("--ibl", [&](const std::string& v) { o.ibl = parseOnOff("--ibl", v); });
     cl.option("--ssgi", [&](const std::string& v) { o.ssgi = parseOnOff("--ssgi", v); });
     cl.option("--env", [&](const std::string& v) { o.env = parsePath("--env", v); });

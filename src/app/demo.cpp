@@ -166,8 +166,16 @@ double residentMiB() {
 
 namespace {
 std::string json(const glm::vec3& v) {
+    // JSON has no NaN or infinity: a component that is one is written null (a reader refuses
+    // the field instead of the whole file, "-nan" being no JSON at all).
     std::ostringstream s;
-    s << std::setprecision(9) << "[" << v.x << ", " << v.y << ", " << v.z << "]";
+    s << std::setprecision(9) << "[";
+    for (int i = 0; i < 3; ++i) {
+        if (i) s << ", ";
+        if (std::isfinite(v[i])) s << v[i];
+        else s << "null";
+    }
+    s << "]";
     return s.str();
 }
 std::string quoted(const std::string& text) {

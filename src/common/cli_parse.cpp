@@ -73,7 +73,14 @@ CommandLine::CommandLine() : app_(std::make_unique<CLI::App>()) {
 CommandLine::~CommandLine() = default;
 
 void CommandLine::option(const std::string& names, std::function<void(const std::string&)> handler) {
-    app_->add_option_function<std::string>(names, std::move(handler))->trigger_on_parse();
+    // CLI11 takes the next argument as the value whatever it is, so "--out --auto-frame" would
+    // write a file named --auto-frame and drop the flag. No value starts with "--" (negative
+    // numbers have one dash): such a one is the next option, and this one's value is missing.
+    const std::string name = names.substr(0, names.find(','));
+    app_->add_option_function<std::string>(names, [name, handler = std::move(handler)](const std::string& value) {
+            if (value.rfind("--", 0) == 0) bad(name + " needs a value, not the option " + inQuotes(value));
+            handler(value);
+        })->trigger_on_parse();
 }
 
 void CommandLine::flag(const std::string& names, std::function<void()> handler) {

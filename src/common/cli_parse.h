@@ -38,7 +38,8 @@ public:
     CommandLine& operator=(const CommandLine&) = delete;
 
     // `names`: comma-separated, e.g. "--verbose,-v". `--name=value` works as `--name value`,
-    // and a value may start with '-' (--translate -5,0,0).
+    // and a value may start with '-' (--translate -5,0,0) but not with "--" (the next option:
+    // "--out needs a value, not the option '--auto-frame'").
     void option(const std::string& names, std::function<void(const std::string& value)> handler);
     void flag(const std::string& names, std::function<void()> handler);
 

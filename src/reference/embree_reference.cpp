@@ -553,13 +553,19 @@ DumpInfo parseDumpInfo(const std::string& jsonText, const std::string& source) {
         info.ground = voltex::GroundPlane{glm::vec3(*center), float(half->get<double>())};
     }
     if (const Json* f = field(root, "time")) {
-        if (!f->is_number()) badField(source, "time", "a number");
+        if (!f->is_number() || !(f->get<double>() >= 0.0 && f->get<double>() <= 1e9))
+            badField(source, "time", "a number of seconds from 0 to 1e9");
         info.time = f->get<double>();
     }
     if (const Json* f = field(root, "scale")) {
-        if (!f->is_number()) badField(source, "scale", "a number");
+        if (!f->is_number() || !(f->get<double>() >= voltex::kMinSceneScale && f->get<double>() <= voltex::kMaxSceneScale))
+            badField(source, "scale", "a number from 0.0001 to 10000");
         info.scale = f->get<double>();
     }
+    if (info.translate)
+        for (int i = 0; i < 3; ++i)
+            if (!(std::abs((*info.translate)[i]) <= voltex::kMaxSceneCoordinate))
+                badField(source, "translate", "3 numbers within 1e7 of the origin");
     if (const Json* f = field(root, "lights")) {
         if (!f->is_array()) badField(source, "lights", "an array");
         info.lights.emplace();

@@ -94,7 +94,12 @@ Scene loadSceneFile(const std::filesystem::path& path, const LoadLimits& limits)
 
 Scene loadScene(const std::string& spec, const LoadLimits& limits) {
     static const std::string prefix = "builtin:";
-    if (spec.rfind(prefix, 0) == 0) return makeBuiltinScene(spec.substr(prefix.size()));
+    if (spec.rfind(prefix, 0) == 0) {
+        // The limits hold for the built-in scenes too (--max-triangles 100 builtin:default).
+        Scene scene = makeBuiltinScene(spec.substr(prefix.size()));
+        checkLoadedScene(spec, scene, limits);
+        return scene;
+    }
     return loadSceneFile(spec, limits);
 }
 

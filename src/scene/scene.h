@@ -339,6 +339,11 @@ Scene loadScene(const std::string& spec, const LoadLimits& limits = {});
 // Applies world = T * world to every instance, the camera and the root of the node hierarchy
 // (light direction is unchanged because a uniform scale plus translation keeps directions).
 void transformScene(Scene& scene, float scale, const glm::vec3& translate);
+// What --scale, --translate and --camera accept (and a dump's info.json): the suite's
+// extremes (a 1:100 diorama, a city 100 times over 20 km out) with room to spare. Beyond them
+// a float scene renders as noise (a scale of 1e30 drew one colour) or not at all.
+inline constexpr float kMinSceneScale = 1e-4f, kMaxSceneScale = 1e4f;
+inline constexpr float kMaxSceneCoordinate = 1e7f;  // any component of a translation or camera
 
 // Rotates a Z-up scene (CAD, 3D scans, Blender exports without +Y up) so that its +Z becomes
 // the renderer's +Y: instances, the node hierarchy's root, the file's camera and the file's

@@ -151,6 +151,8 @@ TEST(DemoCli, BadValuesAreUsageErrors) {
         {"--exposure", "auto"}, {"--sun-intensity", "-1"}, {"--sun-intensity", "1e7"}, {"--sun-intensity", "inf"},
         {"--sun-intensity", "100klux"}, {"--aa", "smaa"}, {"--aa", "on"},
         {"--orbit", "46"}, {"--orbit", "-90"}, {"--orbit", "nan"}, {"--orbit", "1deg"},
+        {"--scale", "1e30"}, {"--scale", "1e-30"}, {"--translate", "3e38,0,0"}, {"--translate", "0,-2e7,0"},
+        {"--camera", "1e30,1e30,1e30,0,0,0"}, {"--out", "--auto-frame"}, {"--dump-dir", "--validation"},
         {"stray"}};
     for (const auto& args : bad) {
         try {
@@ -187,6 +189,20 @@ TEST(DemoCli, MessagesNameTheFlagAndTheValue) {
     EXPECT_EQ(message({"--exposure", "40"}), "--exposure must be an EV100 from -10 to 30, not '40'");
     EXPECT_EQ(message({"--sun-intensity", "-5"}), "--sun-intensity must be from 0 to 1000000 lux, not '-5'");
     EXPECT_EQ(message({"--aa", "msaa"}), "--aa must be fxaa or off, not 'msaa'");
+    EXPECT_EQ(message({"--scale", "1e30"}), "--scale must be from 0.0001 to 10000, not '1e30'");
+    EXPECT_EQ(message({"--translate", "3e38,0,0"}), "--translate coordinates must be within 1e7 of the origin, not '3e38,0,0'");
+    EXPECT_EQ(message({"--out", "--auto-frame"}), "--out needs a value, not the option '--auto-frame'");
+}
+
+// Only the light's direction counts: a huge vector is normalized without overflowing (a float
+// square of 1e20 is infinite: the dump's light_direction came out NaN).
+TEST(DemoCli, AHugeLightDirectionIsItsDirection) {
+    const DemoOptions o = parseDemoArgs({"--light-dir", "1e20,0,-1e20"});
+    ASSERT_TRUE(o.lightDir.has_value());
+    EXPECT_NEAR(o.lightDir->x, 0.70710678f, 1e-6f);
+    EXPECT_EQ(o.lightDir->y, 0.0f);
+    EXPECT_NEAR(o.lightDir->z, -0.70710678f, 1e-6f);
+    EXPECT_EQ(parseDemoArgs({"--scale", "0.0001", "--translate", "-1e7,0,1e7"}).scale, 0.0001f);
 }
 
 // prepareScene applies the camera flags on the CPU: what the GPU tests then render.

@@ -112,9 +112,10 @@ Parsed parse(const std::vector<std::string>& args) {
 TEST(CommandLine, CallsHandlersInCommandLineOrder) {
     EXPECT_EQ(parse({"--size", "1", "-v", "--name", "a", "--size=2", "-n", "b"}).events,
               (std::vector<std::string>{"size=1", "verbose", "name=a", "size=2", "name=b"}));
-    // A value is taken whatever it looks like: negative numbers, other flags' names, nothing.
-    EXPECT_EQ(parse({"--size", "-5,0,0", "--name", "--verbose", "--size", ""}).events,
-              (std::vector<std::string>{"size=-5,0,0", "name=--verbose", "size="}));
+    // A value may be a negative number or nothing (the handler judges it), but not the next
+    // option (UsageErrorsAreOneSentence).
+    EXPECT_EQ(parse({"--size", "-5,0,0", "--name", "-", "--size", ""}).events,
+              (std::vector<std::string>{"size=-5,0,0", "name=-", "size="}));
     EXPECT_TRUE(parse({}).events.empty());
 }
 
@@ -124,6 +125,10 @@ TEST(CommandLine, UsageErrorsAreOneSentence) {
     EXPECT_EQ(usageError([] { parse({"stray"}); }), "unexpected argument 'stray' (see --help)");
     EXPECT_EQ(usageError([] { parse({"--verbose", "--size"}); }), "--size needs a value");
     EXPECT_EQ(usageError([] { parse({"--size="}); }), "--size needs a value");
+    // An option where the value should be: "--out --auto-frame" wrote a file named --auto-frame.
+    EXPECT_EQ(usageError([] { parse({"--name", "--verbose"}); }), "--name needs a value, not the option '--verbose'");
+    EXPECT_EQ(usageError([] { parse({"-n", "--size", "3"}); }), "--name needs a value, not the option '--size'");
+    EXPECT_EQ(usageError([] { parse({"--size=--name"}); }), "--size needs a value, not the option '--name'");
     EXPECT_EQ(usageError([] { parse({"--verbose=no"}); }), "--verbose takes no value, got 'no'");
     // --help is each app's own option, not CLI11's.
     EXPECT_EQ(usageError([] { parse({"--help"}); }), "unknown option '--help' (see --help)");

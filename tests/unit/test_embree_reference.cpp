@@ -681,6 +681,14 @@ TEST(ReferenceDumpInfo, RejectsMalformedJsonAndWrongTypes) {
     EXPECT_THROW(ref::parseDumpInfo("{\"up\": \"x\"}"), std::runtime_error);
     EXPECT_THROW(ref::parseDumpInfo("{\"ignore_required\": 1}"), std::runtime_error);
     EXPECT_THROW(ref::parseDumpInfo("{} x"), std::runtime_error);
+    // Numbers no renderer wrote: they overflowed the float transform or posed a scene at an
+    // impossible time, and read as a failed comparison rather than a bad file.
+    EXPECT_THROW(ref::parseDumpInfo("{\"scale\": 1e39}"), std::runtime_error);
+    EXPECT_THROW(ref::parseDumpInfo("{\"scale\": 0}"), std::runtime_error);
+    EXPECT_THROW(ref::parseDumpInfo("{\"time\": -5}"), std::runtime_error);
+    EXPECT_THROW(ref::parseDumpInfo("{\"time\": 1e300}"), std::runtime_error);
+    EXPECT_THROW(ref::parseDumpInfo("{\"translate\": [1e39, 0, 0]}"), std::runtime_error);
+    EXPECT_NO_THROW(ref::parseDumpInfo("{\"scale\": 100, \"translate\": [20000, 0, 0], \"time\": 2.5}"));
     try {
         ref::parseDumpInfo("{\n\"a\": tru}", "DIR/info.json");
         FAIL() << "no error";

@@ -377,6 +377,10 @@ TEST(LoadLimits, TrianglesVerticesAndTextureBytes) {
     limits.maxTriangles = 0;
     EXPECT_NE(errorOf([&] { loadSceneFile(gltf, limits); }).find("above the limit of 0"),
               std::string::npos);
+    // The built-in scenes are held to the same limits (--max-triangles 100 builtin:default).
+    limits.maxTriangles = 100;
+    EXPECT_NE(errorOf([&] { loadScene("builtin:default", limits); }).find("builtin:default: draws 2636 triangles, above the limit of 100"),
+              std::string::npos);
 
     Image8 png{4, 2, 3, std::vector<uint8_t>(24, 200)};
     writePng(tmp.path() / "t.png", png);
