@@ -17,7 +17,7 @@ set(common_pch <vector> <string> <memory> <span> <functional> <stdexcept> <glm/g
 # included only by these .cpp files.
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-add_library(voltex_common STATIC common/cli_parse.cpp common/json_read.cpp)
+add_library(voltex_common STATIC common/cli_parse.cpp common/json_read.cpp common/message_text.cpp)
 target_include_directories(voltex_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
 target_link_libraries(voltex_common PUBLIC nlohmann_json::nlohmann_json PRIVATE CLI11::CLI11)
 

@@ -12,6 +12,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "common/message_text.h"
 #include "gpu/vk_check.h"
 #include "scene/animation.h"
 #include "scene/image_io.h"
@@ -295,10 +296,10 @@ int runReportingErrors(std::ostream& err, const std::function<int()>& body) {
     try {
         return body();
     } catch (const UserError& e) {
-        err << "error: " << e.what() << "\n";
+        err << "error: " << messageLine(e.what(), 1000) << "\n";
         return e.exitCode;
     } catch (const std::exception& e) {  // SceneError, VulkanError, I/O
-        err << "error: " << e.what() << "\n";
+        err << "error: " << messageLine(e.what(), 1000) << "\n";
         return 1;
     }
 }

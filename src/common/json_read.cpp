@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/message_text.h"
+
 namespace voltex {
 
 nlohmann::ordered_json parseJsonDocument(const std::string& text, const std::string& source) {
@@ -31,7 +33,7 @@ nlohmann::ordered_json parseJsonDocument(const std::string& text, const std::str
         // what() is "[json.exception.parse_error.101] parse error at line 2, column 6: ...":
         // the bracketed id means nothing to a user.
         const std::string what = e.what();
-        throw std::runtime_error(source + ": " + what.substr(what.find(']') + 2) + ".");
+        throw std::runtime_error(source + ": " + messageLine(what.substr(what.find(']') + 2)) + ".");
     }
 }
 

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <iostream>
 
+#include "common/message_text.h"
 #include "scene/file_io.h"
 #include "scene/gltf_precheck.h"
 
@@ -50,13 +51,6 @@ bool captureImage(tinygltf::Image* image, const int index, std::string*, std::st
         static_cast<CapturedImages*>(user)->bytes[index].assign(bytes, bytes + size);
     }
     return true;
-}
-
-std::string firstLine(const std::string& text) {
-    size_t start = text.find_first_not_of(" \t\r\n");
-    if (start == std::string::npos) return {};
-    size_t end = text.find_first_of("\r\n", start);
-    return text.substr(start, end == std::string::npos ? std::string::npos : end - start);
 }
 
 }  // namespace
@@ -125,15 +119,15 @@ void GltfLoader::parse() {
         throw error(std::string("cannot parse glTF (") + e.what() + ")");
     }
     if (!ok) {
-        std::string reason = firstLine(err);
-        if (reason.empty()) reason = firstLine(warnings);
+        std::string reason = messageLine(err);
+        if (reason.empty()) reason = messageLine(warnings);
         if (reason.empty()) reason = "tinygltf could not load the file";
         throw error(reason);
     }
     for (size_t start = 0; start < warnings.size();) {
         size_t end = warnings.find('\n', start);
         std::string line = warnings.substr(start, end == std::string::npos ? end : end - start);
-        if (!firstLine(line).empty()) warn(line);
+        if (const std::string shown = messageLine(line); !shown.empty()) warn(shown);
         if (end == std::string::npos) break;
         start = end + 1;
     }
