@@ -246,6 +246,10 @@ int benchMain(const std::vector<std::string>& args, std::ostream& out, std::ostr
             } else {
                 d.frames = o.frames;
             }
+            if (o.dynamicResolution) {
+                d.width = o.dynamicResolution->width;
+                d.height = o.dynamicResolution->height;
+            }
             if (!o.dynamicInstances.empty()) d.instanceCounts = o.dynamicInstances;
             if (!o.dynamicTriangles.empty()) d.skinnedTriangles = o.dynamicTriangles;
             runDynamicBench(ctx, d, out);

@@ -98,7 +98,11 @@ BenchOptions parseBenchArgs(const std::vector<std::string>& args) {
     cl.option("--backends", [&](const std::string& v) { applyBackends(o, v); });
     cl.option("--warmup", [&](const std::string& v) { warmup = parseUint("--warmup", v, 0, 100000); });
     cl.option("--frames", [&](const std::string& v) { frames = parseUint("--frames", v, 1, 100000); });
-    cl.option("--ssgi", [&](const std::string& v) { o.ssgi = parseOnOff("--ssgi", v); });
+    bool ssgiGiven = false;
+    cl.option("--ssgi", [&](const std::string& v) {
+        o.ssgi = parseOnOff("--ssgi", v);
+        ssgiGiven = true;
+    });
     cl.flag("--no-embree", [&] { o.embree = false; });
     cl.flag("--dynamic", [&] { o.dynamic = true; });
     auto counts = [&](const char* flag, const std::string& v, uint32_t max) {
@@ -143,6 +147,39 @@ BenchOptions parseBenchArgs(const std::vector<std::string>& args) {
             if (b == ShadowBackend::Pcf) bad("--backends pcf does not go with --soft: the soft path is ray traced");
     }
 
+    if (o.dynamic) {
+        // --dynamic measures its own moving scenes at one size, with no CPU comparison, report
+        // or images: what it would not use is refused, as for --soft.
+        const std::pair<bool, const char*> unused[] = {
+            {scenes.has_value(), "--scenes"},    {warmup.has_value(), "--warmup"},
+            {ssgiGiven, "--ssgi"},               {!o.embree, "--no-embree"},
+            {!o.modelPath.empty(), "--model"},   {!o.jsonPath.empty(), "--json"},
+            {!o.plotPath.empty(), "--plot"},     {!o.imagesDir.empty(), "--images"},
+            {!o.fromJson.empty(), "--from-json"}};
+        for (const auto& [given, flag] : unused)
+            if (given) bad(std::string(flag) + " does not go with --dynamic");
+        if (resolutions) {
+            if (resolutions->size() != 1) bad("--dynamic measures at one --resolutions size, not a list");
+            o.dynamicResolution = resolutions->front();
+        }
+    } else if (!o.dynamicInstances.empty() || !o.dynamicTriangles.empty()) {
+        bad(std::string(o.dynamicInstances.empty() ? "--skinned" : "--instances") +
+            " belongs to --dynamic, which is not given");
+    }
+    if (!o.fromJson.empty()) {
+        // A saved report is printed (and re-written, re-plotted) as it is: nothing is measured.
+        const std::pair<bool, const char*> unused[] = {
+            {preset != nullptr, "--preset"},   {scenes.has_value(), "--scenes"},
+            {resolutions.has_value(), "--resolutions"}, {o.backendSelection != BackendSelection::Auto, "--backends"},
+            {warmup.has_value(), "--warmup"},  {frames.has_value(), "--frames"},
+            {ssgiGiven, "--ssgi"},             {!o.embree, "--no-embree"},
+            {!o.modelPath.empty(), "--model"}, {!o.imagesDir.empty(), "--images"},
+            {o.validation, "--validation"},    {!o.gpu.empty(), "--gpu"},
+            {o.maskedFeatures != 0, "--mask-features"}};
+        for (const auto& [given, flag] : unused)
+            if (given) bad(std::string(flag) + " does not go with --from-json, which measures nothing");
+    }
+
     if (preset) o.preset = preset->name;
     // A preset's scene list is the hard-shadow series; --soft's sun rows are the default
     // scene's unless --scenes says otherwise.
@@ -172,7 +209,8 @@ backends also rays/s, a bare shadow-ray kernel on the same rays, and Embree on t
   --ssgi on|off               include the SSGI pass               [off]
   --dynamic                   per-frame cost of moving scenes instead: TLAS rebuild vs update
                               (1k/10k/100k instances), skinned BLAS refit vs rebuild
-                              (100k/1M triangles), RT pass after 100 refits (--preset ci: small)
+                              (100k/1M triangles), RT pass after 100 refits (--preset ci: small),
+                              at 640x360 or one --resolutions size; takes --backends, --frames
   --instances N,.. --skinned T,..  with --dynamic: the instance counts and skinned triangle counts
   --soft                      the soft-shadow path instead (RT backends only): per --scenes
                               scene the hard sun (the one-ray mask) and the 0.53 deg sun, and

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,7 @@ struct BenchOptions {
     bool embree = true;  // --no-embree turns the CPU comparison off
     bool dynamic = false;  // --dynamic: the moving-scene costs (bench/dynamic.h) instead
     std::vector<uint32_t> dynamicInstances, dynamicTriangles;  // empty: bench/dynamic.h's defaults
+    std::optional<Resolution> dynamicResolution;               // --resolutions WxH with --dynamic
     // --soft: the soft-shadow configurations (bench/soft.h) instead: the sun of each --scenes
     // scene hard and sized, and room32's first N local lights, at each ray count.
     bool soft = false;

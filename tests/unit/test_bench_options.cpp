@@ -40,8 +40,7 @@ TEST(BenchCli, ParsesEveryFlag) {
     const BenchOptions o = parseBenchArgs(
         {"--scenes", "default,tri10k", "--resolutions", "320x180,640x360", "--backends", "pcf,rayquery",
          "--warmup", "0", "--ssgi", "on", "--no-embree", "--validation", "--gpu", "nv", "--mask-features",
-         "pipeline", "--model", "m.obj", "--json", "r.json", "--plot", "p.png", "--images", "img",
-         "--from-json", "old.json", "--help"});
+         "pipeline", "--model", "m.obj", "--json", "r.json", "--plot", "p.png", "--images", "img", "--help"});
     EXPECT_EQ(sceneNames(o), (std::vector<std::string>{"default", "tri10k"}));
     ASSERT_EQ(o.resolutions.size(), 2u);
     EXPECT_EQ(o.resolutions[1].height, 360u);
@@ -56,8 +55,11 @@ TEST(BenchCli, ParsesEveryFlag) {
     EXPECT_EQ(o.jsonPath, "r.json");
     EXPECT_EQ(o.plotPath, "p.png");
     EXPECT_EQ(o.imagesDir, "img");
-    EXPECT_EQ(o.fromJson, "old.json");
     EXPECT_TRUE(o.help);
+    // --from-json re-reports: it takes only what writes or draws the report.
+    const BenchOptions saved = parseBenchArgs({"--from-json", "old.json", "--json", "r.json", "--plot", "p.png"});
+    EXPECT_EQ(saved.fromJson, "old.json");
+    EXPECT_EQ(saved.plotPath, "p.png");
     EXPECT_EQ(parseBenchArgs({"--backends", "all"}).backendSelection, BackendSelection::All);
 }
 
@@ -96,6 +98,19 @@ TEST(BenchCli, BadValuesAreOneSentenceAndExitCode2) {
         {"--backends", "pcf", "--soft"},  // the soft path is ray traced
         {"--backends", "rayquery,pcf", "--soft"},
         {"--soft=1"},
+        // --dynamic measures its own scenes at one size: what it would ignore is refused.
+        {"--scenes", "thin", "--dynamic"},
+        {"--ssgi", "on", "--dynamic"},
+        {"--plot", "p.png", "--dynamic"},
+        {"--images", "dir", "--dynamic"},
+        {"--json", "r.json", "--dynamic"},
+        {"--resolutions", "64x36,128x72", "--dynamic"},
+        {"--instances", "5"},  // without --dynamic
+        {"--skinned", "100"},
+        // --from-json measures nothing.
+        {"--scenes", "thin", "--from-json", "old.json"},
+        {"--resolutions", "64x36", "--from-json", "old.json"},
+        {"--dynamic", "--from-json", "old.json"},
     };
     for (const auto& args : bad) {
         try {
@@ -109,6 +124,14 @@ TEST(BenchCli, BadValuesAreOneSentenceAndExitCode2) {
                 << e.what();
         }
     }
+}
+
+TEST(BenchCli, DynamicTakesOneResolution) {
+    const BenchOptions o = parseBenchArgs({"--dynamic", "--resolutions", "64x36", "--frames", "2"});
+    ASSERT_TRUE(o.dynamicResolution.has_value());
+    EXPECT_EQ(o.dynamicResolution->width, 64u);
+    EXPECT_EQ(o.dynamicResolution->height, 36u);
+    EXPECT_FALSE(parseBenchArgs({"--dynamic"}).dynamicResolution.has_value());
 }
 
 TEST(BenchCli, SoftTakesRaysAndLightsAndKeepsThePresetsSizesNotItsSeries) {
