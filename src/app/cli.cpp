@@ -111,7 +111,11 @@ DemoOptions parseDemoArgs(const std::vector<std::string>& args) {
         if (radius < 0.0f) bad("--light-radius must not be negative, not '" + v + "'");
         o.lightRadius = radius;
     });
-    cl.option("--shadow-rays", [&](const std::string& v) { o.shadowRays = parseUint("--shadow-rays", v, 1, 64); });
+    bool raysGiven = false, envGiven = false, mapSizeGiven = false;
+    cl.option("--shadow-rays", [&](const std::string& v) {
+        o.shadowRays = parseUint("--shadow-rays", v, 1, 64);
+        raysGiven = true;
+    });
     cl.option("--camera", [&](const std::string& v) {
         const std::vector<float> f = parseFloats("--camera", v, 6);
         for (float c : f) checkCoordinate("--camera", c, v);
@@ -142,10 +146,15 @@ DemoOptions parseDemoArgs(const std::vector<std::string>& args) {
     });
     cl.option("--ibl", [&](const std::string& v) { o.ibl = parseOnOff("--ibl", v); });
     cl.option("--ssgi", [&](const std::string& v) { o.ssgi = parseOnOff("--ssgi", v); });
-    cl.option("--env", [&](const std::string& v) { o.env = parsePath("--env", v); });
+    cl.option("--env", [&](const std::string& v) {
+        o.env = parsePath("--env", v);
+        envGiven = true;
+    });
     cl.option("--view", [&](const std::string& v) { o.viewMode = uint32_t(parseChoice("--view", v, kViewModes)); });
-    cl.option("--shadow-map-size",
-              [&](const std::string& v) { o.shadowMapSize = parseUint("--shadow-map-size", v, 64, 16384); });
+    cl.option("--shadow-map-size", [&](const std::string& v) {
+        o.shadowMapSize = parseUint("--shadow-map-size", v, 64, 16384);
+        mapSizeGiven = true;
+    });
     cl.option("--frames", [&](const std::string& v) { o.frames = parseUint("--frames", v, 1, 100000); });
     cl.option("--orbit", [&](const std::string& v) {
         o.orbitDegrees = parseFloat("--orbit", v);
@@ -182,6 +191,16 @@ DemoOptions parseDemoArgs(const std::vector<std::string>& args) {
     cl.option("--aa", [&](const std::string& v) { o.fxaa = parseChoice("--aa", v, kAaModes) == 0; });
     cl.parse(args);
     if (!o.video.empty() && o.outDir.empty()) bad("--video needs --out-dir (the frames it encodes)");
+    // Flags the rest of the line makes do nothing: refused, so that no one reads an image as
+    // having done what it did not (demoIgnoredOptions() warns of those the scene or the
+    // device decides).
+    if (o.orbitDegrees != 0.0f && o.frames < 2)
+        bad("--orbit turns the camera after the first frame: it needs --frames 2 or more");
+    if (envGiven && !o.ibl) bad("--env does not go with --ibl off: the environment lights the scene only through IBL");
+    if (raysGiven && o.shadows == ShadowMode::Pcf) bad("--shadow-rays does not go with --shadows pcf, which traces no rays");
+    if (mapSizeGiven && (o.shadows == ShadowMode::RayQuery || o.shadows == ShadowMode::Pipeline))
+        bad("--shadow-map-size does not go with a ray-traced --shadows mode: only pcf renders a shadow map");
+    o.shadowMapSizeGiven = mapSizeGiven;
     return o;
 }
 

@@ -39,6 +39,7 @@ struct DemoOptions {
     std::string env = "sky";
     uint32_t viewMode = 0;
     uint32_t shadowMapSize = 2048;
+    bool shadowMapSizeGiven = false;  // --shadow-map-size was given (demoIgnoredOptions())
     uint32_t frames = 1;  // render this many frames, write the last
     float orbitDegrees = 0.0f;  // --orbit DEG: each frame after the first turns the camera by
                                 // this much about the vertical through its target

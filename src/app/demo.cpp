@@ -311,6 +311,20 @@ int validationExitCode(const GpuContext& ctx, std::ostream& err) {
     return 3;
 }
 
+std::vector<std::string> demoIgnoredOptions(const DemoOptions& o, const DemoFrame& f) {
+    std::vector<std::string> w;
+    if (o.lightRadius && f.scene.localLights.empty())
+        w.push_back("--light-radius: " + o.scene + " has no point or spot lights; it changes nothing");
+    if (o.time != 0.0f && f.scene.animations.empty())
+        w.push_back("--time: " + o.scene + " has no animation; it changes nothing");
+    if (o.shadowMapSizeGiven && f.choice.backend != ShadowBackend::Pcf)
+        w.push_back("--shadow-map-size: the " + std::string(backendName(f.choice.backend)) +
+                    " backend renders no shadow map; it changes nothing");
+    if (o.shadowRays > 1 && f.choice.backend == ShadowBackend::Pcf)
+        w.push_back("--shadow-rays: the pcf backend traces no rays; it changes nothing");
+    return w;
+}
+
 int demoMain(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
     return runReportingErrors(err, [&]() -> int {
         DemoOptions o = parseDemoArgs(args);
@@ -338,6 +352,7 @@ int demoMain(const std::vector<std::string>& args, std::ostream& out, std::ostre
             err << "warning: " << w << "\n";
         if (const std::string w = droppedBlendedLayersWarning(f.pipeline->blendedPixelsDropped()); !w.empty())
             err << "warning: " << w << "\n";
+        for (const std::string& w : demoIgnoredOptions(o, f)) err << "warning: " << w << "\n";
         if (const RtAccelStats* a = f.pipeline->accelStats())
             out << std::fixed << std::setprecision(2) << "accel: " << a->blasCount << " BLAS "
                 << a->blasBytes / 1024.0 << " KiB -> " << a->blasCompactedBytes / 1024.0

@@ -50,6 +50,12 @@ void writeDump(const std::filesystem::path& dir, const DemoFrame& frame, const G
 // else: 1). Never lets an exception escape main.
 int runReportingErrors(std::ostream& err, const std::function<int()>& body);
 
+// Options the scene or the chosen backend made do nothing (--light-radius with no point or
+// spot light, --time on a still scene, --shadow-map-size on a ray-traced backend, more than one
+// --shadow-rays on pcf), one warning sentence each: the image is not what they asked for.
+// Those the command line alone shows are refused by parseDemoArgs().
+std::vector<std::string> demoIgnoredOptions(const DemoOptions& o, const DemoFrame& f);
+
 // 0, or 3 with one line on `err` when the validation layer reported anything.
 int validationExitCode(const GpuContext& ctx, std::ostream& err);
 

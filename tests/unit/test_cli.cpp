@@ -95,15 +95,15 @@ TEST(DemoCli, CameraFlags) {
 
 TEST(DemoCli, ParsesEveryFlag) {
     DemoOptions o = parseDemoArgs({"--scene", "a.glb", "--width", "64", "--height", "48", "--out", "x.png",
-                                   "--shadows", "pipeline", "--light-dir", "0,-2,0", "--camera",
+                                   "--shadows", "pcf", "--light-dir", "0,-2,0", "--camera",
                                    "1,2,3,4,5,6", "--gpu", "nvidia", "--validation", "--mask-features",
                                    "rayquery", "--dump-dir", "d", "--scale", "0.01", "--translate",
-                                   "20000,0,0", "--ibl", "off", "--ssgi", "off", "--env", "e.exr", "--view",
+                                   "20000,0,0", "--ibl", "on", "--ssgi", "off", "--env", "e.exr", "--view",
                                    "shadow", "--shadow-map-size", "1024", "--frames", "100000", "--orbit", "-1.5"});
     EXPECT_EQ(o.scene, "a.glb");
     EXPECT_EQ(o.width, 64u);
     EXPECT_EQ(o.height, 48u);
-    EXPECT_EQ(o.shadows, ShadowMode::Pipeline);
+    EXPECT_EQ(o.shadows, ShadowMode::Pcf);
     ASSERT_TRUE(o.lightDir);
     EXPECT_FLOAT_EQ(o.lightDir->y, -1.0f);  // normalised
     ASSERT_TRUE(o.camera);
@@ -114,7 +114,7 @@ TEST(DemoCli, ParsesEveryFlag) {
     EXPECT_EQ(o.dumpDir, "d");
     EXPECT_FLOAT_EQ(o.scale, 0.01f);
     EXPECT_FLOAT_EQ(o.translate.x, 20000.0f);
-    EXPECT_FALSE(o.ibl);
+    EXPECT_TRUE(o.ibl);
     EXPECT_FALSE(o.ssgi);
     EXPECT_EQ(o.env, "e.exr");
     EXPECT_EQ(o.viewMode, uint32_t(VOLTEX_VIEW_SHADOW));
@@ -153,6 +153,10 @@ TEST(DemoCli, BadValuesAreUsageErrors) {
         {"--orbit", "46"}, {"--orbit", "-90"}, {"--orbit", "nan"}, {"--orbit", "1deg"},
         {"--scale", "1e30"}, {"--scale", "1e-30"}, {"--translate", "3e38,0,0"}, {"--translate", "0,-2e7,0"},
         {"--camera", "1e30,1e30,1e30,0,0,0"}, {"--out", "--auto-frame"}, {"--dump-dir", "--validation"},
+        // What the rest of the line makes do nothing.
+        {"--orbit", "1"}, {"--orbit", "1", "--frames", "1"}, {"--env", "e.exr", "--ibl", "off"},
+        {"--shadow-rays", "4", "--shadows", "pcf"}, {"--shadow-map-size", "512", "--shadows", "rayquery"},
+        {"--shadow-map-size", "512", "--shadows", "pipeline"},
         {"stray"}};
     for (const auto& args : bad) {
         try {
@@ -229,6 +233,31 @@ TEST(FeatureMask, ParsesLists) {
     EXPECT_EQ(parseFeatureMask("rayquery,pipeline"), uint32_t(kFeatureRayQuery | kFeatureRayTracingPipeline));
     EXPECT_EQ(parseFeatureMask("accel") & kFeatureRayQuery, uint32_t(kFeatureRayQuery));
     EXPECT_THROW(parseFeatureMask("rayquery,bogus"), UserError);
+}
+
+}  // namespace
+}  // namespace voltex
+
+namespace voltex {
+namespace {
+
+// What the scene or the chosen backend makes do nothing is warned of, one sentence each.
+TEST(DemoCli, OptionsTheSceneOrBackendIgnoreAreWarned) {
+    DemoFrame f;
+    f.scene = loadScene("builtin:default");  // a sun, no point or spot light, no animation
+    f.choice = {ShadowBackend::RayQuery, "test"};
+    DemoOptions o = parseDemoArgs({"--light-radius", "0.5", "--time", "2", "--shadow-map-size", "512"});
+    std::vector<std::string> w = demoIgnoredOptions(o, f);
+    ASSERT_EQ(w.size(), 3u);
+    EXPECT_EQ(w[0], "--light-radius: builtin:default has no point or spot lights; it changes nothing");
+    EXPECT_EQ(w[1], "--time: builtin:default has no animation; it changes nothing");
+    EXPECT_EQ(w[2], "--shadow-map-size: the rayquery backend renders no shadow map; it changes nothing");
+    f.choice = {ShadowBackend::Pcf, "test"};
+    w = demoIgnoredOptions(parseDemoArgs({"--shadow-rays", "4", "--shadow-map-size", "512"}), f);
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_EQ(w[0], "--shadow-rays: the pcf backend traces no rays; it changes nothing");
+    f.scene = loadScene("builtin:room");  // point and spot lights
+    EXPECT_TRUE(demoIgnoredOptions(parseDemoArgs({"--light-radius", "0.5"}), f).empty());
 }
 
 }  // namespace
