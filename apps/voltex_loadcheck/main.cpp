@@ -9,6 +9,7 @@
 #include <iostream>
 #include <string>
 
+#include "common/message_text.h"
 #include "scene/image_io.h"
 #include "scene/scene.h"
 
@@ -22,9 +23,16 @@ int usage() {
 }  // namespace
 
 int main(int argc, char** argv) {
+    if (argc == 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
+        std::cout << "usage: voltex_loadcheck SCENE | --png FILE | --pfm FILE\n";
+        return 0;
+    }
+    // Any other option, or --png/--pfm without their file, is a usage error, not a file name.
+    if (argc == 2 && std::string(argv[1]).rfind('-', 0) == 0) return usage();
     if (argc == 3 && std::string(argv[1]) != "--png" && std::string(argv[1]) != "--pfm") {
         return usage();
     }
+    if (argc == 3 && std::string(argv[2]).empty()) return usage();
     if (argc != 2 && argc != 3) return usage();
     try {
         if (argc == 3) {
@@ -46,7 +54,7 @@ int main(int argc, char** argv) {
                   << scene.maxTextureDimension() << ")\n";
         return 0;
     } catch (const std::exception& e) {
-        std::cerr << "error: " << e.what() << "\n";
+        std::cerr << "error: " << voltex::messageLine(e.what(), 1000) << "\n";
         return 1;
     }
 }

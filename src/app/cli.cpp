@@ -1,7 +1,9 @@
 #include "app/cli.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 
 #include "common/cli_parse.h"
@@ -90,7 +92,12 @@ DemoOptions parseDemoArgs(const std::vector<std::string>& args) {
     cl.option("--scene", [&](const std::string& v) { o.scene = parsePath("--scene", v); });
     cl.option("--width", [&](const std::string& v) { o.width = parseUint("--width", v, 1, 16384); });
     cl.option("--height", [&](const std::string& v) { o.height = parseUint("--height", v, 1, 16384); });
-    cl.option("--out", [&](const std::string& v) { o.out = parsePath("--out", v); });
+    cl.option("--out", [&](const std::string& v) {
+        o.out = parsePath("--out", v);
+        std::string ext = std::filesystem::path(v).extension().string();
+        for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+        if (ext != ".png") bad("--out writes a PNG: it needs a .png file name, not '" + v + "'");
+    });
     cl.option("--shadows", [&](const std::string& v) { o.shadows = parseShadowMode(v); });
     cl.option("--light-dir", [&](const std::string& v) {
         // Only the direction counts: normalized in double, over its largest component first,
@@ -131,9 +138,15 @@ DemoOptions parseDemoArgs(const std::vector<std::string>& args) {
     cl.option("--up", [&](const std::string& v) { o.zUp = parseChoice("--up", v, kUpAxes) == 1; });
     cl.flag("--auto-frame", [&] { o.autoFrame = true; });
     cl.flag("--ignore-required", [&] { o.ignoreRequired = true; });
-    cl.option("--gpu", [&](const std::string& v) { o.gpu = v; });
+    cl.option("--gpu", [&](const std::string& v) {
+        if (v.empty()) bad("--gpu needs (part of) a device's name, not ''");
+        o.gpu = v;
+    });
     cl.flag("--validation", [&] { o.validation = true; });
-    cl.option("--mask-features", [&](const std::string& v) { o.maskedFeatures = parseFeatureMask(v); });
+    cl.option("--mask-features", [&](const std::string& v) {
+        (void)splitList("--mask-features", v);  // no empty list or item ("", "rayquery,,pipeline")
+        o.maskedFeatures = parseFeatureMask(v);
+    });
     cl.option("--dump-dir", [&](const std::string& v) { o.dumpDir = parsePath("--dump-dir", v); });
     cl.option("--scale", [&](const std::string& v) {
         o.scale = parseFloat("--scale", v);

@@ -60,7 +60,9 @@ std::string numbered(const std::string& pattern, uint32_t frame) {
     char buf[32];
     size_t end = at + 1;
     while (end < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[end]))) ++end;
-    if (end >= pattern.size() || pattern[end] != 'd') throw UserError(pattern + ": only %d and %0Nd are understood", 2);
+    if (end >= pattern.size() || pattern[end] != 'd' || end - at > 3 ||
+        pattern.find('%', end) != std::string::npos)
+        throw UserError(pattern + ": only one %d or %0Nd (N up to 99) is understood", 2);
     snprintf(buf, sizeof buf, pattern.substr(at, end + 1 - at).c_str(), frame);
     return pattern.substr(0, at) + buf + pattern.substr(end + 1);
 }

@@ -118,8 +118,14 @@ BenchOptions parseBenchArgs(const std::vector<std::string>& args) {
     cl.option("--rays", [&](const std::string& v) { softRays = counts("--rays", v, 64); });
     cl.option("--lights", [&](const std::string& v) { softLights = counts("--lights", v, 32); });
     cl.flag("--validation", [&] { o.validation = true; });
-    cl.option("--gpu", [&](const std::string& v) { o.gpu = v; });
-    cl.option("--mask-features", [&](const std::string& v) { o.maskedFeatures = parseFeatureMask(v); });
+    cl.option("--gpu", [&](const std::string& v) {
+        if (v.empty()) bad("--gpu needs (part of) a device's name, not ''");
+        o.gpu = v;
+    });
+    cl.option("--mask-features", [&](const std::string& v) {
+        (void)splitList("--mask-features", v);  // no empty list or item ("", "rayquery,,pipeline")
+        o.maskedFeatures = parseFeatureMask(v);
+    });
     cl.option("--model", [&](const std::string& v) { o.modelPath = parsePath("--model", v); });
     cl.option("--json", [&](const std::string& v) { o.jsonPath = parsePath("--json", v); });
     cl.option("--plot", [&](const std::string& v) {

@@ -154,6 +154,7 @@ TEST(DemoCli, BadValuesAreUsageErrors) {
         {"--scale", "1e30"}, {"--scale", "1e-30"}, {"--translate", "3e38,0,0"}, {"--translate", "0,-2e7,0"},
         {"--camera", "1e30,1e30,1e30,0,0,0"}, {"--out", "--auto-frame"}, {"--dump-dir", "--validation"},
         // What the rest of the line makes do nothing.
+        {"--out", "x.jpg"}, {"--out", "noext"}, {"--gpu", ""}, {"--mask-features", ""}, {"--mask-features", ","}, {"--mask-features", "rayquery,,pipeline"},
         {"--orbit", "1"}, {"--orbit", "1", "--frames", "1"}, {"--env", "e.exr", "--ibl", "off"},
         {"--shadow-rays", "4", "--shadows", "pcf"}, {"--shadow-map-size", "512", "--shadows", "rayquery"},
         {"--shadow-map-size", "512", "--shadows", "pipeline"},

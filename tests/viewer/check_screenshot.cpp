@@ -8,7 +8,8 @@
 //                                                 not change
 //   viewer_check darker PNG X0,Y0,X1,Y1 X0,Y0,X1,Y1   the first box's mean luminance is under
 //                                                     half the second's (a shadow and lit floor)
-// Exit 0 when it holds, 1 with a line saying why.
+// Exit 0 when it holds, 1 with a line saying why; 2 with one sentence on stderr for bad
+// arguments or an image it cannot check (unreadable, fewer than 3 channels).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +17,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/cli_parse.h"
+#include "common/errors.h"
 #include "scene/image_io.h"
 
 namespace {
@@ -88,10 +91,24 @@ struct Box {
 };
 
 Box parseBox(const char* text) {
-    Box b{};
-    if (sscanf(text, "%u,%u,%u,%u", &b.x0, &b.y0, &b.x1, &b.y1) != 4 || b.x0 >= b.x1 || b.y0 >= b.y1)
-        throw std::runtime_error(std::string("not a box X0,Y0,X1,Y1: ") + text);
+    const std::vector<std::string> v = voltex::cli::splitList("box", text);
+    if (v.size() != 4) throw voltex::UserError(std::string("not a box X0,Y0,X1,Y1: ") + text, 2);
+    uint32_t c[4];
+    for (int i = 0; i < 4; ++i) c[i] = voltex::cli::parseUint("box", v[size_t(i)], 0, 1u << 16);
+    const Box b{c[0], c[1], c[2], c[3]};
+    if (b.x0 >= b.x1 || b.y0 >= b.y1) throw voltex::UserError(std::string("not a box X0,Y0,X1,Y1: ") + text, 2);
     return b;
+}
+
+uint32_t parsePanelRight(const char* text) { return voltex::cli::parseUint("PANEL_RIGHT", text, 0, 1u << 16); }
+
+// The checks read 3 channels per pixel: a grey or grey-alpha PNG is refused, not over-read.
+voltex::Image8 readRgb(const char* path) {
+    voltex::Image8 img = voltex::readPng(path);
+    if (img.channels < 3)
+        throw voltex::UserError(std::string(path) + ": has " + std::to_string(img.channels) +
+                                    " channels; a screenshot has 3 or 4", 2);
+    return img;
 }
 
 double meanLuminance(const voltex::Image8& img, const Box& b) {
@@ -117,15 +134,16 @@ int darker(const voltex::Image8& img, const Box& shadow, const Box& lit) {
 int main(int argc, char** argv) {
     try {
         const std::string mode = argc > 1 ? argv[1] : "";
-        if (mode == "visible" && argc == 4) return visible(voltex::readPng(argv[2]), uint32_t(std::atoi(argv[3])));
-        if (mode == "differ" && argc == 5)
-            return differ(voltex::readPng(argv[2]), voltex::readPng(argv[3]), uint32_t(std::atoi(argv[4])));
-        if (mode == "same" && argc == 5)
-            return same(voltex::readPng(argv[2]), voltex::readPng(argv[3]), uint32_t(std::atoi(argv[4])));
-        if (mode == "darker" && argc == 5) return darker(voltex::readPng(argv[2]), parseBox(argv[3]), parseBox(argv[4]));
-    } catch (const std::exception& e) {
-        printf("%s\n", e.what());
-        return 1;
+        if (mode == "visible" && argc == 4) return visible(readRgb(argv[2]), parsePanelRight(argv[3]));
+        if (mode == "differ" && argc == 5) return differ(readRgb(argv[2]), readRgb(argv[3]), parsePanelRight(argv[4]));
+        if (mode == "same" && argc == 5) return same(readRgb(argv[2]), readRgb(argv[3]), parsePanelRight(argv[4]));
+        if (mode == "darker" && argc == 5) return darker(readRgb(argv[2]), parseBox(argv[3]), parseBox(argv[4]));
+    } catch (const voltex::UserError& e) {
+        fprintf(stderr, "viewer_check: %s\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {  // an unreadable PNG, a box outside the image
+        fprintf(stderr, "viewer_check: %s\n", e.what());
+        return 2;
     }
     fprintf(stderr,
             "usage: viewer_check visible PNG PANEL_RIGHT | differ A B PANEL_RIGHT | same A B PANEL_RIGHT |"
