@@ -104,7 +104,11 @@ DemoFrame renderDemoFrame(const GpuContext& ctx, const DemoOptions& o) {
     rs.exposureEv100 = o.exposureEv100;
     rs.fxaa = o.fxaa;
     if (animated) {
-        f.animation = findAnimation(f.scene, o.animation);
+        try {
+            f.animation = findAnimation(f.scene, o.animation);
+        } catch (const SceneError& e) {
+            throw UserError(std::string("--animation: ") + e.what(), 2);  // a bad flag value, as on a still scene
+        }
         rs.animation = f.animation;
     }
     rs.time = f.time = o.time;

@@ -16,6 +16,7 @@
 #include "common/json_read.h"
 #include "reference/alpha_coverage.h"
 #include "reference/parallel_rows.h"
+#include "scene/file_io.h"
 
 namespace voltex::reference {
 
@@ -374,7 +375,8 @@ DumpData readDump(const std::filesystem::path& dir) {
     const auto normalPath = dir / "normal.pfm";
     const auto shadowPath = dir / "shadow.png";
     for (const auto& p : {positionPath, normalPath, shadowPath}) {
-        if (!std::filesystem::is_regular_file(p, ec)) {
+        // Missing, or there but not a file (a directory, a device): the readers below say which.
+        if (!std::filesystem::exists(p, ec)) {
             throw std::runtime_error(p.string() + ": the file is missing from the dump.");
         }
     }
@@ -583,12 +585,10 @@ DumpInfo parseDumpInfo(const std::string& jsonText, const std::string& source) {
 
 DumpInfo readDumpInfo(const std::filesystem::path& dir) {
     const auto path = dir / "info.json";
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::runtime_error(path.string() + ": the file cannot be opened.");
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad()) throw std::runtime_error(path.string() + ": the file cannot be read.");
-    return parseDumpInfo(text.str(), path.string());
+    // A directory or device there is named as such, not read as an empty document.
+    voltex::FileContents file = voltex::readRegularFile(path, 64u << 20);
+    if (!file.ok()) throw std::runtime_error(path.string() + ": " + file.problem + ".");
+    return parseDumpInfo(std::string(file.bytes.begin(), file.bytes.end()), path.string());
 }
 
 // -----------------------------------------------------------------------------------------

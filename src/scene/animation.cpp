@@ -22,7 +22,8 @@ int findAnimation(const Scene& scene, const std::string& spec) {
     for (size_t i = 0; i < scene.animations.size(); ++i)
         names += (i ? ", " : "") + std::to_string(i) + (scene.animations[i].name.empty() ? "" : " '" + scene.animations[i].name + "'");
     throw SceneError(scene.name + ": no animation '" + spec + "' (" +
-                     (names.empty() ? std::string("the scene has none") : "it has " + names) + ")");
+                     (names.empty() ? std::string("the scene has none") : "its animations, by index and name: " + names) +
+                     ")");
 }
 
 namespace {

@@ -295,9 +295,12 @@ ImageRgb32f readPfm(const std::filesystem::path& path) {
                                    std::to_string(kMaxPixels) + " pixels");
     }
     size_t floats = size_t(image.width) * image.height * channels;
-    if (bytes.size() - pos < floats * 4) {
-        throw imageError(path, "raster is truncated (" + std::to_string(bytes.size() - pos) +
-                                   " bytes, expected " + std::to_string(floats * 4) + ")");
+    if (bytes.size() - pos != floats * 4) {
+        // Shorter: cut off. Longer: trailing data, or a header that does not describe it (Pf
+        // over three channels' data).
+        throw imageError(path, std::string(bytes.size() - pos < floats * 4 ? "raster is truncated (" : "raster is longer than its header says (") +
+                                   std::to_string(bytes.size() - pos) + " bytes, expected " +
+                                   std::to_string(floats * 4) + ")");
     }
     bool fileLittle = scale < 0.0;
     bool swap = fileLittle != (std::endian::native == std::endian::little);

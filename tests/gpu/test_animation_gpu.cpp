@@ -217,7 +217,14 @@ TEST(AnimatedCli, BadAnimationInputIsOneLineAndExitTwo) {
     }
     o = test::options(kAnimated, ShadowMode::Pcf, 32, 32);
     o.animation = "run";
-    EXPECT_THROW(renderDemoFrame(*ctx, o), SceneError);  // names the animations it has
+    try {
+        renderDemoFrame(*ctx, o);
+        ADD_FAILURE() << "the file has no animation 'run'";
+    } catch (const UserError& e) {  // a bad flag value: exit 2, naming the animations it has
+        EXPECT_EQ(e.exitCode, 2);
+        EXPECT_NE(std::string(e.what()).find("no animation 'run' (its animations, by index and name: 0 '"), std::string::npos)
+            << e.what();
+    }
 }
 
 }  // namespace

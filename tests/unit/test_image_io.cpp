@@ -184,6 +184,8 @@ TEST_F(ImageIoTest, PfmRejectsMalformedHeaders) {
         {"scale.pfm", "PF\n2 2\nabc\n" + raster},
         {"zero_scale.pfm", "PF\n2 2\n0\n" + raster},
         {"truncated.pfm", "PF\n2 2\n-1.0\n" + raster.substr(0, 20)},
+        {"trailing.pfm", "PF\n2 2\n-1.0\n" + raster + "junk"},
+        {"grey_header.pfm", "Pf\n2 2\n-1.0\n" + raster},  // three channels' data
         {"header_only.pfm", "PF\n2 2\n"},
         {"huge.pfm", "PF\n999999999 999999999\n-1.0\n" + raster},
         {"empty.pfm", ""},
