@@ -44,6 +44,7 @@
 #include "reference/soft_compare.h"
 #include "reference/soft_reference.h"
 #include "scene/animation.h"
+#include "scene/output_paths.h"
 #include "scene/scene.h"
 
 namespace {
@@ -206,6 +207,7 @@ std::string describe(const ref::DumpLight& l) {
 
 int runHard(const Options& o, const ref::DumpData& dump, const ref::EmbreeScene& embree,
             glm::dvec3 light) {
+    if (o.diff) voltex::prepareOutputFile("--diff", *o.diff);  // before the trace
     const auto t0 = Clock::now();
     const ref::ReferenceMask mask =
         ref::traceReference(embree, dump, glm::vec3(light), embree.radius());
@@ -241,7 +243,7 @@ int runSoft(const Options& o, const ref::DumpData& dump, const ref::EmbreeScene&
     const double maxPenumbraRmse = o.maxPenumbraRmse.value_or(0.05);
     const double maxLeaks = o.maxLeaks.value_or(0.001);
     const double maxFalseShadow = o.maxFalseShadow.value_or(0.001);
-    if (o.images) std::filesystem::create_directories(*o.images);
+    if (o.images) voltex::createOutputDirectory("--images", *o.images);
     // The edges depend on the geometry only: one mask serves every light.
     const std::vector<uint8_t> edges = ref::geometricEdges(dump, o.edgeRadius);
 

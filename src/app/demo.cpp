@@ -16,6 +16,7 @@
 #include "gpu/vk_check.h"
 #include "scene/animation.h"
 #include "scene/image_io.h"
+#include "scene/output_paths.h"
 
 namespace voltex {
 
@@ -121,11 +122,7 @@ DemoFrame renderDemoFrame(const GpuContext& ctx, const DemoOptions& o) {
             f.timings = std::move(t);
         }
     };
-    if (!o.outDir.empty()) {
-        std::error_code ec;
-        std::filesystem::create_directories(o.outDir, ec);
-        if (ec) throw UserError(o.outDir + ": cannot create the frame directory (" + ec.message() + ")");
-    }
+    if (!o.outDir.empty()) createOutputDirectory("--out-dir", o.outDir);
     const bool perFrameDump = !numbered(o.dumpDir, 0).empty();
     const bool progress = o.frames > 1 && isatty(STDERR_FILENO);
     const auto start = std::chrono::steady_clock::now();
@@ -225,9 +222,7 @@ std::string lightsJson(const DeferredPipeline& p) {
 
 void writeDump(const std::filesystem::path& dir, const DemoFrame& f, const GpuContext& ctx,
                const DemoOptions& o) {
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) throw UserError(dir.string() + ": cannot create the dump directory (" + ec.message() + ")");
+    createOutputDirectory("--dump-dir", dir);
     const DeferredPipeline& p = *f.pipeline;
     writePfm(dir / "position.pfm", p.readPositions());
     writePfm(dir / "normal.pfm", p.readNormals());
@@ -343,10 +338,10 @@ int demoMain(const std::vector<std::string>& args, std::ostream& out, std::ostre
         co.gpuFilter = o.gpu;
         co.maskedFeatures = o.maskedFeatures;
         GpuContext ctx(co);
+        const std::filesystem::path outPath(o.out);
+        prepareOutputFile("--out", outPath);  // before the frames: a bad path costs no render
+        if (!o.dumpDir.empty() && o.dumpDir.find('%') == std::string::npos) createOutputDirectory("--dump-dir", o.dumpDir);
         DemoFrame f = renderDemoFrame(ctx, o);
-
-        std::filesystem::path outPath(o.out);
-        if (outPath.has_parent_path()) std::filesystem::create_directories(outPath.parent_path());
         writePng(outPath, f.pipeline->readFinal());
         const bool perFrameDump = o.dumpDir.find('%') != std::string::npos;  // written per frame
         if (!o.dumpDir.empty() && !perFrameDump) writeDump(o.dumpDir, f, ctx, o);

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <ctime>
@@ -22,6 +23,7 @@
 #include "gpu/vk_check.h"
 #include "renderer/deferred_pipeline.h"
 #include "scene/image_io.h"
+#include "scene/output_paths.h"
 
 namespace voltex::bench {
 
@@ -159,7 +161,6 @@ ConfigResult runConfig(const GpuContext& ctx, const Scene& scene, const std::str
         std::string file = name + "_" + std::to_string(r.width) + "x" + std::to_string(r.height) + "_" + c.backend + ".png";
         for (char& ch : file)
             if (ch == '/' || ch == ' ') ch = '_';  // a scene given as a path
-        std::filesystem::create_directories(o.imagesDir);
         writePng(std::filesystem::path(o.imagesDir) / file, pipeline.readFinal());
     }
     if (!c.rt) return c;
@@ -216,6 +217,10 @@ int benchMain(const std::vector<std::string>& args, std::ostream& out, std::ostr
             return 0;
         }
         // Before any measuring: a missing gnuplot must not cost a long run.
+        // Where the results go, made ready before any measuring too.
+        if (!o.jsonPath.empty()) prepareOutputFile("--json", o.jsonPath);
+        if (!o.plotPath.empty()) prepareOutputFile("--plot", o.plotPath);
+        if (!o.imagesDir.empty()) createOutputDirectory("--images", o.imagesDir);
         if (!o.plotPath.empty() && !gnuplotAvailable())
             throw UserError("--plot needs gnuplot, which is not on PATH (install gnuplot-nox; scripts/setup does)");
         if (!o.fromJson.empty()) {
@@ -232,6 +237,10 @@ int benchMain(const std::vector<std::string>& args, std::ostream& out, std::ostr
         co.maskedFeatures = o.maskedFeatures;
         GpuContext ctx(co);
         const std::vector<ShadowBackend> backends = resolveBackends(o, ctx);
+        if (!o.plotPath.empty() &&
+            std::none_of(backends.begin(), backends.end(), [](ShadowBackend b) { return b != ShadowBackend::Pcf; }))
+            throw UserError("--plot draws RT shadow timings, and this run has none: its only backend is pcf (" +
+                            ctx.featureReport() + ")");
         if (o.dynamic) {
             DynamicOptions d;
             d.backend = backends.front() == ShadowBackend::Pcf ? ShadowBackend::Pipeline : backends.front();
