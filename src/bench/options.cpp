@@ -31,16 +31,27 @@ constexpr Preset kPresets[] = {
     {"full", "default,tri10k,tri100k,tri1m,tri10m", "1280x720,1920x1080,3840x2160", 10, 100},
 };
 
+// A list item given twice would measure the same configuration twice, as if it were two
+// (--backends refuses the same).
+void refuseRepeats(const char* flag, const std::vector<std::string>& items) {
+    for (size_t i = 0; i < items.size(); ++i)
+        for (size_t j = 0; j < i; ++j)
+            if (items[i] == items[j]) bad(std::string(flag) + " names " + items[i] + " twice");
+}
+
 std::vector<WorkloadSpec> parseScenes(const std::string& text) {
+    const std::vector<std::string> items = splitList("--scenes", text);
+    refuseRepeats("--scenes", items);
     std::vector<WorkloadSpec> scenes;
-    for (const std::string& item : splitList("--scenes", text)) scenes.push_back(parseWorkload(item));
+    for (const std::string& item : items) scenes.push_back(parseWorkload(item));
     return scenes;
 }
 
 std::vector<Resolution> parseResolutions(const std::string& text) {
+    const std::vector<std::string> items = splitList("--resolutions", text);
+    refuseRepeats("--resolutions", items);
     std::vector<Resolution> resolutions;
-    for (const std::string& item : splitList("--resolutions", text))
-        resolutions.push_back(parseResolution("--resolutions", item));
+    for (const std::string& item : items) resolutions.push_back(parseResolution("--resolutions", item));
     return resolutions;
 }
 

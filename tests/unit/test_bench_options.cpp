@@ -107,6 +107,8 @@ TEST(BenchCli, BadValuesAreOneSentenceAndExitCode2) {
         {"--resolutions", "64x36,128x72", "--dynamic"},
         {"--instances", "5"},  // without --dynamic
         {"--skinned", "100"},
+        {"--scenes", "default,thin,default"},
+        {"--resolutions", "64x36,64x36"},
         // --from-json measures nothing.
         {"--scenes", "thin", "--from-json", "old.json"},
         {"--resolutions", "64x36", "--from-json", "old.json"},
