@@ -31,8 +31,7 @@ constexpr Preset kPresets[] = {
     {"full", "default,tri10k,tri100k,tri1m,tri10m", "1280x720,1920x1080,3840x2160", 10, 100},
 };
 
-// A list item given twice would measure the same configuration twice, as if it were two
-// (--backends refuses the same).
+// A list item given twice would measure the same configuration twice, as if it were two.
 void refuseRepeats(const char* flag, const std::vector<std::string>& items) {
     for (size_t i = 0; i < items.size(); ++i)
         for (size_t j = 0; j < i; ++j)
@@ -59,6 +58,7 @@ void applyBackends(BenchOptions& o, const std::string& text) {
     constexpr std::string_view kNames[] = {"auto", "all", "rayquery", "pipeline", "pcf"};
     constexpr ShadowBackend kListed[] = {ShadowBackend::RayQuery, ShadowBackend::Pipeline, ShadowBackend::Pcf};
     const std::vector<std::string> items = splitList("--backends", text);
+    refuseRepeats("--backends", items);
     o.backends.clear();
     o.backendSelection = BackendSelection::List;
     for (const std::string& item : items) {
@@ -68,10 +68,7 @@ void applyBackends(BenchOptions& o, const std::string& text) {
             o.backendSelection = choice == 0 ? BackendSelection::Auto : BackendSelection::All;
             return;
         }
-        const ShadowBackend b = kListed[choice - 2];
-        for (ShadowBackend seen : o.backends)
-            if (seen == b) bad("--backends names " + item + " twice");
-        o.backends.push_back(b);
+        o.backends.push_back(kListed[choice - 2]);
     }
 }
 

@@ -195,6 +195,8 @@ void DeferredPipeline::update(const SceneUpdate& change) {
     if (change.pose && change.pose->instanceTransforms.size() > instances)
         throw std::out_of_range("update: a pose of " + std::to_string(change.pose->instanceTransforms.size()) +
                                 " instances for a scene of " + std::to_string(instances));
+    // The lights after this update: a pose's (its sun only if it hangs on a node) over the
+    // change's own, over the current ones.
     DirectionalLight sun = change.light.value_or(light_);
     const std::vector<LocalLight>* locals = change.localLights ? &*change.localLights : &localLights_;
     if (change.pose) {
@@ -204,8 +206,8 @@ void DeferredPipeline::update(const SceneUpdate& change) {
     checkLightCount(sun, *locals);
 
     if (change.camera) camera_ = *change.camera;
-    if (change.light) light_ = *change.light;
-    if (change.localLights) localLights_ = *change.localLights;
+    light_ = sun;
+    if (locals != &localLights_) localLights_ = *locals;
     for (const auto& [instance, transform] : change.instanceTransforms) {
         scene_->setInstanceTransform(instance, transform);
         tlasDirty_ = true;
@@ -215,8 +217,6 @@ void DeferredPipeline::update(const SceneUpdate& change) {
         for (uint32_t i = 0; i < pose.instanceTransforms.size(); ++i)
             scene_->setInstanceTransform(i, pose.instanceTransforms[i]);
         tlasDirty_ = true;
-        if (scene_->scene().lightNode >= 0) light_ = pose.light;
-        localLights_ = pose.localLights;
         if (skinningPass_) {
             pose_ = pose;
             deformDirty_ = true;
