@@ -75,6 +75,13 @@ Camera orbitCamera(Camera c, float degrees) {
     return c;
 }
 
+// The median of the GPU frame times so far (0 before any completed).
+double medianMs(std::vector<double> ms) {
+    if (ms.empty()) return 0.0;
+    std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
+    return ms[ms.size() / 2];
+}
+
 void encodeVideo(const DemoOptions& o) {
     const std::string input = (std::filesystem::path(o.outDir) / "frame_%05d.png").string();
     const std::string cmd = "ffmpeg -y -loglevel error -framerate " + std::to_string(o.fps) + " -i '" + input +
@@ -144,7 +151,11 @@ DemoFrame renderDemoFrame(const GpuContext& ctx, const DemoOptions& o) {
                 snprintf(name, sizeof name, "frame_%05u.png", i);
                 writePng(std::filesystem::path(o.outDir) / name, f.pipeline->readFinal());
             }
-            if (perFrameDump) writeDump(numbered(o.dumpDir, i), f, ctx, o);
+            if (perFrameDump) {  // its info.json says how many frames it holds
+                f.frames = i + 1;
+                f.medianFrameMs = medianMs(frameMs);
+                writeDump(numbered(o.dumpDir, i), f, ctx, o);
+            }
         }
         if (i + 1 == 10 && o.frames >= 20) f.residentMiBAtFrame10 = residentMiB();
         if (progress) fprintf(stderr, "\rframe %u/%u", i + 1, o.frames);
@@ -155,8 +166,7 @@ DemoFrame renderDemoFrame(const GpuContext& ctx, const DemoOptions& o) {
     f.wallMsPerFrame = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() / o.frames;
     if (o.frames >= 20) f.residentMiBAtEnd = residentMiB();
     f.frames = o.frames;
-    std::sort(frameMs.begin(), frameMs.end());
-    if (!frameMs.empty()) f.medianFrameMs = frameMs[frameMs.size() / 2];
+    f.medianFrameMs = medianMs(frameMs);
     if (!o.video.empty()) encodeVideo(o);
     return f;
 }

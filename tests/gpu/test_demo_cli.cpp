@@ -265,6 +265,21 @@ TEST(DemoCli, FramesRenderContinuouslyAndReportTheMedian) {
     EXPECT_NE(json.str().find("\"frames\": 24"), std::string::npos);
 }
 
+// A numbered --dump-dir writes a dump per frame, each saying how many frames it holds and
+// their median so far (until 2026-12-22 every one said "frames": 0, "median_frame_ms": 0).
+TEST(DemoCli, PerFrameDumpsCountTheirOwnFrames) {
+    std::filesystem::path dir = test::outputDir("cli_frames_numbered");
+    std::filesystem::remove_all(dir);
+    DemoRun r = runDemo({"--width", "48", "--height", "32", "--frames", "3", "--out", (dir / "f.png").string(),
+                         "--dump-dir", (dir / "%d").string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (int i = 0; i < 3; ++i) {
+        const nlohmann::json info = readInfo(dir / std::to_string(i));
+        EXPECT_EQ(info.at("frames").get<int>(), i + 1) << "dump " << i;
+        EXPECT_GT(info.at("median_frame_ms").get<double>(), 0.0) << "dump " << i;
+    }
+}
+
 TEST(DemoCli, MaxTrianglesRefusesALargerSceneInOneLine) {
     DemoRun r = runDemo({"--scene", "/usr/share/glmark2/models/bunny.obj", "--max-triangles", "1000", "--out",
                          (test::outputDir("cli_limit") / "x.png").string()});
