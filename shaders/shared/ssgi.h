@@ -29,6 +29,7 @@
 #define VOLTEX_BINDING_SSGI_RADIANCE 8          // image2D rgba16f, trace-res outgoing radiance
 #define VOLTEX_BINDING_SSGI_SOURCE 9            // image2D rgba16f, what this dispatch filters
 #define VOLTEX_BINDING_SSGI_TARGET 10           // image2D rgba16f, what this dispatch writes
+#define VOLTEX_BINDING_SSGI_LIGHTS 11           // ShadowLightsUniform: the first bounce's point and spot lights
 
 VOLTEX_BEGIN_NAMESPACE
 

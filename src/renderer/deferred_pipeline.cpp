@@ -133,7 +133,7 @@ void DeferredPipeline::createSizeDependent() {
 }
 
 void DeferredPipeline::bindPasses() {
-    if (ssgiPass_) ssgiPass_->setInputs(*gbuffer_, frameUniform_);
+    if (ssgiPass_) ssgiPass_->setInputs(*gbuffer_, frameUniform_, shadowLights_);
     if (rtPass_) rtPass_->setInputs(*gbuffer_, *accel_, *rtResources_);
     DeferredLightingPass::Inputs in{};
     in.frameUniform = &frameUniform_;

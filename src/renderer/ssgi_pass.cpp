@@ -25,7 +25,8 @@ SsgiPass::SsgiPass(const GpuContext& ctx, uint32_t width, uint32_t height, const
                                   {VOLTEX_BINDING_SSGI_NORMAL, storage, cs},
                                   {VOLTEX_BINDING_SSGI_RADIANCE, storage, cs},
                                   {VOLTEX_BINDING_SSGI_SOURCE, storage, cs},
-                                  {VOLTEX_BINDING_SSGI_TARGET, storage, cs}},
+                                  {VOLTEX_BINDING_SSGI_TARGET, storage, cs},
+                                  {VOLTEX_BINDING_SSGI_LIGHTS, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, cs}},
                                  "ssgi");
     layout_ = createPipelineLayout(ctx, {setLayout_}, sizeof(gpu::SsgiPushConstants), cs);
     prepare_ = createComputePipeline(ctx, layout_, "ssgi_prepare.comp");
@@ -56,9 +57,10 @@ void SsgiPass::resize(uint32_t width, uint32_t height) {
     output_ = Image(ctx_, {rgba16f, width, height, 1, 1, false, usage | VK_IMAGE_USAGE_SAMPLED_BIT, "ssgi output"});
 }
 
-void SsgiPass::setInputs(const GBuffer& g, const PerFrameUniform& frameUniform) {
+void SsgiPass::setInputs(const GBuffer& g, const PerFrameUniform& frameUniform, const PerFrameUniform& lights) {
     gbuffer_ = &g;
     frameUniform_ = &frameUniform;
+    lights_ = &lights;
     ctx_.retire(std::move(pool_));
     pool_ = DescriptorPool(ctx_, kSetCount);
     for (VkDescriptorSet& set : sets_) set = pool_.allocate(setLayout_);
@@ -90,6 +92,7 @@ void SsgiPass::setInputs(const GBuffer& g, const PerFrameUniform& frameUniform) 
             .image(VOLTEX_BINDING_SSGI_RADIANCE, radiance_.view(), general, storage)
             .image(VOLTEX_BINDING_SSGI_SOURCE, chain[i].source->view(), general, storage)
             .image(VOLTEX_BINDING_SSGI_TARGET, chain[i].target->view(), general, storage)
+            .perFrame(VOLTEX_BINDING_SSGI_LIGHTS, lights)
             .update(ctx_.device(), sets_[i]);
 }
 
@@ -99,11 +102,12 @@ void SsgiPass::record(CommandRecorder& rec) const {
     gpu::SsgiPushConstants pc{};
     pc.params = {settings_.radius, settings_.thickness, settings_.maxScreenRadius, 0.0f};
     pc.config = {settings_.slices, settings_.steps, 0, settings_.halfResolution ? 2u : 1u};
-    const uint32_t frameOffset = frameUniform_->offset(rec.frame());
+    // Dynamic offsets in binding order: the frame uniform (0), the light list (11).
+    const uint32_t offsets[2] = {frameUniform_->offset(rec.frame()), lights_->offset(rec.frame())};
     const uint32_t wg = VOLTEX_SSGI_WORKGROUP;
     auto dispatch = [&](VkPipeline pipeline, int set, uint32_t w, uint32_t h) {
         vkCmdBindPipeline(rec, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
-        vkCmdBindDescriptorSets(rec, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &sets_[set], 1, &frameOffset);
+        vkCmdBindDescriptorSets(rec, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &sets_[set], 2, offsets);
         vkCmdPushConstants(rec, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof pc, &pc);
         vkCmdDispatch(rec, (w + wg - 1) / wg, (h + wg - 1) / wg, 1);
     };

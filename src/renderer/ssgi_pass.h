@@ -1,7 +1,8 @@
 // SsgiPass (pass 2): screen-space indirect diffuse and ambient occlusion from the G-buffer.
 //
 // Inputs : G-buffer position (w = coverage), geometric normal, shading normal, albedo,
-//          material (metallic); the frame uniform (camera, sun, sceneScale.x = scene radius).
+//          material (metallic); the frame uniform (camera, sun, sceneScale.x = scene radius);
+//          the light list (ShadowLightsUniform: the point and spot lights).
 // Outputs: output(), RGBA16F at full resolution, sampled by the lighting pass at set 2
 //          binding 6:
 //            rgb  indirect diffuse irradiance / pi (cosine-weighted mean incoming radiance
@@ -16,7 +17,8 @@
 // relative, so a scene scaled by 0.01 or 100 gives the same result.
 //
 // The first bounce is a DIRECT-ONLY, UNSHADOWED estimate computed here from the G-buffer:
-// albedo * (1 - metallic) * sun * max(N.L, 0) / pi. SSGI runs before the shadow passes, and
+// albedo * (1 - metallic) * E / pi, E the irradiance of the sun and of every point and spot
+// light (until 2026-12-22 the sun's alone: a room lit by lamps had no indirect light). SSGI runs before the shadow passes, and
 // the alternative, the previous frame's lit HDR, does not exist in a headless one-frame run;
 // so light bounces off surfaces that are in fact in shadow (an overestimate of the bounce
 // from shadowed ground, documented in docs/ibl_ssgi.md).
@@ -45,7 +47,7 @@ public:
     // still use them); call setInputs() after.
     void resize(uint32_t width, uint32_t height);
     // Writes fresh descriptor sets (the previous ones are retired with their pool).
-    void setInputs(const GBuffer& gbuffer, const PerFrameUniform& frameUniform);
+    void setInputs(const GBuffer& gbuffer, const PerFrameUniform& frameUniform, const PerFrameUniform& lights);
     void record(CommandRecorder& rec) const;
     VkImageView output() const { return output_.view(); }
     VkSampler sampler() const { return sampler_; }
@@ -58,6 +60,7 @@ private:
     Image position_, normal_, radiance_, pingPong_[2], output_;
     const GBuffer* gbuffer_ = nullptr;
     const PerFrameUniform* frameUniform_ = nullptr;
+    const PerFrameUniform* lights_ = nullptr;
     UniqueSampler sampler_;
     UniqueDescriptorSetLayout setLayout_;
     UniquePipelineLayout layout_;

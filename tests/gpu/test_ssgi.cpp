@@ -154,6 +154,32 @@ TEST(Ssgi, LitRedWallBleedsRedOntoTheFloor) {
     EXPECT_VALIDATION_CLEAN(*ctx);
 }
 
+// The first bounce counts point and spot lights as the sun (until 2026-12-22 the sun alone: a
+// room lit by lamps had no indirect light at all). The corner's sun, replaced by a point light
+// 200 m away in the sun's direction whose irradiance there is the sun's (I = E d^2 candela;
+// the 8 m wall is within +-4% of that distance), bounces the same red light onto the floor.
+TEST(Ssgi, APointLightBouncesLikeTheSunItReplaces) {
+    auto ctx = test::makeContext();
+    const Scene sunScene = makeCornerScene();
+    Scene lampScene = sunScene;
+    lampScene.light.intensity = 0.0f;
+    const float distance = 200.0f;
+    LocalLight lamp;
+    lamp.type = LocalLightType::Point;
+    lamp.position = glm::vec3(0.0f, 1.5f, 4.0f) - sunScene.light.direction * distance;
+    lamp.intensity = sunScene.light.intensity * distance * distance;
+    lampScene.localLights.push_back(lamp);
+    Frame sun = render(*ctx, sunScene, VOLTEX_VIEW_SSGI, "corner_indirect_sun");
+    Frame point = render(*ctx, lampScene, VOLTEX_VIEW_SSGI, "corner_indirect_point");
+    const glm::vec3 bySun = at(sun, {0.15f, 0.0f, 4.0f}), byPoint = at(point, {0.15f, 0.0f, 4.0f});
+    std::cout << "[ indirect ] floor by the red wall: sun (" << bySun.r << ", " << bySun.g << ", " << bySun.b
+              << "), point light (" << byPoint.r << ", " << byPoint.g << ", " << byPoint.b << ")\n";
+    EXPECT_GT(bySun.r, 0.02f);
+    EXPECT_NEAR(byPoint.r, bySun.r, 0.1f * bySun.r);
+    EXPECT_GT(byPoint.r, 3.0f * byPoint.g) << "the bounce off a red wall is red";
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
 TEST(Ssgi, ResultDoesNotDependOnTheSceneScale) {
     auto ctx = test::makeContext();
     const Scene base = makeCornerScene();
