@@ -250,7 +250,14 @@ int runSoft(const Options& o, const ref::DumpData& dump, const ref::EmbreeScene&
     int status = kExitPass;
     const size_t first = o.onlyLight.value_or(0);
     const size_t last = o.onlyLight ? first + 1 : lights.size();
+    size_t compared = 0;
     for (size_t i = first; i < last; ++i) {
+        if (!lights[i].shadowed) {
+            std::printf("light %zu (%s): not shadowed by this dump's backend (\"shadowed\": false), "
+                        "not compared\n", i, describe(lights[i]).c_str());
+            continue;
+        }
+        ++compared;
         // Read before tracing, so a missing image is reported without the wait.
         const voltex::Image8 gpu = ref::readVisibility(o.dumpDir, i, dump.width, dump.height);
         const auto t0 = Clock::now();
@@ -291,6 +298,10 @@ int runSoft(const Options& o, const ref::DumpData& dump, const ref::EmbreeScene&
         if (m.falseShadowShare() > maxFalseShadow) {
             fail("the false-shadow share", m.falseShadowShare(), maxFalseShadow);
         }
+    }
+    if (compared == 0) {
+        std::fprintf(stderr, "voltex_reference: no light of this dump is shadowed: nothing to compare.\n");
+        return kExitBelow;
     }
     return status;
 }

@@ -211,7 +211,7 @@ std::string lightsJson(const DeferredPipeline& p) {
     if (const DirectionalLight& sun = p.light(); sun.enabled()) {
         s << sep << "{\"type\": \"directional\", \"direction\": " << json(glm::normalize(sun.direction))
           << ", \"color\": " << json(sun.color) << ", \"intensity\": " << sun.intensity
-          << ", \"angular_diameter_degrees\": " << glm::degrees(sun.angularDiameter) << "}";
+          << ", \"angular_diameter_degrees\": " << glm::degrees(sun.angularDiameter) << ", \"shadowed\": true}";
         sep = ",\n    ";
     }
     for (const LocalLight& l : p.localLights()) {
@@ -222,7 +222,7 @@ std::string lightsJson(const DeferredPipeline& p) {
           << ", \"radius\": " << l.radius;
         if (spot)
             s << ", \"inner_cone_angle\": " << l.innerConeAngle << ", \"outer_cone_angle\": " << l.outerConeAngle;
-        s << "}";
+        s << ", \"shadowed\": " << (p.localLightsShadowed() ? "true" : "false") << "}";
         sep = ",\n    ";
     }
     s << (p.lightCount() > 0 ? "\n  ]" : "]");
@@ -236,7 +236,10 @@ void writeDump(const std::filesystem::path& dir, const DemoFrame& f, const GpuCo
     const DeferredPipeline& p = *f.pipeline;
     writePfm(dir / "position.pfm", p.readPositions());
     writePfm(dir / "normal.pfm", p.readNormals());
-    writePng(dir / "shadow.png", p.readShadowFactor());
+    // Light 0's visibility: the sun's shadow factor where there is a sun; without one, the
+    // first local light's (PCF does not shadow it: all lit, as lighting used it).
+    const bool unshadowedLightZero = !p.light().enabled() && p.lightCount() > 0 && !p.localLightsShadowed();
+    writePng(dir / "shadow.png", unshadowedLightZero ? p.readVisibility(0) : p.readShadowFactor());
     writePng(dir / "final.png", p.readFinal());
     for (uint32_t i = 0; i < p.lightCount(); ++i)
         writePng(dir / ("visibility_" + std::to_string(i) + ".png"), p.readVisibility(i));

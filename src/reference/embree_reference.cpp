@@ -506,6 +506,10 @@ DumpLight parseLight(const Json& entry, size_t index, const std::string& source)
     };
     readOptional("range", light.range);
     readOptional("radius", light.radius);
+    if (const Json* f = field(entry, "shadowed")) {
+        if (!f->is_boolean()) badField(source, name("shadowed"), "true or false");
+        light.shadowed = f->get<bool>();
+    }
     double degrees = light.angularDiameter * 180.0 / glm::pi<double>();
     readOptional("angular_diameter_degrees", degrees);
     // A cone of directions wider than a hemisphere is not a sun.

@@ -447,8 +447,14 @@ Image8 DeferredPipeline::readVisibility(uint32_t index) const {
     if (index >= lightsRendered_)
         throw std::out_of_range("light " + std::to_string(index) + " of the " + std::to_string(lightsRendered_) +
                                 " the last frame rendered");
-    // Hard shadows from the sun alone: the visibility is the shadow factor.
-    if (!softWasActive_) return readShadowFactor();
+    // Without the soft path (PCF, or the hard mask of a sun alone) only the sun is shadowed:
+    // its visibility is the shadow factor, and a point or spot light lights every pixel it
+    // reaches unoccluded (deferred_lighting.comp), visibility 1.
+    if (!softWasActive_) {
+        if (index == 0 && light_.enabled()) return readShadowFactor();
+        return Image8{settings_.width, settings_.height, 1,
+                      std::vector<uint8_t>(size_t(settings_.width) * settings_.height, 255)};
+    }
     return readVisibilityLayer(ctx_, denoisePass_->output(), index);
 }
 

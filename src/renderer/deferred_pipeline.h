@@ -160,6 +160,9 @@ public:
     // The soft path's raw visibility of light `index` in the last frame, before the denoiser
     // (docs images; the shadow factor when the soft path did not run).
     Image8 readRawVisibility(uint32_t index) const;
+    // Whether the last frame shadowed its point and spot lights (the soft path); PCF lights
+    // them unshadowed (docs/soft_shadows.md).
+    bool localLightsShadowed() const { return softWasActive_; }
     ImageRgb32f readPositions() const; // NaN where background
     ImageRgb32f readNormals() const;   // geometric normals the shadow pass used; NaN background
     std::vector<glm::vec4> readHdr() const;  // lighting's linear HDR RGBA (before tonemap)

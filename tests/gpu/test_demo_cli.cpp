@@ -1,5 +1,6 @@
 // deferred_demo end to end through demoMain: outputs, the dump contract, and bad input
 // (one error line, the right exit code, never a crash).
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -110,6 +111,7 @@ TEST(DemoCli, RoomDumpListsItsLocalLightsWithAVisibilityEach) {
     const nlohmann::json& lights = info.at("lights");
     ASSERT_EQ(lights.size(), room.localLights.size());  // no sun: local lights only
     for (size_t i = 0; i < lights.size(); ++i) {
+        EXPECT_EQ(lights[i].at("shadowed"), true) << "ray tracing shadows light " << i;
         SCOPED_TRACE(i);
         const nlohmann::json& l = lights[i];
         const LocalLight& want = room.localLights[i];
@@ -185,6 +187,38 @@ TEST(DemoCli, PcfSaysItLeavesLocalLightsUnshadowed) {
     DemoRun rt = runDemo({"--scene", "builtin:room", "--width", "32", "--height", "18", "--out", out});
     ASSERT_EQ(rt.code, 0) << rt.err;
     EXPECT_EQ(rt.err.find("unshadowed"), std::string::npos) << rt.err;
+}
+
+// A PCF dump says what PCF did (until 2026-12-22 every visibility_<i>.png, and a sunless
+// scene's shadow.png, was the shadow map of the sun, even for the point and spot lights PCF
+// leaves unshadowed): the sun's visibility is its shadow factor, each local light is marked
+// "shadowed": false with a visibility of 1 everywhere, as lighting used it, and
+// voltex_reference does not hold those to the reference.
+TEST(DemoCli, PcfDumpSaysItsLocalLightsAreUnshadowed) {
+    std::filesystem::path dir = test::outputDir("cli_dump_pcf");
+    std::filesystem::remove_all(dir);
+    for (const char* scene : {"builtin:room", "builtin:default"}) {
+        const std::filesystem::path d = dir / (scene + 8);
+        DemoRun r = runDemo({"--scene", scene, "--width", "48", "--height", "32", "--out", (d / "x.png").string(),
+                             "--dump-dir", d.string(), "--shadows", "pcf"});
+        ASSERT_EQ(r.code, 0) << r.err;
+        const nlohmann::json lights = readInfo(d).at("lights");
+        const Image8 shadow = readPng(d / "shadow.png");
+        for (size_t i = 0; i < lights.size(); ++i) {
+            const bool sun = lights[i].at("type") == "directional";
+            EXPECT_EQ(lights[i].at("shadowed"), sun) << scene << " light " << i;
+            const Image8 vis = readPng(d / ("visibility_" + std::to_string(i) + ".png"));
+            if (sun) {
+                EXPECT_EQ(vis.pixels, shadow.pixels) << "the sun's visibility is its shadow factor";
+                EXPECT_LT(*std::min_element(vis.pixels.begin(), vis.pixels.end()), 128) << "and it casts shadows";
+            } else {
+                EXPECT_EQ(*std::min_element(vis.pixels.begin(), vis.pixels.end()), 255) << scene << " light " << i;
+            }
+        }
+        if (std::string(scene) == "builtin:room") {  // no sun: shadow.png is light 0's, unshadowed
+            EXPECT_EQ(*std::min_element(shadow.pixels.begin(), shadow.pixels.end()), 255);
+        }
+    }
 }
 
 // More blended layers over a pixel than the transparent pass composites: the demo says how

@@ -178,6 +178,10 @@ TEST(SoftDumpInfo, ParsesTheLightsArrayOfTheContract) {
     EXPECT_DOUBLE_EQ(q.innerConeAngle, 0.2);
     EXPECT_DOUBLE_EQ(q.outerConeAngle, 0.6);
     EXPECT_EQ(info.shadowRays, 4u);
+    for (const ref::DumpLight& l : *info.lights) EXPECT_TRUE(l.shadowed);  // absent: shadowed
+    const ref::DumpInfo pcf = ref::parseDumpInfo(
+        R"({"lights": [{"type": "point", "position": [1, 2, 3], "shadowed": false}]})");
+    EXPECT_FALSE((*pcf.lights)[0].shadowed);
 }
 
 TEST(SoftDumpInfo, MissingOptionalFieldsTakeDefaults) {
@@ -236,6 +240,8 @@ TEST(SoftDumpInfo, RejectsWrongTypesAndValuesInOneSentence) {
               "DIR/info.json: \"lights[0].radius\" is not a non-negative number.");
     EXPECT_EQ(message(R"({"lights": [{)" + point + R"(, "range": -1}]})"),
               "DIR/info.json: \"lights[0].range\" is not a non-negative number.");
+    EXPECT_EQ(message(R"({"lights": [{)" + point + R"(, "shadowed": 0}]})"),
+              "DIR/info.json: \"lights[0].shadowed\" is not true or false.");
     EXPECT_EQ(message(R"({"lights": [{)" + point + R"(, "color": [1, 1, "x"]}]})"),
               "DIR/info.json: \"lights[0].color\" is not an array of 3 numbers.");
     EXPECT_EQ(message(R"({"lights": [{)" + point + R"(, "intensity": true}]})"),
@@ -758,6 +764,25 @@ TEST(ReferenceCliSoft, PassesFailsAndRefusesLikeTheHardMode) {
     std::filesystem::remove(d.dir.path() / "visibility_1.png");
     EXPECT_EQ(d.run("", out), 2);
     EXPECT_NE(out.find("visibility_1.png: the file is missing from the dump."), std::string::npos) << out;
+}
+
+// A light the dump's backend left unshadowed (PCF and a point light: "shadowed": false) is
+// listed, not compared; a dump with no shadowed light has nothing to compare.
+TEST(ReferenceCliSoft, UnshadowedLightsAreListedNotCompared) {
+    CliDump d;
+    d.writeInfo(R"("lights": [{"type": "directional", "direction": [0, -1, 0], "angular_diameter_degrees": 10},
+                              {"type": "point", "position": [0, 3, 0], "radius": 0.3, "shadowed": false}])");
+    d.writeVisibility(0, sun({0, -1, 0}, 10.0));
+    d.writeVisibility(1, pointLight({0, 3, 0}, 0.3), 255);  // all lit, as PCF lights it
+    std::string out;
+    EXPECT_EQ(d.run("", out), 0) << out;
+    EXPECT_NE(out.find("light 1 (point radius 0.3): not shadowed by this dump's backend (\"shadowed\": false), "
+                       "not compared\n"),
+              std::string::npos)
+        << out;
+    EXPECT_EQ(d.run("--only-light 1", out), 1) << out;
+    EXPECT_NE(out.find("voltex_reference: no light of this dump is shadowed: nothing to compare.\n"), std::string::npos)
+        << out;
 }
 
 TEST(ReferenceCliSoft, HardDumpsStayInHardModeUnlessAsked) {
