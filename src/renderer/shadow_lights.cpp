@@ -15,9 +15,12 @@ uint32_t floatBits(float f) {
     return u;
 }
 
+// Whether light b casts the shadows a did: the same place, size, direction, range and cone.
+// Its colour and intensity change what it lights, not what it sees, so they keep the
+// visibility history (a dimmed lamp's shadows do not go back to one frame's noise).
 bool sameLight(const gpu::ShadowLight& a, const gpu::ShadowLight& b) {
     return a.positionRadius == b.positionRadius && a.directionAngle == b.directionAngle &&
-           a.colorRange == b.colorRange && a.params.x == b.params.x && a.params.z == b.params.z &&
+           a.colorRange.w == b.colorRange.w && a.params.x == b.params.x && a.params.z == b.params.z &&
            a.params.w == b.params.w;
 }
 }  // namespace
@@ -63,10 +66,13 @@ gpu::ShadowLightsUniform packShadowLights(const DirectionalLight& sun, const std
     for (const LocalLight& local : locals) {
         gpu::ShadowLight l{};
         l.positionRadius = glm::vec4(local.position, std::max(local.radius, 0.0f));
-        glm::vec3 axis = glm::length(local.direction) > 0.0f ? glm::normalize(local.direction) : glm::vec3(0, -1, 0);
+        const bool spot = local.type == LocalLightType::Spot;
+        // Only a spot has an axis. A point light keeps a fixed one, so that one turning on an
+        // animated node (its node's -Z, which lights nothing) does not look like a change and
+        // restart its history every frame.
+        glm::vec3 axis = spot && glm::length(local.direction) > 0.0f ? glm::normalize(local.direction) : glm::vec3(0, -1, 0);
         l.directionAngle = glm::vec4(axis, 0.0f);
         l.colorRange = glm::vec4(local.color * local.intensity / float(VOLTEX_NITS_PER_UNIT), std::max(local.range, 0.0f));
-        const bool spot = local.type == LocalLightType::Spot;
         l.params = {spot ? VOLTEX_LIGHT_SPOT : VOLTEX_LIGHT_POINT, 0u,
                     floatBits(spot ? std::cos(local.outerConeAngle) : -1.0f),
                     floatBits(spot ? std::cos(local.innerConeAngle) : -1.0f)};

@@ -76,6 +76,25 @@ TEST(ShadowLights, OnlyChangedLightsResetTheirHistory) {
     const gpu::ShadowLightsUniform moved = packShadowLights(sun, {a, b}, next, &same);
     EXPECT_FALSE(moved.lights[1].params.y & VOLTEX_LIGHT_FLAG_RESET_HISTORY);
     EXPECT_TRUE(moved.lights[2].params.y & VOLTEX_LIGHT_FLAG_RESET_HISTORY);
+
+    // What does not change the shadows keeps the history: a point light turned on its node
+    // (its direction lights nothing), a light dimmed or tinted. A spot turned, or a range
+    // changed, restarts it.
+    a.direction = {1, 0, 0};
+    b.intensity = 3.0f;
+    b.color = {1, 0.5f, 0.2f};
+    const gpu::ShadowLightsUniform kept = packShadowLights(sun, {a, b}, next, &moved);
+    for (uint32_t i = 0; i < 3; ++i) EXPECT_FALSE(kept.lights[i].params.y & VOLTEX_LIGHT_FLAG_RESET_HISTORY) << i;
+    EXPECT_EQ(kept.lights[2].params.y >> VOLTEX_LIGHT_FRAMES_SHIFT, 1u) << "its frames go on counting";
+    b.range = 5.0f;
+    const gpu::ShadowLightsUniform ranged = packShadowLights(sun, {a, b}, next, &kept);
+    EXPECT_TRUE(ranged.lights[2].params.y & VOLTEX_LIGHT_FLAG_RESET_HISTORY);
+    LocalLight spot = a;
+    spot.type = LocalLightType::Spot;
+    const gpu::ShadowLightsUniform aimed = packShadowLights(sun, {spot, b}, next, &ranged);
+    spot.direction = {0, -1, 0};
+    const gpu::ShadowLightsUniform turned = packShadowLights(sun, {spot, b}, next, &aimed);
+    EXPECT_TRUE(turned.lights[1].params.y & VOLTEX_LIGHT_FLAG_RESET_HISTORY);
 }
 
 TEST(ShadowLights, NoSunMeansLocalLightsFromLayerZero) {
