@@ -362,7 +362,7 @@ int run(const Options& o) {
     if (info.up.value_or("y") == "z") voltex::rotateZUpToYUp(scene);  // as prepareScene did
     voltex::transformScene(scene, float(scale), glm::vec3(translate));
     // An animated scene is traced as it was at the dump's time (the renderer's pose, on the CPU).
-    scene = voltex::sceneAtTime(scene, info.animation.value_or(""), float(info.time.value_or(0.0)));
+    scene = ref::posedForDump(scene, info);
     // The shadow-catcher ground the renderer added (--ground auto), the same triangles.
     if (info.ground) voltex::addGroundPlane(scene, *info.ground);
     const double loadMs = msSince(t0);

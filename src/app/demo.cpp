@@ -297,10 +297,12 @@ void writeDump(const std::filesystem::path& dir, const DemoFrame& f, const GpuCo
         js << (i ? ", " : "") << quoted(f.timings.passes[i].first) << ": " << f.timings.passes[i].second;
     js << (f.timings.passes.empty() ? "" : ", ") << "\"frame\": " << f.timings.frameMs << "},\n";
     js << "  \"frames\": " << f.frames << ",\n";
-    if (f.animation >= 0 || !f.scene.nodes.empty()) {
-        js << "  \"time\": " << f.time << ",\n";
-        js << "  \"animation\": " << quoted(std::to_string(std::max(f.animation, 0))) << ",\n";
-    }
+    // The pose: the time, and the animation's index (a number: a name may be digits too) and
+    // name where one was played; a scene with nodes but no animation is at rest.
+    if (f.animation >= 0 || !f.scene.nodes.empty()) js << "  \"time\": " << f.time << ",\n";
+    if (f.animation >= 0)
+        js << "  \"animation\": " << f.animation << ",\n  \"animation_name\": "
+           << quoted(f.scene.animations[size_t(f.animation)].name) << ",\n";
     js << "  \"median_frame_ms\": " << f.medianFrameMs << "\n";
     js << "}\n";
     if (!js) throw UserError((dir / "info.json").string() + ": cannot write");

@@ -16,6 +16,7 @@
 #include "common/json_read.h"
 #include "reference/alpha_coverage.h"
 #include "reference/parallel_rows.h"
+#include "scene/animation.h"
 #include "scene/file_io.h"
 
 namespace voltex::reference {
@@ -542,7 +543,12 @@ DumpInfo parseDumpInfo(const std::string& jsonText, const std::string& source) {
     };
     info.backend = readString("backend");
     info.scene = readString("scene");
-    info.animation = readString("animation");
+    if (const Json* f = field(root, "animation"); f && f->is_number()) {
+        if (!f->is_number_unsigned() || f->get<uint64_t>() > 0xFFFFFFFFu) badField(source, "animation", "an animation's index or name");
+        info.animationIndex = f->get<uint32_t>();
+    } else {
+        info.animation = readString("animation");
+    }
     info.up = readString("up");
     if (info.up && *info.up != "y" && *info.up != "z") badField(source, "up", "\"y\" or \"z\"");
     if (const Json* f = field(root, "ignore_required")) {
@@ -593,6 +599,15 @@ DumpInfo readDumpInfo(const std::filesystem::path& dir) {
     voltex::FileContents file = voltex::readRegularFile(path, 64u << 20);
     if (!file.ok()) throw std::runtime_error(path.string() + ": " + file.problem + ".");
     return parseDumpInfo(std::string(file.bytes.begin(), file.bytes.end()), path.string());
+}
+
+voltex::Scene posedForDump(const voltex::Scene& scene, const DumpInfo& info) {
+    const float time = float(info.time.value_or(0.0));
+    if (!info.animationIndex) return voltex::sceneAtTime(scene, info.animation.value_or(""), time);
+    if (*info.animationIndex >= scene.animations.size())
+        throw voltex::SceneError(scene.name + ": the dump's animation " + std::to_string(*info.animationIndex) +
+                                 " is not one of its " + std::to_string(scene.animations.size()) + " animations");
+    return voltex::posedScene(scene, voltex::evaluatePose(scene, int(*info.animationIndex), time));
 }
 
 // -----------------------------------------------------------------------------------------

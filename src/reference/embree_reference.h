@@ -146,7 +146,10 @@ struct DumpInfo {
     std::optional<double> scale;              // "scale"
     std::optional<glm::dvec3> translate;      // "translate": [x, y, z]
     std::optional<double> time;               // "time": seconds into the animation (animated scenes)
-    std::optional<std::string> animation;     // "animation": its name or index
+    // "animation": the index of the animation posed (a number; since 2026-12-22), or a name
+    // or index as deferred_demo's --animation reads it (a string: older dumps).
+    std::optional<std::string> animation;
+    std::optional<uint32_t> animationIndex;
     // "lights": light i is the one visibility_<i>.png shows. Required per entry: "type"
     // ("directional" | "point" | "spot"), "direction" (directional, spot), "position" (point,
     // spot); the rest default as DumpLight does.
@@ -166,6 +169,10 @@ struct DumpInfo {
 DumpInfo parseDumpInfo(const std::string& jsonText, const std::string& source = "info.json");
 // Reads DIR/info.json.
 DumpInfo readDumpInfo(const std::filesystem::path& dir);
+// `scene` posed as the dump's frame was: its animation (by index, else name) at its time; the
+// rest pose where the dump names neither. Throws voltex::SceneError for an index or name the
+// scene does not have.
+voltex::Scene posedForDump(const voltex::Scene& scene, const DumpInfo& info);
 
 // Per-pixel reference visibility, top row first.
 inline constexpr uint8_t kRefOccluded = 0;

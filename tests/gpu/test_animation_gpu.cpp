@@ -1,5 +1,9 @@
 // Dynamic scenes on the GPU (issue 12): skinning and morphing in compute, BLAS refits, TLAS
 // rebuilds per frame, checked against Embree tracing the same pose on the CPU.
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
 #include "gpu_test_support.h"
 #include "common/errors.h"
 #include "scene/animation.h"
@@ -36,7 +40,8 @@ TEST_P(AnimatedShadows, DumpsAtSeveralTimesMatchEmbreeWithRefittedBlases) {
         const reference::DumpInfo info = reference::readDumpInfo(dir);
         ASSERT_TRUE(info.time.has_value());
         EXPECT_NEAR(*info.time, frame / 6.0, 1e-5);
-        const Scene posed = sceneAtTime(file, info.animation.value_or(""), float(*info.time));
+        EXPECT_EQ(info.animationIndex, 0u);
+        const Scene posed = reference::posedForDump(file, info);
         reference::EmbreeScene embree(posed);
         const reference::DumpData dump = reference::readDump(dir);
         const reference::ReferenceMask mask = reference::traceReference(embree, dump, *info.lightDirection, embree.radius());
@@ -225,6 +230,47 @@ TEST(AnimatedCli, BadAnimationInputIsOneLineAndExitTwo) {
         EXPECT_NE(std::string(e.what()).find("no animation 'run' (its animations, by index and name: 0 '"), std::string::npos)
             << e.what();
     }
+}
+
+// The dump names the animation it posed by index, a number (until 2026-12-22 a string, which
+// the reader looked up as a name first: animations named "1" and "0" swapped), and a file
+// with nodes but no animation is at rest (it said "animation": "0", and the reference refused
+// it). animated_shadows.gltf rewritten twice: its animation under the names "1" and "0" (the
+// demo's --animation 0 picks the one named "0", index 1), and without animations.
+TEST(AnimatedDump, NamesItsAnimationByIndexAndNoneAtRest) {
+    auto ctx = test::makeContext();
+    std::ifstream in(kAnimated);
+    const nlohmann::json original = nlohmann::json::parse(in);
+    const std::filesystem::path dir = test::outputDir("animated_dump_names");
+    nlohmann::json named = original;
+    named["animations"][0]["name"] = "1";
+    named["animations"].push_back(named["animations"][0]);
+    named["animations"][1]["name"] = "0";
+    nlohmann::json still = original;
+    still.erase("animations");
+    for (const auto& [file, json] : {std::pair{"named", named}, std::pair{"still", still}}) {
+        const std::filesystem::path gltf = dir / (std::string(file) + ".gltf");  // its buffer is a data URI
+        std::ofstream(gltf) << json.dump();
+        DemoOptions o = test::options(gltf.string(), ShadowMode::Pcf, 32, 24);
+        if (std::string(file) == "named") o.animation = "0";
+        o.time = 0.5f;
+        const DemoFrame f = renderDemoFrame(*ctx, o);
+        writeDump(dir / file, f, *ctx, o);
+        const reference::DumpInfo info = reference::readDumpInfo(dir / file);
+        const Scene scene = test::hardSunScene(kAnimated);
+        EXPECT_FALSE(info.animation) << file;
+        if (std::string(file) == "named") {
+            EXPECT_EQ(info.animationIndex, 1u) << "the animation named \"0\"";
+            std::ifstream js(dir / file / "info.json");
+            EXPECT_EQ(nlohmann::json::parse(js).at("animation_name"), "0");
+        } else {
+            EXPECT_FALSE(info.animationIndex) << "no animation: at rest";
+            EXPECT_NO_THROW(reference::posedForDump(scene, info));
+        }
+    }
+    reference::DumpInfo bad;
+    bad.animationIndex = 5;
+    EXPECT_THROW(reference::posedForDump(test::hardSunScene(kAnimated), bad), SceneError);
 }
 
 }  // namespace

@@ -680,6 +680,14 @@ TEST(ReferenceDumpInfo, RejectsMalformedJsonAndWrongTypes) {
     EXPECT_THROW(ref::parseDumpInfo("{\"scene\": 3}"), std::runtime_error);
     EXPECT_THROW(ref::parseDumpInfo("{\"up\": \"x\"}"), std::runtime_error);
     EXPECT_THROW(ref::parseDumpInfo("{\"ignore_required\": 1}"), std::runtime_error);
+    // The animation: an index (a number, as deferred_demo writes it) or a name or index (a
+    // string, as --animation takes it and older dumps have it).
+    EXPECT_EQ(ref::parseDumpInfo("{\"animation\": 2}").animationIndex, 2u);
+    EXPECT_FALSE(ref::parseDumpInfo("{\"animation\": 2}").animation);
+    EXPECT_EQ(ref::parseDumpInfo("{\"animation\": \"walk\"}").animation, "walk");
+    EXPECT_THROW(ref::parseDumpInfo("{\"animation\": -1}"), std::runtime_error);
+    EXPECT_THROW(ref::parseDumpInfo("{\"animation\": 1.5}"), std::runtime_error);
+    EXPECT_THROW(ref::parseDumpInfo("{\"animation\": true}"), std::runtime_error);
     EXPECT_THROW(ref::parseDumpInfo("{} x"), std::runtime_error);
     // Numbers no renderer wrote: they overflowed the float transform or posed a scene at an
     // impossible time, and read as a failed comparison rather than a bad file.
