@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 
@@ -207,6 +208,12 @@ DemoOptions parseDemoArgs(const std::vector<std::string>& args) {
     // Flags the rest of the line makes do nothing: refused, so that no one reads an image as
     // having done what it did not (demoIgnoredOptions() warns of those the scene or the
     // device decides).
+    // Every frame's time, the last one's included, within what a dump may say (info.json's "time").
+    if (const double last = double(o.time) + double(o.frames - 1) / o.fps; last > kMaxAnimationTime) {
+        char when[32];
+        std::snprintf(when, sizeof when, "%g", last);
+        bad(std::string("--time: the last frame would be ") + when + " s into the animation; at most 1e9 s");
+    }
     if (o.orbitDegrees != 0.0f && o.frames < 2)
         bad("--orbit turns the camera after the first frame: it needs --frames 2 or more");
     if (envGiven && !o.ibl) bad("--env does not go with --ibl off: the environment lights the scene only through IBL");

@@ -565,7 +565,7 @@ DumpInfo parseDumpInfo(const std::string& jsonText, const std::string& source) {
         info.ground = voltex::GroundPlane{glm::vec3(*center), float(half->get<double>())};
     }
     if (const Json* f = field(root, "time")) {
-        if (!f->is_number() || !(f->get<double>() >= 0.0 && f->get<double>() <= 1e9))
+        if (!f->is_number() || !(f->get<double>() >= 0.0 && f->get<double>() <= voltex::kMaxAnimationTime))
             badField(source, "time", "a number of seconds from 0 to 1e9");
         info.time = f->get<double>();
     }

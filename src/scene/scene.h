@@ -344,6 +344,8 @@ void transformScene(Scene& scene, float scale, const glm::vec3& translate);
 // a float scene renders as noise (a scale of 1e30 drew one colour) or not at all.
 inline constexpr float kMinSceneScale = 1e-4f, kMaxSceneScale = 1e4f;
 inline constexpr float kMaxSceneCoordinate = 1e7f;  // any component of a translation or camera
+// What --time accepts, to its last frame, and a dump's "time": seconds into an animation.
+inline constexpr double kMaxAnimationTime = 1e9;
 
 // Rotates a Z-up scene (CAD, 3D scans, Blender exports without +Y up) so that its +Z becomes
 // the renderer's +Y: instances, the node hierarchy's root, the file's camera and the file's
