@@ -27,6 +27,11 @@ void checkCoordinate(const char* flag, float c, const std::string& text) {
 // Indexed by VOLTEX_VIEW_*.
 constexpr std::string_view kViewModes[] = {"final", "albedo", "normal", "position", "depth", "shadow", "ssgi", "ao"};
 static_assert(std::size(kViewModes) == VOLTEX_VIEW_AO + 1);
+}  // namespace
+
+std::string_view viewModeName(uint32_t mode) { return mode < std::size(kViewModes) ? kViewModes[mode] : "unknown"; }
+
+namespace {
 static_assert(DirectionalLight::kMaxAngularDiameterDegrees == 20.0f, "--sun-angle's usage and message say 20");
 constexpr std::string_view kUpAxes[] = {"y", "z"};
 constexpr std::string_view kGroundModes[] = {"auto", "off", "on"};

@@ -61,6 +61,8 @@ struct DemoOptions {
 // Throws UserError with exit code 2 and one sentence for an unknown flag or a bad value
 // (common/cli_parse.h says what a bad value is).
 DemoOptions parseDemoArgs(const std::vector<std::string>& args);
+// --view's name of a VOLTEX_VIEW_* mode ("final", "albedo", ...).
+std::string_view viewModeName(uint32_t mode);
 std::string demoUsage();
 
 }  // namespace voltex

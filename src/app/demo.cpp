@@ -263,12 +263,17 @@ void writeDump(const std::filesystem::path& dir, const DemoFrame& f, const GpuCo
            << "},\n";
     else
         js << "  \"ground\": null,\n";
-    {
+    // What final.png shows (--view), and how: a debug view is neither exposed nor anti-aliased.
+    const bool finalView = p.settings().viewMode == VOLTEX_VIEW_FINAL;
+    js << "  \"view\": " << quoted(std::string(viewModeName(p.settings().viewMode))) << ",\n";
+    if (finalView) {
         const ExposureInfo e = p.readExposure();
         js << "  \"exposure\": {\"mode\": " << (e.automatic ? "\"auto\"" : "\"manual\"") << ", \"ev100\": " << e.ev100
            << ", \"average_luminance_nits\": " << e.averageLuminanceNits << "},\n";
+    } else {
+        js << "  \"exposure\": null,\n";
     }
-    js << "  \"aa\": " << (p.settings().fxaa ? "\"fxaa\"" : "\"off\"") << ",\n";
+    js << "  \"aa\": " << (p.fxaaActive() ? "\"fxaa\"" : "\"off\"") << ",\n";
     js << "  \"width\": " << o.width << ",\n  \"height\": " << o.height << ",\n";
     js << "  \"light_direction\": " << json(glm::normalize(p.light().direction)) << ",\n";
     js << "  \"lights\": " << lightsJson(p) << ",\n";

@@ -163,6 +163,8 @@ public:
     // Whether the last frame shadowed its point and spot lights (the soft path); PCF lights
     // them unshadowed (docs/soft_shadows.md).
     bool localLightsShadowed() const { return softWasActive_; }
+    // Whether FXAA runs: on the final view only (debug views show their buffers as they are).
+    bool fxaaActive() const { return fxaaPass_ && settings_.viewMode == VOLTEX_VIEW_FINAL; }
     ImageRgb32f readPositions() const; // NaN where background
     ImageRgb32f readNormals() const;   // geometric normals the shadow pass used; NaN background
     std::vector<glm::vec4> readHdr() const;  // lighting's linear HDR RGBA (before tonemap)
@@ -230,7 +232,6 @@ private:
     std::unique_ptr<ExposurePass> exposurePass_;
     std::unique_ptr<TonemapPass> tonemapPass_;
     std::unique_ptr<FxaaPass> fxaaPass_;
-    bool fxaaActive() const { return fxaaPass_ && settings_.viewMode == VOLTEX_VIEW_FINAL; }
     std::unique_ptr<History> history_;  // the frame before (renderer/history_pass.h)
     std::unique_ptr<HistoryPass> historyPass_;
     Image neutralSsgi_;   // rgb 0, a 1 (no indirect, no occlusion) when SSGI is off

@@ -299,6 +299,24 @@ TEST(DemoCli, FramesRenderContinuouslyAndReportTheMedian) {
     EXPECT_NE(json.str().find("\"frames\": 24"), std::string::npos);
 }
 
+// info.json says what final.png shows and how (until 2026-12-22 a debug view's dump claimed
+// FXAA and an automatic exposure, neither of which it gets, and did not name the view).
+TEST(DemoCli, DumpNamesItsViewAndWhatRanForIt) {
+    std::filesystem::path dir = test::outputDir("cli_dump_views");
+    for (const char* view : {"final", "albedo"}) {
+        const std::filesystem::path d = dir / view;
+        DemoRun r = runDemo({"--width", "48", "--height", "32", "--view", view, "--out", (d / "x.png").string(),
+                             "--dump-dir", d.string()});
+        ASSERT_EQ(r.code, 0) << r.err;
+        const nlohmann::json info = readInfo(d);
+        EXPECT_EQ(info.at("view"), view);
+        const bool final = std::string(view) == "final";
+        EXPECT_EQ(info.at("aa"), final ? "fxaa" : "off") << view;
+        EXPECT_EQ(info.at("exposure").is_null(), !final) << view;
+        EXPECT_EQ(info.at("gpu_ms").contains("fxaa"), final) << view;
+    }
+}
+
 // A numbered --dump-dir writes a dump per frame, each saying how many frames it holds and
 // their median so far (until 2026-12-22 every one said "frames": 0, "median_frame_ms": 0).
 TEST(DemoCli, PerFrameDumpsCountTheirOwnFrames) {
