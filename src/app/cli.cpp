@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "common/cli_parse.h"
+#include "common/message_text.h"
 #include "gpu/gpu_context.h"
 #include "gpu/vk_check.h"
 #include "shaders/shared/frame.h"
@@ -219,6 +220,8 @@ DemoOptions parseDemoArgs(const std::vector<std::string>& args) {
         std::snprintf(when, sizeof when, "%g", last);
         bad(std::string("--time: the last frame would be ") + when + " s into the animation; at most 1e9 s");
     }
+    if (!o.dumpDir.empty() && !isUtf8(o.scene))
+        bad("--dump-dir: the scene's path is not UTF-8, which info.json (JSON) cannot record: " + messageLine(o.scene));
     if (o.orbitDegrees != 0.0f && o.frames < 2)
         bad("--orbit turns the camera after the first frame: it needs --frames 2 or more");
     if (envGiven && !o.ibl) bad("--env does not go with --ibl off: the environment lights the scene only through IBL");

@@ -192,11 +192,19 @@ std::string json(const glm::vec3& v) {
     s << "]";
     return s.str();
 }
+// A JSON string of UTF-8 `text` (deferred_demo refuses a --dump-dir run whose scene path is
+// not UTF-8: JSON cannot hold it); control characters are escaped, not dropped.
 std::string quoted(const std::string& text) {
     std::string out = "\"";
     for (char c : text) {
-        if (c == '"' || c == '\\') out += '\\';
-        if (static_cast<unsigned char>(c) < 0x20) continue;
+        if (c == '"' || c == '\\') {
+            out += '\\';
+        } else if (static_cast<unsigned char>(c) < 0x20) {
+            char escaped[8];
+            std::snprintf(escaped, sizeof escaped, "\\u%04x", unsigned(c));
+            out += escaped;
+            continue;
+        }
         out += c;
     }
     return out + "\"";

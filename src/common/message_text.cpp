@@ -22,6 +22,15 @@ size_t utf8Length(std::string_view text, size_t i) {
 }
 }  // namespace
 
+bool isUtf8(std::string_view text) {
+    for (size_t i = 0; i < text.size();) {
+        const size_t n = static_cast<unsigned char>(text[i]) < 0x80 ? 1 : utf8Length(text, i);
+        if (n == 0) return false;
+        i += n;
+    }
+    return true;
+}
+
 std::string messageLine(std::string_view text, size_t maxBytes) {
     const size_t start = text.find_first_not_of(" \t\r\n");
     if (start == std::string_view::npos) return {};

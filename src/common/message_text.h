@@ -14,4 +14,7 @@ namespace voltex {
 // a broken .glb's, raw binary).
 std::string messageLine(std::string_view text, size_t maxBytes = 300);
 
+// Whether `text` is valid UTF-8 throughout (what a JSON string must hold).
+bool isUtf8(std::string_view text);
+
 }  // namespace voltex

@@ -317,6 +317,19 @@ TEST(DemoCli, DumpNamesItsViewAndWhatRanForIt) {
     }
 }
 
+// A scene path with a control character in it is escaped in info.json, not dropped (the
+// reference then opened another path); the reference reads it back as it was.
+TEST(DemoCli, DumpRecordsAControlCharacterInTheScenePath) {
+    std::filesystem::path dir = test::outputDir("cli_dump_tab");
+    const std::filesystem::path scene = dir / "a\tb.gltf";
+    std::filesystem::copy_file(std::string(VOLTEX_TEST_DATA_DIR) + "/gltf/hierarchy.gltf", scene,
+                               std::filesystem::copy_options::overwrite_existing);
+    DemoRun r = runDemo({"--scene", scene.string(), "--width", "32", "--height", "24", "--out",
+                         (dir / "x.png").string(), "--dump-dir", (dir / "d").string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(reference::readDumpInfo(dir / "d").scene, scene.string());
+}
+
 // A numbered --dump-dir writes a dump per frame, each saying how many frames it holds and
 // their median so far (until 2026-12-22 every one said "frames": 0, "median_frame_ms": 0).
 TEST(DemoCli, PerFrameDumpsCountTheirOwnFrames) {

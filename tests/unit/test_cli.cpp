@@ -146,7 +146,7 @@ TEST(DemoCli, BadValuesAreUsageErrors) {
         {"--shadow-rays", "2.5"},
         {"--fov", "0"}, {"--fov", "0.99"}, {"--fov", "179.5"}, {"--fov", "180"}, {"--fov", "-30"},
         {"--fov", "wide"}, {"--fov", "nan"}, {"--up", "x"}, {"--up", "Z"}, {"--up", ""}, {"--auto-frame=1"},
-        {"--time", "-1"}, {"--time", "2e9"}, {"--time", "1e9", "--frames", "2"}, {"--fps", "0"}, {"--fps", "5000"}, {"--video", "x.mp4"}, {"--animation", ""},
+        {"--scene", "caf\xe9.gltf", "--dump-dir", "d"}, {"--time", "-1"}, {"--time", "2e9"}, {"--time", "1e9", "--frames", "2"}, {"--fps", "0"}, {"--fps", "5000"}, {"--video", "x.mp4"}, {"--animation", ""},
         {"--ground", "yes"}, {"--ground", ""}, {"--exposure", "31"}, {"--exposure", "-11"}, {"--exposure", "nan"},
         {"--exposure", "auto"}, {"--sun-intensity", "-1"}, {"--sun-intensity", "1e7"}, {"--sun-intensity", "inf"},
         {"--sun-intensity", "100klux"}, {"--aa", "smaa"}, {"--aa", "on"},

@@ -34,3 +34,20 @@ TEST(MessageLine, CutsALongLineAndSaysHowMuchIsLeft) {
 
 }  // namespace
 }  // namespace voltex
+
+namespace voltex {
+namespace {
+
+TEST(MessageText, IsUtf8AcceptsWhatJsonCanHoldOnly) {
+    EXPECT_TRUE(isUtf8(""));
+    EXPECT_TRUE(isUtf8("plain/path.gltf"));
+    EXPECT_TRUE(isUtf8("caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80"));  // 2, 3 and 4 bytes
+    EXPECT_FALSE(isUtf8("caf\xe9.gltf"));                              // Latin-1
+    EXPECT_FALSE(isUtf8("\xc3"));                                       // cut off
+    EXPECT_FALSE(isUtf8("\xc0\xaf"));                                   // overlong
+    EXPECT_FALSE(isUtf8("\xed\xa0\x80"));                               // a surrogate
+    EXPECT_FALSE(isUtf8("\x80"));                                       // a stray continuation
+}
+
+}  // namespace
+}  // namespace voltex
