@@ -109,6 +109,9 @@ void transformScene(Scene& scene, float scale, const glm::vec3& translate) {
     scene.rootTransform = t * scene.rootTransform;  // animated poses start from it
     scene.camera.eye = glm::vec3(t * glm::vec4(scene.camera.eye, 1.0f));
     scene.camera.target = glm::vec3(t * glm::vec4(scene.camera.target, 1.0f));
+    // An orthographic view's extent is a length too: the scaled scene fills the same image.
+    scene.camera.xmag *= scale;
+    scene.camera.ymag *= scale;
     for (LocalLight& l : scene.localLights) {  // a light on a node follows rootTransform
         if (l.node < 0) l.position = glm::vec3(t * glm::vec4(l.position, 1.0f));
         l.radius *= scale;

@@ -308,6 +308,12 @@ TEST(GltfLoader, ReadsOrthographicCamera) {
     expectVec3Near(scene.camera.eye, glm::vec3(0.3f, 5, -0.3f));
     expectVec3Near(scene.camera.target, glm::vec3(0.3f, 4, -0.3f));
     expectVec3Near(scene.camera.up, glm::vec3(0, 0, -1));
+    // --scale scales its view's extent with the scene, so the image stays the same (until
+    // 2026-12-22 the extent stayed and --scale 2 zoomed in twice over).
+    transformScene(scene, 2.0f, {1, 0, 0});
+    EXPECT_FLOAT_EQ(scene.camera.xmag, 3.0f);
+    EXPECT_FLOAT_EQ(scene.camera.ymag, 2.0f);
+    expectVec3Near(scene.camera.eye, glm::vec3(1.6f, 10, -0.6f));
 }
 
 TEST(GltfLoader, TakesTheSunsIntensityAsLux) {
