@@ -40,7 +40,10 @@ Scene prepareScene(const DemoOptions& o, std::optional<GroundPlane>* groundOut) 
         scene.camera.eye = o.camera->first;
         scene.camera.target = o.camera->second;
     }
-    if (o.lightDir) scene.light.direction = *o.lightDir;
+    if (o.lightDir) {
+        scene.light.direction = *o.lightDir;
+        scene.lightNode = -1;  // the flag wins over a sun that hangs on an (animated) node
+    }
     if (o.sunAngle) scene.light.angularDiameter = glm::radians(*o.sunAngle);
     if (o.lightRadius)
         for (LocalLight& l : scene.localLights) l.radius = *o.lightRadius;

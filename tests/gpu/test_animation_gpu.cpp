@@ -232,6 +232,20 @@ TEST(AnimatedCli, BadAnimationInputIsOneLineAndExitTwo) {
     }
 }
 
+// --light-dir wins over a sun that hangs on an animated node (animated_shadows.gltf turns its
+// sun): until 2026-12-22 the pose put the node's direction back on every frame, silently.
+TEST(AnimatedCli, LightDirOverridesTheSunsNode) {
+    auto ctx = test::makeContext();
+    DemoOptions o = test::options(kAnimated, ShadowMode::Pcf, 32, 24);
+    o.frames = 3;
+    o.lightDir = glm::vec3(1.0f, -1.0f, 0.0f);
+    const DemoFrame f = renderDemoFrame(*ctx, o);
+    const glm::vec3 d = glm::normalize(f.pipeline->light().direction);
+    EXPECT_NEAR(d.x, std::sqrt(0.5f), 1e-5f);
+    EXPECT_NEAR(d.y, -std::sqrt(0.5f), 1e-5f);
+    EXPECT_NEAR(d.z, 0.0f, 1e-5f);
+}
+
 // The dump names the animation it posed by index, a number (until 2026-12-22 a string, which
 // the reader looked up as a name first: animations named "1" and "0" swapped), and a file
 // with nodes but no animation is at rest (it said "animation": "0", and the reference refused
