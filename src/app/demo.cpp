@@ -288,7 +288,10 @@ void writeDump(const std::filesystem::path& dir, const DemoFrame& f, const GpuCo
     js << "  \"width\": " << o.width << ",\n  \"height\": " << o.height << ",\n";
     js << "  \"light_direction\": " << json(glm::normalize(p.light().direction)) << ",\n";
     js << "  \"lights\": " << lightsJson(p) << ",\n";
-    js << "  \"shadow_rays\": " << p.settings().shadowRays << ",\n";
+    // The rays traced per light per pixel this frame: --shadow-rays on the soft path, one for
+    // the hard mask of a sun alone, none (the field left out) for PCF.
+    if (p.settings().backend != ShadowBackend::Pcf)
+        js << "  \"shadow_rays\": " << (p.localLightsShadowed() ? p.settings().shadowRays : 1u) << ",\n";
     js << "  \"camera\": {\"eye\": " << json(p.camera().eye) << ", \"target\": " << json(p.camera().target)
        << ", \"up\": " << json(p.camera().up) << ", \"yfov_radians\": " << p.camera().yfov
        << ", \"projection\": "

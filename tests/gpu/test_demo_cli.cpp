@@ -202,6 +202,7 @@ TEST(DemoCli, PcfDumpSaysItsLocalLightsAreUnshadowed) {
         DemoRun r = runDemo({"--scene", scene, "--width", "48", "--height", "32", "--out", (d / "x.png").string(),
                              "--dump-dir", d.string(), "--shadows", "pcf"});
         ASSERT_EQ(r.code, 0) << r.err;
+        EXPECT_FALSE(readInfo(d).contains("shadow_rays")) << "PCF traces no rays";
         const nlohmann::json lights = readInfo(d).at("lights");
         const Image8 shadow = readPng(d / "shadow.png");
         for (size_t i = 0; i < lights.size(); ++i) {
