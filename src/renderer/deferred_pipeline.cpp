@@ -276,7 +276,7 @@ void DeferredPipeline::prepareSoftShadows() {
     }
 }
 
-void DeferredPipeline::writeShadowLights(uint32_t frame) {
+gpu::ShadowLightsUniform DeferredPipeline::writeShadowLights(uint32_t frame) {
     ShadowLightsFrame f;
     f.width = settings_.width;
     f.height = settings_.height;
@@ -290,7 +290,7 @@ void DeferredPipeline::writeShadowLights(uint32_t frame) {
     const bool reusable = softActive_ && softWasActive_ && historyValid_;
     const gpu::ShadowLightsUniform u = packShadowLights(light_, localLights_, f, reusable ? &lastShadowLights_ : nullptr);
     shadowLights_.write(frame, u);
-    lastShadowLights_ = u;
+    return u;
 }
 
 void DeferredPipeline::submitFrame() {
@@ -305,7 +305,9 @@ void DeferredPipeline::submitFrame() {
     const uint32_t frame = rec.frame();
     collectFrameStats(frame);  // begin() waited for the slot's last frame
     writeFrameUniform(frame);
-    writeShadowLights(frame);
+    // What the next frame compares its lights with, once this one is submitted: a frame that
+    // is abandoned rendered nothing, and a reset it saw must still be seen by the next.
+    const gpu::ShadowLightsUniform shadowLights = writeShadowLights(frame);
     scene_->latchPreviousTransforms(frame);
     shadowMapPass_->setLight(frame, light_.direction);  // lighting reads it in every mode
     GpuTimer& timer = frames_.timer();
@@ -362,6 +364,7 @@ void DeferredPipeline::submitFrame() {
     pass("tonemap", [&] { tonemapPass_->record(rec); });
     if (fxaaActive()) pass("fxaa", [&] { fxaaPass_->record(rec); });
     frames_.submit();
+    lastShadowLights_ = shadowLights;
     historyValid_ = history_ != nullptr;
     softWasActive_ = softActive_;
     lightsRendered_ = lightCount();

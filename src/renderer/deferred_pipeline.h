@@ -188,10 +188,12 @@ private:
     void createSizeDependent();  // G-buffer, RT mask, history, and every pass's bindings
     void bindPasses();
     void writeFrameUniform(uint32_t frame);
-    void collectTimings();
+    void collectTimings();  // the FrameRing's completed frames into completed_ / lastTimings_
     void collectFrameStats(uint32_t frame);  // slot `frame`'s completed frame's counts
     void prepareSoftShadows();  // history, soft pass and denoiser bound for this light count
-    void writeShadowLights(uint32_t frame);  // the FrameRing's completed frames into completed_ / lastTimings_
+    // This frame's light list into slot `frame` (each light's reset flag and restart count
+    // against lastShadowLights_); returned for lastShadowLights_ once the frame is submitted.
+    gpu::ShadowLightsUniform writeShadowLights(uint32_t frame);
     static FrameTimings toTimings(std::vector<std::pair<std::string, double>> passes);
 
     const GpuContext& ctx_;
