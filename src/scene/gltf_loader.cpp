@@ -61,13 +61,22 @@ void GltfLoader::warn(const std::string& message) const {
 
 Scene GltfLoader::load() {
     parse();
+    // Which scene is drawn (rootNodes()): the file's "scene", else its first.
+    if (model_.defaultScene >= 0 && size_t(model_.defaultScene) >= model_.scenes.size() && !model_.scenes.empty())
+        warn("\"scene\" " + std::to_string(model_.defaultScene) + " is not one of the file's " +
+             std::to_string(model_.scenes.size()) + " scenes; scene 0 is drawn");
+    else if (model_.defaultScene < 0 && model_.scenes.size() > 1)
+        warn("the file has " + std::to_string(model_.scenes.size()) + " scenes and names none (\"scene\"); scene 0 is drawn");
     convertMaterials();
     traverseScene();
     // A file's lights replace the default sun: with point and spot lights but no
     // directional light, the scene has no sun at all.
     scene_.hasLight = sunTaken_ || !scene_.localLights.empty();
     if (!sunTaken_ && !scene_.localLights.empty()) scene_.light.intensity = 0.0f;
-    if (scene_.materials.empty()) scene_.materials.push_back(Material{});
+    if (scene_.materials.empty()) scene_.materials.push_back(gltfDefaultMaterial());
+    if (camerasSkipped_ > 0)
+        warn("the file places " + std::to_string(camerasSkipped_ + 1) + " cameras; Voltex views through the first (" +
+             firstCamera_ + ")");
     reportUndrawnPrimitives();
     checkLoadedScene(path_, scene_, limits_);
     fitCameraToBounds(scene_);

@@ -109,7 +109,7 @@ private:
     // TANGENT, TEXCOORD_1 and COLOR_0, read into VertexAttributes (empty when it has none).
     struct ShadingAttributes {
         std::vector<VertexAttributes> values;
-        bool tangents = false, uv1 = false, colors = false;
+        bool tangents = false, uv0 = false, uv1 = false, colors = false;
     };
     ShadingAttributes readShadingAttributes(const tinygltf::Primitive& prim, const std::string& label,
                                             size_t vertexCount, const std::string& perVertex) const;
@@ -186,6 +186,14 @@ private:
     int defaultMaterial_ = -1;
     std::vector<int32_t> firstVisit_;     // file node -> its first Scene::nodes entry
     std::set<uint32_t> deformingUsed_;    // deforming meshes already instanced
+    size_t camerasSkipped_ = 0;           // camera nodes after the first (reported in load())
+    std::string firstCamera_;             // "camera N on node M"
+    static Material gltfDefaultMaterial();
+    // Whether scene_.nodes[visit] or one of its ancestors is moved by an animation channel.
+    bool animatedAncestry(int32_t visit) const;
+    // A morphed mesh's own "weights", kept where a node's "weights" replaced them on the mesh
+    // its first instance draws: the copies other nodes draw start from these.
+    std::map<uint32_t, std::vector<float>> meshWeights_;
     bool sunTaken_ = false;               // the first directional light is the sun
     uint64_t vertices_ = 0;      // over the meshes converted so far
     uint64_t textureBytes_ = 0;  // decoded, over the textures so far

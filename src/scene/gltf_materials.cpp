@@ -263,6 +263,18 @@ int32_t GltfLoader::textureFor(int index, ColorSpace colorSpace, const std::stri
     return result;
 }
 
+// glTF 3.9.6: a primitive without a material gets the default one, pbrMetallicRoughness's
+// defaults (white, metallic 1, roughness 1), single-sided (Material{} is OBJ's: dielectric,
+// roughness 0.5, double-sided).
+Material GltfLoader::gltfDefaultMaterial() {
+    Material m;
+    m.name = "glTF default material";
+    m.metallic = 1.0f;
+    m.roughness = 1.0f;
+    m.doubleSided = false;
+    return m;
+}
+
 uint32_t GltfLoader::materialIndex(int gltfMaterial, const std::string& user) {
     if (gltfMaterial >= 0) {
         if (size_t(gltfMaterial) >= model_.materials.size()) {
@@ -272,7 +284,7 @@ uint32_t GltfLoader::materialIndex(int gltfMaterial, const std::string& user) {
     }
     if (defaultMaterial_ < 0) {
         defaultMaterial_ = int(scene_.materials.size());
-        scene_.materials.push_back(Material{});
+        scene_.materials.push_back(gltfDefaultMaterial());
     }
     return uint32_t(defaultMaterial_);
 }

@@ -88,7 +88,7 @@ std::optional<Mesh> GltfLoader::convertPrimitive(int meshIndex, int primIndex) {
         }
     }
 
-    const ShadingAttributes shading = readShadingAttributes(prim, label, vertexCount, perVertex);
+    ShadingAttributes shading = readShadingAttributes(prim, label, vertexCount, perVertex);
     readDeformation(gmesh, prim, label, vertexCount, perVertex, mesh.deformation);
 
     std::vector<uint32_t> order;
@@ -114,7 +114,18 @@ std::optional<Mesh> GltfLoader::convertPrimitive(int meshIndex, int primIndex) {
     if (mesh.indices.empty()) return std::nullopt;
 
     mesh.material = materialIndex(prim.material, label);
-    if (!hasNormals) generateSmoothNormals(mesh);
+    if (!hasNormals && mesh.deformation.deforms()) {
+        generateSmoothNormals(mesh);
+        warn(label + " has no NORMAL; glTF asks for flat normals, but a deforming mesh keeps its shared vertices, "
+             "so Voltex gives it smooth ones");
+    } else if (!hasNormals) {
+        // glTF 3.7.2.1: without normals, flat ones. Every triangle gets its own corners.
+        vertices_ += mesh.indices.size() - std::min(mesh.indices.size(), vertexCount);
+        if (vertices_ > limits_.maxVertices)
+            throw error(label + " has no NORMAL; its flat-shaded corners pass the limit of " +
+                        std::to_string(limits_.maxVertices) + " vertices in a scene");
+        generateFlatNormals(mesh, shading.values);
+    }
     validateMesh(path_, mesh);
     attachShadingAttributes(mesh, shading, label);
     return mesh;
@@ -124,6 +135,7 @@ GltfLoader::ShadingAttributes GltfLoader::readShadingAttributes(const tinygltf::
                                                                 const std::string& label, size_t vertexCount,
                                                                 const std::string& perVertex) const {
     ShadingAttributes out;
+    out.uv0 = prim.attributes.count("TEXCOORD_0") > 0;
     auto allocate = [&] {
         if (out.values.empty()) out.values.resize(vertexCount);
     };
@@ -216,6 +228,13 @@ void GltfLoader::attachShadingAttributes(Mesh& mesh, const ShadingAttributes& sh
     const bool usesSet1 = std::any_of(std::begin(slots), std::end(slots), [](const TextureRef* r) {
         return r->valid() && r->texCoord == 1;
     });
+    const bool usesSet0 = std::any_of(std::begin(slots), std::end(slots), [](const TextureRef* r) {
+        return r->valid() && r->texCoord == 0;
+    });
+    if (usesSet0 && !shading.uv0) {
+        warn(label + " has no TEXCOORD_0, which its material (" + std::to_string(mesh.material) +
+             ") samples; every point of it takes the texel at uv (0, 0)");
+    }
     if (usesSet1 && !shading.uv1) {
         warn(label + " has no TEXCOORD_1, which its material (" + std::to_string(mesh.material) +
              ") samples; TEXCOORD_0 is used instead");
@@ -297,6 +316,13 @@ void GltfLoader::readDeformation(const tinygltf::Mesh& gmesh, const tinygltf::Pr
     }
     for (size_t t = 0; t < prim.targets.size(); ++t) {
         const std::string target = label + " morph target " + std::to_string(t);
+        for (const auto& [semantic, accessor] : prim.targets[t]) {
+            if (semantic != "POSITION" && semantic != "NORMAL" && semantic != "TANGENT") {
+                warn(target + " moves " + semantic + ", which Voltex does not morph (POSITION, NORMAL and "
+                     "TANGENT only); it stays as the mesh has it");
+                break;
+            }
+        }
         std::vector<glm::vec3> positions(vertexCount, glm::vec3(0.0f)), normals, tangents;
         if (auto it = prim.targets[t].find("POSITION"); it != prim.targets[t].end()) {
             accessorCount(it->second, vertexCount, target + " POSITION", perVertex);

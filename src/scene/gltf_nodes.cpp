@@ -178,6 +178,14 @@ void GltfLoader::traverseScene() {
     }
 }
 
+bool GltfLoader::animatedAncestry(int32_t visit) const {
+    for (int32_t v = visit; v >= 0; v = scene_.nodes[size_t(v)].parent)
+        for (const tinygltf::Animation& a : model_.animations)
+            for (const tinygltf::AnimationChannel& c : a.channels)
+                if (c.target_node == int(scene_.nodes[size_t(v)].source) && c.target_path != "weights") return true;
+    return false;
+}
+
 int32_t GltfLoader::recordNode(int index, int32_t parentVisit) {
     if (!animated()) return -1;
     const tinygltf::Node& n = model_.nodes[size_t(index)];
@@ -229,15 +237,33 @@ glm::mat4 GltfLoader::visitNode(int index, const glm::mat4& parent, int32_t visi
                 // (the bind-pose vertices are drawn as stored until a Pose deforms them)
             }
             // Each deforming instance gets its own mesh: the GPU deforms meshes, not instances.
-            if (visit >= 0 && d.deforms() && !deformingUsed_.insert(uint32_t(mesh)).second) {
+            // So does each instance of a morphed mesh whose node has "weights" of its own.
+            const bool ownWeights = d.morphed() && !node.weights.empty();
+            if ((visit >= 0 || ownWeights) && d.deforms() && !deformingUsed_.insert(uint32_t(mesh)).second) {
                 inst.mesh = uint32_t(scene_.meshes.size());
                 scene_.meshes.push_back(scene_.meshes[size_t(mesh)]);
                 deformingUsed_.insert(inst.mesh);
+                if (auto it = meshWeights_.find(uint32_t(mesh)); it != meshWeights_.end())
+                    scene_.meshes.back().deformation.defaultWeights = it->second;
+            }
+            if (ownWeights) {
+                // glTF: the node's "weights" are its instance's default morph weights.
+                std::vector<float>& w = scene_.meshes[inst.mesh].deformation.defaultWeights;
+                meshWeights_.emplace(uint32_t(mesh), w);
+                for (size_t t = 0; t < w.size(); ++t) w[t] = t < node.weights.size() ? float(node.weights[t]) : 0.0f;
             }
             scene_.instances.push_back(inst);
         }
     }
-    if (node.camera >= 0 && !scene_.hasCamera) takeCamera(node, world, name);
+    if (node.camera >= 0 && !scene_.hasCamera) {
+        takeCamera(node, world, name);
+        firstCamera_ = "camera " + std::to_string(node.camera) + " on " + name;
+        if (scene_.hasCamera && animatedAncestry(visit))
+            warn(name + " moves with an animation, and Voltex keeps camera " + std::to_string(node.camera) +
+                 " where the node stands at rest");
+    } else if (node.camera >= 0) {
+        ++camerasSkipped_;
+    }
     takeLight(node, world, name, visit);
     return world;
 }

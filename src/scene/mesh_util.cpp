@@ -48,6 +48,28 @@ void generateSmoothNormals(Mesh& mesh) {
     for (size_t i = 0; i < normals.size(); ++i) mesh.vertices[i].normal = normals[i];
 }
 
+void generateFlatNormals(Mesh& mesh, std::vector<VertexAttributes>& perVertex) {
+    std::vector<Vertex> vertices;
+    std::vector<VertexAttributes> attributes;
+    vertices.reserve(mesh.indices.size());
+    if (!perVertex.empty()) attributes.reserve(mesh.indices.size());
+    for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+        const uint32_t c[3] = {mesh.indices[t], mesh.indices[t + 1], mesh.indices[t + 2]};
+        const glm::vec3& p0 = mesh.vertices[c[0]].position;
+        const glm::vec3 n = glm::cross(mesh.vertices[c[1]].position - p0, mesh.vertices[c[2]].position - p0);
+        const float len = glm::length(n);
+        const glm::vec3 face = len > 0.0f && std::isfinite(len) ? n / len : glm::vec3(0.0f);
+        for (uint32_t k = 0; k < 3; ++k) {
+            mesh.indices[t + k] = uint32_t(vertices.size());
+            vertices.push_back(mesh.vertices[c[k]]);
+            vertices.back().normal = face;
+            if (!perVertex.empty()) attributes.push_back(perVertex[c[k]]);
+        }
+    }
+    mesh.vertices = std::move(vertices);
+    if (!perVertex.empty()) perVertex = std::move(attributes);
+}
+
 void validateMesh(const std::filesystem::path& path, Mesh& mesh) {
     const std::string label = "mesh '" + mesh.name + "'";
     if (mesh.indices.size() % 3 != 0) {

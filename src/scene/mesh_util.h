@@ -21,6 +21,11 @@ SceneError sceneError(const std::filesystem::path& path, const std::string& reas
 // triangles get +Z so the renderer never sees a zero normal. Indices must be in range.
 void generateSmoothNormals(Mesh& mesh);
 
+// Flat normals (glTF's rule for a mesh without them): every triangle gets three vertices of
+// its own, copies of its corners (and of `perVertex`'s entries, where it is not empty), with
+// the triangle's face normal; a degenerate triangle's are zero (validateMesh replaces them).
+void generateFlatNormals(Mesh& mesh, std::vector<VertexAttributes>& perVertex);
+
 // Makes `mesh` safe to upload: throws SceneError (naming `path` and the mesh) when an index is
 // out of range, the index count is not a multiple of 3 or a position is not finite; replaces
 // non-finite texture coordinates with 0 and zero or non-finite normals with generated ones.

@@ -387,7 +387,9 @@ TEST(GltfLoader, SkinsWithMoreThanFourInfluencesKeepTheLargestFour) {
     const Scene scene = loadSceneFile(file);
     EXPECT_EQ(testing::internal::GetCapturedStderr(),
               "warning: " + file.string() + ": mesh 0 primitive 0 has 1 vertex with more than 4 joint influences; "
-                                            "Voltex skins each with its 4 largest, renormalised\n");
+                                            "Voltex skins each with its 4 largest, renormalised\n"
+              "warning: " + file.string() + ": mesh 0 primitive 0 has no NORMAL; glTF asks for flat normals, but a "
+                                            "deforming mesh keeps its shared vertices, so Voltex gives it smooth ones\n");
     ASSERT_EQ(scene.meshes.size(), 1u);
     const MeshDeformation& d = scene.meshes[0].deformation;
     ASSERT_EQ(d.joints.size(), 3u);

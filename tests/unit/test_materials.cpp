@@ -365,7 +365,9 @@ TEST(GltfMaterials, TexCoordAboveOneAndMissingSetsFallBackToSetZeroWithOneWarnin
     testing::internal::CaptureStderr();
     Scene scene = loadSceneFile(tmp.write("set3.gltf", doc.dump()));
     std::string err = testing::internal::GetCapturedStderr();
-    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    // Two: set 0 is the fallback, and this file has only TEXCOORD_1 (so set 0 is uv (0, 0)).
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 2) << err;
+    EXPECT_NE(err.find("has no TEXCOORD_0, which its material (0) samples"), std::string::npos) << err;
     EXPECT_NE(err.find("samples TEXCOORD_3; Voltex reads sets 0 and 1, so it samples TEXCOORD_0"),
               std::string::npos) << err;
     EXPECT_EQ(scene.materials.at(0).baseColorTexture.texCoord, 0u);

@@ -1,0 +1,93 @@
+// What glTF 2.0 prescribes where a file leaves something out, and what Voltex reports where
+// it does not follow the file (tests/data/gltf/spec/, one small file each; found by a review
+// on 2026-12-22: each was silent before). "Everything a file asks for is rendered or reported."
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+#include <set>
+#include <string>
+
+#include <glm/glm.hpp>
+#include <gtest/gtest.h>
+
+#include "scene/animation.h"
+#include "scene/scene.h"
+
+namespace voltex {
+namespace {
+
+const std::filesystem::path kSpec = std::filesystem::path(VOLTEX_TEST_DATA_DIR) / "gltf/spec";
+
+// Loads a file and returns its warnings (stderr) with it.
+std::pair<Scene, std::string> loadWithWarnings(const std::string& file) {
+    testing::internal::CaptureStderr();
+    Scene scene = loadSceneFile(kSpec / file);
+    return {std::move(scene), testing::internal::GetCapturedStderr()};
+}
+
+// glTF 3.7.2.1: "When normals are not specified, client implementations MUST calculate flat
+// normals." An indexed cube of 8 corners was shaded smooth (normals averaged over its corners).
+TEST(GltfSpec, AMeshWithoutNormalsIsFlat) {
+    const auto [scene, warnings] = loadWithWarnings("flat_cube_no_normals.gltf");
+    EXPECT_EQ(warnings, "");
+    ASSERT_EQ(scene.meshes.size(), 1u);
+    const Mesh& m = scene.meshes[0];
+    EXPECT_EQ(m.vertices.size(), m.indices.size()) << "each triangle has its own corners";
+    std::set<std::tuple<float, float, float>> normals;
+    for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+        const glm::vec3 p0 = m.vertices[m.indices[t]].position;
+        const glm::vec3 face = glm::normalize(glm::cross(m.vertices[m.indices[t + 1]].position - p0,
+                                                         m.vertices[m.indices[t + 2]].position - p0));
+        for (int k = 0; k < 3; ++k) {
+            const glm::vec3 n = m.vertices[m.indices[t + k]].normal;
+            EXPECT_NEAR(glm::dot(n, face), 1.0f, 1e-5f) << "triangle " << t / 3;
+            normals.insert({std::round(n.x), std::round(n.y), std::round(n.z)});
+        }
+    }
+    EXPECT_EQ(normals.size(), 6u) << "a cube's six face normals";
+}
+
+// glTF 3.9.6: a primitive without a material gets the default material, pbrMetallicRoughness's
+// defaults and single-sided (it got OBJ's: a dielectric of roughness 0.5, double-sided).
+TEST(GltfSpec, APrimitiveWithoutAMaterialGetsTheDefaultMaterial) {
+    const auto [scene, warnings] = loadWithWarnings("no_material.gltf");
+    ASSERT_EQ(scene.meshes.size(), 1u);
+    const Material& m = scene.materials.at(scene.meshes[0].material);
+    EXPECT_EQ(m.baseColorFactor, glm::vec4(1.0f));
+    EXPECT_EQ(m.metallic, 1.0f);
+    EXPECT_EQ(m.roughness, 1.0f);
+    EXPECT_FALSE(m.doubleSided);
+}
+
+// glTF 3.7.2.2: a node's "weights" are its instance's default morph weights (only the mesh's
+// were read).
+TEST(GltfSpec, ANodesWeightsOverrideItsMeshes) {
+    const auto [scene, warnings] = loadWithWarnings("node_weights.gltf");
+    ASSERT_EQ(scene.instances.size(), 1u);
+    const Mesh& m = scene.meshes.at(scene.instances[0].mesh);
+    ASSERT_EQ(m.deformation.defaultWeights.size(), 1u);
+    EXPECT_EQ(m.deformation.defaultWeights[0], 1.0f);  // the node's; the mesh says 0
+}
+
+// What Voltex does not follow, said once each.
+TEST(GltfSpec, WhatVoltexDoesNotFollowIsReported) {
+    struct Case {
+        const char* file;
+        const char* says;
+    };
+    const Case cases[] = {
+        {"morph_color.gltf", "morph target 0 moves COLOR_0, which Voltex does not morph"},
+        {"texture_without_texcoord.gltf", "has no TEXCOORD_0, which its material (0) samples; every point of it takes "
+                                          "the texel at uv (0, 0)"},
+        {"animated_two_cameras.gltf", "moves with an animation, and Voltex keeps camera 0 where the node stands at rest"},
+        {"animated_two_cameras.gltf", "the file places 2 cameras; Voltex views through the first (camera 0 on node 1)"},
+        {"scene_index_out_of_range.gltf", "\"scene\" 5 is not one of the file's 2 scenes; scene 0 is drawn"},
+    };
+    for (const Case& c : cases) {
+        const auto [scene, warnings] = loadWithWarnings(c.file);
+        EXPECT_NE(warnings.find(c.says), std::string::npos) << c.file << ": " << warnings;
+    }
+}
+
+}  // namespace
+}  // namespace voltex
