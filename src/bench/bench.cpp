@@ -243,17 +243,17 @@ int benchMain(const std::vector<std::string>& args, std::ostream& out, std::ostr
                             ctx.featureReport() + ")");
         if (o.dynamic) {
             DynamicOptions d;
-            d.backend = backends.front() == ShadowBackend::Pcf ? ShadowBackend::Pipeline : backends.front();
-            if (!ctx.features().accelerationStructure) throw UserError("--dynamic needs ray tracing: " + ctx.featureReport());
+            // The first ray-tracing backend of the run (parseBenchArgs refused pcf and lists).
+            const auto rt = std::find_if(backends.begin(), backends.end(), [](ShadowBackend b) { return b != ShadowBackend::Pcf; });
+            if (rt == backends.end()) throw UserError("--dynamic needs ray tracing: " + ctx.featureReport(), 2);
+            d.backend = *rt;
+            d.frames = o.frames;  // --frames, else the preset's (ci: 3)
             if (o.preset == "ci") {  // seconds on lavapipe: the path, not the numbers
                 d.instanceCounts = {1000};
                 d.skinnedTriangles = {20000};
-                d.frames = 3;
                 d.refits = 10;
                 d.width = 160;
                 d.height = 90;
-            } else {
-                d.frames = o.frames;
             }
             if (o.dynamicResolution) {
                 d.width = o.dynamicResolution->width;

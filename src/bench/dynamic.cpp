@@ -14,10 +14,12 @@ namespace voltex::bench {
 
 namespace {
 
+// The median as summarize() takes it everywhere else: the mean of the middle two for an even count.
 double median(std::vector<double> v) {
     if (v.empty()) return 0.0;
     std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
+    const size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 Mesh cube() {
@@ -189,7 +191,10 @@ void runDynamicBench(const GpuContext& ctx, const DynamicOptions& o, std::ostrea
             << rt[0] << std::setw(19) << rt[1] << std::endl;  // each row as soon as it is measured
     }
 
-    out << "BLAS       triangles  skinning   refit   rebuild   rt_shadow: after " << o.refits
+    // The refit mode's first frame builds the BLAS (there is nothing to refit), so it renders
+    // one frame more than the refits it reports.
+    const uint32_t refitFrames = std::max(o.frames, o.refits + 1);
+    out << "BLAS       triangles  skinning   refit   rebuild   rt_shadow: after " << refitFrames - 1
         << " refits / after a rebuild (same pose)\n";
     for (uint32_t triangles : o.skinnedTriangles) {
         const Scene scene = skinnedScene(triangles);
@@ -201,7 +206,7 @@ void runDynamicBench(const GpuContext& ctx, const DynamicOptions& o, std::ostrea
             rs.blasRebuildInterval = mode == 0 ? 1000000 : 1;
             DeferredPipeline p(ctx, scene, rs);
             Measured m;
-            const uint32_t frames = mode == 0 ? std::max(o.frames, o.refits) : o.frames;
+            const uint32_t frames = mode == 0 ? refitFrames : o.frames;
             for (uint32_t f = 0; f < frames; ++f) {
                 SceneUpdate u;
                 u.pose = evaluatePose(scene, anim, 0.05f * float(f + 1));

@@ -1,5 +1,6 @@
 #include "bench/options.h"
 
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <utility>
@@ -40,9 +41,18 @@ void refuseRepeats(const char* flag, const std::vector<std::string>& items) {
 
 std::vector<WorkloadSpec> parseScenes(const std::string& text) {
     const std::vector<std::string> items = splitList("--scenes", text);
-    refuseRepeats("--scenes", items);
     std::vector<WorkloadSpec> scenes;
     for (const std::string& item : items) scenes.push_back(parseWorkload(item));
+    // The same scene however it is spelled ("default" and "builtin:default", "tri1m" and
+    // "tri1000k"): what is measured, not the text.
+    std::vector<std::string> measured;
+    for (const WorkloadSpec& w : scenes)
+        measured.push_back(w.isSeries() ? "the series at " + std::to_string(w.seriesTriangles) + " triangles"
+                                        : w.sceneSpec);
+    for (size_t i = 0; i < scenes.size(); ++i)
+        for (size_t j = 0; j < i; ++j)
+            if (measured[i] == measured[j])
+                bad("--scenes names " + measured[i] + " twice ('" + items[j] + "' and '" + items[i] + "')");
     return scenes;
 }
 
@@ -51,6 +61,10 @@ std::vector<Resolution> parseResolutions(const std::string& text) {
     refuseRepeats("--resolutions", items);
     std::vector<Resolution> resolutions;
     for (const std::string& item : items) resolutions.push_back(parseResolution("--resolutions", item));
+    for (size_t i = 0; i < resolutions.size(); ++i)
+        for (size_t j = 0; j < i; ++j)
+            if (resolutions[i].width == resolutions[j].width && resolutions[i].height == resolutions[j].height)
+                bad("--resolutions names " + items[i] + " twice");
     return resolutions;
 }
 
@@ -115,7 +129,12 @@ BenchOptions parseBenchArgs(const std::vector<std::string>& args) {
     cl.flag("--dynamic", [&] { o.dynamic = true; });
     auto counts = [&](const char* flag, const std::string& v, uint32_t max) {
         std::vector<uint32_t> out;
-        for (const std::string& item : splitList(flag, v)) out.push_back(parseUint(flag, item, 1, max));
+        for (const std::string& item : splitList(flag, v)) {
+            const uint32_t n = parseUint(flag, item, 1, max);
+            if (std::find(out.begin(), out.end(), n) != out.end())
+                bad(std::string(flag) + " names " + std::to_string(n) + " twice");
+            out.push_back(n);
+        }
         return out;
     };
     cl.option("--instances", [&](const std::string& v) { o.dynamicInstances = counts("--instances", v, 1000000); });
@@ -172,6 +191,11 @@ BenchOptions parseBenchArgs(const std::vector<std::string>& args) {
             {!o.fromJson.empty(), "--from-json"}};
         for (const auto& [given, flag] : unused)
             if (given) bad(std::string(flag) + " does not go with --dynamic");
+        // One RT backend: the auto choice, or the one named.
+        if (o.backendSelection == BackendSelection::All) bad("--backends all does not go with --dynamic, which measures one backend");
+        if (o.backendSelection == BackendSelection::List &&
+            (o.backends.size() != 1 || o.backends.front() == ShadowBackend::Pcf))
+            bad("--backends: --dynamic measures one ray-tracing backend, rayquery or pipeline");
         if (resolutions) {
             if (resolutions->size() != 1) bad("--dynamic measures at one --resolutions size, not a list");
             o.dynamicResolution = resolutions->front();

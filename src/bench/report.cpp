@@ -88,7 +88,10 @@ std::vector<ShadowComparison> compareShadowPaths(const BenchReport& r) {
 
 namespace {
 
-const char* kPassOrder[] = {"gbuffer", "shadow_map", "ssgi", "rt_shadow", "lighting", "transparent", "tonemap"};
+// The frame's passes in the order they run; any other a report holds follows them, so that
+// the columns add up to the frame (exposure and fxaa were left out until 2026-12-22).
+const char* kPassOrder[] = {"history",  "gbuffer",     "shadow_map", "ssgi",    "rt_shadow",
+                            "lighting", "transparent", "exposure",   "tonemap", "fxaa"};
 
 }  // namespace
 
@@ -104,6 +107,9 @@ void printReport(const BenchReport& r, std::ostream& out) {
                 passes.push_back(name);
                 break;
             }
+    for (const ConfigResult& c : r.configs)
+        for (const PassStat& p : c.passes)
+            if (std::find(passes.begin(), passes.end(), p.name) == passes.end()) passes.push_back(p.name);
     std::vector<std::string> header{"scene", "triangles", "resolution", "backend"};
     for (const std::string& p : passes) header.push_back(p);
     header.push_back("frame");
@@ -295,7 +301,7 @@ BenchReport readJson(const std::string& path) {
     try {
         doc = parseJsonDocument(text, path);
     } catch (const std::runtime_error& e) {
-        throw UserError(e.what());
+        throw UserError(e.what(), 2);  // a bad file, as every other --from-json refusal
     }
     if (getStr(doc, "schema") != "voltex_bench/1")
         throw UserError(path + ": not a voltex_bench JSON file (schema voltex_bench/1 expected)", 2);
@@ -357,6 +363,8 @@ BenchReport readJson(const std::string& path) {
         e.agreement = getNum(j, "agreement");
         r.embree.push_back(std::move(e));
     }
+    // Every run measures at least one configuration: a report without one is not a run's.
+    if (r.configs.empty()) throw UserError(path + ": the report has no \"configs\" to print", 2);
     return r;
 }
 

@@ -18,7 +18,7 @@ struct Stat {
 Stat summarize(std::vector<double> samples);
 
 struct PassStat {
-    std::string name;  // "gbuffer", "shadow_map", "ssgi", "rt_shadow", "lighting", "tonemap"
+    std::string name;  // a FrameTimings pass: "gbuffer", "shadow_map", "ssgi", "rt_shadow", "lighting", ...
     Stat ms;
 };
 

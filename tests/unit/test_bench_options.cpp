@@ -109,6 +109,13 @@ TEST(BenchCli, BadValuesAreOneSentenceAndExitCode2) {
         {"--skinned", "100"},
         {"--scenes", "default,thin,default"},
         {"--resolutions", "64x36,64x36"},
+        {"--scenes", "default,builtin:default"},  // one scene, two spellings
+        {"--rays", "1,1", "--soft"},
+        {"--lights", "8,8", "--soft"},
+        {"--instances", "10,10", "--dynamic"},
+        {"--backends", "pcf", "--dynamic"},  // --dynamic measures one ray-tracing backend
+        {"--backends", "rayquery,pipeline", "--dynamic"},
+        {"--backends", "all", "--dynamic"},
         // --from-json measures nothing.
         {"--scenes", "thin", "--from-json", "old.json"},
         {"--resolutions", "64x36", "--from-json", "old.json"},

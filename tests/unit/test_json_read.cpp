@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -88,6 +89,43 @@ TEST(JsonRead, BenchReportAndDumpInfoTreatBadFilesAlike) {
         } catch (const std::runtime_error& e) {
             EXPECT_EQ(std::string(e.what()).rfind(file.path.string() + ": ", 0), 0u) << e.what();
         }
+    }
+}
+
+// --from-json refuses with exit code 2 whatever is wrong with the file: malformed JSON (it
+// exited 1) or a report with no configuration (it printed empty tables and exited 0).
+TEST(BenchReportJson, BadReportsExitTwo) {
+    for (const char* text : {R"({"schema": "voltex_bench/1",)", R"({"schema": "voltex_bench/1"})"}) {
+        TempFile file(text);
+        try {
+            bench::readJson(file.path.string());
+            ADD_FAILURE() << "accepted " << text;
+        } catch (const UserError& e) {
+            EXPECT_EQ(e.exitCode, 2) << e.what();
+        }
+    }
+}
+
+// The per-pass table shows every pass the frame holds (exposure and fxaa were left out, so its
+// columns did not add up to the frame), known ones in frame order, any other after them.
+TEST(BenchReportJson, TheTableShowsEveryPassOfTheFrame) {
+    bench::BenchReport r;
+    bench::ConfigResult c;
+    c.scene = "default";
+    c.width = 64;
+    c.height = 36;
+    c.backend = "rayquery";
+    for (const char* pass : {"fxaa", "gbuffer", "skinning", "rt_shadow", "lighting", "exposure", "tonemap"})
+        c.passes.push_back({pass, bench::summarize({1.0})});
+    r.configs.push_back(c);
+    std::ostringstream out;
+    bench::printReport(r, out);
+    const std::string table = out.str();
+    size_t at = 0;
+    for (const char* pass : {"gbuffer", "rt_shadow", "lighting", "exposure", "tonemap", "fxaa", "skinning", "frame"}) {
+        const size_t found = table.find(pass, at);
+        ASSERT_NE(found, std::string::npos) << pass << " missing or out of order:\n" << table;
+        at = found;
     }
 }
 
