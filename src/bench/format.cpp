@@ -26,9 +26,11 @@ std::string ms(double v) {
 }
 
 std::string count(double v) {
-    if (v >= 1e9) return fmt("%.2fG", v / 1e9);
-    if (v >= 1e6) return fmt("%.2fM", v / 1e6);
-    if (v >= 1e3) return fmt("%.1fk", v / 1e3);
+    // Each unit from where the one below would round up to 1000 of it (999,950 is 1.00M, not
+    // "1000.0k").
+    if (v >= 999.5e6) return fmt("%.2fG", v / 1e9);
+    if (v >= 999.95e3) return fmt("%.2fM", v / 1e6);
+    if (v >= 999.5) return fmt("%.1fk", v / 1e3);
     return fmt("%.0f", v);
 }
 

@@ -173,7 +173,7 @@ BenchOptions parseBenchArgs(const std::vector<std::string>& args) {
         // having done what it did not.
         const std::pair<bool, const char*> unused[] = {
             {o.dynamic, "--dynamic"}, {!o.fromJson.empty(), "--from-json"}, {!o.plotPath.empty(), "--plot"},
-            {!o.imagesDir.empty(), "--images"}};
+            {!o.imagesDir.empty(), "--images"}, {!o.embree, "--no-embree"}};
         for (const auto& [given, flag] : unused)
             if (given) bad(std::string(flag) + " does not go with --soft");
         for (ShadowBackend b : o.backends)

@@ -1,6 +1,7 @@
 // voltex_bench's command line, and what --soft makes of it (no GPU).
 #include <gtest/gtest.h>
 
+#include "bench/format.h"
 #include "bench/options.h"
 #include "bench/soft.h"
 #include "gpu/vk_check.h"
@@ -116,6 +117,7 @@ TEST(BenchCli, BadValuesAreOneSentenceAndExitCode2) {
         {"--backends", "pcf", "--dynamic"},  // --dynamic measures one ray-tracing backend
         {"--backends", "rayquery,pipeline", "--dynamic"},
         {"--backends", "all", "--dynamic"},
+        {"--no-embree", "--soft"},  // --soft runs no Embree comparison
         // --from-json measures nothing.
         {"--scenes", "thin", "--from-json", "old.json"},
         {"--resolutions", "64x36", "--from-json", "old.json"},
@@ -223,6 +225,23 @@ TEST(BenchSoftFigures, RatioToTheHardMaskWorstDenoisePerLightAnd32LightTotals) {
     EXPECT_NEAR(f[4].value, 7.9, 1e-9);
     EXPECT_NEAR(f[5].value, 11.6, 1e-9);
     EXPECT_EQ(f[5].where, "room32 32 local, 4 rays");
+}
+
+}  // namespace
+}  // namespace voltex::bench
+
+namespace voltex::bench {
+namespace {
+
+// A count takes the unit it would not round up out of: 999,950 triangles read "1.00M", not
+// "1000.0k" (tri1m's rows did).
+TEST(BenchFormat, CountsNeverShowAThousandOfAUnit) {
+    EXPECT_EQ(count(999.0), "999");
+    EXPECT_EQ(count(999.6), "1.0k");
+    EXPECT_EQ(count(2600.0), "2.6k");
+    EXPECT_EQ(count(999949.0), "999.9k");
+    EXPECT_EQ(count(999950.0), "1.00M");
+    EXPECT_EQ(count(999999999.0), "1.00G");
 }
 
 }  // namespace
