@@ -3,6 +3,7 @@
 #include "scene/gltf_loader.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "scene/image_io.h"
 
@@ -22,14 +23,21 @@ void GltfLoader::convertMaterials() {
             if (!std::isfinite(m.baseColorFactor.x + m.baseColorFactor.y + m.baseColorFactor.z +
                                m.baseColorFactor.w)) {
                 m.baseColorFactor = glm::vec4(1.0f);
+                warn(user + "'s baseColorFactor is not finite as a float; it is drawn white");
             }
         }
-        m.metallic = std::isfinite(pbr.metallicFactor)
-                         ? std::clamp(float(pbr.metallicFactor), 0.0f, 1.0f)
-                         : 1.0f;
-        m.roughness = std::isfinite(pbr.roughnessFactor)
-                          ? std::clamp(float(pbr.roughnessFactor), 0.0f, 1.0f)
-                          : 1.0f;
+        // glTF: both factors in [0, 1]; what is not is said, then clamped (1 where not finite).
+        auto unitFactor = [&](double v, const char* what) {
+            const float f = float(v);
+            if (std::isfinite(f) && f >= 0.0f && f <= 1.0f) return f;
+            const float used = std::isfinite(f) ? std::clamp(f, 0.0f, 1.0f) : 1.0f;
+            char text[64];
+            std::snprintf(text, sizeof text, " %g is outside [0, 1]; %g is used", v, double(used));
+            warn(user + "'s " + what + text);
+            return used;
+        };
+        m.metallic = unitFactor(pbr.metallicFactor, "metallicFactor");
+        m.roughness = unitFactor(pbr.roughnessFactor, "roughnessFactor");
         m.baseColorTexture = textureRef(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
                                         pbr.baseColorTexture.extensions, ColorSpace::Srgb, user,
                                         "base colour");

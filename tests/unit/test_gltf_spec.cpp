@@ -82,6 +82,9 @@ TEST(GltfSpec, WhatVoltexDoesNotFollowIsReported) {
         {"animated_two_cameras.gltf", "moves with an animation, and Voltex keeps camera 0 where the node stands at rest"},
         {"animated_two_cameras.gltf", "the file places 2 cameras; Voltex views through the first (camera 0 on node 1)"},
         {"scene_index_out_of_range.gltf", "\"scene\" 5 is not one of the file's 2 scenes; scene 0 is drawn"},
+        {"factors_out_of_range.gltf", "material 0's metallicFactor 2 is outside [0, 1]; 1 is used"},
+        {"factors_out_of_range.gltf", "material 0's roughnessFactor 1e+39 is outside [0, 1]; 1 is used"},
+        {"factors_out_of_range.gltf", "material 0's baseColorFactor is not finite as a float; it is drawn white"},
     };
     for (const Case& c : cases) {
         const auto [scene, warnings] = loadWithWarnings(c.file);
