@@ -303,6 +303,9 @@ BenchReport readJson(const std::string& path) {
     } catch (const std::runtime_error& e) {
         throw UserError(e.what(), 2);  // a bad file, as every other --from-json refusal
     }
+    if (getStr(doc, "schema") == "voltex_bench_soft/1")
+        throw UserError(path + ": a voltex_bench --soft report, which --from-json does not read (it reads the "
+                               "hard-shadow report, schema voltex_bench/1)", 2);
     if (getStr(doc, "schema") != "voltex_bench/1")
         throw UserError(path + ": not a voltex_bench JSON file (schema voltex_bench/1 expected)", 2);
     BenchReport r;

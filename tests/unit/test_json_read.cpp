@@ -95,13 +95,17 @@ TEST(JsonRead, BenchReportAndDumpInfoTreatBadFilesAlike) {
 // --from-json refuses with exit code 2 whatever is wrong with the file: malformed JSON (it
 // exited 1) or a report with no configuration (it printed empty tables and exited 0).
 TEST(BenchReportJson, BadReportsExitTwo) {
-    for (const char* text : {R"({"schema": "voltex_bench/1",)", R"({"schema": "voltex_bench/1"})"}) {
+    for (const char* text : {R"({"schema": "voltex_bench/1",)", R"({"schema": "voltex_bench/1"})",
+                             R"({"schema": "voltex_bench_soft/1", "configs": []})"}) {
         TempFile file(text);
         try {
             bench::readJson(file.path.string());
             ADD_FAILURE() << "accepted " << text;
         } catch (const UserError& e) {
             EXPECT_EQ(e.exitCode, 2) << e.what();
+            if (std::string(text).find("soft") != std::string::npos) {  // said for what it is
+                EXPECT_NE(std::string(e.what()).find("a voltex_bench --soft report"), std::string::npos) << e.what();
+            }
         }
     }
 }
