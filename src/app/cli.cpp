@@ -211,9 +211,6 @@ DemoOptions parseDemoArgs(const std::vector<std::string>& args) {
     cl.option("--aa", [&](const std::string& v) { o.fxaa = parseChoice("--aa", v, kAaModes) == 0; });
     cl.parse(args);
     if (!o.video.empty() && o.outDir.empty()) bad("--video needs --out-dir (the frames it encodes)");
-    // Flags the rest of the line makes do nothing: refused, so that no one reads an image as
-    // having done what it did not (demoIgnoredOptions() warns of those the scene or the
-    // device decides).
     // Every frame's time, the last one's included, within what a dump may say (info.json's "time").
     if (const double last = double(o.time) + double(o.frames - 1) / o.fps; last > kMaxAnimationTime) {
         char when[32];
@@ -222,6 +219,9 @@ DemoOptions parseDemoArgs(const std::vector<std::string>& args) {
     }
     if (!o.dumpDir.empty() && !isUtf8(o.scene))
         bad("--dump-dir: the scene's path is not UTF-8, which info.json (JSON) cannot record: " + messageLine(o.scene));
+    // Flags the rest of the line makes do nothing: refused, so that no one reads an image as
+    // having done what it did not (demoIgnoredOptions() warns of those the scene or the
+    // device decides).
     if (o.orbitDegrees != 0.0f && o.frames < 2)
         bad("--orbit turns the camera after the first frame: it needs --frames 2 or more");
     if (envGiven && !o.ibl) bad("--env does not go with --ibl off: the environment lights the scene only through IBL");

@@ -247,10 +247,10 @@ void writeDump(const std::filesystem::path& dir, const DemoFrame& f, const GpuCo
     const DeferredPipeline& p = *f.pipeline;
     writePfm(dir / "position.pfm", p.readPositions());
     writePfm(dir / "normal.pfm", p.readNormals());
-    // Light 0's visibility: the sun's shadow factor where there is a sun; without one, the
-    // first local light's (PCF does not shadow it: all lit, as lighting used it).
-    const bool unshadowedLightZero = !p.light().enabled() && p.lightCount() > 0 && !p.localLightsShadowed();
-    writePng(dir / "shadow.png", unshadowedLightZero ? p.readVisibility(0) : p.readShadowFactor());
+    // Light 0's visibility. Without the soft path readVisibility(0) is the sun's shadow factor
+    // where there is a sun, and a lit image for a first local light PCF does not shadow.
+    writePng(dir / "shadow.png",
+             p.lightCount() > 0 && !p.localLightsShadowed() ? p.readVisibility(0) : p.readShadowFactor());
     writePng(dir / "final.png", p.readFinal());
     for (uint32_t i = 0; i < p.lightCount(); ++i)
         writePng(dir / ("visibility_" + std::to_string(i) + ".png"), p.readVisibility(i));

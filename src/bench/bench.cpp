@@ -216,8 +216,8 @@ int benchMain(const std::vector<std::string>& args, std::ostream& out, std::ostr
             out << benchUsage();
             return 0;
         }
-        // Before any measuring: a missing gnuplot must not cost a long run.
-        // Where the results go, made ready before any measuring too.
+        // Before any measuring: where the results go, made ready, and a missing gnuplot must
+        // not cost a long run.
         if (!o.jsonPath.empty()) prepareOutputFile("--json", o.jsonPath);
         if (!o.plotPath.empty()) prepareOutputFile("--plot", o.plotPath);
         if (!o.imagesDir.empty()) createOutputDirectory("--images", o.imagesDir);

@@ -7,6 +7,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "bench/report.h"
 #include "renderer/deferred_pipeline.h"
 #include "scene/animation.h"
 
@@ -14,13 +15,6 @@ namespace voltex::bench {
 
 namespace {
 
-// The median as summarize() takes it everywhere else: the mean of the middle two for an even count.
-double median(std::vector<double> v) {
-    if (v.empty()) return 0.0;
-    std::sort(v.begin(), v.end());
-    const size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 Mesh cube() {
     Mesh m;
@@ -135,7 +129,7 @@ struct Measured {
     }
     double get(const std::string& name) const {
         for (const auto& [n, v] : passes)
-            if (n == name) return median(v);
+            if (n == name) return summarize(v).median;  // as every table of the bench takes it
         return 0.0;
     }
 };

@@ -32,13 +32,6 @@ constexpr Preset kPresets[] = {
     {"full", "default,tri10k,tri100k,tri1m,tri10m", "1280x720,1920x1080,3840x2160", 10, 100},
 };
 
-// A list item given twice would measure the same configuration twice, as if it were two.
-void refuseRepeats(const char* flag, const std::vector<std::string>& items) {
-    for (size_t i = 0; i < items.size(); ++i)
-        for (size_t j = 0; j < i; ++j)
-            if (items[i] == items[j]) bad(std::string(flag) + " names " + items[i] + " twice");
-}
-
 std::vector<WorkloadSpec> parseScenes(const std::string& text) {
     const std::vector<std::string> items = splitList("--scenes", text);
     std::vector<WorkloadSpec> scenes;
@@ -58,7 +51,6 @@ std::vector<WorkloadSpec> parseScenes(const std::string& text) {
 
 std::vector<Resolution> parseResolutions(const std::string& text) {
     const std::vector<std::string> items = splitList("--resolutions", text);
-    refuseRepeats("--resolutions", items);
     std::vector<Resolution> resolutions;
     for (const std::string& item : items) resolutions.push_back(parseResolution("--resolutions", item));
     for (size_t i = 0; i < resolutions.size(); ++i)
@@ -72,7 +64,6 @@ void applyBackends(BenchOptions& o, const std::string& text) {
     constexpr std::string_view kNames[] = {"auto", "all", "rayquery", "pipeline", "pcf"};
     constexpr ShadowBackend kListed[] = {ShadowBackend::RayQuery, ShadowBackend::Pipeline, ShadowBackend::Pcf};
     const std::vector<std::string> items = splitList("--backends", text);
-    refuseRepeats("--backends", items);
     o.backends.clear();
     o.backendSelection = BackendSelection::List;
     for (const std::string& item : items) {
@@ -82,6 +73,9 @@ void applyBackends(BenchOptions& o, const std::string& text) {
             o.backendSelection = choice == 0 ? BackendSelection::Auto : BackendSelection::All;
             return;
         }
+        // A list item given twice would measure the same configuration twice, as if it were two.
+        if (std::find(o.backends.begin(), o.backends.end(), kListed[choice - 2]) != o.backends.end())
+            bad("--backends names " + item + " twice");
         o.backends.push_back(kListed[choice - 2]);
     }
 }

@@ -18,8 +18,8 @@
 //
 // The first bounce is a DIRECT-ONLY, UNSHADOWED estimate computed here from the G-buffer:
 // albedo * (1 - metallic) * E / pi, E the irradiance of the sun and of every point and spot
-// light (until 2026-12-22 the sun's alone: a room lit by lamps had no indirect light). SSGI runs before the shadow passes, and
-// the alternative, the previous frame's lit HDR, does not exist in a headless one-frame run;
+// light (until 2026-12-22 the sun's alone: a room lit by lamps had no indirect light). SSGI
+// runs before the shadow passes, and the alternative, the previous frame's lit HDR, does not exist in a headless one-frame run;
 // so light bounces off surfaces that are in fact in shadow (an overestimate of the bounce
 // from shadowed ground, documented in docs/ibl_ssgi.md).
 #pragma once
