@@ -29,6 +29,7 @@ ShadowDenoisePass::ShadowDenoisePass(const GpuContext& ctx) : ctx_(ctx) {
     temporal_ = createComputePipeline(ctx, layout_, "shadow_temporal.comp");
     along_ = createComputePipeline(ctx, layout_, "shadow_spatial_along.comp");
     across_ = createComputePipeline(ctx, layout_, "shadow_spatial_across.comp");
+    edgeFit_ = createComputePipeline(ctx, layout_, "shadow_edge_fit.comp");
 }
 
 void ShadowDenoisePass::writeSet(VkDescriptorSet set, const Image& input, const Image& aux, const Image& output,
@@ -62,14 +63,15 @@ void ShadowDenoisePass::setInputs(const Inputs& in) {
     alongImage_ = Image(ctx_, {VK_FORMAT_R16G16B16A16_SFLOAT, w, h, 1, layers, false, kUsage, "shadow spatial along", true});
     output_ = Image(ctx_, {VK_FORMAT_R16G16_SFLOAT, w, h, 1, layers, false, kUsage, "denoised visibility", true});
     ctx_.retire(std::move(pool_));
-    pool_ = DescriptorPool(ctx_, 8);
+    pool_ = DescriptorPool(ctx_, 8);  // 4 stages x 2 parities
     for (uint32_t p = 0; p < 2; ++p) {
         const Image& current = accumulation_[p];
         const Image& previous = accumulation_[1 - p];
-        for (Stage* s : {&temporalSets_, &alongSets_, &acrossSets_}) s->sets[p] = pool_.allocate(setLayout_);
+        for (Stage* s : {&temporalSets_, &alongSets_, &acrossSets_, &edgeFitSets_}) s->sets[p] = pool_.allocate(setLayout_);
         writeSet(temporalSets_.sets[p], *in.raw, previous, current, tileInfo_);
         writeSet(alongSets_.sets[p], current, tileInfo_, alongImage_, output_);
         writeSet(acrossSets_.sets[p], alongImage_, tileInfo_, output_, output_);  // no side output
+        writeSet(edgeFitSets_.sets[p], *in.raw, current, output_, output_);       // nor here
     }
 }
 
@@ -110,6 +112,11 @@ void ShadowDenoisePass::record(CommandRecorder& rec, const std::function<void(co
     // The along stage wrote the output's tiles without a penumbra near them; this one the rest.
     rec.require({read(alongImage_, sampled), write(output_, store)});
     dispatch(rec, across_, acrossSets_.sets[p]);
+    stage("denoise_edge_fit");
+    // Rewrites the filtered output in place where a sub-pixel penumbra's edge fits this
+    // frame's rays (the accumulation gives the history length).
+    rec.require({read(*in_.raw, sampled), read(current, sampled), write(output_, storageReadWrite(kCompute))});
+    dispatch(rec, edgeFit_, edgeFitSets_.sets[p]);
     parity_ = 1 - p;
 }
 

@@ -1,5 +1,5 @@
 // ShadowDenoisePass (issue 10): turns the soft shadow pass's 1-ray-per-light visibility into
-// a smooth one, per light (a layer each), in three compute dispatches after NVIDIA NRD's SIGMA:
+// a smooth one, per light (a layer each), in four compute dispatches after NVIDIA NRD's SIGMA:
 //   temporal  reproject last frame's accumulation with the motion vectors, reject it where
 //             the surface was not there (position/normal) or the light changed, blend; and
 //             per 8x8 tile: is there a penumbra, how wide can it be (hit distance, light
@@ -9,6 +9,9 @@
 //   across    filters across the edge, a fraction of the penumbra's width; both spatial
 //             stages stop at geometric edges, and tiles far from any penumbra pass through
 //             (along writes them to the output, across skips them)
+//   edge fit  where a penumbra is narrower than a pixel and the history short: the straight
+//             edge this frame's rays (their known directions) bound, and the light's profile
+//             across it at the pixel's centre, in place of the filtered value
 // Every stage is one workgroup per 8x8 tile that loops over the lights.
 //
 // Inputs : raw visibility (RtSoftShadowPass), the G-buffer (position, normal, motion), last
@@ -41,7 +44,8 @@ public:
     // history starts again) and writes fresh descriptor sets.
     void setInputs(const Inputs& inputs);
     // beginStage, if given, is called before each stage with its name ("denoise_temporal",
-    // "denoise_along", "denoise_across"): the pipeline times the stages apart.
+    // "denoise_along", "denoise_across", "denoise_edge_fit"): the pipeline times the stages
+    // apart.
     void record(CommandRecorder& rec, const std::function<void(const char* stage)>& beginStage = {});
     const Image& output() const { return output_; }
 
@@ -57,9 +61,9 @@ private:
     Inputs in_{};
     UniqueDescriptorSetLayout setLayout_;
     UniquePipelineLayout layout_;
-    UniquePipeline temporal_, along_, across_;
+    UniquePipeline temporal_, along_, across_, edgeFit_;
     DescriptorPool pool_;
-    Stage temporalSets_, alongSets_, acrossSets_;
+    Stage temporalSets_, alongSets_, acrossSets_, edgeFitSets_;
     Image accumulation_[2], tileInfo_, alongImage_, output_;
     uint32_t parity_ = 0;  // accumulation_[parity_] is written this frame
 };
