@@ -36,6 +36,8 @@
 
 layout(local_size_x = VOLTEX_DENOISE_TILE, local_size_y = VOLTEX_DENOISE_TILE) in;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_OUTPUT, rg16f) uniform image2DArray filtered;
+layout(set = 0, binding = VOLTEX_BINDING_DENOISE_SIDE_OUTPUT, r32ui) uniform writeonly uimage2DArray labels;
+layout(set = 0, binding = VOLTEX_BINDING_DENOISE_PREV_LABELS) uniform utexture2DArray previousLabels;
 
 const int kMaxRadius = 4;     // the widest window: 9x9 pixels
 const int kAngles = 64;       // edge orientations over the full turn (which side is lit, too)
@@ -76,7 +78,7 @@ void loadLight(uint layer) {
         sRaw[i] = raw;
         atomicOr(sSeen, raw.x > 0.5 ? 1u : 2u);
         // A ray below the horizon was never traced (counted blocked, hit distance 0).
-        vec3 dir = sampleDirection(q, layer, v, 0u, 1u);
+        vec3 dir = sampleDirection(q, layer, v, 0u, 1u, 0u);
         if (dot(sNormal[i], dir) > 0.0) sOffset[i] = dir - v.axis;
     }
 }
@@ -103,20 +105,37 @@ float aboveHorizon(LightView v, vec3 n) {
     return discProfile(na / max(sinMax * sqrt(max(1.0 - na * na, 1e-12)), 1e-12));
 }
 
-// Whether shared tap i, offset d from the pixel, shows the pixel's surface (P, n).
+// Whether a tap at Q with normal nQ, offset d pixels from the pixel, shows the pixel's
+// surface (P, n): on its plane (within a tolerance growing with distance), with its normal.
+bool sameSurface(vec4 Q, vec3 nQ, vec3 P, vec3 n, float footprint, ivec2 d) {
+    return Q.w != 0.0 && dot(n, nQ) >= 0.99 && abs(dot(n, Q.xyz - P)) <= 0.05 * footprint * (1.0 + length(vec2(d)));
+}
 bool sameSurface(int i, vec3 P, vec3 n, float footprint, ivec2 d) {
-    return sPosition[i].w != 0.0 && dot(n, sNormal[i]) >= 0.99 &&
-           abs(dot(n, sPosition[i].xyz - P)) <= 0.05 * footprint * (1.0 + length(vec2(d)));
+    return sameSurface(sPosition[i], sNormal[i], P, n, footprint, d);
 }
 
-// This frame's usable rays around the pixel being fitted, as points of its receiver's plane
-// (2D, relative to the pixel's own surface point), and which of them were lit. Tap j is
-// offset (j % kSide9 - kMaxRadius, j / kSide9 - kMaxRadius) from the pixel.
+// The usable rays around the pixel being fitted, this frame's (points 0 .. kTaps - 1) and, where
+// nothing moved, last frame's (kTaps .. 2 kTaps - 1, around where the pixel was), as points of
+// its receiver's plane (2D, relative to the pixel's own surface point), and which of them were
+// lit. Point j is tap j % kTaps, offset (k % kSide9 - kMaxRadius, k / kSide9 - kMaxRadius)
+// from the pixel (its window's ring: the Chebyshev distance). A still surface's hard shadow is
+// the same in both frames, and last frame's rays went toward other points of the light from
+// other points of the surface: twice the constraints on where the edge runs.
 const int kSide9 = 2 * kMaxRadius + 1;
-vec2 gPoint[kTaps];
-uint gLit[(kTaps + 31) / 32], gUsable[(kTaps + 31) / 32];
-bool tapBit(uint words[(kTaps + 31) / 32], int j) { return (words[j >> 5] & (1u << uint(j & 31))) != 0u; }
-int tapRing(int j) { return max(abs(j % kSide9 - kMaxRadius), abs(j / kSide9 - kMaxRadius)); }
+const int kPoints = 2 * kTaps;
+vec2 gPoint[kPoints];
+uint gLit[(kPoints + 31) / 32], gUsable[(kPoints + 31) / 32];
+int gPointCount;
+bool tapBit(uint words[(kPoints + 31) / 32], int j) { return (words[j >> 5] & (1u << uint(j & 31))) != 0u; }
+int tapRing(int j) {
+    int k = j % kTaps;
+    return max(abs(k % kSide9 - kMaxRadius), abs(k / kSide9 - kMaxRadius));
+}
+void addPoint(int j, vec2 point, bool lit) {
+    gPoint[j] = point;
+    gUsable[j >> 5] |= 1u << uint(j & 31);
+    if (lit) gLit[j >> 5] |= 1u << uint(j & 31);
+}
 const float kHuge = 3.0e38;
 
 // The mean over c in [lo, hi] of the disc's share below c, F(c / h) (h: the disc's half-extent
@@ -142,7 +161,7 @@ float halfPlaneFit(vec2 B1p, vec2 B2p, float extent) {
             lo[r] = -kHuge;
             hi[r] = kHuge;
         }
-        for (int j = 0; j < kTaps; ++j) {
+        for (int j = 0; j < gPointCount; ++j) {
             if (!tapBit(gUsable, j)) continue;
             int ring = tapRing(j);
             float s = dot(gPoint[j], m);
@@ -185,7 +204,7 @@ float stripFit(vec2 B1p, vec2 B2p, float extent) {
                 bmin[r] = L2[r] = kHuge;
                 bmax[r] = L1[r] = -kHuge;
             }
-            for (int j = 0; j < kTaps; ++j) {
+            for (int j = 0; j < gPointCount; ++j) {
                 if (!tapBit(gUsable, j) || int(tapBit(gLit, j)) != litInside) continue;
                 float s = dot(gPoint[j], m);
                 for (int r = tapRing(j); r <= kMaxRadius; ++r) {
@@ -194,7 +213,7 @@ float stripFit(vec2 B1p, vec2 B2p, float extent) {
                 }
             }
             uint bad = 0u;  // bit r: an outside point within window r's inside range
-            for (int j = 0; j < kTaps; ++j) {
+            for (int j = 0; j < gPointCount; ++j) {
                 if (!tapBit(gUsable, j) || int(tapBit(gLit, j)) == litInside) continue;
                 float s = dot(gPoint[j], m);
                 for (int r = tapRing(j); r <= kMaxRadius; ++r) {
@@ -219,7 +238,7 @@ float stripFit(vec2 B1p, vec2 B2p, float extent) {
 
 // The fitted visibility at the tile's pixel `c` (shared index coordinates), or -1 where no
 // edge fits or the fit does not apply.
-float fitVisibility(uint layer, ivec2 c) {
+float fitVisibility(uint layer, ivec2 px, ivec2 c) {
     vec4 P = sPosition[sharedIndex(c)];
     vec3 n = sNormal[sharedIndex(c)];
     LightView v;
@@ -251,12 +270,33 @@ float fitVisibility(uint layer, ivec2 c) {
         ivec2 d = ivec2(j % kSide9, j / kSide9) - kMaxRadius;
         int i = sharedIndex(c + d);
         vec3 e = sOffset[i];
-        gPoint[j] = vec2(0.0);
         if (e == vec3(0.0) || !sameSurface(i, P.xyz, n, footprint, d)) continue;
         vec3 q = sPosition[i].xyz - P.xyz + t * (e - (dot(e, n) / an) * v.axis);
-        gPoint[j] = vec2(dot(q, u1), dot(q, u2));
-        gUsable[j >> 5] |= 1u << uint(j & 31);
-        if (sRaw[i].x > 0.5) gLit[j >> 5] |= 1u << uint(j & 31);
+        addPoint(j, vec2(dot(q, u1), dot(q, u2)), sRaw[i].x > 0.5);
+    }
+    // Last frame's, where its rays met this frame's geometry and light: the same sequence one
+    // frame earlier, from last frame's surface points around where this pixel was.
+    gPointCount = kTaps;
+    uint params = shadowLights.lights[layer].params.y;
+    if (shadowLights.rays.y != 0.0 && (params & VOLTEX_LIGHT_FLAG_RESET_HISTORY) == 0u &&
+        (params >> VOLTEX_LIGHT_FRAMES_SHIFT) >= 1u) {
+        gPointCount = kPoints;
+        ivec2 was = ivec2(floor(vec2(px) + texelFetch(gMotion, px, 0).xy + 0.5));
+        uint shift = 2u * (layer % uint(VOLTEX_DENOISE_LABELS_PER_TEXEL));
+        for (int j = 0; j < kTaps; ++j) {
+            ivec2 d = ivec2(j % kSide9, j / kSide9) - kMaxRadius;
+            ivec2 q = was + d;
+            if (!insideViewport(q)) continue;
+            uint label = (texelFetch(previousLabels, ivec3(q, int(layer) / VOLTEX_DENOISE_LABELS_PER_TEXEL), 0).x >> shift) & 3u;
+            if (label > 1u) continue;
+            vec4 Q = texelFetch(gPrevPosition, q, 0);
+            vec3 nQ = normalize(texelFetch(gPrevNormal, q, 0).xyz);
+            LightView vQ;
+            if (!sameSurface(Q, nQ, P.xyz, n, footprint, d) || !viewLight(layer, Q.xyz, nQ, vQ)) continue;
+            vec3 e = sampleDirection(q, layer, vQ, 0u, 1u, 1u) - vQ.axis;
+            vec3 point = Q.xyz - P.xyz + t * (e - (dot(e, n) / an) * v.axis);
+            addPoint(kTaps + j, vec2(dot(point, u1), dot(point, u2)), label == 1u);
+        }
     }
     // The disc's half-extent along an in-plane direction m: the cone's basis projected onto
     // the receiver along the axis, scaled by the occluder's distance.
@@ -269,29 +309,51 @@ float fitVisibility(uint layer, ivec2 c) {
     return fit >= 0.0 ? fit : stripFit(B1p, B2p, extent);
 }
 
-void main() {
-    // The fit reads one ray per pixel; with more the filtered mean is the better estimate.
-    if (shadowLights.counts.y != 1u) return;  // uniform
-    loadGeometry();
-    ivec2 px = ivec2(gl_GlobalInvocationID.xy);
-    ivec2 c = ivec2(gl_LocalInvocationID.xy) + kMaxRadius;
-    // The loop and its barriers are uniform per workgroup (the light count, hardLight(), sSeen).
-    for (uint layer = 0u; layer < shadowLights.counts.x; ++layer) {
-        if (hardLight(layer)) continue;
-        barrier();  // the last light's window is no longer read; the geometry is loaded
-        if (gl_LocalInvocationIndex == 0u) sSeen = 0u;
-        barrier();
-        loadLight(layer);
-        barrier();
-        if (sSeen != 3u) continue;  // all lit or all blocked: nothing to fit
-        if (!insideViewport(px) || sPosition[sharedIndex(c)].w == 0.0) continue;
-        ivec3 id = ivec3(px, int(layer));
-        float history = texelFetch(stageAux, id, 0).w;
-        float weight = clamp(1.0 - (history - 1.0) / kFitFrames, 0.0, 1.0);
-        if (weight <= 0.0) continue;
-        float fit = fitVisibility(layer, c);
-        if (fit < 0.0) continue;
+// One light over the workgroup's tile: this frame's rays loaded, and the fit blended into the
+// filtered value at the pixel. Returns the pixel's ray label (VOLTEX_DENOISE_LABELS_NONE's 2
+// where it traced no ray). Called in uniform control flow (the barriers).
+uint fitLight(uint layer, ivec2 px, ivec2 c) {
+    barrier();  // the last light's window is no longer read; the geometry is loaded
+    if (gl_LocalInvocationIndex == 0u) sSeen = 0u;
+    barrier();
+    loadLight(layer);
+    barrier();
+    int i = sharedIndex(c);
+    uint label = sOffset[i] == vec3(0.0) ? 2u : sRaw[i].x > 0.5 ? 1u : 0u;
+    if (sSeen != 3u || !insideViewport(px) || sPosition[i].w == 0.0) return label;  // nothing to fit
+    ivec3 id = ivec3(px, int(layer));
+    float history = texelFetch(stageAux, id, 0).w;
+    float weight = clamp(1.0 - (history - 1.0) / kFitFrames, 0.0, 1.0);
+    if (weight <= 0.0) return label;
+    float fit = fitVisibility(layer, px, c);
+    if (fit >= 0.0) {
         float value = imageLoad(filtered, id).x;
         imageStore(filtered, id, vec4(mix(value, fit, weight), 0.0, 0.0, 0.0));
+    }
+    return label;
+}
+
+void main() {
+    ivec2 px = ivec2(gl_GlobalInvocationID.xy);
+    ivec2 c = ivec2(gl_LocalInvocationID.xy) + kMaxRadius;
+    uint lights = shadowLights.counts.x;
+    // The fit reads one ray per pixel; with more the filtered mean is the better estimate, and
+    // next frame finds no labels.
+    if (shadowLights.counts.y != 1u) {  // uniform
+        for (uint l = 0u; l < lights && insideViewport(px); l += uint(VOLTEX_DENOISE_LABELS_PER_TEXEL))
+            imageStore(labels, ivec3(px, int(l) / VOLTEX_DENOISE_LABELS_PER_TEXEL), uvec4(VOLTEX_DENOISE_LABELS_NONE));
+        return;
+    }
+    loadGeometry();
+    // The loop and its barriers are uniform per workgroup (the light count, hardLight(), sSeen).
+    uint word = VOLTEX_DENOISE_LABELS_NONE;
+    for (uint layer = 0u; layer < lights; ++layer) {
+        uint shift = 2u * (layer % uint(VOLTEX_DENOISE_LABELS_PER_TEXEL));
+        if (!hardLight(layer)) word = (word & ~(3u << shift)) | (fitLight(layer, px, c) << shift);
+        if ((layer + 1u) % uint(VOLTEX_DENOISE_LABELS_PER_TEXEL) == 0u || layer + 1u == lights) {
+            if (insideViewport(px))
+                imageStore(labels, ivec3(px, int(layer) / VOLTEX_DENOISE_LABELS_PER_TEXEL), uvec4(word));
+            word = VOLTEX_DENOISE_LABELS_NONE;
+        }
     }
 }

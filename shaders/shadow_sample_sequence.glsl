@@ -160,14 +160,15 @@ bool viewLight(uint index, vec3 P, vec3 n, out LightView v) {
 }
 #undef light
 
-// Sample k of `samples` this frame at pixel px toward a sized light seen as v: the frame
-// counted from the light's last history restart, and a shift per restart (0 for the one at
-// frame 0: restartHash(0) = 0, so a light unchanged since frame 0 samples as unshifted).
-vec3 sampleDirection(ivec2 px, uint layer, LightView v, uint k, uint samples) {
+// Sample k of `samples` at pixel px toward a sized light seen as v, `framesBack` frames ago
+// (0: this frame; the edge fit also recomputes last frame's): the frame counted from the
+// light's last history restart, and a shift per restart (0 for the one at frame 0:
+// restartHash(0) = 0, so a light unchanged since frame 0 samples as unshifted).
+vec3 sampleDirection(ivec2 px, uint layer, LightView v, uint k, uint samples, uint framesBack) {
     uint since = shadowLights.lights[layer].params.y >> VOLTEX_LIGHT_FRAMES_SHIFT;
     uint restart = shadowLights.counts.z - since;
     uvec2 shift = uvec2(restartHash(restart), restartHash(restartHash(restart) ^ restart * 0x9e3779b9u));
-    return sampleCone(v.axis, v.cosMax, shadowSample(px, since * samples + k, shift));
+    return sampleCone(v.axis, v.cosMax, shadowSample(px, (since - framesBack) * samples + k, shift));
 }
 
 #endif

@@ -43,7 +43,7 @@ vec2 lightVisibility(ivec2 px, uint layer, vec3 P, vec3 n, uint samples) {
     if (v.cosMax == 1.0) samples = 1u;
     float visible = 0.0, hitSum = 0.0, hits = 0.0;
     for (uint k = 0u; k < samples; ++k) {
-        vec3 dir = v.cosMax < 1.0 ? sampleDirection(px, layer, v, k, samples) : v.axis;
+        vec3 dir = v.cosMax < 1.0 ? sampleDirection(px, layer, v, k, samples, 0u) : v.axis;
         if (dot(n, dir) <= 0.0) continue;  // below the horizon: occluded by the surface itself
         float hitT;
         if (traceOccluded(origin, dir, rayTMax(v, dir), hitT)) {

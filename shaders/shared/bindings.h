@@ -76,7 +76,8 @@
 #define VOLTEX_BINDING_SOFT_OUTPUT 1       // image2DArray rg16f: visibility, mean hit distance; a layer per light
 #define VOLTEX_BINDING_SOFT_LIGHTS 2       // ShadowLightsUniform
 
-// ---- Shadow denoiser (temporal, tiles, spatial x2): one set layout for its four stages.
+// ---- Shadow denoiser (temporal with tiles, spatial x2, edge fit): one set layout for its four
+// stages.
 #define VOLTEX_BINDING_DENOISE_LIGHTS 0         // ShadowLightsUniform
 #define VOLTEX_BINDING_DENOISE_POSITION 1       // texture2D, G-buffer world position
 #define VOLTEX_BINDING_DENOISE_NORMAL 2         // texture2D, G-buffer geometric normal
@@ -87,7 +88,13 @@
 #define VOLTEX_BINDING_DENOISE_AUX 7            // texture2DArray: temporal: last accumulation; spatial: tiles
 #define VOLTEX_BINDING_DENOISE_OUTPUT 8         // image2DArray: the stage's output
 #define VOLTEX_BINDING_DENOISE_SIDE_OUTPUT 9    // image2DArray (RG16F): temporal: the tiles; along: the denoised
-                                                //   visibility of tiles with no penumbra near them
+                                                //   visibility of tiles with no penumbra near them;
+                                                //   edge fit (R32UI): this frame's ray labels
+#define VOLTEX_BINDING_DENOISE_PREV_LABELS 10   // utexture2DArray (R32UI): last frame's ray labels (edge fit)
+// The ray labels: 2 bits per light (0 blocked, 1 lit, 2 no ray), light l in layer l / 16 at
+// bit 2 (l % 16); a texel of all "no ray" is VOLTEX_DENOISE_LABELS_NONE.
+#define VOLTEX_DENOISE_LABELS_PER_TEXEL 16
+#define VOLTEX_DENOISE_LABELS_NONE 0xAAAAAAAAu
 #define VOLTEX_DENOISE_TILE 8                   // tile side in pixels (a workgroup of the temporal and spatial stages)
 
 // ---- History copy set 0 (the frame before, for temporal filters): this frame's images

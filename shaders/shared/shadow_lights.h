@@ -41,7 +41,10 @@ struct ShadowLightsUniform {
     vec4 camera;     // xyz eye (world), w tan(yfov / 2) / (height / 2): world size of a pixel
                      // at unit distance
     vec4 rays;       // x the least origin offset of a sized light's rays (world units: 1e-4 of the
-                     // scene's bounding radius, as the Embree reference offsets); yzw unused
+                     // scene's bounding radius, as the Embree reference offsets); y 1 when last
+                     // frame's rays met this frame's geometry (nothing moved or deformed, and
+                     // the denoiser has last frame's data: the edge fit may use its rays), else
+                     // 0; zw unused
     ShadowLight lights[VOLTEX_MAX_SHADOW_LIGHTS];
 };
 VOLTEX_ASSERT_SIZE(ShadowLightsUniform, 64 + 64 * VOLTEX_MAX_SHADOW_LIGHTS);

@@ -284,6 +284,8 @@ gpu::ShadowLightsUniform DeferredPipeline::writeShadowLights(uint32_t frame) {
     f.sceneRadius = scene_->bounds().radius();
     // The denoiser may reuse last frame's accumulation only when there is one for this image.
     const bool reusable = softActive_ && softWasActive_ && historyValid_;
+    // Nothing the rays meet moved since last frame (a pose or deformation rebuilds the TLAS).
+    f.sameGeometry = reusable && !tlasDirty_ && !(skinningPass_ && deformDirty_);
     const gpu::ShadowLightsUniform u = packShadowLights(light_, localLights_, f, reusable ? &lastShadowLights_ : nullptr);
     shadowLights_.write(frame, u);
     return u;

@@ -23,7 +23,8 @@ ShadowDenoisePass::ShadowDenoisePass(const GpuContext& ctx) : ctx_(ctx) {
                                   {VOLTEX_BINDING_DENOISE_INPUT, img, cs},
                                   {VOLTEX_BINDING_DENOISE_AUX, img, cs},
                                   {VOLTEX_BINDING_DENOISE_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs},
-                                  {VOLTEX_BINDING_DENOISE_SIDE_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs}},
+                                  {VOLTEX_BINDING_DENOISE_SIDE_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs},
+                                  {VOLTEX_BINDING_DENOISE_PREV_LABELS, img, cs}},
                                  "shadow denoise");
     layout_ = createPipelineLayout(ctx, {setLayout_});
     temporal_ = createComputePipeline(ctx, layout_, "shadow_temporal.comp");
@@ -33,7 +34,7 @@ ShadowDenoisePass::ShadowDenoisePass(const GpuContext& ctx) : ctx_(ctx) {
 }
 
 void ShadowDenoisePass::writeSet(VkDescriptorSet set, const Image& input, const Image& aux, const Image& output,
-                                 const Image& sideOutput) const {
+                                 const Image& sideOutput, const Image& previousLabels) const {
     const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
     const GBuffer& g = *in_.gbuffer;
     DescriptorWriter()
@@ -48,13 +49,14 @@ void ShadowDenoisePass::writeSet(VkDescriptorSet set, const Image& input, const 
         .image(VOLTEX_BINDING_DENOISE_OUTPUT, output.view(), VK_IMAGE_LAYOUT_GENERAL, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)
         .image(VOLTEX_BINDING_DENOISE_SIDE_OUTPUT, sideOutput.view(), VK_IMAGE_LAYOUT_GENERAL,
                VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)
+        .image(VOLTEX_BINDING_DENOISE_PREV_LABELS, previousLabels.view(), ro)
         .update(ctx_.device(), set);
 }
 
 void ShadowDenoisePass::setInputs(const Inputs& in) {
     in_ = in;
     const uint32_t w = in.gbuffer->width, h = in.gbuffer->height, layers = in.layers;
-    for (Image* image : {&accumulation_[0], &accumulation_[1], &tileInfo_, &alongImage_, &output_})
+    for (Image* image : {&accumulation_[0], &accumulation_[1], &tileInfo_, &alongImage_, &output_, &labels_[0], &labels_[1]})
         ctx_.retire(std::move(*image));
     for (Image& a : accumulation_)
         a = Image(ctx_, {VK_FORMAT_R16G16B16A16_SFLOAT, w, h, 1, layers, false, kUsage, "shadow accumulation", true});
@@ -62,16 +64,33 @@ void ShadowDenoisePass::setInputs(const Inputs& in) {
                              1, layers, false, kUsage, "shadow tiles", true});
     alongImage_ = Image(ctx_, {VK_FORMAT_R16G16B16A16_SFLOAT, w, h, 1, layers, false, kUsage, "shadow spatial along", true});
     output_ = Image(ctx_, {VK_FORMAT_R16G16_SFLOAT, w, h, 1, layers, false, kUsage, "denoised visibility", true});
+    // The edge fit's ray labels, 2 bits per light and 16 lights to a texel (R32UI is a storage
+    // format every device has; R8UI needs an extended-formats feature), start as "no ray" (2):
+    // the first frame has no last frame's.
+    const uint32_t labelLayers = (layers + VOLTEX_DENOISE_LABELS_PER_TEXEL - 1) / VOLTEX_DENOISE_LABELS_PER_TEXEL;
+    for (Image& l : labels_) {
+        l = Image(ctx_, {VK_FORMAT_R32_UINT, w, h, 1, labelLayers, false, kUsage | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                         "shadow ray labels", true});
+        ctx_.submitAndWait([&](CommandRecorder& rec) {
+            rec.require({write(l, {VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL}, true)});
+            VkClearColorValue none{};
+            none.uint32[0] = VOLTEX_DENOISE_LABELS_NONE;
+            VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, labelLayers};
+            vkCmdClearColorImage(rec, l, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &none, 1, &range);
+        });
+    }
     ctx_.retire(std::move(pool_));
     pool_ = DescriptorPool(ctx_, 8);  // 4 stages x 2 parities
     for (uint32_t p = 0; p < 2; ++p) {
         const Image& current = accumulation_[p];
         const Image& previous = accumulation_[1 - p];
         for (Stage* s : {&temporalSets_, &alongSets_, &acrossSets_, &edgeFitSets_}) s->sets[p] = pool_.allocate(setLayout_);
-        writeSet(temporalSets_.sets[p], *in.raw, previous, current, tileInfo_);
-        writeSet(alongSets_.sets[p], current, tileInfo_, alongImage_, output_);
-        writeSet(acrossSets_.sets[p], alongImage_, tileInfo_, output_, output_);  // no side output
-        writeSet(edgeFitSets_.sets[p], *in.raw, current, output_, output_);       // nor here
+        // Only the edge fit reads the labels (binding them everywhere keeps one set layout).
+        const Image& lastLabels = labels_[1 - p];
+        writeSet(temporalSets_.sets[p], *in.raw, previous, current, tileInfo_, lastLabels);
+        writeSet(alongSets_.sets[p], current, tileInfo_, alongImage_, output_, lastLabels);
+        writeSet(acrossSets_.sets[p], alongImage_, tileInfo_, output_, output_, lastLabels);  // no side output
+        writeSet(edgeFitSets_.sets[p], *in.raw, current, output_, labels_[p], lastLabels);
     }
 }
 
@@ -113,9 +132,10 @@ void ShadowDenoisePass::record(CommandRecorder& rec, const std::function<void(co
     rec.require({read(alongImage_, sampled), write(output_, store)});
     dispatch(rec, across_, acrossSets_.sets[p]);
     stage("denoise_edge_fit");
-    // Rewrites the filtered output in place where a sub-pixel penumbra's edge fits this
-    // frame's rays (the accumulation gives the history length).
-    rec.require({read(*in_.raw, sampled), read(current, sampled), write(output_, storageReadWrite(kCompute))});
+    // Rewrites the filtered output in place where an edge fits this frame's and last frame's
+    // rays (the accumulation gives the history length), and keeps this frame's ray labels.
+    rec.require({read(*in_.raw, sampled), read(current, sampled), write(output_, storageReadWrite(kCompute)),
+                 read(labels_[1 - p], sampled), write(labels_[p], store, true)});
     dispatch(rec, edgeFit_, edgeFitSets_.sets[p]);
     parity_ = 1 - p;
 }

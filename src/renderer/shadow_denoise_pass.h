@@ -17,7 +17,8 @@
 // Inputs : raw visibility (RtSoftShadowPass), the G-buffer (position, normal, motion), last
 //          frame's position and normal (the pipeline's history), ShadowLightsUniform.
 // Outputs: denoised visibility, RG16F array (x), a layer per light, written whole each frame.
-// Persistent: the two accumulation arrays (ping-pong: this frame's and the last one's).
+// Persistent: the two accumulation arrays and the edge fit's two ray-label arrays (2 bits per
+// light: blocked, lit, no ray), each ping-pong: this frame's and the last one's.
 #pragma once
 
 #include <functional>
@@ -54,7 +55,7 @@ private:
         VkDescriptorSet sets[2] = {};  // by accumulation parity
     };
     void writeSet(VkDescriptorSet set, const Image& input, const Image& aux, const Image& output,
-                  const Image& sideOutput) const;
+                  const Image& sideOutput, const Image& previousLabels) const;
     void dispatch(CommandRecorder& rec, VkPipeline pipeline, VkDescriptorSet set) const;
 
     const GpuContext& ctx_;
@@ -65,6 +66,7 @@ private:
     DescriptorPool pool_;
     Stage temporalSets_, alongSets_, acrossSets_, edgeFitSets_;
     Image accumulation_[2], tileInfo_, alongImage_, output_;
+    Image labels_[2];  // the edge fit's ray labels per light: this frame's and last frame's
     uint32_t parity_ = 0;  // accumulation_[parity_] is written this frame
 };
 

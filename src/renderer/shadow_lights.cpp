@@ -82,7 +82,7 @@ gpu::ShadowLightsUniform packShadowLights(const DirectionalLight& sun, const std
     u.viewport = {frame.width, frame.height, 0u, 0u};
     const float pixelAtUnitDistance = 2.0f * std::tan(0.5f * frame.yfov) / float(std::max(frame.height, 1u));
     u.camera = glm::vec4(frame.eye, pixelAtUnitDistance);
-    u.rays = glm::vec4(1e-4f * frame.sceneRadius, 0.0f, 0.0f, 0.0f);
+    u.rays = glm::vec4(1e-4f * frame.sceneRadius, frame.sameGeometry ? 1.0f : 0.0f, 0.0f, 0.0f);
     return u;
 }
 

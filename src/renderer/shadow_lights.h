@@ -19,6 +19,8 @@ struct ShadowLightsFrame {
     // (its history goes on; ShadowLight.params.y, docs/soft_shadows.md Sampling).
     bool viewStopped = false;
     float sceneRadius = 0.0f;  // half the scene bounds' diagonal (ShadowLightsUniform::rays)
+    // Last frame's rays are valid for this frame's geometry (ShadowLightsUniform::rays.y).
+    bool sameGeometry = false;
 };
 
 // Packs the lights; a light whose packed parameters differ from `previous` (same index) is
