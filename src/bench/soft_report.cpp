@@ -91,15 +91,16 @@ void printSoftReport(const SoftReport& r, std::ostream& out) {
     t.print(out);
 
     out << "\nThe denoiser's stages, GPU ms (median/p95): temporal (every light per invocation, and the\n"
-           "tiles), along and across (a layer per light; tiles with no penumbra near them pass through)\n";
+           "tiles), along and across (a layer per light; tiles with no penumbra near them pass through),\n"
+           "edge fit (tiles whose rays are all lit or all blocked pass through; none with --shadow-rays > 1)\n";
     Table stages({"scene", "lights", "rays", "resolution", "backend", "denoise_temporal", "denoise_along",
-                  "denoise_across"},
+                  "denoise_across", "denoise_edge_fit"},
                  5);
     for (const SoftRow& row : r.rows)
         if (row.pass("shadow_denoise"))
             stages.add({row.scene, row.lightsLabel(), std::to_string(row.rays), res(row.width, row.height), row.backend,
                         cell(row.pass("denoise_temporal")), cell(row.pass("denoise_along")),
-                        cell(row.pass("denoise_across"))});
+                        cell(row.pass("denoise_across")), cell(row.pass("denoise_edge_fit"))});
     stages.print(out);
 
     const std::vector<SoftFigure> figures = softFigures(r);

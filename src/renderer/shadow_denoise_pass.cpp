@@ -65,20 +65,13 @@ void ShadowDenoisePass::setInputs(const Inputs& in) {
     alongImage_ = Image(ctx_, {VK_FORMAT_R16G16B16A16_SFLOAT, w, h, 1, layers, false, kUsage, "shadow spatial along", true});
     output_ = Image(ctx_, {VK_FORMAT_R16G16_SFLOAT, w, h, 1, layers, false, kUsage, "denoised visibility", true});
     // The edge fit's ray labels, 2 bits per light and 16 lights to a texel (R32UI is a storage
-    // format every device has; R8UI needs an extended-formats feature), start as "no ray" (2):
-    // the first frame has no last frame's.
+    // format every device has; R8UI needs an extended-formats feature). record() clears them to
+    // "no ray" (2) before their first use: the first frame has no last frame's.
     const uint32_t labelLayers = (layers + VOLTEX_DENOISE_LABELS_PER_TEXEL - 1) / VOLTEX_DENOISE_LABELS_PER_TEXEL;
-    for (Image& l : labels_) {
+    for (Image& l : labels_)
         l = Image(ctx_, {VK_FORMAT_R32_UINT, w, h, 1, labelLayers, false, kUsage | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
                          "shadow ray labels", true});
-        ctx_.submitAndWait([&](CommandRecorder& rec) {
-            rec.require({write(l, {VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL}, true)});
-            VkClearColorValue none{};
-            none.uint32[0] = VOLTEX_DENOISE_LABELS_NONE;
-            VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, labelLayers};
-            vkCmdClearColorImage(rec, l, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &none, 1, &range);
-        });
-    }
+    labelsCleared_ = false;
     ctx_.retire(std::move(pool_));
     pool_ = DescriptorPool(ctx_, 8);  // 4 stages x 2 parities
     for (uint32_t p = 0; p < 2; ++p) {
@@ -118,6 +111,18 @@ void ShadowDenoisePass::record(CommandRecorder& rec, const std::function<void(co
     };
     // The accumulation's own layout and last use carry over from the last frame, so the
     // history read below waits for last frame's temporal write.
+    if (!labelsCleared_) {
+        const Access clear{VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                           VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL};
+        rec.require({write(labels_[0], clear, true), write(labels_[1], clear, true)});
+        VkClearColorValue none{};
+        none.uint32[0] = VOLTEX_DENOISE_LABELS_NONE;
+        for (const Image& l : labels_) {
+            const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, l.layers()};
+            vkCmdClearColorImage(rec, l, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &none, 1, &range);
+        }
+        labelsCleared_ = true;
+    }
     stage("denoise_temporal");
     rec.require({read(g.position, sampled), read(g.normal, sampled), read(g.motion, sampled),
                  read(*in_.previousPosition, sampled), read(*in_.previousNormal, sampled), read(*in_.raw, sampled),

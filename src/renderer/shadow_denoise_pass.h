@@ -67,6 +67,7 @@ private:
     Stage temporalSets_, alongSets_, acrossSets_, edgeFitSets_;
     Image accumulation_[2], tileInfo_, alongImage_, output_;
     Image labels_[2];  // the edge fit's ray labels per light: this frame's and last frame's
+    bool labelsCleared_ = false;  // since setInputs() made them
     uint32_t parity_ = 0;  // accumulation_[parity_] is written this frame
 };
 

@@ -147,30 +147,38 @@ TEST_P(SoftShadows, ConvergeToTheReference) {
 INSTANTIATE_TEST_SUITE_P(Scenes, SoftShadows, ::testing::ValuesIn(kScenes),
                          [](const auto& info) { return std::string(info.param.name); });
 
-// At the issue's own resolution, 1920x1080, CI holds the two scenes the issue names first
-// that meet every target there to the targets themselves (the scenes above, at what lavapipe
-// and Embree cover in a minute each, have penumbrae mostly narrower than a pixel; there the
-// one-frame and orbit limits guard the measured figures). Measured on lavapipe (as on the H100,
-// docs/soft_shadows.md "At 1920x1080 on the H100"), penumbra RMSE after 1 frame / 16 still /
-// 16 orbiting: the 5-degree default 0.100 / 0.024 / 0.037, contact 0.063 / 0.014 / 0.022;
-// leaks and false shadow at most 0.04%, orbiting too (the issue sets its leak target for the
-// still camera; it holds for these two moving as well). The 0.53-degree sun is not among them:
-// it misses two targets at this size too (0.210 after one frame, 0.139 orbiting: a penumbra
-// 0.36 px wide, docs/soft_shadows.md "Penumbrae narrower than a pixel"). About a minute a scene
-// on two cores: the 16 still frames continue the first frame's pipeline and reuse its
-// reference.
-const SoftScene kIssueResolutionScenes[] = {
-    {"default_sun_5", "builtin:default", 5.0f, 1.0f, {0, 0, 0}, 1920, 1080},
-    {"contact_sun_5", "builtin:contact", 5.0f, 1.0f, {0, 0, 0}, 1920, 1080},
+// At the issue's own resolution, 1920x1080, CI holds three of the scenes above to the issue's
+// targets themselves (the scenes above, at what lavapipe and Embree cover in a minute each, have
+// penumbrae mostly narrower than a pixel; there the limits guard the measured figures): the
+// default scene under the 0.53-degree sun (a penumbra about 0.4 px wide here) and the 5-degree
+// one, and the contact scene. Measured on lavapipe (docs/soft_shadows.md, "The edge fit"),
+// penumbra RMSE after 1 frame / 16 still / 16 orbiting: the 0.53-degree sun 0.117 / 0.039 /
+// 0.091, the 5-degree 0.062 / 0.024 / 0.034, contact ... ; leaks and false shadow at most 0.06%
+// on the last two, orbiting too. The 0.53-degree sun's first frame leaks 0.11% of its umbra
+// and its orbit 0.15% (umbra pixels next to the lit side, at corners no edge fits): the issue
+// sets its leak target for the still camera's 16 frames, where it reads 0.00%, so those two
+// are held to 0.15% and 0.2%. About a minute and a half a scene on two cores: the 16 still
+// frames continue the first frame's pipeline and reuse its reference.
+struct IssueScene {
+    SoftScene scene;
+    double firstFrameLeaks = 0.001, orbitLeaks = 0.001;
+};
+void PrintTo(const IssueScene& s, std::ostream* os) { *os << s.scene.name; }
+const IssueScene kIssueResolutionScenes[] = {
+    {{"default_sun_5", "builtin:default", 5.0f, 1.0f, {0, 0, 0}, 1920, 1080}},
+    {{"contact_sun_5", "builtin:contact", 5.0f, 1.0f, {0, 0, 0}, 1920, 1080}},
+    {{"default_sun_0_53", "builtin:default", 0.53f, 1.0f, {0, 0, 0}, 1920, 1080}, 0.0015, 0.002},
 };
 const Limits kTargetOneFrame{0.15, 0.001, 0.001};
 const Limits kTargetStatic16{0.05, 0.001, 0.001};
 const Limits kTargetOrbit16{0.10, 0.001, 0.001};
 
-class SoftShadowsAt1080p : public ::testing::TestWithParam<SoftScene> {};
+class SoftShadowsAt1080p : public ::testing::TestWithParam<IssueScene> {};
 
 TEST_P(SoftShadowsAt1080p, MeetTheIssuesTargets) {
-    const SoftScene& s = GetParam();
+    const SoftScene& s = GetParam().scene;
+    const Limits oneFrame{kTargetOneFrame.penumbraRmse, GetParam().firstFrameLeaks, kTargetOneFrame.falseShadow};
+    const Limits orbit16{kTargetOrbit16.penumbraRmse, GetParam().orbitLeaks, kTargetOrbit16.falseShadow};
     auto ctx = test::makeContext();
     test::requireRayTracing(*ctx);
     const std::string name = std::string(s.name) + "_1080p";
@@ -179,7 +187,7 @@ TEST_P(SoftShadowsAt1080p, MeetTheIssuesTargets) {
     DemoFrame still = renderDemoFrame(*ctx, o);
     const test::SoftResult first =
         report(test::checkSoftAgainstReference(still, *ctx, o, name + "_1_frame"), name, "1_frame");
-    expectWithin(first, kTargetOneFrame, "1 frame");
+    expectWithin(first, oneFrame, "1 frame");
     // Fifteen more frames of the same still view: the one the reference above was traced for.
     for (uint32_t i = 1; i < 16; ++i) {
         still.pipeline->submitFrame();
@@ -193,12 +201,12 @@ TEST_P(SoftShadowsAt1080p, MeetTheIssuesTargets) {
     const DemoFrame orbit = renderDemoFrame(*ctx, o);
     expectWithin(report(test::checkSoftAgainstReference(orbit, *ctx, o, name + "_16_frames_orbit"), name,
                         "16_frames_orbit"),
-                 kTargetOrbit16, "16 orbiting frames");
+                 orbit16, "16 orbiting frames");
     EXPECT_VALIDATION_CLEAN(*ctx);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, SoftShadowsAt1080p, ::testing::ValuesIn(kIssueResolutionScenes),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         [](const auto& info) { return std::string(info.param.scene.name); });
 
 // The soft path with a hard sun traces exactly the spec's mask: the same rays, bit for bit.
 // The PCF fallback's PCSS filter for a sized sun (no ray tracing, so no denoiser): not
@@ -328,7 +336,8 @@ TEST(SoftShadowPath, EveryLayerOfTheMostLightsIsDenoisedAsItsOwnLight) {
         for (uint32_t copy = i + uint32_t(distinct); copy < VOLTEX_MAX_SHADOW_LIGHTS; copy += uint32_t(distinct))
             EXPECT_EQ(p.readVisibility(copy).pixels, original.pixels) << "light " << copy << " (a copy of " << i << ")";
     }
-    const double stages = t.get("denoise_temporal") + t.get("denoise_along") + t.get("denoise_across");
+    const double stages = t.get("denoise_temporal") + t.get("denoise_along") + t.get("denoise_across") +
+                          t.get("denoise_edge_fit");
     EXPECT_GT(stages, 0.0);  // lavapipe has timestamps
     EXPECT_DOUBLE_EQ(t.get("shadow_denoise"), stages);
     double sum = 0.0;
