@@ -1,6 +1,7 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_samplerless_texture_functions : require
+#extension GL_EXT_control_flow_attributes : require
 // Denoiser stage 4: the edge fit (docs/soft_shadows.md, "The edge fit"). The spatial stages
 // average samples; across a ramp a fraction of a pixel wide that cannot tell where within it a
 // pixel's centre lies, and on the first frames of any penumbra it is noise. But this frame's
@@ -39,21 +40,33 @@ layout(set = 0, binding = VOLTEX_BINDING_DENOISE_OUTPUT, rg16f) uniform image2DA
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_SIDE_OUTPUT, r32ui) uniform writeonly uimage2DArray labels;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_PREV_LABELS) uniform utexture2DArray previousLabels;
 
-const int kMaxRadius = 4;     // the widest window: 9x9 pixels
-const int kAngles = 32;       // edge orientations over half a turn (5.6 degrees apart)
+const int kMaxRadius = 4;        // the widest window: 9x9 pixels
+const int kAngles = 32;          // edge orientations over half a turn (5.6 degrees apart)
 const float kFitFrames = 16.0;
+// Penumbrae wider than this on screen (face-on: penumbraPixels()) are the spatial stages' own,
+// which resolve them within the issue's targets; the fit is for the narrow ones they cannot.
+const float kMaxFitWidth = 4.0;
 const int kSide = VOLTEX_DENOISE_TILE + 2 * kMaxRadius;
 const float kPi = 3.14159265;
-const int kTaps = (2 * kMaxRadius + 1) * (2 * kMaxRadius + 1);
+const float kHuge = 3.0e38;
 
-// The tile and its halo: positions and normals once, per light the raw sample and the offset
-// of its ray's direction from the light's axis (e = direction - axis; only in tiles with both
-// labels).
+// The tile and its halo. Positions and normals once; per light each pixel's ray label (0
+// blocked, 1 lit, 2 no ray) and, in tiles with both labels, its point on the receiver: where
+// the ray toward the light's centre from there passes the point this pixel's ray met the
+// occluder (or, lit, would have: the occluder distance from its neighbours), in world space --
+// the same for every pixel that fits it. Last frame's too (labels, surface, points), over the
+// same window shifted by the tile's motion, where last frame's rays are valid.
 shared vec4 sPosition[kSide * kSide];  // w 0: background
 shared vec3 sNormal[kSide * kSide];
 shared vec2 sRaw[kSide * kSide];       // visibility, hit distance
-shared vec3 sOffset[kSide * kSide];
+shared uint sLabel[kSide * kSide];
+shared vec3 sPoint[kSide * kSide];
+shared vec4 sPrevPosition[kSide * kSide];
+shared vec3 sPrevNormal[kSide * kSide];
+shared uint sPrevLabel[kSide * kSide];
+shared vec3 sPrevPoint[kSide * kSide];
 shared uint sSeen;                     // bit 0 some lit sample, bit 1 some blocked one
+shared ivec2 sShift;                   // last frame's window: this tile's moved by this
 
 int sharedIndex(ivec2 local) { return local.y * kSide + local.x; }
 
@@ -65,17 +78,39 @@ void loadGeometry() {
         sPosition[i] = inside ? texelFetch(gPosition, q, 0) : vec4(0.0);
         sNormal[i] = inside ? normalize(texelFetch(gNormal, q, 0).xyz) : vec3(0.0, 0.0, 1.0);
     }
+    if (gl_LocalInvocationIndex == 0u) {
+        ivec2 centre = clamp(origin + kSide / 2, ivec2(0), ivec2(shadowLights.viewport.xy) - 1);
+        sShift = ivec2(floor(texelFetch(gMotion, centre, 0).xy + 0.5));
+    }
 }
 
 // A pixel's ray label from its raw sample: 1 lit, 0 blocked (a traced ray that met something
 // has a hit distance), 2 no ray (background, beyond the light's reach, or below the horizon:
 // those the soft pass counts 0 without tracing).
 uint rayLabel(vec4 P, vec2 raw) { return P.w == 0.0 ? 2u : raw.x > 0.5 ? 1u : raw.y > 0.0 ? 0u : 2u; }
-uint rayLabel(int i) { return rayLabel(sPosition[i], sRaw[i]); }
+
+// Whether last frame's rays may be fitted with this frame's: they met this frame's geometry
+// (nothing moved), the light did not change, and its sequence did not restart (last frame's
+// directions are this one's one index back).
+bool previousRaysValid(uint layer) {
+    uint params = shadowLights.lights[layer].params.y;
+    return shadowLights.rays.y != 0.0 && (params & VOLTEX_LIGHT_FLAG_RESET_HISTORY) == 0u &&
+           (params >> VOLTEX_LIGHT_FRAMES_SHIFT) >= 1u;
+}
+
+// The point on the receiver (P, n) that a ray `framesBack` frames ago from pixel q stands for:
+// P + t (e - (e.n / a.n) a), e its direction's offset from the light's axis a, t the occluder's
+// distance (see the header).
+vec3 edgePoint(ivec2 q, uint layer, vec3 P, vec3 n, float t, uint framesBack) {
+    LightView v;
+    if (!viewLight(layer, P, n, v)) return P;
+    vec3 e = sampleDirection(q, layer, v, 0u, 1u, framesBack) - v.axis;
+    return P + t * (e - (dot(e, n) / dot(v.axis, n)) * v.axis);
+}
 
 // This frame's raw samples of one light over the tile and its halo, and whether they hold both
-// labels (sSeen); then, only where they do, each traced ray's offset from the light's axis.
-// Must be called in uniform control flow: it ends with a barrier.
+// labels (sSeen); then, only where they do, the points (this frame's and last frame's). Called
+// in uniform control flow; ends with a barrier.
 void loadLight(uint layer) {
     ivec2 origin = ivec2(gl_WorkGroupID.xy) * VOLTEX_DENOISE_TILE - kMaxRadius;
     const uint threads = gl_WorkGroupSize.x * gl_WorkGroupSize.y;
@@ -83,24 +118,52 @@ void loadLight(uint layer) {
         ivec2 q = origin + ivec2(int(i) % kSide, int(i) / kSide);
         vec2 raw = insideViewport(q) ? texelFetch(stageInput, ivec3(q, int(layer)), 0).xy : vec2(1.0, 0.0);
         sRaw[i] = raw;
+        sLabel[i] = rayLabel(sPosition[i], raw);
         // Blocked here includes rays below the horizon: the terminator's faces are fitted too.
         if (sPosition[i].w != 0.0) atomicOr(sSeen, raw.x > 0.5 ? 1u : 2u);
     }
     barrier();
     if (sSeen != 3u) return;  // uniform
+    bool previous = previousRaysValid(layer);
+    int labelLayer = int(layer) / VOLTEX_DENOISE_LABELS_PER_TEXEL;
+    uint labelShift = 2u * (layer % uint(VOLTEX_DENOISE_LABELS_PER_TEXEL));
     for (uint i = gl_LocalInvocationIndex; i < uint(kSide * kSide); i += threads) {
-        ivec2 q = origin + ivec2(int(i) % kSide, int(i) / kSide);
-        sOffset[i] = vec3(0.0);
-        LightView v;
-        if (rayLabel(int(i)) < 2u && viewLight(layer, sPosition[i].xyz, sNormal[i], v))
-            sOffset[i] = sampleDirection(q, layer, v, 0u, 1u, 0u) - v.axis;
+        ivec2 local = ivec2(int(i) % kSide, int(i) / kSide);
+        ivec2 q = origin + local;
+        // The occluder's distance: the ray's own hit, or for a lit ray its 5x5's mean.
+        float t = sRaw[i].y;
+        if (sLabel[i] == 1u) {
+            vec2 hits = vec2(0.0);
+            for (int y = -2; y <= 2; ++y)
+                for (int x = -2; x <= 2; ++x) {
+                    ivec2 l = clamp(local + ivec2(x, y), ivec2(0), ivec2(kSide - 1));
+                    if (sLabel[sharedIndex(l)] == 0u) hits += vec2(sRaw[sharedIndex(l)].y, 1.0);
+                }
+            t = hits.y > 0.0 ? hits.x / hits.y : 0.0;
+        }
+        sPoint[i] = sLabel[i] < 2u ? edgePoint(q, layer, sPosition[i].xyz, sNormal[i], t, 0u) : vec3(0.0);
+        // Last frame's: its occluder distance is unknown (only labels are kept); this frame's
+        // here stands for it (the same place, give or take the motion).
+        ivec2 p = q + sShift;
+        sPrevLabel[i] = 2u;
+        if (previous && insideViewport(p)) {
+            uint label = (texelFetch(previousLabels, ivec3(p, labelLayer), 0).x >> labelShift) & 3u;
+            vec4 Q = texelFetch(gPrevPosition, p, 0);
+            vec3 nQ = normalize(texelFetch(gPrevNormal, p, 0).xyz);
+            sPrevPosition[i] = Q;
+            sPrevNormal[i] = nQ;
+            if (label < 2u && Q.w != 0.0) {
+                sPrevLabel[i] = label;
+                sPrevPoint[i] = edgePoint(p, layer, Q.xyz, nQ, t, 1u);
+            }
+        }
     }
     barrier();
 }
 
-// Integral of the disc's visible fraction F(u) = (acos(-u) + u sqrt(1 - u^2)) / pi, the
-// profile of a uniform disc across a straight edge (u: the signed distance of the disc's
-// centre beyond the edge, in radii), from -infinity to u.
+// The disc's visible fraction F(u) = (acos(-u) + u sqrt(1 - u^2)) / pi, the profile of a
+// uniform disc across a straight edge (u: the signed distance of the disc's centre beyond the
+// edge, in radii), and its integral from -infinity to u.
 float discProfile(float u) {
     u = clamp(u, -1.0, 1.0);
     return (acos(-u) + u * sqrt(1.0 - u * u)) / kPi;
@@ -110,6 +173,11 @@ float discProfileIntegral(float u) {
     if (u <= -1.0) return 0.0;
     float s = 1.0 - u * u;
     return (u * acos(-u) + sqrt(s) - s * sqrt(s) / 3.0) / kPi;
+}
+// The mean over c in [lo, hi] of the disc's share below c, F(c / h) (h: the disc's half-extent
+// along the edge's normal).
+float meanProfile(float lo, float hi, float h) {
+    return h * (discProfileIntegral(hi / h) - discProfileIntegral(lo / h)) / max(hi - lo, 1e-30);
 }
 
 // The part of the light above the horizon of a surface of normal n (no occluder): the
@@ -125,71 +193,69 @@ float aboveHorizon(LightView v, vec3 n) {
 bool sameSurface(vec4 Q, vec3 nQ, vec3 P, vec3 n, float footprint, ivec2 d) {
     return Q.w != 0.0 && dot(n, nQ) >= 0.99 && abs(dot(n, Q.xyz - P)) <= 0.05 * footprint * (1.0 + length(vec2(d)));
 }
-bool sameSurface(int i, vec3 P, vec3 n, float footprint, ivec2 d) {
-    return sameSurface(sPosition[i], sNormal[i], P, n, footprint, d);
-}
 
-// The usable rays around the pixel being fitted, this frame's and, where nothing moved, last
-// frame's (around where the pixel was), as points of its receiver's plane (2D, relative to the
-// pixel's own surface point), and which of them were lit. A still surface's hard shadow is the
-// same in both frames, and last frame's rays went toward other points of the light from other
-// points of the surface: twice the constraints on where the edge runs. Stored ring by ring
-// (the Chebyshev distance of their pixel from the pixel, or from where it was): ring r's
-// points end at gRingEnd[r], so a window of radius r is the first gRingEnd[r] points.
-const int kPoints = 2 * kTaps;
-vec2 gPoint[kPoints];
-uint gLit[(kPoints + 31) / 32];
-int gRingEnd[kMaxRadius + 1];
-int gPointCount;
-vec3 gLitSum, gBlockedSum;  // the points' sums and counts, per label
-bool isLit(int j) { return (gLit[j >> 5] & (1u << uint(j & 31))) != 0u; }
-void addPoint(vec2 point, bool lit) {
-    int j = gPointCount++;
-    gPoint[j] = point;
-    if (lit) gLit[j >> 5] |= 1u << uint(j & 31);
-    if (lit) gLitSum += vec3(point, 1.0);
-    else gBlockedSum += vec3(point, 1.0);
+// The pixel's window: which of its 9x9 taps are usable points of its surface, this frame's
+// (bits 0..80) and last frame's (81..161), in shared memory per invocation (a register array
+// indexed in a loop would live in slow local memory). Taps are visited ring by ring (ring r:
+// the Chebyshev distance r, the 8r pixels that a window of radius r adds), with the ring loops
+// unrolled so that every per-ring value is a register; tap k of ring r is bit ringStart(r) + k.
+const int kTaps = (2 * kMaxRadius + 1) * (2 * kMaxRadius + 1);
+shared uint sUsable[VOLTEX_DENOISE_TILE * VOLTEX_DENOISE_TILE][6];
+int ringStart(int r) { return r == 0 ? 0 : (2 * r - 1) * (2 * r - 1); }
+int ringTaps(int r) { return r == 0 ? 1 : 8 * r; }
+ivec2 ringTap(int r, int k) {
+    if (r == 0) return ivec2(0);
+    int side = k / (2 * r), t = k - side * 2 * r;
+    return side == 0 ? ivec2(-r + t, -r) : side == 1 ? ivec2(r, -r + t) : side == 2 ? ivec2(r - t, r) : ivec2(-r, r - t);
 }
-const float kHuge = 3.0e38;
+bool usable(int bit) { return (sUsable[gl_LocalInvocationIndex][bit >> 5] & (1u << uint(bit & 31))) != 0u; }
+struct Window {
+    vec3 P;   // the pixel's surface point, which projections are taken from
+    ivec2 c;  // its shared index coordinates
+    bool previous;
+};
 
-// The mean over c in [lo, hi] of the disc's share below c, F(c / h) (h: the disc's half-extent
-// along the edge's normal).
-float meanProfile(float lo, float hi, float h) {
-    return h * (discProfileIntegral(hi / h) - discProfileIntegral(lo / h)) / max(hi - lo, 1e-30);
-}
-
-// One straight edge: for each orientation m, every blocked point must project below the
-// offset and every lit one above it. Per window radius r (Chebyshev rings 2 .. kMaxRadius)
-// the offsets that fit, [l, u], weight the pixel's (the origin's) profile across them: the
-// visible share at offset c is F(-c / h). -1 where no edge fits any window.
-float halfPlaneFit(vec2 B1p, vec2 B2p, float extent, vec2 towardLit) {
+// One straight edge: for each orientation m (a unit vector of the plane, in world space),
+// every blocked point must project below the offset and every lit one above it. Per window
+// radius r (2 .. kMaxRadius) the offsets that fit, [l, u], weight the pixel's profile across
+// them: the visible share at offset c is F(-c / h). -1 where no edge fits any window.
+float halfPlaneFit(Window w, vec3 u1, vec3 u2, vec2 B1p, vec2 B2p, float extent, vec2 towardLit) {
     float numerator[kMaxRadius + 1], denominator[kMaxRadius + 1];
-    for (int r = 0; r <= kMaxRadius; ++r) numerator[r] = denominator[r] = 0.0;
-    // Every lit point projects beyond every blocked one along an edge's normal m, so m lies
+    [[unroll]] for (int r = 0; r <= kMaxRadius; ++r) numerator[r] = denominator[r] = 0.0;
+    // Every lit point projects beyond every blocked one along an edge's normal, so it lies
     // within 90 degrees of the lit points' mean minus the blocked ones': half a turn around it.
     float theta0 = atan(towardLit.y, towardLit.x) - 0.5 * kPi;
     for (int a = 0; a < kAngles; ++a) {
         float theta = theta0 + (float(a) + 0.5) * (kPi / float(kAngles));
-        vec2 m = vec2(cos(theta), sin(theta));
-        float h = extent * length(vec2(dot(m, B1p), dot(m, B2p))) + 1e-30;
+        vec2 m2 = vec2(cos(theta), sin(theta));
+        vec3 m = m2.x * u1 + m2.y * u2;
+        float base = dot(w.P, m);
+        float h = extent * length(vec2(dot(m2, B1p), dot(m2, B2p))) + 1e-30;
         // The blocked points' largest projection and the lit ones' smallest, over the window
         // as it grows ring by ring; once no edge fits, no larger window's does.
         float l = -kHuge, u = kHuge;
-        int j = 0;
-        for (int r = 0; r <= kMaxRadius; ++r) {
-            for (; j < gRingEnd[r]; ++j) {
-                float s = dot(gPoint[j], m);
-                if (isLit(j)) u = min(u, s);
-                else l = max(l, s);
+        [[unroll]] for (int r = 0; r <= kMaxRadius; ++r) {
+            for (int k = 0; k < ringTaps(r); ++k) {
+                int i = sharedIndex(w.c + ringTap(r, k));
+                if (usable(ringStart(r) + k)) {
+                    float s = dot(sPoint[i], m) - base;
+                    if (sLabel[i] == 1u) u = min(u, s);
+                    else l = max(l, s);
+                }
+                if (w.previous && usable(kTaps + ringStart(r) + k)) {
+                    float s = dot(sPrevPoint[i], m) - base;
+                    if (sPrevLabel[i] == 1u) u = min(u, s);
+                    else l = max(l, s);
+                }
             }
-            if (u <= l) break;
             // Both a lit and a blocked point within the window, and an edge between them.
-            if (r < 2 || l <= -kHuge || u >= kHuge) continue;
-            numerator[r] += (u - l) * meanProfile(-u, -l, h);
-            denominator[r] += u - l;
+            if (r >= 2 && l > -kHuge && u < kHuge && u > l) {
+                numerator[r] += (u - l) * meanProfile(-u, -l, h);
+                denominator[r] += u - l;
+            }
         }
     }
-    for (int r = kMaxRadius; r >= 2; --r)
+    [[unroll]] for (int r = kMaxRadius; r >= 2; --r)
         if (denominator[r] > 0.0) return clamp(numerator[r] / denominator[r], 0.0, 1.0);
     return -1.0;
 }
@@ -200,63 +266,72 @@ float halfPlaneFit(vec2 B1p, vec2 B2p, float extent, vec2 towardLit) {
 // point; c1 then lies in [L1, bmin] and c2 in [bmax, L2], L1 and L2 the nearest outside points
 // beyond it, and the pixel sees the share of the disc outside (or inside) the strip. Windows
 // from radius kMaxRadius down to 1 (a bar's two edges are close); -1 where none fits.
-float stripFit(vec2 B1p, vec2 B2p, float extent) {
+float stripFit(Window w, vec3 u1, vec3 u2, vec2 B1p, vec2 B2p, float extent) {
     float numerator[kMaxRadius + 1], denominator[kMaxRadius + 1];
-    for (int r = 0; r <= kMaxRadius; ++r) numerator[r] = denominator[r] = 0.0;
+    [[unroll]] for (int r = 0; r <= kMaxRadius; ++r) numerator[r] = denominator[r] = 0.0;
     // A strip along m is the one along -m: half a turn.
     for (int a = 0; a < kAngles; ++a) {
         float theta = (float(a) + 0.5) * (kPi / float(kAngles));
-        vec2 m = vec2(cos(theta), sin(theta));
-        float h = extent * length(vec2(dot(m, B1p), dot(m, B2p))) + 1e-30;
-        for (int litInside = 0; litInside < 2; ++litInside) {
+        vec2 m2 = vec2(cos(theta), sin(theta));
+        vec3 m = m2.x * u1 + m2.y * u2;
+        float base = dot(w.P, m);
+        float h = extent * length(vec2(dot(m2, B1p), dot(m2, B2p))) + 1e-30;
+        for (uint litInside = 0u; litInside < 2u; ++litInside) {
             // The inside points' range per window (rings accumulated outward).
             float bmin[kMaxRadius + 1], bmax[kMaxRadius + 1], L1[kMaxRadius + 1], L2[kMaxRadius + 1];
-            for (int r = 0; r <= kMaxRadius; ++r) {
-                bmin[r] = L2[r] = kHuge;
-                bmax[r] = L1[r] = -kHuge;
-            }
-            int j = 0;
-            for (int r = 0; r <= kMaxRadius; ++r) {
-                if (r > 0) {
-                    bmin[r] = bmin[r - 1];
-                    bmax[r] = bmax[r - 1];
-                }
-                for (; j < gRingEnd[r]; ++j) {
-                    if (int(isLit(j)) != litInside) continue;
-                    float s = dot(gPoint[j], m);
-                    bmin[r] = min(bmin[r], s);
-                    bmax[r] = max(bmax[r], s);
-                }
-            }
-            uint bad = 0u;  // bit r: an outside point within window r's inside range
-            j = 0;
-            for (int ring = 0; ring <= kMaxRadius; ++ring)
-                for (; j < gRingEnd[ring]; ++j) {
-                    if (int(isLit(j)) == litInside) continue;
-                    float s = dot(gPoint[j], m);
-                    for (int r = ring; r <= kMaxRadius; ++r) {
-                        if (s >= bmin[r] && s <= bmax[r]) bad |= 1u << uint(r);
-                        else if (s < bmin[r]) L1[r] = max(L1[r], s);
-                        else L2[r] = min(L2[r], s);
+            float lo = kHuge, hi = -kHuge;
+            [[unroll]] for (int r = 0; r <= kMaxRadius; ++r) {
+                for (int k = 0; k < ringTaps(r); ++k) {
+                    int i = sharedIndex(w.c + ringTap(r, k));
+                    if (usable(ringStart(r) + k) && sLabel[i] == litInside) {
+                        float s = dot(sPoint[i], m) - base;
+                        lo = min(lo, s);
+                        hi = max(hi, s);
+                    }
+                    if (w.previous && usable(kTaps + ringStart(r) + k) && sPrevLabel[i] == litInside) {
+                        float s = dot(sPrevPoint[i], m) - base;
+                        lo = min(lo, s);
+                        hi = max(hi, s);
                     }
                 }
-            for (int r = 1; r <= kMaxRadius; ++r) {
+                bmin[r] = lo;
+                bmax[r] = hi;
+                L1[r] = -kHuge;
+                L2[r] = kHuge;
+            }
+            uint bad = 0u;  // bit r: an outside point within window r's inside range
+            [[unroll]] for (int ring = 0; ring <= kMaxRadius; ++ring)
+                for (int k = 0; k < ringTaps(ring); ++k) {
+                    int i = sharedIndex(w.c + ringTap(ring, k));
+                    [[unroll]] for (int frame = 0; frame < 2; ++frame) {
+                        bool take = frame == 0 ? usable(ringStart(ring) + k) && sLabel[i] != litInside
+                                               : w.previous && usable(kTaps + ringStart(ring) + k) && sPrevLabel[i] != litInside;
+                        if (!take) continue;
+                        float s = dot(frame == 0 ? sPoint[i] : sPrevPoint[i], m) - base;
+                        [[unroll]] for (int r = ring; r <= kMaxRadius; ++r) {
+                            if (s >= bmin[r] && s <= bmax[r]) bad |= 1u << uint(r);
+                            else if (s < bmin[r]) L1[r] = max(L1[r], s);
+                            else L2[r] = min(L2[r], s);
+                        }
+                    }
+                }
+            [[unroll]] for (int r = 1; r <= kMaxRadius; ++r) {
                 if ((bad & (1u << uint(r))) != 0u || bmin[r] >= kHuge || L1[r] <= -kHuge || L2[r] >= kHuge) continue;
                 float inside = meanProfile(bmax[r], L2[r], h) - meanProfile(L1[r], bmin[r], h);
-                float w = (bmin[r] - L1[r]) * (L2[r] - bmax[r]);
-                numerator[r] += w * (litInside == 1 ? inside : 1.0 - inside);
-                denominator[r] += w;
+                float weight = (bmin[r] - L1[r]) * (L2[r] - bmax[r]);
+                numerator[r] += weight * (litInside == 1u ? inside : 1.0 - inside);
+                denominator[r] += weight;
             }
         }
     }
-    for (int r = kMaxRadius; r >= 1; --r)
+    [[unroll]] for (int r = kMaxRadius; r >= 1; --r)
         if (denominator[r] > 0.0) return clamp(numerator[r] / denominator[r], 0.0, 1.0);
     return -1.0;
 }
 
 // The fitted visibility at the tile's pixel `c` (shared index coordinates), or -1 where no
 // edge fits or the fit does not apply.
-float fitVisibility(uint layer, ivec2 px, ivec2 c) {
+float fitVisibility(uint layer, ivec2 c) {
     vec4 P = sPosition[sharedIndex(c)];
     vec3 n = sNormal[sharedIndex(c)];
     LightView v;
@@ -264,100 +339,73 @@ float fitVisibility(uint layer, ivec2 px, ivec2 c) {
     float footprint = pixelFootprint(P.xyz);
     // The occluder's distance: the mean over the window's blocked rays that met one. And
     // whether the pixel's 5x5 pixels hold both labels: every penumbra pixel's do but for the
-    // widest penumbrae' middles, and most pixels of a tile an edge crosses do not.
+    // widest penumbrae' middles, and most pixels of a tile an edge crosses do not. And which
+    // taps are usable points of this surface, and the labels' centroids.
+    Window w;
+    w.P = P.xyz;
+    w.c = c;
+    w.previous = previousRaysValid(layer);
+    [[unroll]] for (int k = 0; k < 6; ++k) sUsable[gl_LocalInvocationIndex][k] = 0u;
     vec2 hits = vec2(0.0);
+    vec4 litSum = vec4(0.0), blockedSum = vec4(0.0);
     bool blockedNear = false, litNear = false;
-    for (int y = -kMaxRadius; y <= kMaxRadius; ++y)
-        for (int x = -kMaxRadius; x <= kMaxRadius; ++x) {
-            ivec2 d = ivec2(x, y);
-            int i = sharedIndex(c + d);
-            vec2 raw = sRaw[i];
-            bool near = max(abs(x), abs(y)) <= 2;
-            if ((raw.x <= 0.5 && raw.y <= 0.0) || (raw.x > 0.5 && !near) || !sameSurface(i, P.xyz, n, footprint, d))
-                continue;
-            if (raw.x > 0.5) {
-                litNear = true;
-                continue;
+    [[unroll]] for (int r = 0; r <= kMaxRadius; ++r)
+        for (int k = 0; k < ringTaps(r); ++k) {
+            ivec2 d = ringTap(r, k);
+            int bit = ringStart(r) + k, i = sharedIndex(c + d);
+            uint label = sLabel[i];
+            if (label < 2u && sameSurface(sPosition[i], sNormal[i], P.xyz, n, footprint, d)) {
+                sUsable[gl_LocalInvocationIndex][bit >> 5] |= 1u << uint(bit & 31);
+                if (label == 1u) {
+                    litNear = litNear || r <= 2;
+                    litSum += vec4(sPoint[i], 1.0);
+                } else {
+                    hits += vec2(sRaw[i].y, 1.0);
+                    blockedNear = blockedNear || r <= 2;
+                    blockedSum += vec4(sPoint[i], 1.0);
+                }
             }
-            hits += vec2(raw.y, 1.0);
-            blockedNear = blockedNear || near;
+            bit += kTaps;
+            if (w.previous && sPrevLabel[i] < 2u && sameSurface(sPrevPosition[i], sPrevNormal[i], P.xyz, n, footprint, d))
+                sUsable[gl_LocalInvocationIndex][bit >> 5] |= 1u << uint(bit & 31);
         }
+    // Rays below the horizon (no ray, raw 0) with none blocked by an occluder: the part above it.
     if (straddlesHorizon(layer, P.xyz, n)) return hits.y == 0.0 ? aboveHorizon(v, n) : -1.0;
     if (!blockedNear || !litNear) return -1.0;
     float t = hits.x / hits.y;
+    if (penumbraPixels(layer, P.xyz, t) >= kMaxFitWidth) return -1.0;
 
-    // Each usable tap's edge point on the receiver's plane, relative to P.
+    // The receiver's plane, and the disc's half-extent along an in-plane direction m: the
+    // cone's basis projected onto the receiver along the axis, scaled by the occluder's distance.
     vec3 u1 = normalize(abs(n.z) < 0.9 ? cross(n, vec3(0.0, 0.0, 1.0)) : cross(n, vec3(1.0, 0.0, 0.0)));
     vec3 u2 = cross(n, u1);
     float an = dot(v.axis, n);
-    for (int k = 0; k < gLit.length(); ++k) gLit[k] = 0u;
-    gLitSum = gBlockedSum = vec3(0.0);
-    gPointCount = 0;
-    // Last frame's, where its rays met this frame's geometry and light: the same sequence one
-    // frame earlier, from last frame's surface points around where this pixel was.
-    uint params = shadowLights.lights[layer].params.y;
-    bool previous = shadowLights.rays.y != 0.0 && (params & VOLTEX_LIGHT_FLAG_RESET_HISTORY) == 0u &&
-                    (params >> VOLTEX_LIGHT_FRAMES_SHIFT) >= 1u;
-    ivec2 was = ivec2(floor(vec2(px) + texelFetch(gMotion, px, 0).xy + 0.5));
-    int labelLayer = int(layer) / VOLTEX_DENOISE_LABELS_PER_TEXEL;
-    uint labelShift = 2u * (layer % uint(VOLTEX_DENOISE_LABELS_PER_TEXEL));
-    for (int r = 0; r <= kMaxRadius; ++r) {
-        for (int y = -r; y <= r; ++y)
-            for (int x = -r; x <= r; ++x) {
-                ivec2 d = ivec2(x, y);
-                if (max(abs(x), abs(y)) != r) continue;
-                int i = sharedIndex(c + d);
-                if (rayLabel(i) == 2u || !sameSurface(i, P.xyz, n, footprint, d)) continue;
-                vec3 e = sOffset[i];
-                vec3 q = sPosition[i].xyz - P.xyz + t * (e - (dot(e, n) / an) * v.axis);
-                addPoint(vec2(dot(q, u1), dot(q, u2)), sRaw[i].x > 0.5);
-            }
-        for (int y = -r; y <= r && previous; ++y)
-            for (int x = -r; x <= r; ++x) {
-                ivec2 d = ivec2(x, y);
-                ivec2 q = was + d;
-                if (max(abs(x), abs(y)) != r || !insideViewport(q)) continue;
-                uint label = (texelFetch(previousLabels, ivec3(q, labelLayer), 0).x >> labelShift) & 3u;
-                if (label > 1u) continue;
-                vec4 Q = texelFetch(gPrevPosition, q, 0);
-                vec3 nQ = normalize(texelFetch(gPrevNormal, q, 0).xyz);
-                LightView vQ;
-                if (!sameSurface(Q, nQ, P.xyz, n, footprint, d) || !viewLight(layer, Q.xyz, nQ, vQ)) continue;
-                vec3 e = sampleDirection(q, layer, vQ, 0u, 1u, 1u) - vQ.axis;
-                vec3 point = Q.xyz - P.xyz + t * (e - (dot(e, n) / an) * v.axis);
-                addPoint(vec2(dot(point, u1), dot(point, u2)), label == 1u);
-            }
-        gRingEnd[r] = gPointCount;
-    }
-    // The disc's half-extent along an in-plane direction m: the cone's basis projected onto
-    // the receiver along the axis, scaled by the occluder's distance.
     vec3 b1 = normalize(abs(v.axis.z) < 0.9 ? cross(v.axis, vec3(0.0, 0.0, 1.0)) : cross(v.axis, vec3(1.0, 0.0, 0.0)));
     vec3 b2 = cross(v.axis, b1);
     vec3 B1 = b1 - (dot(b1, n) / an) * v.axis, B2 = b2 - (dot(b2, n) / an) * v.axis;
     vec2 B1p = vec2(dot(B1, u1), dot(B1, u2)), B2p = vec2(dot(B2, u1), dot(B2, u2));
     float extent = t * sqrt(max(0.0, 1.0 - v.cosMax * v.cosMax));
-    // A window of one label has no edge to fit (most pixels of a tile an edge crosses).
-    if (gLitSum.z == 0.0 || gBlockedSum.z == 0.0) return -1.0;
-    float fit = halfPlaneFit(B1p, B2p, extent, gLitSum.xy / gLitSum.z - gBlockedSum.xy / gBlockedSum.z);
-    return fit >= 0.0 ? fit : stripFit(B1p, B2p, extent);
+    vec3 towardLit = litSum.xyz / litSum.w - blockedSum.xyz / blockedSum.w;
+    float fit = halfPlaneFit(w, u1, u2, B1p, B2p, extent, vec2(dot(towardLit, u1), dot(towardLit, u2)));
+    return fit >= 0.0 ? fit : stripFit(w, u1, u2, B1p, B2p, extent);
 }
 
 // One light over the workgroup's tile: this frame's rays loaded, and the fit blended into the
-// filtered value at the pixel. Returns the pixel's ray label (VOLTEX_DENOISE_LABELS_NONE's 2
-// where it traced no ray). Called in uniform control flow (the barriers).
+// filtered value at the pixel. Returns the pixel's ray label. Called in uniform control flow
+// (the barriers).
 uint fitLight(uint layer, ivec2 px, ivec2 c) {
     barrier();  // the last light's window is no longer read; the geometry is loaded
     if (gl_LocalInvocationIndex == 0u) sSeen = 0u;
     barrier();
     loadLight(layer);
     int i = sharedIndex(c);
-    uint label = rayLabel(i);
+    uint label = sLabel[i];
     if (sSeen != 3u || !insideViewport(px) || sPosition[i].w == 0.0) return label;  // nothing to fit
     ivec3 id = ivec3(px, int(layer));
     float history = texelFetch(stageAux, id, 0).w;
     float weight = clamp(1.0 - (history - 1.0) / kFitFrames, 0.0, 1.0);
     if (weight <= 0.0) return label;
-    float fit = fitVisibility(layer, px, c);
+    float fit = fitVisibility(layer, c);
     if (fit >= 0.0) {
         float value = imageLoad(filtered, id).x;
         imageStore(filtered, id, vec4(mix(value, fit, weight), 0.0, 0.0, 0.0));

@@ -54,6 +54,8 @@ Renders a scene with the Voltex deferred renderer and writes a PNG (headless).
   --sun-angle DEG             the sun's angular diameter, 0 to 20 (0 = hard) [the scene's]
   --light-radius M            radius of every point and spot light (0 = hard) [the scene's]
   --shadow-rays N             shadow rays per light per pixel per frame, 1 to 64 [1]
+  --edge-fit                  the shadow denoiser's edge fit: sharper sub-pixel penumbrae
+                              on the first frames and in motion, at a cost (docs/soft_shadows.md)
   --camera ex,ey,ez,tx,ty,tz  camera eye and target               [the scene's]
   --fov DEG                   vertical field of view, 1..179; an orthographic camera
                               becomes perspective                 [the scene's, else 50]
@@ -144,6 +146,8 @@ DemoOptions parseDemoArgs(const std::vector<std::string>& args) {
     });
     cl.option("--up", [&](const std::string& v) { o.zUp = parseChoice("--up", v, kUpAxes) == 1; });
     cl.flag("--auto-frame", [&] { o.autoFrame = true; });
+    bool edgeFitGiven = false;
+    cl.flag("--edge-fit", [&] { o.edgeFit = edgeFitGiven = true; });
     cl.flag("--ignore-required", [&] { o.ignoreRequired = true; });
     cl.option("--gpu", [&](const std::string& v) {
         if (v.empty()) bad("--gpu needs (part of) a device's name, not ''");
@@ -226,6 +230,7 @@ DemoOptions parseDemoArgs(const std::vector<std::string>& args) {
         bad("--orbit turns the camera after the first frame: it needs --frames 2 or more");
     if (envGiven && !o.ibl) bad("--env does not go with --ibl off: the environment lights the scene only through IBL");
     if (raysGiven && o.shadows == ShadowMode::Pcf) bad("--shadow-rays does not go with --shadows pcf, which traces no rays");
+    if (edgeFitGiven && o.shadows == ShadowMode::Pcf) bad("--edge-fit does not go with --shadows pcf, which has no denoiser");
     if (mapSizeGiven && (o.shadows == ShadowMode::RayQuery || o.shadows == ShadowMode::Pipeline))
         bad("--shadow-map-size does not go with a ray-traced --shadows mode: only pcf renders a shadow map");
     o.shadowMapSizeGiven = mapSizeGiven;

@@ -23,6 +23,7 @@ struct DemoOptions {
     std::optional<float> sunAngle;      // the sun's angular diameter, degrees
     std::optional<float> lightRadius;   // every point and spot light's radius, world units
     uint32_t shadowRays = 1;            // per light per pixel per frame
+    bool edgeFit = false;               // the denoiser's edge fit (RenderSettings::edgeFit)
     std::optional<std::pair<glm::vec3, glm::vec3>> camera;  // eye, target
     std::optional<float> fov;  // vertical, radians: makes the camera perspective
     bool zUp = false;          // --up z: the file's +Z is up (rotated to the renderer's +Y)

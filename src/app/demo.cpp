@@ -129,6 +129,7 @@ DemoFrame renderDemoFrame(const GpuContext& ctx, const DemoOptions& o) {
     rs.ssgi = o.ssgi;
     rs.shadowMapResolution = o.shadowMapSize;
     rs.shadowRays = o.shadowRays;
+    rs.edgeFit = o.edgeFit;
     rs.exposureEv100 = o.exposureEv100;
     rs.fxaa = o.fxaa;
     if (animated) rs.animation = f.animation;
@@ -302,6 +303,7 @@ void writeDump(const std::filesystem::path& dir, const DemoFrame& f, const GpuCo
     // the hard mask of a sun alone, none (the field left out) for PCF.
     if (p.settings().backend != ShadowBackend::Pcf)
         js << "  \"shadow_rays\": " << (p.localLightsShadowed() ? p.settings().shadowRays : 1u) << ",\n";
+    js << "  \"edge_fit\": " << (p.settings().edgeFit ? "true" : "false") << ",\n";
     js << "  \"camera\": {\"eye\": " << json(p.camera().eye) << ", \"target\": " << json(p.camera().target)
        << ", \"up\": " << json(p.camera().up) << ", \"yfov_radians\": " << p.camera().yfov
        << ", \"projection\": "
@@ -383,6 +385,11 @@ std::vector<std::string> demoIgnoredOptions(const DemoOptions& o, const DemoFram
                         " has a size (the sun's angle and every point or spot light's radius are 0), so "
                         "every ray finds the same shadow; it changes nothing");
     }
+    if (o.edgeFit && f.choice.backend == ShadowBackend::Pcf)
+        w.push_back("--edge-fit: the pcf backend has no shadow denoiser; it changes nothing");
+    else if (o.edgeFit && o.shadowRays > 1)
+        w.push_back("--edge-fit: the fit reads one ray per light per pixel, not --shadow-rays " +
+                    std::to_string(o.shadowRays) + "; it changes nothing");
     return w;
 }
 

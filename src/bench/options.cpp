@@ -138,6 +138,8 @@ BenchOptions parseBenchArgs(const std::vector<std::string>& args) {
     std::optional<std::vector<uint32_t>> softRays, softLights;
     cl.option("--rays", [&](const std::string& v) { softRays = counts("--rays", v, 64); });
     cl.option("--lights", [&](const std::string& v) { softLights = counts("--lights", v, 32); });
+    bool edgeFitGiven = false;
+    cl.flag("--edge-fit", [&] { o.edgeFit = edgeFitGiven = true; });
     cl.flag("--validation", [&] { o.validation = true; });
     cl.option("--gpu", [&](const std::string& v) {
         if (v.empty()) bad("--gpu needs (part of) a device's name, not ''");
@@ -157,6 +159,7 @@ BenchOptions parseBenchArgs(const std::vector<std::string>& args) {
     cl.option("--from-json", [&](const std::string& v) { o.fromJson = parsePath("--from-json", v); });
     cl.parse(args);
 
+    if (edgeFitGiven && !o.soft) bad("--edge-fit belongs to --soft, which is not given");
     if (softRays || softLights) {
         if (!o.soft) bad(std::string(softRays ? "--rays" : "--lights") + " belongs to --soft, which is not given");
         if (softRays) o.softRays = *softRays;
@@ -251,6 +254,7 @@ backends also rays/s, a bare shadow-ray kernel on the same rays, and Embree on t
                               frame, and the ratios of issue 10's targets
   --rays N,.. --lights N,..   with --soft: rays per light per pixel (1-64)   [1,4]
                               and local-light counts (1-32)                   [1,8,32]
+  --edge-fit                  with --soft: the denoiser's edge fit on (docs/soft_shadows.md)
   --no-embree                 skip the Embree CPU comparison (it is skipped anyway, with a
                               note, where lib/libvoltex_bench_embree.so or Embree is missing)
   --model FILE.obj            the model the tri* series instances

@@ -38,6 +38,7 @@ struct BenchOptions {
     bool soft = false;
     std::vector<uint32_t> softRays{1, 4};        // --rays: per light per pixel per frame
     std::vector<uint32_t> softLights{1, 8, 32};  // --lights: how many of room32's lights
+    bool edgeFit = false;                        // --edge-fit: RenderSettings::edgeFit
     bool validation = false;
     std::string gpu;
     uint32_t maskedFeatures = 0;

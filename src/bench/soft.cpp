@@ -51,6 +51,7 @@ SoftRow measure(const GpuContext& ctx, const Scene& scene, const SoftCase& c, Re
     rs.backend = backend;
     rs.ssgi = o.ssgi;
     rs.shadowRays = c.rays;
+    rs.edgeFit = o.edgeFit;
     const auto setup = std::chrono::steady_clock::now();
     DeferredPipeline pipeline(ctx, scene, rs);
     row.setupMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - setup).count();

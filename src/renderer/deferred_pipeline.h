@@ -76,6 +76,9 @@ struct RenderSettings {
     bool tlasUpdates = false;           // moved instances refit the TLAS instead of rebuilding it
     // Soft shadows (docs/soft_shadows.md): samples per light per pixel per frame.
     uint32_t shadowRays = 1;
+    // The denoiser's edge fit (docs/soft_shadows.md, "The edge fit"): meets the quality targets
+    // for penumbrae narrower than a pixel, but costs several ms per light on an H100 as it is.
+    bool edgeFit = false;
     // docs/images.md: a manual exposure (EV100), else automatic from the frame's luminance;
     // FXAA on the final view.
     std::optional<float> exposureEv100;

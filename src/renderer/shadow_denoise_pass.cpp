@@ -68,9 +68,10 @@ void ShadowDenoisePass::setInputs(const Inputs& in) {
     // format every device has; R8UI needs an extended-formats feature). record() clears them to
     // "no ray" (2) before their first use: the first frame has no last frame's.
     const uint32_t labelLayers = (layers + VOLTEX_DENOISE_LABELS_PER_TEXEL - 1) / VOLTEX_DENOISE_LABELS_PER_TEXEL;
+    // Without the fit the labels are bound (one set layout) but never read or written: 1x1.
     for (Image& l : labels_)
-        l = Image(ctx_, {VK_FORMAT_R32_UINT, w, h, 1, labelLayers, false, kUsage | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
-                         "shadow ray labels", true});
+        l = Image(ctx_, {VK_FORMAT_R32_UINT, in.edgeFit ? w : 1u, in.edgeFit ? h : 1u, 1, labelLayers, false,
+                         kUsage | VK_IMAGE_USAGE_TRANSFER_DST_BIT, "shadow ray labels", true});
     labelsCleared_ = false;
     ctx_.retire(std::move(pool_));
     pool_ = DescriptorPool(ctx_, 8);  // 4 stages x 2 parities
@@ -111,7 +112,7 @@ void ShadowDenoisePass::record(CommandRecorder& rec, const std::function<void(co
     };
     // The accumulation's own layout and last use carry over from the last frame, so the
     // history read below waits for last frame's temporal write.
-    if (!labelsCleared_) {
+    if (in_.edgeFit && !labelsCleared_) {
         const Access clear{VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                            VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL};
         rec.require({write(labels_[0], clear, true), write(labels_[1], clear, true)});
@@ -136,6 +137,10 @@ void ShadowDenoisePass::record(CommandRecorder& rec, const std::function<void(co
     // The along stage wrote the output's tiles without a penumbra near them; this one the rest.
     rec.require({read(alongImage_, sampled), write(output_, store)});
     dispatch(rec, across_, acrossSets_.sets[p]);
+    if (!in_.edgeFit) {
+        parity_ = 1 - p;
+        return;
+    }
     stage("denoise_edge_fit");
     // Rewrites the filtered output in place where an edge fits this frame's and last frame's
     // rays (the accumulation gives the history length), and keeps this frame's ray labels.

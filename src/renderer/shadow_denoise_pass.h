@@ -9,9 +9,10 @@
 //   across    filters across the edge, a fraction of the penumbra's width; both spatial
 //             stages stop at geometric edges, and tiles far from any penumbra pass through
 //             (along writes them to the output, across skips them)
-//   edge fit  where a penumbra is narrower than a pixel and the history short: the straight
-//             edge this frame's rays (their known directions) bound, and the light's profile
-//             across it at the pixel's centre, in place of the filtered value
+//   edge fit  (RenderSettings::edgeFit, off by default: its cost) where the history is short:
+//             the straight edge this frame's and last frame's rays (their known directions)
+//             bound, and the light's profile across it at the pixel's centre, in place of the
+//             filtered value
 // Every stage is one workgroup per 8x8 tile that loops over the lights.
 //
 // Inputs : raw visibility (RtSoftShadowPass), the G-buffer (position, normal, motion), last
@@ -32,6 +33,7 @@ namespace voltex {
 class ShadowDenoisePass {
 public:
     struct Inputs {
+        bool edgeFit;  // run the edge-fit stage (RenderSettings::edgeFit)
         const GBuffer* gbuffer;
         const Image* previousPosition;
         const Image* previousNormal;

@@ -161,13 +161,14 @@ INSTANTIATE_TEST_SUITE_P(Scenes, SoftShadows, ::testing::ValuesIn(kScenes),
 // frames continue the first frame's pipeline and reuse its reference.
 struct IssueScene {
     SoftScene scene;
+    bool edgeFit = false;  // RenderSettings::edgeFit
     double firstFrameLeaks = 0.001, orbitLeaks = 0.001;
 };
 void PrintTo(const IssueScene& s, std::ostream* os) { *os << s.scene.name; }
 const IssueScene kIssueResolutionScenes[] = {
     {{"default_sun_5", "builtin:default", 5.0f, 1.0f, {0, 0, 0}, 1920, 1080}},
     {{"contact_sun_5", "builtin:contact", 5.0f, 1.0f, {0, 0, 0}, 1920, 1080}},
-    {{"default_sun_0_53", "builtin:default", 0.53f, 1.0f, {0, 0, 0}, 1920, 1080}, 0.0015, 0.002},
+    {{"default_sun_0_53", "builtin:default", 0.53f, 1.0f, {0, 0, 0}, 1920, 1080}, true, 0.0015, 0.002},
 };
 const Limits kTargetOneFrame{0.15, 0.001, 0.001};
 const Limits kTargetStatic16{0.05, 0.001, 0.001};
@@ -184,6 +185,7 @@ TEST_P(SoftShadowsAt1080p, MeetTheIssuesTargets) {
     const std::string name = std::string(s.name) + "_1080p";
     DemoOptions o = test::options(s.scene, ShadowMode::RayQuery, s.width, s.height);
     o.sunAngle = s.sunAngle;
+    o.edgeFit = GetParam().edgeFit;
     DemoFrame still = renderDemoFrame(*ctx, o);
     const test::SoftResult first =
         report(test::checkSoftAgainstReference(still, *ctx, o, name + "_1_frame"), name, "1_frame");
@@ -325,6 +327,7 @@ TEST(SoftShadowPath, EveryLayerOfTheMostLightsIsDenoisedAsItsOwnLight) {
     rs.width = 96;
     rs.height = 64;
     rs.backend = ShadowBackend::RayQuery;
+    rs.edgeFit = true;  // its ray labels: 16 lights to a texel, 4 layers; frames 2-4 read them
     DeferredPipeline p(*ctx, scene, rs);
     for (int i = 0; i < 4; ++i) p.submitFrame();
     const FrameTimings t = p.finish();

@@ -88,6 +88,7 @@ TEST(BenchCli, BadValuesAreOneSentenceAndExitCode2) {
         {"--no-embree=1"},
         {"--rays", "1,4"},  // without --soft
         {"--lights", "8"},
+        {"--edge-fit"},  // without --soft
         {"--rays", "0", "--soft"},
         {"--rays", "65", "--soft"},
         {"--lights", "33", "--soft"},  // room32 has 32

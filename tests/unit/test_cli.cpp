@@ -34,6 +34,7 @@ TEST(DemoCli, Defaults) {
     EXPECT_FALSE(o.sunAngle.has_value());  // the scene's sizes
     EXPECT_FALSE(o.lightRadius.has_value());
     EXPECT_EQ(o.shadowRays, 1u);
+    EXPECT_FALSE(o.edgeFit);  // its cost (docs/soft_shadows.md)
     EXPECT_FALSE(o.fov.has_value());
     EXPECT_FALSE(o.zUp);
     EXPECT_FALSE(o.autoFrame);
@@ -75,8 +76,22 @@ TEST(DemoCli, ParsesLightSizesAndShadowRays) {
     EXPECT_EQ(o.sunAngle, 0.0f);
     EXPECT_EQ(o.lightRadius, 0.0f);
     EXPECT_EQ(parseDemoArgs({"--sun-angle", "20"}).sunAngle, 20.0f);
-    for (const char* flag : {"--sun-angle DEG", "--light-radius M", "--shadow-rays N", "room32"})
+    for (const char* flag : {"--sun-angle DEG", "--light-radius M", "--shadow-rays N", "room32", "--edge-fit"})
         EXPECT_NE(demoUsage().find(flag), std::string::npos) << flag;
+}
+
+// The denoiser's edge fit is opt-in; PCF has no denoiser, so the two are refused together, and
+// with more than one ray per pixel (which the fit does not read) the flag is warned.
+TEST(DemoCli, EdgeFitIsOptInAndNeedsTheDenoiser) {
+    EXPECT_TRUE(parseDemoArgs({"--edge-fit"}).edgeFit);
+    EXPECT_THROW(parseDemoArgs({"--edge-fit", "--shadows", "pcf"}), UserError);
+    DemoFrame f;
+    f.scene = loadScene("builtin:default");
+    f.choice = {ShadowBackend::RayQuery, "test"};
+    EXPECT_TRUE(demoIgnoredOptions(parseDemoArgs({"--edge-fit"}), f).empty());
+    const std::vector<std::string> w = demoIgnoredOptions(parseDemoArgs({"--edge-fit", "--shadow-rays", "4"}), f);
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_EQ(w[0], "--edge-fit: the fit reads one ray per light per pixel, not --shadow-rays 4; it changes nothing");
 }
 
 TEST(DemoCli, CameraFlags) {
