@@ -141,18 +141,21 @@ void loadLight(uint layer) {
                 }
             t = hits.y > 0.0 ? hits.x / hits.y : 0.0;
         }
+        // A ray whose light straddles its surface's horizon maps to no point of it (a.n near 0
+        // sends the point to infinity): no ray, for the fit and for next frame's.
+        if (sLabel[i] < 2u && straddlesHorizon(layer, sPosition[i].xyz, sNormal[i])) sLabel[i] = 2u;
         sPoint[i] = sLabel[i] < 2u ? edgePoint(q, layer, sPosition[i].xyz, sNormal[i], t, 0u) : vec3(0.0);
         // Last frame's: its occluder distance is unknown (only labels are kept); this frame's
         // here stands for it (the same place, give or take the motion).
         ivec2 p = q + sShift;
         sPrevLabel[i] = 2u;
-        if (previous && insideViewport(p)) {
+        if (previous && t > 0.0 && insideViewport(p)) {
             uint label = (texelFetch(previousLabels, ivec3(p, labelLayer), 0).x >> labelShift) & 3u;
             vec4 Q = texelFetch(gPrevPosition, p, 0);
             vec3 nQ = normalize(texelFetch(gPrevNormal, p, 0).xyz);
             sPrevPosition[i] = Q;
             sPrevNormal[i] = nQ;
-            if (label < 2u && Q.w != 0.0) {
+            if (label < 2u && Q.w != 0.0 && !straddlesHorizon(layer, Q.xyz, nQ)) {
                 sPrevLabel[i] = label;
                 sPrevPoint[i] = edgePoint(p, layer, Q.xyz, nQ, t, 1u);
             }
@@ -348,13 +351,17 @@ float fitVisibility(uint layer, ivec2 c) {
     [[unroll]] for (int k = 0; k < 6; ++k) sUsable[gl_LocalInvocationIndex][k] = 0u;
     vec2 hits = vec2(0.0);
     vec4 litSum = vec4(0.0), blockedSum = vec4(0.0);
-    bool blockedNear = false, litNear = false;
+    bool blockedNear = false, litNear = false, occluded = false;
     [[unroll]] for (int r = 0; r <= kMaxRadius; ++r)
         for (int k = 0; k < ringTaps(r); ++k) {
             ivec2 d = ringTap(r, k);
             int bit = ringStart(r) + k, i = sharedIndex(c + d);
             uint label = sLabel[i];
-            if (label < 2u && sameSurface(sPosition[i], sNormal[i], P.xyz, n, footprint, d)) {
+            bool same = sameSurface(sPosition[i], sNormal[i], P.xyz, n, footprint, d);
+            // A ray of this surface that met an occluder (labelled or not: on a face the light
+            // straddles, rays carry no point but still show an occluder).
+            occluded = occluded || (same && sRaw[i].x <= 0.5 && sRaw[i].y > 0.0);
+            if (label < 2u && same) {
                 sUsable[gl_LocalInvocationIndex][bit >> 5] |= 1u << uint(bit & 31);
                 if (label == 1u) {
                     litNear = litNear || r <= 2;
@@ -370,7 +377,7 @@ float fitVisibility(uint layer, ivec2 c) {
                 sUsable[gl_LocalInvocationIndex][bit >> 5] |= 1u << uint(bit & 31);
         }
     // Rays below the horizon (no ray, raw 0) with none blocked by an occluder: the part above it.
-    if (straddlesHorizon(layer, P.xyz, n)) return hits.y == 0.0 ? aboveHorizon(v, n) : -1.0;
+    if (straddlesHorizon(layer, P.xyz, n)) return occluded ? -1.0 : aboveHorizon(v, n);
     if (!blockedNear || !litNear) return -1.0;
     float t = hits.x / hits.y;
     if (penumbraPixels(layer, P.xyz, t) >= kMaxFitWidth) return -1.0;

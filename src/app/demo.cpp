@@ -301,9 +301,10 @@ void writeDump(const std::filesystem::path& dir, const DemoFrame& f, const GpuCo
     js << "  \"lights\": " << lightsJson(p) << ",\n";
     // The rays traced per light per pixel this frame: --shadow-rays on the soft path, one for
     // the hard mask of a sun alone, none (the field left out) for PCF.
-    if (p.settings().backend != ShadowBackend::Pcf)
+    if (p.settings().backend != ShadowBackend::Pcf) {
         js << "  \"shadow_rays\": " << (p.localLightsShadowed() ? p.settings().shadowRays : 1u) << ",\n";
-    js << "  \"edge_fit\": " << (p.settings().edgeFit ? "true" : "false") << ",\n";
+        js << "  \"edge_fit\": " << (p.settings().edgeFit ? "true" : "false") << ",\n";
+    }
     js << "  \"camera\": {\"eye\": " << json(p.camera().eye) << ", \"target\": " << json(p.camera().target)
        << ", \"up\": " << json(p.camera().up) << ", \"yfov_radians\": " << p.camera().yfov
        << ", \"projection\": "

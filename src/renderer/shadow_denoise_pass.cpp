@@ -1,5 +1,8 @@
 #include "renderer/shadow_denoise_pass.h"
 
+#include <string>
+
+#include "common/errors.h"
 #include "shaders/shared/bindings.h"
 
 namespace voltex {
@@ -30,7 +33,6 @@ ShadowDenoisePass::ShadowDenoisePass(const GpuContext& ctx) : ctx_(ctx) {
     temporal_ = createComputePipeline(ctx, layout_, "shadow_temporal.comp");
     along_ = createComputePipeline(ctx, layout_, "shadow_spatial_along.comp");
     across_ = createComputePipeline(ctx, layout_, "shadow_spatial_across.comp");
-    edgeFit_ = createComputePipeline(ctx, layout_, "shadow_edge_fit.comp");
 }
 
 void ShadowDenoisePass::writeSet(VkDescriptorSet set, const Image& input, const Image& aux, const Image& output,
@@ -55,6 +57,17 @@ void ShadowDenoisePass::writeSet(VkDescriptorSet set, const Image& input, const 
 
 void ShadowDenoisePass::setInputs(const Inputs& in) {
     in_ = in;
+    // Only when asked for: the edge fit's shader is large (lavapipe compiles it for seconds) and
+    // holds about 30 KB of shared memory per workgroup, more than the 16 KB Vulkan guarantees.
+    if (in.edgeFit && !edgeFit_) {
+        constexpr uint32_t kEdgeFitSharedBytes = 30 * 1024;
+        if (ctx_.properties().limits.maxComputeSharedMemorySize < kEdgeFitSharedBytes)
+            throw UserError("--edge-fit needs " + std::to_string(kEdgeFitSharedBytes / 1024) +
+                                " KiB of compute shared memory; this device has " +
+                                std::to_string(ctx_.properties().limits.maxComputeSharedMemorySize / 1024) + " KiB.",
+                            2);
+        edgeFit_ = createComputePipeline(ctx_, layout_, "shadow_edge_fit.comp");
+    }
     const uint32_t w = in.gbuffer->width, h = in.gbuffer->height, layers = in.layers;
     for (Image* image : {&accumulation_[0], &accumulation_[1], &tileInfo_, &alongImage_, &output_, &labels_[0], &labels_[1]})
         ctx_.retire(std::move(*image));

@@ -150,14 +150,17 @@ INSTANTIATE_TEST_SUITE_P(Scenes, SoftShadows, ::testing::ValuesIn(kScenes),
 // At the issue's own resolution, 1920x1080, CI holds three of the scenes above to the issue's
 // targets themselves (the scenes above, at what lavapipe and Embree cover in a minute each, have
 // penumbrae mostly narrower than a pixel; there the limits guard the measured figures): the
-// default scene under the 0.53-degree sun (a penumbra about 0.4 px wide here) and the 5-degree
-// one, and the contact scene. Measured on lavapipe (docs/soft_shadows.md, "The edge fit"),
-// penumbra RMSE after 1 frame / 16 still / 16 orbiting: the 0.53-degree sun 0.117 / 0.039 /
-// 0.091, the 5-degree 0.062 / 0.024 / 0.034, contact ... ; leaks and false shadow at most 0.06%
-// on the last two, orbiting too. The 0.53-degree sun's first frame leaks 0.11% of its umbra
-// and its orbit 0.15% (umbra pixels next to the lit side, at corners no edge fits): the issue
-// sets its leak target for the still camera's 16 frames, where it reads 0.00%, so those two
-// are held to 0.15% and 0.2%. About a minute and a half a scene on two cores: the 16 still
+// default scene under the 5-degree sun and the contact scene with the filter alone (the
+// default), and the default scene under the 0.53-degree sun (a penumbra about 0.4 px wide
+// here) with the edge fit (RenderSettings::edgeFit, opt-in for its cost). Measured on lavapipe
+// (docs/soft_shadows.md), penumbra RMSE after 1 frame / 16 still / 16 orbiting: the 5-degree
+// sun 0.100 / 0.024 / 0.037, contact 0.063 / 0.014 / 0.022, leaks and false shadow at most
+// 0.04%, orbiting too; the 0.53-degree sun with the fit 0.117 / 0.039 / 0.091 (without it
+// 0.210 / 0.041 / 0.139). Its first frame leaks 0.11% of its umbra and its orbit 0.15%
+// (umbra pixels next to the lit side, at corners no edge fits): the issue sets its leak target
+// for the still camera's 16 frames, where it reads 0.00%, so those two are held to 0.15% and
+// 0.2% rather than the issue's 0.1%. The orbit's 0.091 is 9% under its limit; lavapipe and the
+// H100 read the same to 0.001. About a minute and a half a scene on two cores: the 16 still
 // frames continue the first frame's pipeline and reuse its reference.
 struct IssueScene {
     SoftScene scene;
