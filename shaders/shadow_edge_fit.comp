@@ -26,8 +26,12 @@
 // faceted sphere's terminator: constant per face, which its few samples per face estimate
 // badly).
 //
+// Where nothing moved and the light did not change, last frame's rays are points too (their
+// labels kept, 2 bits per light; their directions recomputed one frame back).
+//
 // Only with one ray per pixel per frame (`--shadow-rays 1`; with more the filtered mean is
-// the better estimate). The fit replaces the filtered value while the pixel's history is
+// the better estimate) and penumbrae under kMaxFitWidth pixels face-on (wider ones the
+// spatial stages resolve). The fit replaces the filtered value while the pixel's history is
 // short and fades out over kFitFrames frames (by then a still pixel's own samples know its
 // visibility better). Input: this frame's raw (visibility, hit distance) per light; aux:
 // this frame's accumulation (its history length); the output is the spatial stages' result,
@@ -376,7 +380,7 @@ float fitVisibility(uint layer, ivec2 c) {
             if (w.previous && sPrevLabel[i] < 2u && sameSurface(sPrevPosition[i], sPrevNormal[i], P.xyz, n, footprint, d))
                 sUsable[gl_LocalInvocationIndex][bit >> 5] |= 1u << uint(bit & 31);
         }
-    // Rays below the horizon (no ray, raw 0) with none blocked by an occluder: the part above it.
+    // A face the light straddles, none of whose rays met an occluder: the part above the horizon.
     if (straddlesHorizon(layer, P.xyz, n)) return occluded ? -1.0 : aboveHorizon(v, n);
     if (!blockedNear || !litNear) return -1.0;
     float t = hits.x / hits.y;
