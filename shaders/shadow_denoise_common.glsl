@@ -20,6 +20,11 @@ bool insideViewport(ivec2 px) {
     return px.x >= 0 && px.y >= 0 && px.x < int(shadowLights.viewport.x) && px.y < int(shadowLights.viewport.y);
 }
 
+// A pixel's ray label (the edge fit's, docs/soft_shadows.md) from its raw sample: 1 lit, 0
+// blocked (a traced ray that met something has a hit distance), 2 no ray (background, beyond
+// the light's reach, or below the horizon: those the soft pass counts 0 without tracing).
+uint rayLabel(vec4 P, vec2 raw) { return P.w == 0.0 ? 2u : raw.x > 0.5 ? 1u : raw.y > 0.0 ? 0u : 2u; }
+
 // World size of a pixel at P (perspective: grows with the distance to the camera).
 float pixelFootprint(vec3 P) { return length(P - shadowLights.camera.xyz) * shadowLights.camera.w; }
 

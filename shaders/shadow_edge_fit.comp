@@ -18,7 +18,7 @@
 // over the disc's extent along the edge's normal (the cone of directions projected onto the
 // receiver). The largest window (radius 2..kMaxRadius) in which some edge fits is used: a
 // longer edge is known better, a curving one fits only a small window. Where no edge fits,
-// two parallel ones may (a thin occluder's shadow, or light through a gap: stripFit()); where
+// two parallel ones may (a thin occluder's shadow, or light through a gap: stripSums()); where
 // neither does (a corner, noise) the filtered value stays.
 //
 // Where the light straddles the surface's horizon and no ray of the window met an occluder,
@@ -38,15 +38,21 @@
 // rewritten in place.
 #include "shadow_denoise_common.glsl"
 #include "shadow_sample_sequence.glsl"
+#include "shared/edge_fit.h"
 
 layout(local_size_x = VOLTEX_DENOISE_TILE, local_size_y = VOLTEX_DENOISE_TILE) in;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_OUTPUT, rg16f) uniform image2DArray filtered;
-layout(set = 0, binding = VOLTEX_BINDING_DENOISE_SIDE_OUTPUT, r32ui) uniform writeonly uimage2DArray labels;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_PREV_LABELS) uniform utexture2DArray previousLabels;
+// The work list (edge_fit.h): one workgroup per item, a tile and a light.
+layout(std430, set = 0, binding = VOLTEX_BINDING_DENOISE_FIT_LIST) readonly buffer EdgeFitList {
+    EdgeFitListHeader header;
+    uint items[];
+} fitList;
+ivec2 gTile;  // the item's tile
 
 const int kMaxRadius = 4;        // the widest window: 9x9 pixels
 const int kAngles = 32;          // edge orientations over half a turn (5.6 degrees apart)
-const float kFitFrames = 16.0;
+const float kFitFrames = VOLTEX_EDGE_FIT_FRAMES;
 // Penumbrae wider than this on screen (face-on: penumbraPixels()) are the spatial stages' own,
 // which resolve them within the issue's targets; the fit is for the narrow ones they cannot.
 const float kMaxFitWidth = 4.0;
@@ -75,7 +81,7 @@ shared ivec2 sShift;                   // last frame's window: this tile's moved
 int sharedIndex(ivec2 local) { return local.y * kSide + local.x; }
 
 void loadGeometry() {
-    ivec2 origin = ivec2(gl_WorkGroupID.xy) * VOLTEX_DENOISE_TILE - kMaxRadius;
+    ivec2 origin = gTile * VOLTEX_DENOISE_TILE - kMaxRadius;
     for (uint i = gl_LocalInvocationIndex; i < uint(kSide * kSide); i += gl_WorkGroupSize.x * gl_WorkGroupSize.y) {
         ivec2 q = origin + ivec2(int(i) % kSide, int(i) / kSide);
         bool inside = insideViewport(q);
@@ -87,11 +93,6 @@ void loadGeometry() {
         sShift = ivec2(floor(texelFetch(gMotion, centre, 0).xy + 0.5));
     }
 }
-
-// A pixel's ray label from its raw sample: 1 lit, 0 blocked (a traced ray that met something
-// has a hit distance), 2 no ray (background, beyond the light's reach, or below the horizon:
-// those the soft pass counts 0 without tracing).
-uint rayLabel(vec4 P, vec2 raw) { return P.w == 0.0 ? 2u : raw.x > 0.5 ? 1u : raw.y > 0.0 ? 0u : 2u; }
 
 // Whether last frame's rays may be fitted with this frame's: they met this frame's geometry
 // (nothing moved), the light did not change, and its sequence did not restart (last frame's
@@ -116,7 +117,7 @@ vec3 edgePoint(ivec2 q, uint layer, vec3 P, vec3 n, float t, uint framesBack) {
 // labels (sSeen); then, only where they do, the points (this frame's and last frame's). Called
 // in uniform control flow; ends with a barrier.
 void loadLight(uint layer) {
-    ivec2 origin = ivec2(gl_WorkGroupID.xy) * VOLTEX_DENOISE_TILE - kMaxRadius;
+    ivec2 origin = gTile * VOLTEX_DENOISE_TILE - kMaxRadius;
     const uint threads = gl_WorkGroupSize.x * gl_WorkGroupSize.y;
     for (uint i = gl_LocalInvocationIndex; i < uint(kSide * kSide); i += threads) {
         ivec2 q = origin + ivec2(int(i) % kSide, int(i) / kSide);
@@ -202,12 +203,13 @@ bool sameSurface(vec4 Q, vec3 nQ, vec3 P, vec3 n, float footprint, ivec2 d) {
 }
 
 // The pixel's window: which of its 9x9 taps are usable points of its surface, this frame's
-// (bits 0..80) and last frame's (81..161), in shared memory per invocation (a register array
-// indexed in a loop would live in slow local memory). Taps are visited ring by ring (ring r:
-// the Chebyshev distance r, the 8r pixels that a window of radius r adds), with the ring loops
-// unrolled so that every per-ring value is a register; tap k of ring r is bit ringStart(r) + k.
+// (bits 0..80) and last frame's (81..161), in shared memory per pixel (the sweep's items read
+// other pixels' windows). Taps are visited ring by ring (ring r: the Chebyshev distance r, the
+// 8r pixels that a window of radius r adds), with the ring loops unrolled so that every
+// per-ring value is a register; tap k of ring r is bit ringStart(r) + k.
 const int kTaps = (2 * kMaxRadius + 1) * (2 * kMaxRadius + 1);
-shared uint sUsable[VOLTEX_DENOISE_TILE * VOLTEX_DENOISE_TILE][6];
+const uint kThreads = VOLTEX_DENOISE_TILE * VOLTEX_DENOISE_TILE;
+shared uint sUsable[kThreads][6];
 int ringStart(int r) { return r == 0 ? 0 : (2 * r - 1) * (2 * r - 1); }
 int ringTaps(int r) { return r == 0 ? 1 : 8 * r; }
 ivec2 ringTap(int r, int k) {
@@ -215,56 +217,92 @@ ivec2 ringTap(int r, int k) {
     int side = k / (2 * r), t = k - side * 2 * r;
     return side == 0 ? ivec2(-r + t, -r) : side == 1 ? ivec2(r, -r + t) : side == 2 ? ivec2(r - t, r) : ivec2(-r, r - t);
 }
-bool usable(int bit) { return (sUsable[gl_LocalInvocationIndex][bit >> 5] & (1u << uint(bit & 31))) != 0u; }
-struct Window {
-    vec3 P;   // the pixel's surface point, which projections are taken from
+bool usable(uint pixel, int bit) { return (sUsable[pixel][bit >> 5] & (1u << uint(bit & 31))) != 0u; }
+
+// The sweep is shared out: the pixels of a tile that need it are few (an edge crosses a tile in
+// a band a few pixels wide), and one that must fall back to the strip fit costs eight times one
+// that does not, so a pixel per invocation left most of each warp waiting. Instead the tile's
+// pixels that need a fit take a slot, and every invocation takes an item: a slot's share of the
+// orientations (kHalfChunks or kStripChunks of them per slot), in rounds of kThreads items. An
+// item's per-window sums go to sItemSums; the slot's pixel adds them up.
+const uint kHalfChunks = 4u;    // 8 orientations an item: 16 slots a round
+const uint kStripChunks = 32u;  // 1 orientation (both strip kinds) an item: 2 slots a round
+shared uint sSlotPixel[kThreads];   // the pixel's local index
+shared vec2 sSlotFit[kThreads];     // its occluder distance and the half-turn's start angle
+shared uint sSlots, sStripSlots;
+shared uint sStripSlot[kThreads];   // strip slot -> slot
+shared vec2 sItemSums[kThreads][kMaxRadius];  // per window radius 1..kMaxRadius: numerator, denominator
+
+// Everything an item needs of its slot's pixel: where it is, its surface's plane (u1, u2) and
+// the disc's half-extent along an in-plane direction m, h(m) = extent |(m.B1p, m.B2p)| (the
+// cone's basis projected onto the receiver along the axis, scaled by the occluder's distance).
+struct FitFrame {
+    uint pixel;
     ivec2 c;  // its shared index coordinates
-    bool previous;
+    vec3 P;   // its surface point, which projections are taken from
+    vec3 u1, u2;
+    vec2 B1p, B2p;
+    float extent;
+    float theta0;
 };
+FitFrame fitFrame(uint layer, uint slot) {
+    FitFrame f;
+    f.pixel = sSlotPixel[slot];
+    f.c = ivec2(int(f.pixel) % VOLTEX_DENOISE_TILE, int(f.pixel) / VOLTEX_DENOISE_TILE) + kMaxRadius;
+    f.P = sPosition[sharedIndex(f.c)].xyz;
+    vec3 n = sNormal[sharedIndex(f.c)];
+    float t = sSlotFit[slot].x;
+    f.theta0 = sSlotFit[slot].y;
+    LightView v;
+    viewLight(layer, f.P, n, v);  // true: the slot was taken after it was
+    f.u1 = normalize(abs(n.z) < 0.9 ? cross(n, vec3(0.0, 0.0, 1.0)) : cross(n, vec3(1.0, 0.0, 0.0)));
+    f.u2 = cross(n, f.u1);
+    float an = dot(v.axis, n);
+    vec3 b1 = normalize(abs(v.axis.z) < 0.9 ? cross(v.axis, vec3(0.0, 0.0, 1.0)) : cross(v.axis, vec3(1.0, 0.0, 0.0)));
+    vec3 b2 = cross(v.axis, b1);
+    vec3 B1 = b1 - (dot(b1, n) / an) * v.axis, B2 = b2 - (dot(b2, n) / an) * v.axis;
+    f.B1p = vec2(dot(B1, f.u1), dot(B1, f.u2));
+    f.B2p = vec2(dot(B2, f.u1), dot(B2, f.u2));
+    f.extent = t * sqrt(max(0.0, 1.0 - v.cosMax * v.cosMax));
+    return f;
+}
 
 // One straight edge: for each orientation m (a unit vector of the plane, in world space),
 // every blocked point must project below the offset and every lit one above it. Per window
 // radius r (2 .. kMaxRadius) the offsets that fit, [l, u], weight the pixel's profile across
-// them: the visible share at offset c is F(-c / h). -1 where no edge fits any window.
-float halfPlaneFit(Window w, vec3 u1, vec3 u2, vec2 B1p, vec2 B2p, float extent, vec2 towardLit) {
-    float numerator[kMaxRadius + 1], denominator[kMaxRadius + 1];
-    [[unroll]] for (int r = 0; r <= kMaxRadius; ++r) numerator[r] = denominator[r] = 0.0;
+// them: the visible share at offset c is F(-c / h). Orientations [a0, a1) of the half turn;
+// sums[r - 1] = (numerator, denominator).
+void halfPlaneSums(FitFrame f, bool previous, int a0, int a1, out vec2 sums[kMaxRadius]) {
+    [[unroll]] for (int r = 0; r < kMaxRadius; ++r) sums[r] = vec2(0.0);
     // Every lit point projects beyond every blocked one along an edge's normal, so it lies
     // within 90 degrees of the lit points' mean minus the blocked ones': half a turn around it.
-    float theta0 = atan(towardLit.y, towardLit.x) - 0.5 * kPi;
-    for (int a = 0; a < kAngles; ++a) {
-        float theta = theta0 + (float(a) + 0.5) * (kPi / float(kAngles));
+    for (int a = a0; a < a1; ++a) {
+        float theta = f.theta0 + (float(a) + 0.5) * (kPi / float(kAngles));
         vec2 m2 = vec2(cos(theta), sin(theta));
-        vec3 m = m2.x * u1 + m2.y * u2;
-        float base = dot(w.P, m);
-        float h = extent * length(vec2(dot(m2, B1p), dot(m2, B2p))) + 1e-30;
+        vec3 m = m2.x * f.u1 + m2.y * f.u2;
+        float base = dot(f.P, m);
+        float h = f.extent * length(vec2(dot(m2, f.B1p), dot(m2, f.B2p))) + 1e-30;
         // The blocked points' largest projection and the lit ones' smallest, over the window
         // as it grows ring by ring; once no edge fits, no larger window's does.
         float l = -kHuge, u = kHuge;
         [[unroll]] for (int r = 0; r <= kMaxRadius; ++r) {
             for (int k = 0; k < ringTaps(r); ++k) {
-                int i = sharedIndex(w.c + ringTap(r, k));
-                if (usable(ringStart(r) + k)) {
+                int i = sharedIndex(f.c + ringTap(r, k));
+                if (usable(f.pixel, ringStart(r) + k)) {
                     float s = dot(sPoint[i], m) - base;
                     if (sLabel[i] == 1u) u = min(u, s);
                     else l = max(l, s);
                 }
-                if (w.previous && usable(kTaps + ringStart(r) + k)) {
+                if (previous && usable(f.pixel, kTaps + ringStart(r) + k)) {
                     float s = dot(sPrevPoint[i], m) - base;
                     if (sPrevLabel[i] == 1u) u = min(u, s);
                     else l = max(l, s);
                 }
             }
             // Both a lit and a blocked point within the window, and an edge between them.
-            if (r >= 2 && l > -kHuge && u < kHuge && u > l) {
-                numerator[r] += (u - l) * meanProfile(-u, -l, h);
-                denominator[r] += u - l;
-            }
+            if (r >= 2 && l > -kHuge && u < kHuge && u > l) sums[r - 1] += vec2((u - l) * meanProfile(-u, -l, h), u - l);
         }
     }
-    [[unroll]] for (int r = kMaxRadius; r >= 2; --r)
-        if (denominator[r] > 0.0) return clamp(numerator[r] / denominator[r], 0.0, 1.0);
-    return -1.0;
 }
 
 // Two parallel edges, where one does not fit: a thin occluder's shadow (blocked points inside
@@ -272,30 +310,29 @@ float halfPlaneFit(Window w, vec3 u1, vec3 u2, vec2 B1p, vec2 B2p, float extent,
 // bars, a slat. Per orientation the inside points' range [bmin, bmax] must hold no outside
 // point; c1 then lies in [L1, bmin] and c2 in [bmax, L2], L1 and L2 the nearest outside points
 // beyond it, and the pixel sees the share of the disc outside (or inside) the strip. Windows
-// from radius kMaxRadius down to 1 (a bar's two edges are close); -1 where none fits.
-float stripFit(Window w, vec3 u1, vec3 u2, vec2 B1p, vec2 B2p, float extent) {
-    float numerator[kMaxRadius + 1], denominator[kMaxRadius + 1];
-    [[unroll]] for (int r = 0; r <= kMaxRadius; ++r) numerator[r] = denominator[r] = 0.0;
-    // A strip along m is the one along -m: half a turn.
-    for (int a = 0; a < kAngles; ++a) {
+// from radius kMaxRadius down to 1 (a bar's two edges are close). Orientations [a0, a1) of the
+// half turn (a strip along m is the one along -m); sums as halfPlaneSums().
+void stripSums(FitFrame f, bool previous, int a0, int a1, out vec2 sums[kMaxRadius]) {
+    [[unroll]] for (int r = 0; r < kMaxRadius; ++r) sums[r] = vec2(0.0);
+    for (int a = a0; a < a1; ++a) {
         float theta = (float(a) + 0.5) * (kPi / float(kAngles));
         vec2 m2 = vec2(cos(theta), sin(theta));
-        vec3 m = m2.x * u1 + m2.y * u2;
-        float base = dot(w.P, m);
-        float h = extent * length(vec2(dot(m2, B1p), dot(m2, B2p))) + 1e-30;
+        vec3 m = m2.x * f.u1 + m2.y * f.u2;
+        float base = dot(f.P, m);
+        float h = f.extent * length(vec2(dot(m2, f.B1p), dot(m2, f.B2p))) + 1e-30;
         for (uint litInside = 0u; litInside < 2u; ++litInside) {
             // The inside points' range per window (rings accumulated outward).
             float bmin[kMaxRadius + 1], bmax[kMaxRadius + 1], L1[kMaxRadius + 1], L2[kMaxRadius + 1];
             float lo = kHuge, hi = -kHuge;
             [[unroll]] for (int r = 0; r <= kMaxRadius; ++r) {
                 for (int k = 0; k < ringTaps(r); ++k) {
-                    int i = sharedIndex(w.c + ringTap(r, k));
-                    if (usable(ringStart(r) + k) && sLabel[i] == litInside) {
+                    int i = sharedIndex(f.c + ringTap(r, k));
+                    if (usable(f.pixel, ringStart(r) + k) && sLabel[i] == litInside) {
                         float s = dot(sPoint[i], m) - base;
                         lo = min(lo, s);
                         hi = max(hi, s);
                     }
-                    if (w.previous && usable(kTaps + ringStart(r) + k) && sPrevLabel[i] == litInside) {
+                    if (previous && usable(f.pixel, kTaps + ringStart(r) + k) && sPrevLabel[i] == litInside) {
                         float s = dot(sPrevPoint[i], m) - base;
                         lo = min(lo, s);
                         hi = max(hi, s);
@@ -309,10 +346,10 @@ float stripFit(Window w, vec3 u1, vec3 u2, vec2 B1p, vec2 B2p, float extent) {
             uint bad = 0u;  // bit r: an outside point within window r's inside range
             [[unroll]] for (int ring = 0; ring <= kMaxRadius; ++ring)
                 for (int k = 0; k < ringTaps(ring); ++k) {
-                    int i = sharedIndex(w.c + ringTap(ring, k));
+                    int i = sharedIndex(f.c + ringTap(ring, k));
                     [[unroll]] for (int frame = 0; frame < 2; ++frame) {
-                        bool take = frame == 0 ? usable(ringStart(ring) + k) && sLabel[i] != litInside
-                                               : w.previous && usable(kTaps + ringStart(ring) + k) && sPrevLabel[i] != litInside;
+                        bool take = frame == 0 ? usable(f.pixel, ringStart(ring) + k) && sLabel[i] != litInside
+                                               : previous && usable(f.pixel, kTaps + ringStart(ring) + k) && sPrevLabel[i] != litInside;
                         if (!take) continue;
                         float s = dot(frame == 0 ? sPoint[i] : sPrevPoint[i], m) - base;
                         [[unroll]] for (int r = ring; r <= kMaxRadius; ++r) {
@@ -326,19 +363,29 @@ float stripFit(Window w, vec3 u1, vec3 u2, vec2 B1p, vec2 B2p, float extent) {
                 if ((bad & (1u << uint(r))) != 0u || bmin[r] >= kHuge || L1[r] <= -kHuge || L2[r] >= kHuge) continue;
                 float inside = meanProfile(bmax[r], L2[r], h) - meanProfile(L1[r], bmin[r], h);
                 float weight = (bmin[r] - L1[r]) * (L2[r] - bmax[r]);
-                numerator[r] += weight * (litInside == 1u ? inside : 1.0 - inside);
-                denominator[r] += weight;
+                sums[r - 1] += vec2(weight * (litInside == 1u ? inside : 1.0 - inside), weight);
             }
         }
     }
+}
+
+// The fitted visibility over a slot's items' sums (`items` of them from sItemSums[first]): the
+// largest window (radius kMaxRadius down to minRadius) some edge fits; -1 where none does.
+float combineSums(uint first, uint items, int minRadius) {
+    vec2 sums[kMaxRadius];
+    [[unroll]] for (int r = 0; r < kMaxRadius; ++r) sums[r] = vec2(0.0);
+    for (uint k = 0u; k < items; ++k)
+        [[unroll]] for (int r = 0; r < kMaxRadius; ++r) sums[r] += sItemSums[first + k][r];
     [[unroll]] for (int r = kMaxRadius; r >= 1; --r)
-        if (denominator[r] > 0.0) return clamp(numerator[r] / denominator[r], 0.0, 1.0);
+        if (r >= minRadius && sums[r - 1].y > 0.0) return clamp(sums[r - 1].x / sums[r - 1].y, 0.0, 1.0);
     return -1.0;
 }
 
-// The fitted visibility at the tile's pixel `c` (shared index coordinates), or -1 where no
-// edge fits or the fit does not apply.
-float fitVisibility(uint layer, ivec2 c) {
+// The pixel's part before the sweep: its window's usable taps, and where the fit applies with
+// no sweep (the terminator) or not at all. Returns the visibility where that decides it (-1:
+// the fit does not apply), or -2 with `slot` taken for the sweep.
+float prepareFit(uint layer, ivec2 c, out uint slot) {
+    slot = 0u;
     vec4 P = sPosition[sharedIndex(c)];
     vec3 n = sNormal[sharedIndex(c)];
     LightView v;
@@ -348,10 +395,7 @@ float fitVisibility(uint layer, ivec2 c) {
     // whether the pixel's 5x5 pixels hold both labels: every penumbra pixel's do but for the
     // widest penumbrae' middles, and most pixels of a tile an edge crosses do not. And which
     // taps are usable points of this surface, and the labels' centroids.
-    Window w;
-    w.P = P.xyz;
-    w.c = c;
-    w.previous = previousRaysValid(layer);
+    bool previous = previousRaysValid(layer);
     [[unroll]] for (int k = 0; k < 6; ++k) sUsable[gl_LocalInvocationIndex][k] = 0u;
     vec2 hits = vec2(0.0);
     vec4 litSum = vec4(0.0), blockedSum = vec4(0.0);
@@ -377,7 +421,7 @@ float fitVisibility(uint layer, ivec2 c) {
                 }
             }
             bit += kTaps;
-            if (w.previous && sPrevLabel[i] < 2u && sameSurface(sPrevPosition[i], sPrevNormal[i], P.xyz, n, footprint, d))
+            if (previous && sPrevLabel[i] < 2u && sameSurface(sPrevPosition[i], sPrevNormal[i], P.xyz, n, footprint, d))
                 sUsable[gl_LocalInvocationIndex][bit >> 5] |= 1u << uint(bit & 31);
         }
     // A face the light straddles, none of whose rays met an occluder: the part above the horizon.
@@ -385,66 +429,87 @@ float fitVisibility(uint layer, ivec2 c) {
     if (!blockedNear || !litNear) return -1.0;
     float t = hits.x / hits.y;
     if (penumbraPixels(layer, P.xyz, t) >= kMaxFitWidth) return -1.0;
-
-    // The receiver's plane, and the disc's half-extent along an in-plane direction m: the
-    // cone's basis projected onto the receiver along the axis, scaled by the occluder's distance.
     vec3 u1 = normalize(abs(n.z) < 0.9 ? cross(n, vec3(0.0, 0.0, 1.0)) : cross(n, vec3(1.0, 0.0, 0.0)));
     vec3 u2 = cross(n, u1);
-    float an = dot(v.axis, n);
-    vec3 b1 = normalize(abs(v.axis.z) < 0.9 ? cross(v.axis, vec3(0.0, 0.0, 1.0)) : cross(v.axis, vec3(1.0, 0.0, 0.0)));
-    vec3 b2 = cross(v.axis, b1);
-    vec3 B1 = b1 - (dot(b1, n) / an) * v.axis, B2 = b2 - (dot(b2, n) / an) * v.axis;
-    vec2 B1p = vec2(dot(B1, u1), dot(B1, u2)), B2p = vec2(dot(B2, u1), dot(B2, u2));
-    float extent = t * sqrt(max(0.0, 1.0 - v.cosMax * v.cosMax));
     vec3 towardLit = litSum.xyz / litSum.w - blockedSum.xyz / blockedSum.w;
-    float fit = halfPlaneFit(w, u1, u2, B1p, B2p, extent, vec2(dot(towardLit, u1), dot(towardLit, u2)));
-    return fit >= 0.0 ? fit : stripFit(w, u1, u2, B1p, B2p, extent);
+    slot = atomicAdd(sSlots, 1u);
+    sSlotPixel[slot] = gl_LocalInvocationIndex;
+    sSlotFit[slot] = vec2(t, atan(dot(towardLit, u2), dot(towardLit, u1)) - 0.5 * kPi);
+    return -2.0;
 }
 
-// One light over the workgroup's tile: this frame's rays loaded, and the fit blended into the
-// filtered value at the pixel. Returns the pixel's ray label. Called in uniform control flow
-// (the barriers).
-uint fitLight(uint layer, ivec2 px, ivec2 c) {
-    barrier();  // the last light's window is no longer read; the geometry is loaded
-    if (gl_LocalInvocationIndex == 0u) sSeen = 0u;
-    barrier();
+// The item's light over its tile: this frame's rays loaded, the fit (prepared per pixel, swept
+// by items, see kHalfChunks) blended into the filtered value at the pixel. Called in uniform
+// control flow (the barriers).
+void fitLight(uint layer, ivec2 px, ivec2 c) {
     loadLight(layer);
     int i = sharedIndex(c);
-    uint label = sLabel[i];
-    if (sSeen != 3u || !insideViewport(px) || sPosition[i].w == 0.0) return label;  // nothing to fit
+    if (sSeen != 3u) return;  // uniform: nothing to fit (the list holds a superset)
     ivec3 id = ivec3(px, int(layer));
-    float history = texelFetch(stageAux, id, 0).w;
-    float weight = clamp(1.0 - (history - 1.0) / kFitFrames, 0.0, 1.0);
-    if (weight <= 0.0) return label;
-    float fit = fitVisibility(layer, c);
+    float weight = 0.0, fit = -1.0;
+    uint mySlot = 0u;
+    if (insideViewport(px) && sPosition[i].w != 0.0) {
+        float history = texelFetch(stageAux, id, 0).w;
+        weight = clamp(1.0 - (history - 1.0) / kFitFrames, 0.0, 1.0);
+        if (weight > 0.0) fit = prepareFit(layer, c, mySlot);
+    }
+    barrier();
+    const bool previous = previousRaysValid(layer);
+    const uint item = gl_LocalInvocationIndex;
+    // The straight edge's items, then the strip's for the slots no straight edge fits.
+    const uint slots = sSlots, halfSlotsPerRound = kThreads / kHalfChunks;
+    for (uint first = 0u; first < slots; first += halfSlotsPerRound) {  // uniform
+        uint slot = first + item / kHalfChunks;
+        if (slot < slots) {
+            const int per = kAngles / int(kHalfChunks), a0 = int(item % kHalfChunks) * per;
+            vec2 sums[kMaxRadius];
+            halfPlaneSums(fitFrame(layer, slot), previous, a0, a0 + per, sums);
+            sItemSums[item] = sums;
+        }
+        barrier();
+        if (item < halfSlotsPerRound && first + item < slots) {
+            // Slot first + item's sums are items kHalfChunks * item ...; its result goes back to
+            // its pixel through sSlotFit.y (its start angle is no longer needed).
+            float value = combineSums(item * kHalfChunks, kHalfChunks, 2);
+            sSlotFit[first + item].y = value;
+            if (value < 0.0) sStripSlot[atomicAdd(sStripSlots, 1u)] = first + item;
+        }
+        barrier();
+    }
+    const uint stripSlots = sStripSlots, stripSlotsPerRound = kThreads / kStripChunks;
+    for (uint first = 0u; first < stripSlots; first += stripSlotsPerRound) {  // uniform
+        uint strip = first + item / kStripChunks;
+        if (strip < stripSlots) {
+            const int per = kAngles / int(kStripChunks), a0 = int(item % kStripChunks) * per;
+            vec2 sums[kMaxRadius];
+            stripSums(fitFrame(layer, sStripSlot[strip]), previous, a0, a0 + per, sums);
+            sItemSums[item] = sums;
+        }
+        barrier();
+        if (item < stripSlotsPerRound && first + item < stripSlots)
+            sSlotFit[sStripSlot[first + item]].y = combineSums(item * kStripChunks, kStripChunks, 1);
+        barrier();
+    }
+    if (fit == -2.0) fit = sSlotFit[mySlot].y;
     if (fit >= 0.0) {
         float value = imageLoad(filtered, id).x;
         imageStore(filtered, id, vec4(mix(value, fit, weight), 0.0, 0.0, 0.0));
     }
-    return label;
 }
 
 void main() {
-    ivec2 px = ivec2(gl_GlobalInvocationID.xy);
-    ivec2 c = ivec2(gl_LocalInvocationID.xy) + kMaxRadius;
-    uint lights = shadowLights.counts.x;
-    // The fit reads one ray per pixel; with more the filtered mean is the better estimate, and
-    // next frame finds no labels.
-    if (shadowLights.counts.y != 1u) {  // uniform
-        for (uint l = 0u; l < lights && insideViewport(px); l += uint(VOLTEX_DENOISE_LABELS_PER_TEXEL))
-            imageStore(labels, ivec3(px, int(l) / VOLTEX_DENOISE_LABELS_PER_TEXEL), uvec4(VOLTEX_DENOISE_LABELS_NONE));
-        return;
+    uint item = gl_WorkGroupID.y * VOLTEX_EDGE_FIT_ROW_GROUPS + gl_WorkGroupID.x;
+    if (item >= fitList.header.dispatch.w) return;  // uniform: the last row's tail
+    uint code = fitList.items[item];
+    uint tile = code & VOLTEX_EDGE_FIT_TILE_MASK, tilesX = (uint(shadowLights.viewport.x) + VOLTEX_DENOISE_TILE - 1u) / VOLTEX_DENOISE_TILE;
+    gTile = ivec2(tile % tilesX, tile / tilesX);
+    ivec2 px = gTile * VOLTEX_DENOISE_TILE + ivec2(gl_LocalInvocationID.xy);
+    if (gl_LocalInvocationIndex == 0u) {
+        sSeen = 0u;
+        sSlots = 0u;
+        sStripSlots = 0u;
     }
     loadGeometry();
-    // The loop and its barriers are uniform per workgroup (the light count, hardLight(), sSeen).
-    uint word = VOLTEX_DENOISE_LABELS_NONE;
-    for (uint layer = 0u; layer < lights; ++layer) {
-        uint shift = 2u * (layer % uint(VOLTEX_DENOISE_LABELS_PER_TEXEL));
-        if (!hardLight(layer)) word = (word & ~(3u << shift)) | (fitLight(layer, px, c) << shift);
-        if ((layer + 1u) % uint(VOLTEX_DENOISE_LABELS_PER_TEXEL) == 0u || layer + 1u == lights) {
-            if (insideViewport(px))
-                imageStore(labels, ivec3(px, int(layer) / VOLTEX_DENOISE_LABELS_PER_TEXEL), uvec4(word));
-            word = VOLTEX_DENOISE_LABELS_NONE;
-        }
-    }
+    barrier();  // the geometry is loaded, the counters cleared
+    fitLight(code >> VOLTEX_EDGE_FIT_LAYER_SHIFT, px, ivec2(gl_LocalInvocationID.xy) + kMaxRadius);
 }

@@ -17,10 +17,33 @@
 // read back by a stage of their own. With 32 lights those per-light G-buffer reads were most
 // of the denoiser's memory traffic.
 #include "shadow_denoise_common.glsl"
+#include "shared/edge_fit.h"
 
 layout(local_size_x = VOLTEX_DENOISE_TILE, local_size_y = VOLTEX_DENOISE_TILE) in;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_OUTPUT, rgba16f) uniform writeonly image2DArray accumulation;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_SIDE_OUTPUT, rg16f) uniform writeonly image2DArray tiles;
+
+// With the edge fit on (RenderSettings::edgeFit: this shader's second pipeline), this stage also
+// keeps this frame's ray labels for the fit's next frame (2 bits per light, 16 lights a texel)
+// and lists the tiles the fit must look at (edge_fit.h), from what it reads anyway: per light,
+// bit 0 a lit ray within the tile's raw window (the tile and kClampRadius around it, which
+// holds every 5x5 the fit needs both labels in), bit 1 a blocked one, bit 2 a pixel of the tile
+// within the fit's frames.
+layout(constant_id = 0) const bool kEdgeFit = false;
+layout(set = 0, binding = VOLTEX_BINDING_DENOISE_LABELS, r32ui) uniform writeonly uimage2DArray labels;
+layout(std430, set = 0, binding = VOLTEX_BINDING_DENOISE_FIT_LIST) buffer EdgeFitList {
+    EdgeFitListHeader header;
+    uint items[];
+} fitList;
+shared uint sFitFlags[VOLTEX_MAX_SHADOW_LIGHTS];
+
+void appendFitItem(uint layer) {
+    uint tilesX = (uint(shadowLights.viewport.x) + VOLTEX_DENOISE_TILE - 1u) / VOLTEX_DENOISE_TILE;
+    uint i = atomicAdd(fitList.header.dispatch.w, 1u);
+    fitList.items[i] = (gl_WorkGroupID.y * tilesX + gl_WorkGroupID.x) | (layer << VOLTEX_EDGE_FIT_LAYER_SHIFT);
+    atomicMax(fitList.header.dispatch.x, min(i + 1u, VOLTEX_EDGE_FIT_ROW_GROUPS));
+    atomicMax(fitList.header.dispatch.y, i / VOLTEX_EDGE_FIT_ROW_GROUPS + 1u);
+}
 
 const float kMaxHistory = 32.0;
 const float kMinMovingHistory = 4.0;
@@ -173,7 +196,9 @@ void loadRawWindow(uint layer) {
     for (uint i = gl_LocalInvocationIndex; i < uint(kClampSide * kClampSide); i += gl_WorkGroupSize.x * gl_WorkGroupSize.y) {
         ivec2 local = ivec2(int(i) % kClampSide, int(i) / kClampSide);
         ivec2 q = clamp(origin + local, ivec2(0), ivec2(shadowLights.viewport.xy) - 1);
-        sRaw[local.y][local.x] = texelFetch(stageInput, ivec3(q, int(layer)), 0).x;
+        float v = texelFetch(stageInput, ivec3(q, int(layer)), 0).x;
+        sRaw[local.y][local.x] = v;
+        if (kEdgeFit) atomicOr(sFitFlags[layer], v > 0.5 ? 1u : 2u);
     }
 }
 
@@ -252,6 +277,7 @@ void main() {
     for (uint layer = t; layer < VOLTEX_MAX_SHADOW_LIGHTS; layer += groupSize) {
         sTileFlags[layer] = 0u;
         sTileRadiusBits[layer] = 0u;
+        sFitFlags[layer] = 0u;
     }
     if (t < uint(sReached.length())) sReached[t] = 0u;
     bool inside = insideViewport(px);
@@ -272,6 +298,9 @@ void main() {
 
     // The loop and its barriers are uniform per workgroup (the light count, hardLight(),
     // sReached).
+    // The fit reads one ray per pixel; with more the filtered mean is the better estimate.
+    const bool fitRays = kEdgeFit && shadowLights.counts.y == 1u;
+    uint labelWord = VOLTEX_DENOISE_LABELS_NONE;
     for (uint layer = 0u; layer < shadowLights.counts.x; ++layer) {
         bool hard = hardLight(layer);
         if (!hard && (sReached[layer >> 5u] & (1u << (layer & 31u))) != 0u) {
@@ -293,11 +322,20 @@ void main() {
                     if (radius > 0.0) atomicMax(sTileRadiusBits[layer], floatBitsToUint(radius));
                 }
             }
+            uint label = fitRays && !hard ? rayLabel(position, raw) : 2u;
+            uint shift = 2u * (layer % uint(VOLTEX_DENOISE_LABELS_PER_TEXEL));
+            labelWord = (labelWord & ~(3u << shift)) | (label << shift);
+            if (label < 2u && acc.w < VOLTEX_EDGE_FIT_FRAMES + 1.0) atomicOr(sFitFlags[layer], 4u);
+        }
+        if (kEdgeFit && ((layer + 1u) % uint(VOLTEX_DENOISE_LABELS_PER_TEXEL) == 0u || layer + 1u == shadowLights.counts.x)) {
+            if (inside) imageStore(labels, ivec3(px, int(layer) / VOLTEX_DENOISE_LABELS_PER_TEXEL), uvec4(labelWord));
+            labelWord = VOLTEX_DENOISE_LABELS_NONE;
         }
     }
     barrier();
     for (uint layer = t; layer < shadowLights.counts.x; layer += groupSize) {
         float mixed = sTileFlags[layer] == 3u ? 1.0 : 0.0;
         imageStore(tiles, ivec3(gl_WorkGroupID.xy, int(layer)), vec4(uintBitsToFloat(sTileRadiusBits[layer]), mixed, 0.0, 0.0));
+        if (kEdgeFit && sFitFlags[layer] == 7u) appendFitItem(layer);
     }
 }

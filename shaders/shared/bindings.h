@@ -88,9 +88,12 @@
 #define VOLTEX_BINDING_DENOISE_AUX 7            // texture2DArray: temporal: last accumulation; spatial: tiles
 #define VOLTEX_BINDING_DENOISE_OUTPUT 8         // image2DArray: the stage's output
 #define VOLTEX_BINDING_DENOISE_SIDE_OUTPUT 9    // image2DArray (RG16F): temporal: the tiles; along: the denoised
-                                                //   visibility of tiles with no penumbra near them;
-                                                //   edge fit (R32UI): this frame's ray labels
+                                                //   visibility of tiles with no penumbra near them
 #define VOLTEX_BINDING_DENOISE_PREV_LABELS 10   // utexture2DArray (R32UI): last frame's ray labels (edge fit)
+#define VOLTEX_BINDING_DENOISE_LABELS 11        // uimage2DArray (R32UI): this frame's ray labels (temporal,
+                                                //   with the edge fit on)
+#define VOLTEX_BINDING_DENOISE_FIT_LIST 12      // EdgeFitListHeader + uint items[] (edge_fit.h): temporal
+                                                //   appends, the edge fit reads
 // The ray labels: 2 bits per light (0 blocked, 1 lit, 2 no ray), light l in layer l / 16 at
 // bit 2 (l % 16); a texel of all "no ray" is VOLTEX_DENOISE_LABELS_NONE.
 #define VOLTEX_DENOISE_LABELS_PER_TEXEL 16

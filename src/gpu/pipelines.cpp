@@ -168,14 +168,27 @@ UniquePipelineLayout createPipelineLayout(const GpuContext& ctx,
     return {ctx.device(), raw};
 }
 
+namespace {
+// Entries for specialization constants 0, 1, ... of 32 bits each, in order.
+std::vector<VkSpecializationMapEntry> constantEntries(size_t count) {
+    std::vector<VkSpecializationMapEntry> entries;
+    for (uint32_t i = 0; i < count; ++i) entries.push_back({i, uint32_t(i * sizeof(uint32_t)), sizeof(uint32_t)});
+    return entries;
+}
+}  // namespace
+
 UniquePipeline createComputePipeline(const GpuContext& ctx, VkPipelineLayout layout,
-                                     std::string_view shaderName) {
+                                     std::string_view shaderName, std::span<const uint32_t> constants) {
     UniqueShaderModule module = createShaderModule(ctx, shaderName);
+    const std::vector<VkSpecializationMapEntry> entries = constantEntries(constants.size());
+    const VkSpecializationInfo specialization{uint32_t(entries.size()), entries.data(), constants.size_bytes(),
+                                              constants.data()};
     VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
     ci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
     ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
     ci.stage.module = module;
     ci.stage.pName = "main";
+    if (!constants.empty()) ci.stage.pSpecializationInfo = &specialization;
     ci.layout = layout;
     VkPipeline raw;
     VK_CHECK(vkCreateComputePipelines(ctx.device(), VK_NULL_HANDLE, 1, &ci, nullptr, &raw));
@@ -193,9 +206,7 @@ UniquePipeline createGraphicsPipeline(const GpuContext& ctx, VkPipelineLayout la
     stage.module = vs;
     stage.pName = "main";
     stages.push_back(stage);
-    std::vector<VkSpecializationMapEntry> constants;
-    for (uint32_t i = 0; i < desc.fragmentConstants.size(); ++i)
-        constants.push_back({i, uint32_t(i * sizeof(uint32_t)), sizeof(uint32_t)});
+    const std::vector<VkSpecializationMapEntry> constants = constantEntries(desc.fragmentConstants.size());
     VkSpecializationInfo specialization{uint32_t(constants.size()), constants.data(),
                                         desc.fragmentConstants.size() * sizeof(uint32_t),
                                         desc.fragmentConstants.data()};

@@ -88,8 +88,9 @@ UniquePipelineLayout createPipelineLayout(const GpuContext& ctx,
                                           uint32_t pushConstantBytes = 0,
                                           VkShaderStageFlags pushStages = VK_SHADER_STAGE_ALL);
 
+// `constants`: specialization constants 0, 1, ... (32-bit each; a bool is 0 or 1).
 UniquePipeline createComputePipeline(const GpuContext& ctx, VkPipelineLayout layout,
-                                     std::string_view shaderName);
+                                     std::string_view shaderName, std::span<const uint32_t> constants = {});
 
 struct GraphicsPipelineDesc {
     std::string vertexShader;

@@ -132,6 +132,8 @@ constexpr Access kTransferRead{VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFE
 constexpr Access kTransferWrite{VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                                 VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL};
 constexpr Access kHostRead{VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT};
+// vkCmdUpdateBuffer / vkCmdFillBuffer (clear commands; ALL_TRANSFER covers the stage either way).
+constexpr Access kBufferUpdate{VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT};
 // Storage buffers read by shaders (the G-buffer's triangle fetch).
 constexpr Access bufferRead(VkPipelineStageFlags2 stages) { return {stages, VK_ACCESS_2_SHADER_STORAGE_READ_BIT}; }
 constexpr Access bufferWrite(VkPipelineStageFlags2 stages) { return {stages, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT}; }

@@ -4,6 +4,7 @@
 
 #include "common/errors.h"
 #include "shaders/shared/bindings.h"
+#include "shaders/shared/edge_fit.h"
 
 namespace voltex {
 
@@ -27,7 +28,9 @@ ShadowDenoisePass::ShadowDenoisePass(const GpuContext& ctx) : ctx_(ctx) {
                                   {VOLTEX_BINDING_DENOISE_AUX, img, cs},
                                   {VOLTEX_BINDING_DENOISE_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs},
                                   {VOLTEX_BINDING_DENOISE_SIDE_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs},
-                                  {VOLTEX_BINDING_DENOISE_PREV_LABELS, img, cs}},
+                                  {VOLTEX_BINDING_DENOISE_PREV_LABELS, img, cs},
+                                  {VOLTEX_BINDING_DENOISE_LABELS, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs},
+                                  {VOLTEX_BINDING_DENOISE_FIT_LIST, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs}},
                                  "shadow denoise");
     layout_ = createPipelineLayout(ctx, {setLayout_});
     temporal_ = createComputePipeline(ctx, layout_, "shadow_temporal.comp");
@@ -36,7 +39,7 @@ ShadowDenoisePass::ShadowDenoisePass(const GpuContext& ctx) : ctx_(ctx) {
 }
 
 void ShadowDenoisePass::writeSet(VkDescriptorSet set, const Image& input, const Image& aux, const Image& output,
-                                 const Image& sideOutput, const Image& previousLabels) const {
+                                 const Image& sideOutput, const Image& labels, const Image& previousLabels) const {
     const VkImageLayout ro = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
     const GBuffer& g = *in_.gbuffer;
     DescriptorWriter()
@@ -52,6 +55,8 @@ void ShadowDenoisePass::writeSet(VkDescriptorSet set, const Image& input, const 
         .image(VOLTEX_BINDING_DENOISE_SIDE_OUTPUT, sideOutput.view(), VK_IMAGE_LAYOUT_GENERAL,
                VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)
         .image(VOLTEX_BINDING_DENOISE_PREV_LABELS, previousLabels.view(), ro)
+        .image(VOLTEX_BINDING_DENOISE_LABELS, labels.view(), VK_IMAGE_LAYOUT_GENERAL, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)
+        .buffer(VOLTEX_BINDING_DENOISE_FIT_LIST, fitList_, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)
         .update(ctx_.device(), set);
 }
 
@@ -67,6 +72,9 @@ void ShadowDenoisePass::setInputs(const Inputs& in) {
                                 std::to_string(ctx_.properties().limits.maxComputeSharedMemorySize / 1024) + " KiB.",
                             2);
         edgeFit_ = createComputePipeline(ctx_, layout_, "shadow_edge_fit.comp");
+        // The temporal stage with kEdgeFit: it also keeps the labels and lists the fit's tiles.
+        const uint32_t edgeFitOn = 1;
+        temporalFit_ = createComputePipeline(ctx_, layout_, "shadow_temporal.comp", {&edgeFitOn, 1});
     }
     const uint32_t w = in.gbuffer->width, h = in.gbuffer->height, layers = in.layers;
     for (Image* image : {&accumulation_[0], &accumulation_[1], &tileInfo_, &alongImage_, &output_, &labels_[0], &labels_[1]})
@@ -86,18 +94,26 @@ void ShadowDenoisePass::setInputs(const Inputs& in) {
         l = Image(ctx_, {VK_FORMAT_R32_UINT, in.edgeFit ? w : 1u, in.edgeFit ? h : 1u, 1, labelLayers, false,
                          kUsage | VK_IMAGE_USAGE_TRANSFER_DST_BIT, "shadow ray labels", true});
     labelsCleared_ = false;
+    // The fit's work list: at most one item per tile and light (edge_fit.h).
+    ctx_.retire(std::move(fitList_));
+    const VkDeviceSize items = in.edgeFit ? VkDeviceSize(groups(w, VOLTEX_DENOISE_TILE)) * groups(h, VOLTEX_DENOISE_TILE) * layers : 1;
+    fitList_ = Buffer(ctx_, sizeof(gpu::EdgeFitListHeader) + items * sizeof(uint32_t),
+                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                      VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "edge fit list");
     ctx_.retire(std::move(pool_));
     pool_ = DescriptorPool(ctx_, 8);  // 4 stages x 2 parities
     for (uint32_t p = 0; p < 2; ++p) {
         const Image& current = accumulation_[p];
         const Image& previous = accumulation_[1 - p];
         for (Stage* s : {&temporalSets_, &alongSets_, &acrossSets_, &edgeFitSets_}) s->sets[p] = pool_.allocate(setLayout_);
-        // Only the edge fit reads the labels (binding them everywhere keeps one set layout).
+        // Only the temporal stage writes the labels and only the edge fit reads them (binding
+        // them everywhere keeps one set layout).
+        const Image& labels = labels_[p];
         const Image& lastLabels = labels_[1 - p];
-        writeSet(temporalSets_.sets[p], *in.raw, previous, current, tileInfo_, lastLabels);
-        writeSet(alongSets_.sets[p], current, tileInfo_, alongImage_, output_, lastLabels);
-        writeSet(acrossSets_.sets[p], alongImage_, tileInfo_, output_, output_, lastLabels);  // no side output
-        writeSet(edgeFitSets_.sets[p], *in.raw, current, output_, labels_[p], lastLabels);
+        writeSet(temporalSets_.sets[p], *in.raw, previous, current, tileInfo_, labels, lastLabels);
+        writeSet(alongSets_.sets[p], current, tileInfo_, alongImage_, output_, labels, lastLabels);
+        writeSet(acrossSets_.sets[p], alongImage_, tileInfo_, output_, output_, labels, lastLabels);  // no side output
+        writeSet(edgeFitSets_.sets[p], *in.raw, current, output_, output_, labels, lastLabels);  // no side output
     }
 }
 
@@ -116,6 +132,9 @@ void ShadowDenoisePass::record(CommandRecorder& rec, const std::function<void(co
     using namespace access;
     const Access sampled = sampledRead(kCompute);
     const Access store = storageWrite(kCompute);
+    // The edge fit's list: its header the indirect dispatch, its items read by the shader.
+    const Access kIndirectAndStorageRead{VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | kCompute,
+                                         VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT};
     const GBuffer& g = *in_.gbuffer;
     const uint32_t p = parity_;
     const Image& current = accumulation_[p];
@@ -137,11 +156,22 @@ void ShadowDenoisePass::record(CommandRecorder& rec, const std::function<void(co
         }
         labelsCleared_ = true;
     }
+    if (in_.edgeFit) {
+        // The work list starts empty: no items, a dispatch of no workgroups (edge_fit.h).
+        rec.require({write(fitList_, access::kBufferUpdate)});
+        const gpu::EdgeFitListHeader empty{{0u, 0u, 1u, 0u}};
+        vkCmdUpdateBuffer(rec, fitList_, 0, sizeof(empty), &empty);
+    }
     stage("denoise_temporal");
     rec.require({read(g.position, sampled), read(g.normal, sampled), read(g.motion, sampled),
                  read(*in_.previousPosition, sampled), read(*in_.previousNormal, sampled), read(*in_.raw, sampled),
                  read(previous, sampled), write(current, store, true), write(tileInfo_, store, true)});
-    dispatch(rec, temporal_, temporalSets_.sets[p]);  // every light in one invocation per pixel
+    // The labels are the temporal shader's either way (its non-fit pipeline never stores them,
+    // but a specialization constant does not take the binding out of its interface).
+    rec.require({write(labels_[p], store, true)});
+    if (in_.edgeFit) rec.require({write(fitList_, bufferReadWrite(kCompute))});
+    // Every light in one invocation per pixel.
+    dispatch(rec, in_.edgeFit ? temporalFit_ : temporal_, temporalSets_.sets[p]);
     stage("denoise_along");
     rec.require({read(current, sampled), read(tileInfo_, sampled), write(alongImage_, store, true),
                  write(output_, store, true)});
@@ -156,10 +186,13 @@ void ShadowDenoisePass::record(CommandRecorder& rec, const std::function<void(co
     }
     stage("denoise_edge_fit");
     // Rewrites the filtered output in place where an edge fits this frame's and last frame's
-    // rays (the accumulation gives the history length), and keeps this frame's ray labels.
+    // rays (the accumulation gives the history length), one workgroup per listed tile and light.
     rec.require({read(*in_.raw, sampled), read(current, sampled), write(output_, storageReadWrite(kCompute)),
-                 read(labels_[1 - p], sampled), write(labels_[p], store, true)});
-    dispatch(rec, edgeFit_, edgeFitSets_.sets[p]);
+                 read(labels_[1 - p], sampled), read(fitList_, kIndirectAndStorageRead)});
+    const uint32_t offset = in_.lights->offset(rec.frame());
+    vkCmdBindPipeline(rec, VK_PIPELINE_BIND_POINT_COMPUTE, edgeFit_);
+    vkCmdBindDescriptorSets(rec, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &edgeFitSets_.sets[p], 1, &offset);
+    vkCmdDispatchIndirect(rec, fitList_, 0);
     parity_ = 1 - p;
 }
 

@@ -57,7 +57,7 @@ private:
         VkDescriptorSet sets[2] = {};  // by accumulation parity
     };
     void writeSet(VkDescriptorSet set, const Image& input, const Image& aux, const Image& output,
-                  const Image& sideOutput, const Image& previousLabels) const;
+                  const Image& sideOutput, const Image& labels, const Image& previousLabels) const;
     void dispatch(CommandRecorder& rec, VkPipeline pipeline, VkDescriptorSet set) const;
 
     const GpuContext& ctx_;
@@ -65,10 +65,12 @@ private:
     UniqueDescriptorSetLayout setLayout_;
     UniquePipelineLayout layout_;
     UniquePipeline temporal_, along_, across_, edgeFit_;
+    UniquePipeline temporalFit_;  // temporal_ that also keeps the labels and lists the fit's tiles
     DescriptorPool pool_;
     Stage temporalSets_, alongSets_, acrossSets_, edgeFitSets_;
     Image accumulation_[2], tileInfo_, alongImage_, output_;
     Image labels_[2];  // the edge fit's ray labels per light: this frame's and last frame's
+    Buffer fitList_;   // the edge fit's work list (edge_fit.h), rebuilt each frame
     bool labelsCleared_ = false;  // since setInputs() made them
     uint32_t parity_ = 0;  // accumulation_[parity_] is written this frame
 };
