@@ -267,41 +267,59 @@ FitFrame fitFrame(uint layer, uint slot) {
     return f;
 }
 
+// The in-plane unit vector at orientation `a` of a half turn starting at theta0.
+vec3 orientation(FitFrame f, float theta0, int a, out vec2 m2) {
+    float theta = theta0 + (float(a) + 0.5) * (kPi / float(kAngles));
+    m2 = vec2(cos(theta), sin(theta));
+    return m2.x * f.u1 + m2.y * f.u2;
+}
+// The disc's half-extent along m2 (FitFrame).
+float halfExtent(FitFrame f, vec2 m2) { return f.extent * length(vec2(dot(m2, f.B1p), dot(m2, f.B2p))) + 1e-30; }
+
 // One straight edge: for each orientation m (a unit vector of the plane, in world space),
 // every blocked point must project below the offset and every lit one above it. Per window
 // radius r (2 .. kMaxRadius) the offsets that fit, [l, u], weight the pixel's profile across
-// them: the visible share at offset c is F(-c / h). Orientations [a0, a1) of the half turn;
+// them: the visible share at offset c is F(-c / h). An item's kHalfAngles orientations of the
+// half turn from `a0`, side by side in registers (each point is read once for all of them);
 // sums[r - 1] = (numerator, denominator).
-void halfPlaneSums(FitFrame f, bool previous, int a0, int a1, out vec2 sums[kMaxRadius]) {
+const int kHalfAngles = kAngles / int(kHalfChunks);
+void halfPlaneSums(FitFrame f, bool previous, int a0, out vec2 sums[kMaxRadius]) {
     [[unroll]] for (int r = 0; r < kMaxRadius; ++r) sums[r] = vec2(0.0);
     // Every lit point projects beyond every blocked one along an edge's normal, so it lies
     // within 90 degrees of the lit points' mean minus the blocked ones': half a turn around it.
-    for (int a = a0; a < a1; ++a) {
-        float theta = f.theta0 + (float(a) + 0.5) * (kPi / float(kAngles));
-        vec2 m2 = vec2(cos(theta), sin(theta));
-        vec3 m = m2.x * f.u1 + m2.y * f.u2;
-        float base = dot(f.P, m);
-        float h = f.extent * length(vec2(dot(m2, f.B1p), dot(m2, f.B2p))) + 1e-30;
+    vec3 m[kHalfAngles];
+    float base[kHalfAngles], l[kHalfAngles], u[kHalfAngles];
+    [[unroll]] for (int j = 0; j < kHalfAngles; ++j) {
+        vec2 m2;
+        m[j] = orientation(f, f.theta0, a0 + j, m2);
+        base[j] = dot(f.P, m[j]);
         // The blocked points' largest projection and the lit ones' smallest, over the window
         // as it grows ring by ring; once no edge fits, no larger window's does.
-        float l = -kHuge, u = kHuge;
-        [[unroll]] for (int r = 0; r <= kMaxRadius; ++r) {
-            for (int k = 0; k < ringTaps(r); ++k) {
-                int i = sharedIndex(f.c + ringTap(r, k));
-                if (usable(f.pixel, ringStart(r) + k)) {
-                    float s = dot(sPoint[i], m) - base;
-                    if (sLabel[i] == 1u) u = min(u, s);
-                    else l = max(l, s);
-                }
-                if (previous && usable(f.pixel, kTaps + ringStart(r) + k)) {
-                    float s = dot(sPrevPoint[i], m) - base;
-                    if (sPrevLabel[i] == 1u) u = min(u, s);
-                    else l = max(l, s);
+        l[j] = -kHuge;
+        u[j] = kHuge;
+    }
+    [[unroll]] for (int r = 0; r <= kMaxRadius; ++r) {
+        for (int k = 0; k < ringTaps(r); ++k) {
+            int i = sharedIndex(f.c + ringTap(r, k));
+            [[unroll]] for (int frame = 0; frame < 2; ++frame) {
+                if (frame == 0 ? !usable(f.pixel, ringStart(r) + k) : !previous || !usable(f.pixel, kTaps + ringStart(r) + k))
+                    continue;
+                vec3 p = frame == 0 ? sPoint[i] : sPrevPoint[i];
+                if ((frame == 0 ? sLabel[i] : sPrevLabel[i]) == 1u) {
+                    [[unroll]] for (int j = 0; j < kHalfAngles; ++j) u[j] = min(u[j], dot(p, m[j]) - base[j]);
+                } else {
+                    [[unroll]] for (int j = 0; j < kHalfAngles; ++j) l[j] = max(l[j], dot(p, m[j]) - base[j]);
                 }
             }
-            // Both a lit and a blocked point within the window, and an edge between them.
-            if (r >= 2 && l > -kHuge && u < kHuge && u > l) sums[r - 1] += vec2((u - l) * meanProfile(-u, -l, h), u - l);
         }
+        // Both a lit and a blocked point within the window, and an edge between them.
+        if (r >= 2)
+            [[unroll]] for (int j = 0; j < kHalfAngles; ++j)
+                if (l[j] > -kHuge && u[j] < kHuge && u[j] > l[j]) {
+                    vec2 m2;
+                    orientation(f, f.theta0, a0 + j, m2);
+                    sums[r - 1] += vec2((u[j] - l[j]) * meanProfile(-u[j], -l[j], halfExtent(f, m2)), u[j] - l[j]);
+                }
     }
 }
 
@@ -310,63 +328,74 @@ void halfPlaneSums(FitFrame f, bool previous, int a0, int a1, out vec2 sums[kMax
 // bars, a slat. Per orientation the inside points' range [bmin, bmax] must hold no outside
 // point; c1 then lies in [L1, bmin] and c2 in [bmax, L2], L1 and L2 the nearest outside points
 // beyond it, and the pixel sees the share of the disc outside (or inside) the strip. Windows
-// from radius kMaxRadius down to 1 (a bar's two edges are close). Orientations [a0, a1) of the
-// half turn (a strip along m is the one along -m); sums as halfPlaneSums().
-void stripSums(FitFrame f, bool previous, int a0, int a1, out vec2 sums[kMaxRadius]) {
+// from radius kMaxRadius down to 1 (a bar's two edges are close). One orientation `a` of the
+// half turn (a strip along m is the one along -m), both kinds of strip at once (index: the
+// inside label); sums as halfPlaneSums().
+void stripSums(FitFrame f, bool previous, int a, out vec2 sums[kMaxRadius]) {
     [[unroll]] for (int r = 0; r < kMaxRadius; ++r) sums[r] = vec2(0.0);
-    for (int a = a0; a < a1; ++a) {
-        float theta = (float(a) + 0.5) * (kPi / float(kAngles));
-        vec2 m2 = vec2(cos(theta), sin(theta));
-        vec3 m = m2.x * f.u1 + m2.y * f.u2;
-        float base = dot(f.P, m);
-        float h = f.extent * length(vec2(dot(m2, f.B1p), dot(m2, f.B2p))) + 1e-30;
-        for (uint litInside = 0u; litInside < 2u; ++litInside) {
-            // The inside points' range per window (rings accumulated outward).
-            float bmin[kMaxRadius + 1], bmax[kMaxRadius + 1], L1[kMaxRadius + 1], L2[kMaxRadius + 1];
-            float lo = kHuge, hi = -kHuge;
-            [[unroll]] for (int r = 0; r <= kMaxRadius; ++r) {
-                for (int k = 0; k < ringTaps(r); ++k) {
-                    int i = sharedIndex(f.c + ringTap(r, k));
-                    if (usable(f.pixel, ringStart(r) + k) && sLabel[i] == litInside) {
-                        float s = dot(sPoint[i], m) - base;
-                        lo = min(lo, s);
-                        hi = max(hi, s);
-                    }
-                    if (previous && usable(f.pixel, kTaps + ringStart(r) + k) && sPrevLabel[i] == litInside) {
-                        float s = dot(sPrevPoint[i], m) - base;
-                        lo = min(lo, s);
-                        hi = max(hi, s);
-                    }
+    vec2 m2;
+    vec3 m = orientation(f, 0.0, a, m2);
+    float base = dot(f.P, m);
+    float h = halfExtent(f, m2);
+    // Each label's range per window (rings accumulated outward): the inside range of the
+    // strip whose inside holds that label.
+    vec2 bmin[kMaxRadius + 1], bmax[kMaxRadius + 1], L1[kMaxRadius + 1], L2[kMaxRadius + 1];
+    vec2 lo = vec2(kHuge), hi = vec2(-kHuge);
+    [[unroll]] for (int r = 0; r <= kMaxRadius; ++r) {
+        for (int k = 0; k < ringTaps(r); ++k) {
+            int i = sharedIndex(f.c + ringTap(r, k));
+            [[unroll]] for (int frame = 0; frame < 2; ++frame) {
+                if (frame == 0 ? !usable(f.pixel, ringStart(r) + k) : !previous || !usable(f.pixel, kTaps + ringStart(r) + k))
+                    continue;
+                float s = dot(frame == 0 ? sPoint[i] : sPrevPoint[i], m) - base;
+                if ((frame == 0 ? sLabel[i] : sPrevLabel[i]) == 1u) {
+                    lo.y = min(lo.y, s);
+                    hi.y = max(hi.y, s);
+                } else {
+                    lo.x = min(lo.x, s);
+                    hi.x = max(hi.x, s);
                 }
-                bmin[r] = lo;
-                bmax[r] = hi;
-                L1[r] = -kHuge;
-                L2[r] = kHuge;
-            }
-            uint bad = 0u;  // bit r: an outside point within window r's inside range
-            [[unroll]] for (int ring = 0; ring <= kMaxRadius; ++ring)
-                for (int k = 0; k < ringTaps(ring); ++k) {
-                    int i = sharedIndex(f.c + ringTap(ring, k));
-                    [[unroll]] for (int frame = 0; frame < 2; ++frame) {
-                        bool take = frame == 0 ? usable(f.pixel, ringStart(ring) + k) && sLabel[i] != litInside
-                                               : previous && usable(f.pixel, kTaps + ringStart(ring) + k) && sPrevLabel[i] != litInside;
-                        if (!take) continue;
-                        float s = dot(frame == 0 ? sPoint[i] : sPrevPoint[i], m) - base;
-                        [[unroll]] for (int r = ring; r <= kMaxRadius; ++r) {
-                            if (s >= bmin[r] && s <= bmax[r]) bad |= 1u << uint(r);
-                            else if (s < bmin[r]) L1[r] = max(L1[r], s);
-                            else L2[r] = min(L2[r], s);
-                        }
-                    }
-                }
-            [[unroll]] for (int r = 1; r <= kMaxRadius; ++r) {
-                if ((bad & (1u << uint(r))) != 0u || bmin[r] >= kHuge || L1[r] <= -kHuge || L2[r] >= kHuge) continue;
-                float inside = meanProfile(bmax[r], L2[r], h) - meanProfile(L1[r], bmin[r], h);
-                float weight = (bmin[r] - L1[r]) * (L2[r] - bmax[r]);
-                sums[r - 1] += vec2(weight * (litInside == 1u ? inside : 1.0 - inside), weight);
             }
         }
+        bmin[r] = lo;
+        bmax[r] = hi;
+        L1[r] = vec2(-kHuge);
+        L2[r] = vec2(kHuge);
     }
+    // Every point is outside the strip of the other label: bit r (x) / 8 + r (y), an outside
+    // point within window r's inside range.
+    uint bad = 0u;
+    [[unroll]] for (int ring = 0; ring <= kMaxRadius; ++ring)
+        for (int k = 0; k < ringTaps(ring); ++k) {
+            int i = sharedIndex(f.c + ringTap(ring, k));
+            [[unroll]] for (int frame = 0; frame < 2; ++frame) {
+                if (frame == 0 ? !usable(f.pixel, ringStart(ring) + k) : !previous || !usable(f.pixel, kTaps + ringStart(ring) + k))
+                    continue;
+                float s = dot(frame == 0 ? sPoint[i] : sPrevPoint[i], m) - base;
+                // A lit point is outside the blocked strip (x), a blocked one outside the lit one (y).
+                int kind = (frame == 0 ? sLabel[i] : sPrevLabel[i]) == 1u ? 0 : 1;
+                [[unroll]] for (int r = ring; r <= kMaxRadius; ++r) {
+                    float b0 = kind == 0 ? bmin[r].x : bmin[r].y, b1 = kind == 0 ? bmax[r].x : bmax[r].y;
+                    if (s >= b0 && s <= b1) bad |= 1u << uint(8 * kind + r);
+                    else if (s < b0) {
+                        if (kind == 0) L1[r].x = max(L1[r].x, s);
+                        else L1[r].y = max(L1[r].y, s);
+                    } else {
+                        if (kind == 0) L2[r].x = min(L2[r].x, s);
+                        else L2[r].y = min(L2[r].y, s);
+                    }
+                }
+            }
+        }
+    [[unroll]] for (int r = 1; r <= kMaxRadius; ++r)
+        [[unroll]] for (int kind = 0; kind < 2; ++kind) {
+            float b0 = kind == 0 ? bmin[r].x : bmin[r].y, b1 = kind == 0 ? bmax[r].x : bmax[r].y;
+            float l1 = kind == 0 ? L1[r].x : L1[r].y, l2 = kind == 0 ? L2[r].x : L2[r].y;
+            if ((bad & (1u << uint(8 * kind + r))) != 0u || b0 >= kHuge || l1 <= -kHuge || l2 >= kHuge) continue;
+            float inside = meanProfile(b1, l2, h) - meanProfile(l1, b0, h);
+            float weight = (b0 - l1) * (l2 - b1);
+            sums[r - 1] += vec2(weight * (kind == 1 ? inside : 1.0 - inside), weight);
+        }
 }
 
 // The fitted visibility over a slot's items' sums (`items` of them from sItemSums[first]): the
@@ -391,25 +420,42 @@ float prepareFit(uint layer, ivec2 c, out uint slot) {
     LightView v;
     if (!viewLight(layer, P.xyz, n, v)) return -1.0;
     float footprint = pixelFootprint(P.xyz);
+    // A face the light straddles, none of whose rays met an occluder: the part above the horizon
+    // (its rays carry no point, but still show an occluder).
+    if (straddlesHorizon(layer, P.xyz, n)) {
+        bool occluded = false;
+        [[unroll]] for (int r = 0; r <= kMaxRadius; ++r)
+            for (int k = 0; k < ringTaps(r); ++k) {
+                ivec2 d = ringTap(r, k);
+                int i = sharedIndex(c + d);
+                occluded = occluded || (sRaw[i].x <= 0.5 && sRaw[i].y > 0.0 &&
+                                        sameSurface(sPosition[i], sNormal[i], P.xyz, n, footprint, d));
+            }
+        return occluded ? -1.0 : aboveHorizon(v, n);
+    }
+    // Both labels within the 5x5 at all, of any surface: most pixels of a listed tile have not.
+    uint seen = 0u;
+    [[unroll]] for (int r = 0; r <= 2; ++r)
+        for (int k = 0; k < ringTaps(r); ++k) {
+            uint label = sLabel[sharedIndex(c + ringTap(r, k))];
+            if (label < 2u) seen |= 1u << label;
+        }
+    if (seen != 3u) return -1.0;
     // The occluder's distance: the mean over the window's blocked rays that met one. And
-    // whether the pixel's 5x5 pixels hold both labels: every penumbra pixel's do but for the
-    // widest penumbrae' middles, and most pixels of a tile an edge crosses do not. And which
-    // taps are usable points of this surface, and the labels' centroids.
+    // whether the pixel's 5x5 pixels of its own surface hold both labels: every penumbra
+    // pixel's do but for the widest penumbrae' middles. And which taps are usable points of
+    // this surface, and the labels' centroids.
     bool previous = previousRaysValid(layer);
     [[unroll]] for (int k = 0; k < 6; ++k) sUsable[gl_LocalInvocationIndex][k] = 0u;
     vec2 hits = vec2(0.0);
     vec4 litSum = vec4(0.0), blockedSum = vec4(0.0);
-    bool blockedNear = false, litNear = false, occluded = false;
+    bool blockedNear = false, litNear = false;
     [[unroll]] for (int r = 0; r <= kMaxRadius; ++r)
         for (int k = 0; k < ringTaps(r); ++k) {
             ivec2 d = ringTap(r, k);
             int bit = ringStart(r) + k, i = sharedIndex(c + d);
             uint label = sLabel[i];
-            bool same = sameSurface(sPosition[i], sNormal[i], P.xyz, n, footprint, d);
-            // A ray of this surface that met an occluder (labelled or not: on a face the light
-            // straddles, rays carry no point but still show an occluder).
-            occluded = occluded || (same && sRaw[i].x <= 0.5 && sRaw[i].y > 0.0);
-            if (label < 2u && same) {
+            if (label < 2u && sameSurface(sPosition[i], sNormal[i], P.xyz, n, footprint, d)) {
                 sUsable[gl_LocalInvocationIndex][bit >> 5] |= 1u << uint(bit & 31);
                 if (label == 1u) {
                     litNear = litNear || r <= 2;
@@ -424,8 +470,6 @@ float prepareFit(uint layer, ivec2 c, out uint slot) {
             if (previous && sPrevLabel[i] < 2u && sameSurface(sPrevPosition[i], sPrevNormal[i], P.xyz, n, footprint, d))
                 sUsable[gl_LocalInvocationIndex][bit >> 5] |= 1u << uint(bit & 31);
         }
-    // A face the light straddles, none of whose rays met an occluder: the part above the horizon.
-    if (straddlesHorizon(layer, P.xyz, n)) return occluded ? -1.0 : aboveHorizon(v, n);
     if (!blockedNear || !litNear) return -1.0;
     float t = hits.x / hits.y;
     if (penumbraPixels(layer, P.xyz, t) >= kMaxFitWidth) return -1.0;
@@ -461,9 +505,8 @@ void fitLight(uint layer, ivec2 px, ivec2 c) {
     for (uint first = 0u; first < slots; first += halfSlotsPerRound) {  // uniform
         uint slot = first + item / kHalfChunks;
         if (slot < slots) {
-            const int per = kAngles / int(kHalfChunks), a0 = int(item % kHalfChunks) * per;
             vec2 sums[kMaxRadius];
-            halfPlaneSums(fitFrame(layer, slot), previous, a0, a0 + per, sums);
+            halfPlaneSums(fitFrame(layer, slot), previous, int(item % kHalfChunks) * kHalfAngles, sums);
             sItemSums[item] = sums;
         }
         barrier();
@@ -480,9 +523,8 @@ void fitLight(uint layer, ivec2 px, ivec2 c) {
     for (uint first = 0u; first < stripSlots; first += stripSlotsPerRound) {  // uniform
         uint strip = first + item / kStripChunks;
         if (strip < stripSlots) {
-            const int per = kAngles / int(kStripChunks), a0 = int(item % kStripChunks) * per;
             vec2 sums[kMaxRadius];
-            stripSums(fitFrame(layer, sStripSlot[strip]), previous, a0, a0 + per, sums);
+            stripSums(fitFrame(layer, sStripSlot[strip]), previous, int(item % kStripChunks), sums);
             sItemSums[item] = sums;
         }
         barrier();
