@@ -75,6 +75,7 @@ shared vec4 sPrevPosition[kSide * kSide];
 shared vec3 sPrevNormal[kSide * kSide];
 shared uint sPrevLabel[kSide * kSide];
 shared vec3 sPrevPoint[kSide * kSide];
+shared uint sBoundary[kSide * kSide];  // bit 0: this frame's point can bound an edge, bit 1: last frame's
 shared uint sSeen;                     // bit 0 some lit sample, bit 1 some blocked one
 shared ivec2 sShift;                   // last frame's window: this tile's moved by this
 
@@ -165,6 +166,26 @@ void loadLight(uint layer) {
                 sPrevPoint[i] = edgePoint(p, layer, Q.xyz, nQ, t, 1u);
             }
         }
+    }
+    barrier();
+    // Which points can bound an edge at all (sBoundary): those with a point of another label
+    // (the same frame's) within 2 pixels. A point deeper inside its label's region lies behind
+    // its neighbours along every orientation that fits, by more than the points' offsets from
+    // their pixels (a fraction of the penumbra) can undo, so the largest blocked and the
+    // smallest lit projections are the boundary's. Measured (the 0.53-degree sun at 1080p): the
+    // same figures to 0.001; within 1 pixel the first frame's leaks grew from 0.11% to 0.13%
+    // (offsets at grazing angles reach past a neighbour).
+    for (uint i = gl_LocalInvocationIndex; i < uint(kSide * kSide); i += threads) {
+        ivec2 local = ivec2(int(i) % kSide, int(i) / kSide);
+        uint own = sLabel[i], prevOwn = sPrevLabel[i], flags = 0u;
+        for (int y = -2; y <= 2; ++y)
+            for (int x = -2; x <= 2; ++x) {
+                ivec2 l = local + ivec2(x, y);
+                if (any(lessThan(l, ivec2(0))) || any(greaterThanEqual(l, ivec2(kSide)))) continue;
+                if (sLabel[sharedIndex(l)] != own) flags |= 1u;
+                if (sPrevLabel[sharedIndex(l)] != prevOwn) flags |= 2u;
+            }
+        sBoundary[i] = flags;
     }
     barrier();
 }
@@ -301,8 +322,10 @@ void halfPlaneSums(FitFrame f, bool previous, int a0, out vec2 sums[kMaxRadius])
     [[unroll]] for (int r = 0; r <= kMaxRadius; ++r) {
         for (int k = 0; k < ringTaps(r); ++k) {
             int i = sharedIndex(f.c + ringTap(r, k));
+            uint boundary = sBoundary[i];
             [[unroll]] for (int frame = 0; frame < 2; ++frame) {
-                if (frame == 0 ? !usable(f.pixel, ringStart(r) + k) : !previous || !usable(f.pixel, kTaps + ringStart(r) + k))
+                if ((boundary & (1u << frame)) == 0u ||
+                    (frame == 0 ? !usable(f.pixel, ringStart(r) + k) : !previous || !usable(f.pixel, kTaps + ringStart(r) + k)))
                     continue;
                 vec3 p = frame == 0 ? sPoint[i] : sPrevPoint[i];
                 if ((frame == 0 ? sLabel[i] : sPrevLabel[i]) == 1u) {
@@ -344,8 +367,10 @@ void stripSums(FitFrame f, bool previous, int a, out vec2 sums[kMaxRadius]) {
     [[unroll]] for (int r = 0; r <= kMaxRadius; ++r) {
         for (int k = 0; k < ringTaps(r); ++k) {
             int i = sharedIndex(f.c + ringTap(r, k));
+            uint boundary = sBoundary[i];
             [[unroll]] for (int frame = 0; frame < 2; ++frame) {
-                if (frame == 0 ? !usable(f.pixel, ringStart(r) + k) : !previous || !usable(f.pixel, kTaps + ringStart(r) + k))
+                if ((boundary & (1u << frame)) == 0u ||
+                    (frame == 0 ? !usable(f.pixel, ringStart(r) + k) : !previous || !usable(f.pixel, kTaps + ringStart(r) + k)))
                     continue;
                 float s = dot(frame == 0 ? sPoint[i] : sPrevPoint[i], m) - base;
                 if ((frame == 0 ? sLabel[i] : sPrevLabel[i]) == 1u) {
@@ -368,8 +393,10 @@ void stripSums(FitFrame f, bool previous, int a, out vec2 sums[kMaxRadius]) {
     [[unroll]] for (int ring = 0; ring <= kMaxRadius; ++ring)
         for (int k = 0; k < ringTaps(ring); ++k) {
             int i = sharedIndex(f.c + ringTap(ring, k));
+            uint boundary = sBoundary[i];
             [[unroll]] for (int frame = 0; frame < 2; ++frame) {
-                if (frame == 0 ? !usable(f.pixel, ringStart(ring) + k) : !previous || !usable(f.pixel, kTaps + ringStart(ring) + k))
+                if ((boundary & (1u << frame)) == 0u ||
+                    (frame == 0 ? !usable(f.pixel, ringStart(ring) + k) : !previous || !usable(f.pixel, kTaps + ringStart(ring) + k)))
                     continue;
                 float s = dot(frame == 0 ? sPoint[i] : sPrevPoint[i], m) - base;
                 // A lit point is outside the blocked strip (x), a blocked one outside the lit one (y).
