@@ -133,10 +133,15 @@ void loadLight(uint layer) {
     bool previous = previousRaysValid(layer);
     int labelLayer = int(layer) / VOLTEX_DENOISE_LABELS_PER_TEXEL;
     uint labelShift = 2u * (layer % uint(VOLTEX_DENOISE_LABELS_PER_TEXEL));
+    // A ray whose light straddles its surface's horizon maps to no point of it (a.n near 0
+    // sends the point to infinity): no ray, for the fit.
+    for (uint i = gl_LocalInvocationIndex; i < uint(kSide * kSide); i += threads)
+        if (sLabel[i] < 2u && straddlesHorizon(layer, sPosition[i].xyz, sNormal[i])) sLabel[i] = 2u;
+    barrier();
     for (uint i = gl_LocalInvocationIndex; i < uint(kSide * kSide); i += threads) {
         ivec2 local = ivec2(int(i) % kSide, int(i) / kSide);
-        ivec2 q = origin + local;
-        // The occluder's distance: the ray's own hit, or for a lit ray its 5x5's mean.
+        // The occluder's distance: the ray's own hit, or for a lit ray its 5x5's mean (kept in
+        // sRaw[i].y, which for a lit ray is no hit: nothing else reads it).
         float t = sRaw[i].y;
         if (sLabel[i] == 1u) {
             vec2 hits = vec2(0.0);
@@ -146,14 +151,11 @@ void loadLight(uint layer) {
                     if (sLabel[sharedIndex(l)] == 0u) hits += vec2(sRaw[sharedIndex(l)].y, 1.0);
                 }
             t = hits.y > 0.0 ? hits.x / hits.y : 0.0;
+            sRaw[i].y = t;
         }
-        // A ray whose light straddles its surface's horizon maps to no point of it (a.n near 0
-        // sends the point to infinity): no ray, for the fit and for next frame's.
-        if (sLabel[i] < 2u && straddlesHorizon(layer, sPosition[i].xyz, sNormal[i])) sLabel[i] = 2u;
-        sPoint[i] = sLabel[i] < 2u ? edgePoint(q, layer, sPosition[i].xyz, sNormal[i], t, 0u) : vec3(0.0);
         // Last frame's: its occluder distance is unknown (only labels are kept); this frame's
         // here stands for it (the same place, give or take the motion).
-        ivec2 p = q + sShift;
+        ivec2 p = origin + local + sShift;
         sPrevLabel[i] = 2u;
         if (previous && t > 0.0 && insideViewport(p)) {
             uint label = (texelFetch(previousLabels, ivec3(p, labelLayer), 0).x >> labelShift) & 3u;
@@ -161,10 +163,7 @@ void loadLight(uint layer) {
             vec3 nQ = normalize(texelFetch(gPrevNormal, p, 0).xyz);
             sPrevPosition[i] = Q;
             sPrevNormal[i] = nQ;
-            if (label < 2u && Q.w != 0.0 && !straddlesHorizon(layer, Q.xyz, nQ)) {
-                sPrevLabel[i] = label;
-                sPrevPoint[i] = edgePoint(p, layer, Q.xyz, nQ, t, 1u);
-            }
+            if (label < 2u && Q.w != 0.0 && !straddlesHorizon(layer, Q.xyz, nQ)) sPrevLabel[i] = label;
         }
     }
     barrier();
@@ -186,6 +185,12 @@ void loadLight(uint layer) {
                 if (sPrevLabel[sharedIndex(l)] != prevOwn) flags |= 2u;
             }
         sBoundary[i] = flags;
+        // Only those need their points (the sample sequence recomputed, this frame's and last
+        // frame's).
+        ivec2 q = origin + local;
+        if ((flags & 1u) != 0u && own < 2u) sPoint[i] = edgePoint(q, layer, sPosition[i].xyz, sNormal[i], sRaw[i].y, 0u);
+        if ((flags & 2u) != 0u && prevOwn < 2u)
+            sPrevPoint[i] = edgePoint(q + sShift, layer, sPrevPosition[i].xyz, sPrevNormal[i], sRaw[i].y, 1u);
     }
     barrier();
 }
@@ -484,20 +489,22 @@ float prepareFit(uint layer, ivec2 c, out uint slot) {
             uint label = sLabel[i];
             if (label < 2u && sameSurface(sPosition[i], sNormal[i], P.xyz, n, footprint, d)) {
                 sUsable[gl_LocalInvocationIndex][bit >> 5] |= 1u << uint(bit & 31);
+                // The centroids over the points that can bound an edge (the others have none).
+                vec4 point = (sBoundary[i] & 1u) != 0u ? vec4(sPoint[i], 1.0) : vec4(0.0);
                 if (label == 1u) {
                     litNear = litNear || r <= 2;
-                    litSum += vec4(sPoint[i], 1.0);
+                    litSum += point;
                 } else {
                     hits += vec2(sRaw[i].y, 1.0);
                     blockedNear = blockedNear || r <= 2;
-                    blockedSum += vec4(sPoint[i], 1.0);
+                    blockedSum += point;
                 }
             }
             bit += kTaps;
             if (previous && sPrevLabel[i] < 2u && sameSurface(sPrevPosition[i], sPrevNormal[i], P.xyz, n, footprint, d))
                 sUsable[gl_LocalInvocationIndex][bit >> 5] |= 1u << uint(bit & 31);
         }
-    if (!blockedNear || !litNear) return -1.0;
+    if (!blockedNear || !litNear || litSum.w == 0.0 || blockedSum.w == 0.0) return -1.0;
     float t = hits.x / hits.y;
     if (penumbraPixels(layer, P.xyz, t) >= kMaxFitWidth) return -1.0;
     vec3 u1 = normalize(abs(n.z) < 0.9 ? cross(n, vec3(0.0, 0.0, 1.0)) : cross(n, vec3(1.0, 0.0, 0.0)));
