@@ -50,6 +50,9 @@ layout(std430, set = 0, binding = VOLTEX_BINDING_DENOISE_FIT_LIST) readonly buff
 } fitList;
 ivec2 gTile;  // the item's tile
 
+// The strip fit's widest window: 5x5 (a bar's two edges are close; on the 0.53-degree sun at
+// 1080p wider windows changed no figure by 0.001, and cost half the stage on lavapipe).
+const int kStripRadius = 2;
 const int kMaxRadius = 4;        // the widest window: 9x9 pixels
 const int kAngles = 32;          // edge orientations over half a turn (5.6 degrees apart)
 const float kFitFrames = VOLTEX_EDGE_FIT_FRAMES;
@@ -356,7 +359,7 @@ void halfPlaneSums(FitFrame f, bool previous, int a0, out vec2 sums[kMaxRadius])
 // bars, a slat. Per orientation the inside points' range [bmin, bmax] must hold no outside
 // point; c1 then lies in [L1, bmin] and c2 in [bmax, L2], L1 and L2 the nearest outside points
 // beyond it, and the pixel sees the share of the disc outside (or inside) the strip. Windows
-// from radius kMaxRadius down to 1 (a bar's two edges are close). One orientation `a` of the
+// from radius kStripRadius down to 1. One orientation `a` of the
 // half turn (a strip along m is the one along -m), both kinds of strip at once (index: the
 // inside label); sums as halfPlaneSums().
 void stripSums(FitFrame f, bool previous, int a, out vec2 sums[kMaxRadius]) {
@@ -367,9 +370,9 @@ void stripSums(FitFrame f, bool previous, int a, out vec2 sums[kMaxRadius]) {
     float h = halfExtent(f, m2);
     // Each label's range per window (rings accumulated outward): the inside range of the
     // strip whose inside holds that label.
-    vec2 bmin[kMaxRadius + 1], bmax[kMaxRadius + 1], L1[kMaxRadius + 1], L2[kMaxRadius + 1];
+    vec2 bmin[kStripRadius + 1], bmax[kStripRadius + 1], L1[kStripRadius + 1], L2[kStripRadius + 1];
     vec2 lo = vec2(kHuge), hi = vec2(-kHuge);
-    [[unroll]] for (int r = 0; r <= kMaxRadius; ++r) {
+    [[unroll]] for (int r = 0; r <= kStripRadius; ++r) {
         for (int k = 0; k < ringTaps(r); ++k) {
             int i = sharedIndex(f.c + ringTap(r, k));
             uint boundary = sBoundary[i];
@@ -395,7 +398,7 @@ void stripSums(FitFrame f, bool previous, int a, out vec2 sums[kMaxRadius]) {
     // Every point is outside the strip of the other label: bit r (x) / 8 + r (y), an outside
     // point within window r's inside range.
     uint bad = 0u;
-    [[unroll]] for (int ring = 0; ring <= kMaxRadius; ++ring)
+    [[unroll]] for (int ring = 0; ring <= kStripRadius; ++ring)
         for (int k = 0; k < ringTaps(ring); ++k) {
             int i = sharedIndex(f.c + ringTap(ring, k));
             uint boundary = sBoundary[i];
@@ -406,7 +409,7 @@ void stripSums(FitFrame f, bool previous, int a, out vec2 sums[kMaxRadius]) {
                 float s = dot(frame == 0 ? sPoint[i] : sPrevPoint[i], m) - base;
                 // A lit point is outside the blocked strip (x), a blocked one outside the lit one (y).
                 int kind = (frame == 0 ? sLabel[i] : sPrevLabel[i]) == 1u ? 0 : 1;
-                [[unroll]] for (int r = ring; r <= kMaxRadius; ++r) {
+                [[unroll]] for (int r = ring; r <= kStripRadius; ++r) {
                     float b0 = kind == 0 ? bmin[r].x : bmin[r].y, b1 = kind == 0 ? bmax[r].x : bmax[r].y;
                     if (s >= b0 && s <= b1) bad |= 1u << uint(8 * kind + r);
                     else if (s < b0) {
@@ -419,7 +422,7 @@ void stripSums(FitFrame f, bool previous, int a, out vec2 sums[kMaxRadius]) {
                 }
             }
         }
-    [[unroll]] for (int r = 1; r <= kMaxRadius; ++r)
+    [[unroll]] for (int r = 1; r <= kStripRadius; ++r)
         [[unroll]] for (int kind = 0; kind < 2; ++kind) {
             float b0 = kind == 0 ? bmin[r].x : bmin[r].y, b1 = kind == 0 ? bmax[r].x : bmax[r].y;
             float l1 = kind == 0 ? L1[r].x : L1[r].y, l2 = kind == 0 ? L2[r].x : L2[r].y;
