@@ -40,7 +40,13 @@
 #include "shadow_sample_sequence.glsl"
 #include "shared/edge_fit.h"
 
-layout(local_size_x = VOLTEX_DENOISE_TILE, local_size_y = VOLTEX_DENOISE_TILE) in;
+// Four invocations per pixel of the 8x8 tile: the first 64 are the pixels; all of them load
+// the window and sweep (kThreads items a round). With one per pixel a tile with many pixels to
+// fit swept for many rounds while the rest of the GPU had finished (its time was the slowest
+// tile's); four shorten them fourfold, and keep four times the warps resident.
+const uint kPixels = VOLTEX_DENOISE_TILE * VOLTEX_DENOISE_TILE;
+const uint kThreads = 4u * kPixels;
+layout(local_size_x = kThreads) in;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_OUTPUT, rg16f) uniform image2DArray filtered;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_PREV_LABELS) uniform utexture2DArray previousLabels;
 // The work list (edge_fit.h): one workgroup per item, a tile and a light.
@@ -70,12 +76,12 @@ const float kHuge = 3.0e38;
 // the same for every pixel that fits it. Last frame's too (labels, surface, points), over the
 // same window shifted by the tile's motion, where last frame's rays are valid.
 shared vec4 sPosition[kSide * kSide];  // w 0: background
-shared vec3 sNormal[kSide * kSide];
+shared uint sNormal[kSide * kSide];     // octahedral, packSnorm2x16 (normalOf())
 shared vec2 sRaw[kSide * kSide];       // visibility, hit distance
 shared uint sLabel[kSide * kSide];
 shared vec3 sPoint[kSide * kSide];
 shared vec4 sPrevPosition[kSide * kSide];
-shared vec3 sPrevNormal[kSide * kSide];
+shared uint sPrevNormal[kSide * kSide];
 shared uint sPrevLabel[kSide * kSide];
 shared vec3 sPrevPoint[kSide * kSide];
 shared uint sBoundary[kSide * kSide];  // bit 0: this frame's point can bound an edge, bit 1: last frame's
@@ -84,13 +90,29 @@ shared ivec2 sShift;                   // last frame's window: this tile's moved
 
 int sharedIndex(ivec2 local) { return local.y * kSide + local.x; }
 
+// Unit normals in 32 bits (octahedral): the window's normals at a third of vec3's shared memory.
+uint packNormal(vec3 n) {
+    n /= abs(n.x) + abs(n.y) + abs(n.z);
+    vec2 e = n.z >= 0.0 ? n.xy : (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
+    return packSnorm2x16(e);
+}
+vec3 unpackNormal(uint bits) {
+    vec2 e = unpackSnorm2x16(bits);
+    vec3 n = vec3(e, 1.0 - abs(e.x) - abs(e.y));
+    float t = max(-n.z, 0.0);
+    n.xy += vec2(n.x >= 0.0 ? -t : t, n.y >= 0.0 ? -t : t);
+    return normalize(n);
+}
+vec3 normalOf(int i) { return unpackNormal(sNormal[i]); }
+vec3 prevNormalOf(int i) { return unpackNormal(sPrevNormal[i]); }
+
 void loadGeometry() {
     ivec2 origin = gTile * VOLTEX_DENOISE_TILE - kMaxRadius;
-    for (uint i = gl_LocalInvocationIndex; i < uint(kSide * kSide); i += gl_WorkGroupSize.x * gl_WorkGroupSize.y) {
+    for (uint i = gl_LocalInvocationIndex; i < uint(kSide * kSide); i += kThreads) {
         ivec2 q = origin + ivec2(int(i) % kSide, int(i) / kSide);
         bool inside = insideViewport(q);
         sPosition[i] = inside ? texelFetch(gPosition, q, 0) : vec4(0.0);
-        sNormal[i] = inside ? normalize(texelFetch(gNormal, q, 0).xyz) : vec3(0.0, 0.0, 1.0);
+        sNormal[i] = packNormal(inside ? normalize(texelFetch(gNormal, q, 0).xyz) : vec3(0.0, 0.0, 1.0));
     }
     if (gl_LocalInvocationIndex == 0u) {
         ivec2 centre = clamp(origin + kSide / 2, ivec2(0), ivec2(shadowLights.viewport.xy) - 1);
@@ -122,7 +144,7 @@ vec3 edgePoint(ivec2 q, uint layer, vec3 P, vec3 n, float t, uint framesBack) {
 // in uniform control flow; ends with a barrier.
 void loadLight(uint layer) {
     ivec2 origin = gTile * VOLTEX_DENOISE_TILE - kMaxRadius;
-    const uint threads = gl_WorkGroupSize.x * gl_WorkGroupSize.y;
+    const uint threads = kThreads;
     for (uint i = gl_LocalInvocationIndex; i < uint(kSide * kSide); i += threads) {
         ivec2 q = origin + ivec2(int(i) % kSide, int(i) / kSide);
         vec2 raw = insideViewport(q) ? texelFetch(stageInput, ivec3(q, int(layer)), 0).xy : vec2(1.0, 0.0);
@@ -139,7 +161,7 @@ void loadLight(uint layer) {
     // A ray whose light straddles its surface's horizon maps to no point of it (a.n near 0
     // sends the point to infinity): no ray, for the fit.
     for (uint i = gl_LocalInvocationIndex; i < uint(kSide * kSide); i += threads)
-        if (sLabel[i] < 2u && straddlesHorizon(layer, sPosition[i].xyz, sNormal[i])) sLabel[i] = 2u;
+        if (sLabel[i] < 2u && straddlesHorizon(layer, sPosition[i].xyz, normalOf(int(i)))) sLabel[i] = 2u;
     barrier();
     for (uint i = gl_LocalInvocationIndex; i < uint(kSide * kSide); i += threads) {
         ivec2 local = ivec2(int(i) % kSide, int(i) / kSide);
@@ -165,7 +187,7 @@ void loadLight(uint layer) {
             vec4 Q = texelFetch(gPrevPosition, p, 0);
             vec3 nQ = normalize(texelFetch(gPrevNormal, p, 0).xyz);
             sPrevPosition[i] = Q;
-            sPrevNormal[i] = nQ;
+            sPrevNormal[i] = packNormal(nQ);
             if (label < 2u && Q.w != 0.0 && !straddlesHorizon(layer, Q.xyz, nQ)) sPrevLabel[i] = label;
         }
     }
@@ -191,9 +213,9 @@ void loadLight(uint layer) {
         // Only those need their points (the sample sequence recomputed, this frame's and last
         // frame's).
         ivec2 q = origin + local;
-        if ((flags & 1u) != 0u && own < 2u) sPoint[i] = edgePoint(q, layer, sPosition[i].xyz, sNormal[i], sRaw[i].y, 0u);
+        if ((flags & 1u) != 0u && own < 2u) sPoint[i] = edgePoint(q, layer, sPosition[i].xyz, normalOf(int(i)), sRaw[i].y, 0u);
         if ((flags & 2u) != 0u && prevOwn < 2u)
-            sPrevPoint[i] = edgePoint(q + sShift, layer, sPrevPosition[i].xyz, sPrevNormal[i], sRaw[i].y, 1u);
+            sPrevPoint[i] = edgePoint(q + sShift, layer, sPrevPosition[i].xyz, prevNormalOf(int(i)), sRaw[i].y, 1u);
     }
     barrier();
 }
@@ -237,8 +259,7 @@ bool sameSurface(vec4 Q, vec3 nQ, vec3 P, vec3 n, float footprint, ivec2 d) {
 // 8r pixels that a window of radius r adds), with the ring loops unrolled so that every
 // per-ring value is a register; tap k of ring r is bit ringStart(r) + k.
 const int kTaps = (2 * kMaxRadius + 1) * (2 * kMaxRadius + 1);
-const uint kThreads = VOLTEX_DENOISE_TILE * VOLTEX_DENOISE_TILE;
-shared uint sUsable[kThreads][6];
+shared uint sUsable[kPixels][6];
 int ringStart(int r) { return r == 0 ? 0 : (2 * r - 1) * (2 * r - 1); }
 int ringTaps(int r) { return r == 0 ? 1 : 8 * r; }
 ivec2 ringTap(int r, int k) {
@@ -256,11 +277,14 @@ bool usable(uint pixel, int bit) { return (sUsable[pixel][bit >> 5] & (1u << uin
 // item's per-window sums go to sItemSums; the slot's pixel adds them up.
 const uint kHalfChunks = 4u;    // 8 orientations an item: 16 slots a round
 const uint kStripChunks = 32u;  // 1 orientation (both strip kinds) an item: 2 slots a round
-shared uint sSlotPixel[kThreads];   // the pixel's local index
-shared vec2 sSlotFit[kThreads];     // its occluder distance and the half-turn's start angle
+shared uint sSlotPixel[kPixels];   // the pixel's index in the tile
+shared vec2 sSlotFit[kPixels];     // its occluder distance and the half-turn's start angle
 shared uint sSlots, sStripSlots;
-shared uint sStripSlot[kThreads];   // strip slot -> slot
-shared vec2 sItemSums[kThreads][kMaxRadius];  // per window radius 1..kMaxRadius: numerator, denominator
+shared uint sStripSlot[kPixels];   // strip slot -> slot
+// Per window radius (numerator, denominator): the straight edge's 2..kMaxRadius, the strip's
+// 1..kStripRadius, from index 0.
+const int kSums = kMaxRadius - 1;
+shared vec2 sItemSums[kThreads][kSums];
 
 // Everything an item needs of its slot's pixel: where it is, its surface's plane (u1, u2) and
 // the disc's half-extent along an in-plane direction m, h(m) = extent |(m.B1p, m.B2p)| (the
@@ -279,7 +303,7 @@ FitFrame fitFrame(uint layer, uint slot) {
     f.pixel = sSlotPixel[slot];
     f.c = ivec2(int(f.pixel) % VOLTEX_DENOISE_TILE, int(f.pixel) / VOLTEX_DENOISE_TILE) + kMaxRadius;
     f.P = sPosition[sharedIndex(f.c)].xyz;
-    vec3 n = sNormal[sharedIndex(f.c)];
+    vec3 n = normalOf(sharedIndex(f.c));
     float t = sSlotFit[slot].x;
     f.theta0 = sSlotFit[slot].y;
     LightView v;
@@ -310,10 +334,10 @@ float halfExtent(FitFrame f, vec2 m2) { return f.extent * length(vec2(dot(m2, f.
 // radius r (2 .. kMaxRadius) the offsets that fit, [l, u], weight the pixel's profile across
 // them: the visible share at offset c is F(-c / h). An item's kHalfAngles orientations of the
 // half turn from `a0`, side by side in registers (each point is read once for all of them);
-// sums[r - 1] = (numerator, denominator).
+// sums[r - 2] = (numerator, denominator).
 const int kHalfAngles = kAngles / int(kHalfChunks);
-void halfPlaneSums(FitFrame f, bool previous, int a0, out vec2 sums[kMaxRadius]) {
-    [[unroll]] for (int r = 0; r < kMaxRadius; ++r) sums[r] = vec2(0.0);
+void halfPlaneSums(FitFrame f, bool previous, int a0, out vec2 sums[kSums]) {
+    [[unroll]] for (int r = 0; r < kSums; ++r) sums[r] = vec2(0.0);
     // Every lit point projects beyond every blocked one along an edge's normal, so it lies
     // within 90 degrees of the lit points' mean minus the blocked ones': half a turn around it.
     vec3 m[kHalfAngles];
@@ -349,7 +373,7 @@ void halfPlaneSums(FitFrame f, bool previous, int a0, out vec2 sums[kMaxRadius])
                 if (l[j] > -kHuge && u[j] < kHuge && u[j] > l[j]) {
                     vec2 m2;
                     orientation(f, f.theta0, a0 + j, m2);
-                    sums[r - 1] += vec2((u[j] - l[j]) * meanProfile(-u[j], -l[j], halfExtent(f, m2)), u[j] - l[j]);
+                    sums[r - 2] += vec2((u[j] - l[j]) * meanProfile(-u[j], -l[j], halfExtent(f, m2)), u[j] - l[j]);
                 }
     }
 }
@@ -362,8 +386,8 @@ void halfPlaneSums(FitFrame f, bool previous, int a0, out vec2 sums[kMaxRadius])
 // from radius kStripRadius down to 1. One orientation `a` of the
 // half turn (a strip along m is the one along -m), both kinds of strip at once (index: the
 // inside label); sums as halfPlaneSums().
-void stripSums(FitFrame f, bool previous, int a, out vec2 sums[kMaxRadius]) {
-    [[unroll]] for (int r = 0; r < kMaxRadius; ++r) sums[r] = vec2(0.0);
+void stripSums(FitFrame f, bool previous, int a, out vec2 sums[kSums]) {
+    [[unroll]] for (int r = 0; r < kSums; ++r) sums[r] = vec2(0.0);
     vec2 m2;
     vec3 m = orientation(f, 0.0, a, m2);
     float base = dot(f.P, m);
@@ -433,15 +457,16 @@ void stripSums(FitFrame f, bool previous, int a, out vec2 sums[kMaxRadius]) {
         }
 }
 
-// The fitted visibility over a slot's items' sums (`items` of them from sItemSums[first]): the
-// largest window (radius kMaxRadius down to minRadius) some edge fits; -1 where none does.
-float combineSums(uint first, uint items, int minRadius) {
-    vec2 sums[kMaxRadius];
-    [[unroll]] for (int r = 0; r < kMaxRadius; ++r) sums[r] = vec2(0.0);
+// The fitted visibility over a slot's items' sums (`items` of them from sItemSums[first], window
+// radius r at index r - minRadius): the largest window (radius maxRadius down to minRadius)
+// some edge fits; -1 where none does.
+float combineSums(uint first, uint items, int minRadius, int maxRadius) {
+    vec2 sums[kSums];
+    [[unroll]] for (int r = 0; r < kSums; ++r) sums[r] = vec2(0.0);
     for (uint k = 0u; k < items; ++k)
-        [[unroll]] for (int r = 0; r < kMaxRadius; ++r) sums[r] += sItemSums[first + k][r];
-    [[unroll]] for (int r = kMaxRadius; r >= 1; --r)
-        if (r >= minRadius && sums[r - 1].y > 0.0) return clamp(sums[r - 1].x / sums[r - 1].y, 0.0, 1.0);
+        [[unroll]] for (int r = 0; r < kSums; ++r) sums[r] += sItemSums[first + k][r];
+    for (int r = maxRadius; r >= minRadius; --r)
+        if (sums[r - minRadius].y > 0.0) return clamp(sums[r - minRadius].x / sums[r - minRadius].y, 0.0, 1.0);
     return -1.0;
 }
 
@@ -451,7 +476,7 @@ float combineSums(uint first, uint items, int minRadius) {
 float prepareFit(uint layer, ivec2 c, out uint slot) {
     slot = 0u;
     vec4 P = sPosition[sharedIndex(c)];
-    vec3 n = sNormal[sharedIndex(c)];
+    vec3 n = normalOf(sharedIndex(c));
     LightView v;
     if (!viewLight(layer, P.xyz, n, v)) return -1.0;
     float footprint = pixelFootprint(P.xyz);
@@ -464,7 +489,7 @@ float prepareFit(uint layer, ivec2 c, out uint slot) {
                 ivec2 d = ringTap(r, k);
                 int i = sharedIndex(c + d);
                 occluded = occluded || (sRaw[i].x <= 0.5 && sRaw[i].y > 0.0 &&
-                                        sameSurface(sPosition[i], sNormal[i], P.xyz, n, footprint, d));
+                                        sameSurface(sPosition[i], normalOf(i), P.xyz, n, footprint, d));
             }
         return occluded ? -1.0 : aboveHorizon(v, n);
     }
@@ -490,7 +515,7 @@ float prepareFit(uint layer, ivec2 c, out uint slot) {
             ivec2 d = ringTap(r, k);
             int bit = ringStart(r) + k, i = sharedIndex(c + d);
             uint label = sLabel[i];
-            if (label < 2u && sameSurface(sPosition[i], sNormal[i], P.xyz, n, footprint, d)) {
+            if (label < 2u && sameSurface(sPosition[i], normalOf(i), P.xyz, n, footprint, d)) {
                 sUsable[gl_LocalInvocationIndex][bit >> 5] |= 1u << uint(bit & 31);
                 // The centroids over the points that can bound an edge (the others have none).
                 vec4 point = (sBoundary[i] & 1u) != 0u ? vec4(sPoint[i], 1.0) : vec4(0.0);
@@ -504,7 +529,7 @@ float prepareFit(uint layer, ivec2 c, out uint slot) {
                 }
             }
             bit += kTaps;
-            if (previous && sPrevLabel[i] < 2u && sameSurface(sPrevPosition[i], sPrevNormal[i], P.xyz, n, footprint, d))
+            if (previous && sPrevLabel[i] < 2u && sameSurface(sPrevPosition[i], prevNormalOf(i), P.xyz, n, footprint, d))
                 sUsable[gl_LocalInvocationIndex][bit >> 5] |= 1u << uint(bit & 31);
         }
     if (!blockedNear || !litNear || litSum.w == 0.0 || blockedSum.w == 0.0) return -1.0;
@@ -522,14 +547,18 @@ float prepareFit(uint layer, ivec2 c, out uint slot) {
 // The item's light over its tile: this frame's rays loaded, the fit (prepared per pixel, swept
 // by items, see kHalfChunks) blended into the filtered value at the pixel. Called in uniform
 // control flow (the barriers).
-void fitLight(uint layer, ivec2 px, ivec2 c) {
+void fitLight(uint layer) {
     loadLight(layer);
-    int i = sharedIndex(c);
     if (sSeen != 3u) return;  // uniform: nothing to fit (the list holds a superset)
+    // The first kPixels invocations are the tile's pixels.
+    const bool pixel = gl_LocalInvocationIndex < kPixels;
+    ivec2 local = ivec2(int(gl_LocalInvocationIndex) % VOLTEX_DENOISE_TILE, int(gl_LocalInvocationIndex) / VOLTEX_DENOISE_TILE);
+    ivec2 px = gTile * VOLTEX_DENOISE_TILE + local, c = local + kMaxRadius;
+    int i = sharedIndex(c);
     ivec3 id = ivec3(px, int(layer));
     float weight = 0.0, fit = -1.0;
     uint mySlot = 0u;
-    if (insideViewport(px) && sPosition[i].w != 0.0) {
+    if (pixel && insideViewport(px) && sPosition[i].w != 0.0) {
         float history = texelFetch(stageAux, id, 0).w;
         weight = clamp(1.0 - (history - 1.0) / kFitFrames, 0.0, 1.0);
         if (weight > 0.0) fit = prepareFit(layer, c, mySlot);
@@ -542,7 +571,7 @@ void fitLight(uint layer, ivec2 px, ivec2 c) {
     for (uint first = 0u; first < slots; first += halfSlotsPerRound) {  // uniform
         uint slot = first + item / kHalfChunks;
         if (slot < slots) {
-            vec2 sums[kMaxRadius];
+            vec2 sums[kSums];
             halfPlaneSums(fitFrame(layer, slot), previous, int(item % kHalfChunks) * kHalfAngles, sums);
             sItemSums[item] = sums;
         }
@@ -550,7 +579,7 @@ void fitLight(uint layer, ivec2 px, ivec2 c) {
         if (item < halfSlotsPerRound && first + item < slots) {
             // Slot first + item's sums are items kHalfChunks * item ...; its result goes back to
             // its pixel through sSlotFit.y (its start angle is no longer needed).
-            float value = combineSums(item * kHalfChunks, kHalfChunks, 2);
+            float value = combineSums(item * kHalfChunks, kHalfChunks, 2, kMaxRadius);
             sSlotFit[first + item].y = value;
             if (value < 0.0) sStripSlot[atomicAdd(sStripSlots, 1u)] = first + item;
         }
@@ -560,13 +589,13 @@ void fitLight(uint layer, ivec2 px, ivec2 c) {
     for (uint first = 0u; first < stripSlots; first += stripSlotsPerRound) {  // uniform
         uint strip = first + item / kStripChunks;
         if (strip < stripSlots) {
-            vec2 sums[kMaxRadius];
+            vec2 sums[kSums];
             stripSums(fitFrame(layer, sStripSlot[strip]), previous, int(item % kStripChunks), sums);
             sItemSums[item] = sums;
         }
         barrier();
         if (item < stripSlotsPerRound && first + item < stripSlots)
-            sSlotFit[sStripSlot[first + item]].y = combineSums(item * kStripChunks, kStripChunks, 1);
+            sSlotFit[sStripSlot[first + item]].y = combineSums(item * kStripChunks, kStripChunks, 1, kStripRadius);
         barrier();
     }
     if (fit == -2.0) fit = sSlotFit[mySlot].y;
@@ -582,7 +611,6 @@ void main() {
     uint code = fitList.items[item];
     uint tile = code & VOLTEX_EDGE_FIT_TILE_MASK, tilesX = (uint(shadowLights.viewport.x) + VOLTEX_DENOISE_TILE - 1u) / VOLTEX_DENOISE_TILE;
     gTile = ivec2(tile % tilesX, tile / tilesX);
-    ivec2 px = gTile * VOLTEX_DENOISE_TILE + ivec2(gl_LocalInvocationID.xy);
     if (gl_LocalInvocationIndex == 0u) {
         sSeen = 0u;
         sSlots = 0u;
@@ -590,5 +618,5 @@ void main() {
     }
     loadGeometry();
     barrier();  // the geometry is loaded, the counters cleared
-    fitLight(code >> VOLTEX_EDGE_FIT_LAYER_SHIFT, px, ivec2(gl_LocalInvocationID.xy) + kMaxRadius);
+    fitLight(code >> VOLTEX_EDGE_FIT_LAYER_SHIFT);
 }
