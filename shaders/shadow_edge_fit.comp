@@ -34,8 +34,13 @@
 // spatial stages resolve). The fit replaces the filtered value while the pixel's history is
 // short and fades out over kFitFrames frames (by then a still pixel's own samples know its
 // visibility better). Input: this frame's raw (visibility, hit distance) per light; aux:
-// this frame's accumulation (its history length); the output is the spatial stages' result,
-// rewritten in place.
+// this frame's accumulation (its history length); last frame's ray labels (the temporal stage
+// keeps them); the output is the spatial stages' result, rewritten in place.
+//
+// One workgroup per item of the temporal stage's work list (edge_fit.h): a tile and a light
+// with a pixel to fit. Per item: the window loaded (loadGeometry(), loadLight()), each pixel
+// prepared (prepareFit(): the gates, its usable taps), then the sweep shared out over the
+// workgroup (kHalfChunks), then the strip fit for the pixels no straight edge fits.
 #include "shadow_denoise_common.glsl"
 #include "shadow_sample_sequence.glsl"
 #include "shared/edge_fit.h"

@@ -13,13 +13,16 @@
 //             the straight edge this frame's and last frame's rays (their known directions)
 //             bound, and the light's profile across it at the pixel's centre, in place of the
 //             filtered value
-// Every stage is one workgroup per 8x8 tile that loops over the lights.
+// Every stage is one workgroup per 8x8 tile that loops over the lights, but the edge fit: one
+// workgroup per tile and light of the work list the temporal stage appends (edge_fit.h),
+// dispatched indirectly, since only tiles an edge crosses have anything to fit.
 //
 // Inputs : raw visibility (RtSoftShadowPass), the G-buffer (position, normal, motion), last
 //          frame's position and normal (the pipeline's history), ShadowLightsUniform.
 // Outputs: denoised visibility, RG16F array (x), a layer per light, written whole each frame.
 // Persistent: the two accumulation arrays and the edge fit's two ray-label arrays (2 bits per
-// light: blocked, lit, no ray), each ping-pong: this frame's and the last one's.
+// light: blocked, lit, no ray; the temporal stage writes this frame's), each ping-pong: this
+// frame's and the last one's; the edge fit's work list, rebuilt each frame.
 #pragma once
 
 #include <functional>
