@@ -282,7 +282,7 @@ bool usable(uint pixel, int bit) { return (sUsable[pixel][bit >> 5] & (1u << uin
 // item's per-window sums go to sItemSums; the slot's pixel adds them up.
 const uint kHalfChunks = 4u;    // 8 orientations an item: 16 slots a round
 const uint kStripChunks = 32u;  // 1 orientation (both strip kinds) an item: 2 slots a round
-shared uint sSlotPixel[kPixels];   // the pixel's index in the tile; bit 8: its 3x3 holds both labels
+shared uint sSlotPixel[kPixels];   // the pixel's index in the tile
 shared vec2 sSlotFit[kPixels];     // its occluder distance and the half-turn's start angle
 shared uint sSlots, sStripSlots;
 shared uint sStripSlot[kPixels];   // strip slot -> slot
@@ -305,7 +305,7 @@ struct FitFrame {
 };
 FitFrame fitFrame(uint layer, uint slot) {
     FitFrame f;
-    f.pixel = sSlotPixel[slot] & 0xFFu;
+    f.pixel = sSlotPixel[slot];
     f.c = ivec2(int(f.pixel) % VOLTEX_DENOISE_TILE, int(f.pixel) / VOLTEX_DENOISE_TILE) + kMaxRadius;
     f.P = sPosition[sharedIndex(f.c)].xyz;
     vec3 n = normalOf(sharedIndex(f.c));
@@ -498,13 +498,15 @@ float prepareFit(uint layer, ivec2 c, out uint slot) {
             }
         return occluded ? -1.0 : aboveHorizon(v, n);
     }
-    // Both labels within the 5x5 at all, of any surface: most pixels of a listed tile have not.
-    uint seen = 0u, seen3 = 0u;
-    [[unroll]] for (int r = 0; r <= 2; ++r)
+    // Only next to the edge: both labels within the 3x3 (of any surface; most pixels of a
+    // listed tile have not). Pixels farther out (within the 5x5, as until 2026-12-24 (c)) took
+    // a third more of the stage's work on lavapipe and changed the 0.53-degree sun at 1080p by
+    // under 0.001 (the first frame's leaks 0.102% -> 0.109%).
+    uint seen = 0u;
+    [[unroll]] for (int r = 0; r <= 1; ++r)
         for (int k = 0; k < ringTaps(r); ++k) {
             uint label = sLabel[sharedIndex(c + ringTap(r, k))];
             if (label < 2u) seen |= 1u << label;
-            if (label < 2u && r <= 1) seen3 |= 1u << label;
         }
     if (seen != 3u) return -1.0;
     // The occluder's distance: the mean over the window's blocked rays that met one. And
@@ -545,7 +547,7 @@ float prepareFit(uint layer, ivec2 c, out uint slot) {
     vec3 u2 = cross(n, u1);
     vec3 towardLit = litSum.xyz / litSum.w - blockedSum.xyz / blockedSum.w;
     slot = atomicAdd(sSlots, 1u);
-    sSlotPixel[slot] = gl_LocalInvocationIndex | (seen3 == 3u ? 0x100u : 0u);
+    sSlotPixel[slot] = gl_LocalInvocationIndex;
     sSlotFit[slot] = vec2(t, atan(dot(towardLit, u2), dot(towardLit, u1)) - 0.5 * kPi);
     return -2.0;
 }
@@ -587,8 +589,7 @@ void fitLight(uint layer) {
             // its pixel through sSlotFit.y (its start angle is no longer needed).
             float value = combineSums(item * kHalfChunks, kHalfChunks, 2, kMaxRadius);
             sSlotFit[first + item].y = value;
-            // The strip fit only next to the edge (3x3): farther out it changed no figure by 0.001.
-            if (value < 0.0 && (sSlotPixel[first + item] & 0x100u) != 0u) sStripSlot[atomicAdd(sStripSlots, 1u)] = first + item;
+            if (value < 0.0) sStripSlot[atomicAdd(sStripSlots, 1u)] = first + item;
         }
         barrier();
     }
