@@ -499,7 +499,7 @@ float prepareFit(uint layer, ivec2 c, out uint slot) {
         return occluded ? -1.0 : aboveHorizon(v, n);
     }
     // Only next to the edge: both labels within the 3x3 (of any surface; most pixels of a
-    // listed tile have not). Pixels farther out (within the 5x5, as until 2026-12-24 (c)) took
+    // listed tile have not). Pixels farther out (within the 5x5, as before) took
     // a third more of the stage's work on lavapipe and changed the 0.53-degree sun at 1080p by
     // under 0.001 (the first frame's leaks 0.102% -> 0.109%).
     uint seen = 0u;

@@ -26,9 +26,8 @@ layout(set = 0, binding = VOLTEX_BINDING_DENOISE_SIDE_OUTPUT, rg16f) uniform wri
 // With the edge fit on (RenderSettings::edgeFit: this shader's second pipeline), this stage also
 // keeps this frame's ray labels for the fit's next frame (2 bits per light, 16 lights a texel)
 // and lists the tiles the fit must look at (edge_fit.h), from what it reads anyway: per light,
-// bit 0 a lit ray within the tile's raw window (the tile and kClampRadius around it, which
-// holds every 5x5 the fit needs both labels in), bit 1 a blocked one, bit 2 a pixel of the tile
-// within the fit's frames.
+// bit 0 a lit ray within the tile and 1 pixel around it (every 3x3 the fit needs both labels
+// in), bit 1 a blocked one, bit 2 a pixel of the tile within the fit's frames.
 layout(constant_id = 0) const bool kEdgeFit = false;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_LABELS, r32ui) uniform writeonly uimage2DArray labels;
 layout(std430, set = 0, binding = VOLTEX_BINDING_DENOISE_FIT_LIST) buffer EdgeFitList {
@@ -198,7 +197,9 @@ void loadRawWindow(uint layer) {
         ivec2 q = clamp(origin + local, ivec2(0), ivec2(shadowLights.viewport.xy) - 1);
         float v = texelFetch(stageInput, ivec3(q, int(layer)), 0).x;
         sRaw[local.y][local.x] = v;
-        if (kEdgeFit) atomicOr(sFitFlags[layer], v > 0.5 ? 1u : 2u);
+        // The fit's pixels hold both labels in their 3x3: the tile and 1 pixel around it.
+        bool nearTile = all(greaterThanEqual(local, ivec2(kClampRadius - 1))) && all(lessThan(local, ivec2(kClampSide - kClampRadius + 1)));
+        if (kEdgeFit && nearTile) atomicOr(sFitFlags[layer], v > 0.5 ? 1u : 2u);
     }
 }
 

@@ -1,7 +1,7 @@
 // The edge fit's work list (issue 10; docs/soft_shadows.md, "The edge fit"). The denoiser's
 // temporal stage, which reads every light's rays at every pixel anyway, appends one item per
 // 8x8 tile and light that the fit must look at -- some pixel of the tile within the fit's
-// frames, and both ray labels within the fit's reach of it -- and the edge-fit stage runs one
+// frames, and both ray labels within a pixel of the tile -- and the edge-fit stage runs one
 // workgroup per item, dispatched indirectly from the header: a few percent of the tiles at
 // most, where one workgroup per tile and light held most of the GPU for tiles with nothing to
 // fit. Shared by C++ and GLSL.
