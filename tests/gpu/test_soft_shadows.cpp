@@ -313,6 +313,52 @@ TEST(SoftShadowPath, BothVariantsTraceTheSameSamples) {
     EXPECT_VALIDATION_CLEAN(*ctx);
 }
 
+// The edge fit runs only on the tiles its work list names (the temporal stage's, edge_fit.h)
+// and writes only pixels next to an edge: wherever a pixel's 3x3 rays all agree (all lit, or
+// all blocked or none), the denoised visibility with the fit is the one without it, bit for
+// bit (the temporal stage's fit pipeline, which also keeps the labels and the list,
+// accumulates the same). Next to the box's edges it does change pixels. The contact scene's
+// faces are flat and none is grazed by the sun, so no terminator face (which the fit sets
+// whatever its rays) is in view.
+TEST(SoftShadowPath, EdgeFitChangesOnlyPixelsNextToAnEdge) {
+    auto ctx = test::makeContext();
+    test::requireRayTracing(*ctx);
+    Image8 visibility[2], raw[2];
+    for (int fit = 0; fit < 2; ++fit) {
+        DemoOptions o = test::options("builtin:contact", ShadowMode::RayQuery, 320, 180);
+        o.sunAngle = 0.53f;
+        o.frames = 2;  // the second frame's fit reads the first one's labels too
+        o.edgeFit = fit == 1;
+        DemoFrame f = renderDemoFrame(*ctx, o);
+        visibility[fit] = f.pipeline->readVisibility(0);
+        raw[fit] = f.pipeline->readRawVisibility(0);
+    }
+    ASSERT_EQ(raw[0].pixels, raw[1].pixels);  // the fit does not touch the rays
+    const Image8& r = raw[0];
+    size_t near = 0, changedNear = 0, changedFar = 0;
+    for (uint32_t y = 1; y + 1 < r.height; ++y)
+        for (uint32_t x = 1; x + 1 < r.width; ++x) {
+            bool lit = false, dark = false;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const uint8_t v = r.pixels[(y + dy) * r.width + (x + dx)];
+                    lit = lit || v == 255;
+                    dark = dark || v == 0;
+                }
+            const size_t i = size_t(y) * r.width + x;
+            const bool changed = visibility[0].pixels[i] != visibility[1].pixels[i];
+            if (lit && dark) {
+                ++near;
+                changedNear += changed;
+            } else {
+                changedFar += changed;
+            }
+        }
+    EXPECT_EQ(changedFar, 0u) << "of " << r.width * r.height - near << " pixels away from any edge";
+    EXPECT_GT(changedNear, near / 10) << "of " << near << " pixels next to an edge";
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
 // The denoiser's temporal stage serves every light of a pixel in one invocation (a loop, the
 // tiles' classification per light in shared memory): with the most lights a frame holds, each
 // layer is denoised as its own light. The room's lights repeated to 64 trace the same samples
