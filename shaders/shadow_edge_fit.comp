@@ -60,6 +60,7 @@ layout(std430, set = 0, binding = VOLTEX_BINDING_DENOISE_FIT_LIST) readonly buff
     uint items[];
 } fitList;
 ivec2 gTile;  // the item's tile
+layout(constant_id = 1) const uint kRowGroups = VOLTEX_EDGE_FIT_ROW_GROUPS;  // (constant 0: none)
 
 // The strip fit's widest window: 5x5 (a bar's two edges are close; on the 0.53-degree sun at
 // 1080p wider windows changed no figure by 0.001, and cost half the stage on lavapipe).
@@ -614,7 +615,7 @@ void fitLight(uint layer) {
 }
 
 void main() {
-    uint item = gl_WorkGroupID.y * VOLTEX_EDGE_FIT_ROW_GROUPS + gl_WorkGroupID.x;
+    uint item = gl_WorkGroupID.y * kRowGroups + gl_WorkGroupID.x;
     if (item >= fitList.header.dispatch.w) return;  // uniform: the last row's tail
     uint code = fitList.items[item];
     uint tile = code & VOLTEX_EDGE_FIT_TILE_MASK, tilesX = (uint(shadowLights.viewport.x) + VOLTEX_DENOISE_TILE - 1u) / VOLTEX_DENOISE_TILE;

@@ -29,6 +29,7 @@ layout(set = 0, binding = VOLTEX_BINDING_DENOISE_SIDE_OUTPUT, rg16f) uniform wri
 // bit 0 a lit ray within the tile and 1 pixel around it (every 3x3 the fit needs both labels
 // in), bit 1 a blocked one, bit 2 a pixel of the tile within the fit's frames.
 layout(constant_id = 0) const bool kEdgeFit = false;
+layout(constant_id = 1) const uint kRowGroups = VOLTEX_EDGE_FIT_ROW_GROUPS;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_LABELS, r32ui) uniform writeonly uimage2DArray labels;
 layout(std430, set = 0, binding = VOLTEX_BINDING_DENOISE_FIT_LIST) buffer EdgeFitList {
     EdgeFitListHeader header;
@@ -40,8 +41,8 @@ void appendFitItem(uint layer) {
     uint tilesX = (uint(shadowLights.viewport.x) + VOLTEX_DENOISE_TILE - 1u) / VOLTEX_DENOISE_TILE;
     uint i = atomicAdd(fitList.header.dispatch.w, 1u);
     fitList.items[i] = (gl_WorkGroupID.y * tilesX + gl_WorkGroupID.x) | (layer << VOLTEX_EDGE_FIT_LAYER_SHIFT);
-    atomicMax(fitList.header.dispatch.x, min(i + 1u, VOLTEX_EDGE_FIT_ROW_GROUPS));
-    atomicMax(fitList.header.dispatch.y, i / VOLTEX_EDGE_FIT_ROW_GROUPS + 1u);
+    atomicMax(fitList.header.dispatch.x, min(i + 1u, kRowGroups));
+    atomicMax(fitList.header.dispatch.y, i / kRowGroups + 1u);
 }
 
 const float kMaxHistory = 32.0;

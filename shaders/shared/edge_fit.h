@@ -10,7 +10,8 @@
 #include "interop.h"
 
 // Workgroups per dispatch row: x stays below 65535, the least maxComputeWorkGroupCount[0]
-// Vulkan allows; more items take more rows (y).
+// Vulkan allows; more items take more rows (y). Both shaders take it as specialization
+// constant 1 (RenderSettings::edgeFitRowGroups: tests make rows short to reach later rows).
 #define VOLTEX_EDGE_FIT_ROW_GROUPS 32768u
 // An item: the tile's index (row-major over the viewport's tiles) | the light's layer << 26.
 #define VOLTEX_EDGE_FIT_LAYER_SHIFT 26u

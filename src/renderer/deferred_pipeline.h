@@ -79,6 +79,9 @@ struct RenderSettings {
     // The denoiser's edge fit (docs/soft_shadows.md, "The edge fit"): meets the quality targets
     // for penumbrae narrower than a pixel, but costs several ms per light on an H100 as it is.
     bool edgeFit = false;
+    // Its work list's dispatch row, in workgroups (0: shaders/shared/edge_fit.h's 32768); tests
+    // set a few so that a small frame's list takes several rows.
+    uint32_t edgeFitRowGroups = 0;
     // docs/images.md: a manual exposure (EV100), else automatic from the frame's luminance;
     // FXAA on the final view.
     std::optional<float> exposureEv100;

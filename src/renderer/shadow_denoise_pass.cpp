@@ -71,10 +71,12 @@ void ShadowDenoisePass::setInputs(const Inputs& in) {
                                 " KiB of compute shared memory; this device has " +
                                 std::to_string(ctx_.properties().limits.maxComputeSharedMemorySize / 1024) + " KiB.",
                             2);
-        edgeFit_ = createComputePipeline(ctx_, layout_, "shadow_edge_fit.comp");
-        // The temporal stage with kEdgeFit: it also keeps the labels and lists the fit's tiles.
-        const uint32_t edgeFitOn = 1;
-        temporalFit_ = createComputePipeline(ctx_, layout_, "shadow_temporal.comp", {&edgeFitOn, 1});
+        // Constant 1: the list's dispatch row; the temporal stage's constant 0 (kEdgeFit): it
+        // also keeps the labels and lists the fit's tiles.
+        const uint32_t rows = in.edgeFitRowGroups ? in.edgeFitRowGroups : VOLTEX_EDGE_FIT_ROW_GROUPS;
+        const uint32_t fitConstants[] = {0, rows}, temporalConstants[] = {1, rows};
+        edgeFit_ = createComputePipeline(ctx_, layout_, "shadow_edge_fit.comp", fitConstants);
+        temporalFit_ = createComputePipeline(ctx_, layout_, "shadow_temporal.comp", temporalConstants);
     }
     const uint32_t w = in.gbuffer->width, h = in.gbuffer->height, layers = in.layers;
     for (Image* image : {&accumulation_[0], &accumulation_[1], &tileInfo_, &alongImage_, &output_, &labels_[0], &labels_[1]})

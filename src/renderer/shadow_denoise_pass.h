@@ -43,6 +43,7 @@ public:
         const Image* raw;  // RG16F array, `layers` layers
         const PerFrameUniform* lights;
         uint32_t layers;
+        uint32_t edgeFitRowGroups = 0;  // RenderSettings::edgeFitRowGroups (0: edge_fit.h's)
     };
 
     explicit ShadowDenoisePass(const GpuContext& ctx);

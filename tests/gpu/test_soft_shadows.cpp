@@ -359,6 +359,35 @@ TEST(SoftShadowPath, EdgeFitChangesOnlyPixelsNextToAnEdge) {
     EXPECT_VALIDATION_CLEAN(*ctx);
 }
 
+// The fit's work list is dispatched in rows (edge_fit.h: 32768 workgroups, below Vulkan's least
+// maxComputeWorkGroupCount[0]); a frame with more items takes more rows. Rows of 3 make the
+// contact scene's list take many: the image equals the one-row image bit for bit (so every
+// row's items ran, each once, at its own tile), and differs from the image without the fit.
+TEST(SoftShadowPath, EdgeFitListSpansDispatchRows) {
+    auto ctx = test::makeContext();
+    test::requireRayTracing(*ctx);
+    Scene scene = loadScene("builtin:contact");
+    scene.light.angularDiameter = glm::radians(0.53f);
+    Image8 visibility[3];
+    for (int run = 0; run < 3; ++run) {
+        RenderSettings rs;
+        rs.width = 320;
+        rs.height = 180;
+        rs.backend = ShadowBackend::RayQuery;
+        rs.ibl.enabled = false;
+        rs.ssgi = false;
+        rs.edgeFit = run < 2;
+        rs.edgeFitRowGroups = run == 1 ? 3 : 0;
+        DeferredPipeline p(*ctx, scene, rs);
+        p.submitFrame();
+        p.submitFrame();
+        visibility[run] = p.readVisibility(0);
+    }
+    EXPECT_EQ(visibility[1].pixels, visibility[0].pixels);
+    EXPECT_NE(visibility[2].pixels, visibility[0].pixels);
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
 // The denoiser's temporal stage serves every light of a pixel in one invocation (a loop, the
 // tiles' classification per light in shared memory): with the most lights a frame holds, each
 // layer is denoised as its own light. The room's lights repeated to 64 trace the same samples
