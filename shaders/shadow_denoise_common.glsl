@@ -25,6 +25,9 @@ bool insideViewport(ivec2 px) {
 // the light's reach, or below the horizon: those the soft pass counts 0 without tracing).
 uint rayLabel(vec4 P, vec2 raw) { return P.w == 0.0 ? 2u : raw.x > 0.5 ? 1u : raw.y > 0.0 ? 0u : 2u; }
 
+// Tiles (VOLTEX_DENOISE_TILE wide) per row of the viewport.
+uint viewportTilesX() { return (uint(shadowLights.viewport.x) + VOLTEX_DENOISE_TILE - 1u) / VOLTEX_DENOISE_TILE; }
+
 // World size of a pixel at P (perspective: grows with the distance to the camera).
 float pixelFootprint(vec3 P) { return length(P - shadowLights.camera.xyz) * shadowLights.camera.w; }
 

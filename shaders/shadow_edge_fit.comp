@@ -618,8 +618,8 @@ void main() {
     uint item = gl_WorkGroupID.y * kRowGroups + gl_WorkGroupID.x;
     if (item >= fitList.header.dispatch.w) return;  // uniform: the last row's tail
     uint code = fitList.items[item];
-    uint tile = code & VOLTEX_EDGE_FIT_TILE_MASK, tilesX = (uint(shadowLights.viewport.x) + VOLTEX_DENOISE_TILE - 1u) / VOLTEX_DENOISE_TILE;
-    gTile = ivec2(tile % tilesX, tile / tilesX);
+    uint tile = code & VOLTEX_EDGE_FIT_TILE_MASK;
+    gTile = ivec2(tile % viewportTilesX(), tile / viewportTilesX());
     if (gl_LocalInvocationIndex == 0u) {
         sSeen = 0u;
         sSlots = 0u;

@@ -38,9 +38,8 @@ layout(std430, set = 0, binding = VOLTEX_BINDING_DENOISE_FIT_LIST) buffer EdgeFi
 shared uint sFitFlags[VOLTEX_MAX_SHADOW_LIGHTS];
 
 void appendFitItem(uint layer) {
-    uint tilesX = (uint(shadowLights.viewport.x) + VOLTEX_DENOISE_TILE - 1u) / VOLTEX_DENOISE_TILE;
     uint i = atomicAdd(fitList.header.dispatch.w, 1u);
-    fitList.items[i] = (gl_WorkGroupID.y * tilesX + gl_WorkGroupID.x) | (layer << VOLTEX_EDGE_FIT_LAYER_SHIFT);
+    fitList.items[i] = (gl_WorkGroupID.y * viewportTilesX() + gl_WorkGroupID.x) | (layer << VOLTEX_EDGE_FIT_LAYER_SHIFT);
     atomicMax(fitList.header.dispatch.x, min(i + 1u, kRowGroups));
     atomicMax(fitList.header.dispatch.y, i / kRowGroups + 1u);
 }

@@ -137,6 +137,11 @@ constexpr Access kBufferUpdate{VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2
 // Storage buffers read by shaders (the G-buffer's triangle fetch).
 constexpr Access bufferRead(VkPipelineStageFlags2 stages) { return {stages, VK_ACCESS_2_SHADER_STORAGE_READ_BIT}; }
 constexpr Access bufferWrite(VkPipelineStageFlags2 stages) { return {stages, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT}; }
+// A buffer that is both an indirect dispatch's arguments and read by the shader it launches.
+constexpr Access indirectAndBufferRead(VkPipelineStageFlags2 stages) {
+    return {VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | stages,
+            VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT};
+}
 // Atomics on a storage buffer (counters).
 constexpr Access bufferReadWrite(VkPipelineStageFlags2 stages) {
     return {stages, VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT};

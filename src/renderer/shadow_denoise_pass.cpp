@@ -119,13 +119,17 @@ void ShadowDenoisePass::setInputs(const Inputs& in) {
     }
 }
 
-void ShadowDenoisePass::dispatch(CommandRecorder& rec, VkPipeline pipeline, VkDescriptorSet set) const {
+void ShadowDenoisePass::bind(CommandRecorder& rec, VkPipeline pipeline, VkDescriptorSet set) const {
     const uint32_t offset = in_.lights->offset(rec.frame());
     vkCmdBindPipeline(rec, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
     vkCmdBindDescriptorSets(rec, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set, 1, &offset);
-    // Every stage runs one workgroup per tile, which loops over the lights: a workgroup per tile
-    // and light (until 2026-12-15 for the spatial stages) cost more to launch than most of them
-    // had to do.
+}
+
+void ShadowDenoisePass::dispatch(CommandRecorder& rec, VkPipeline pipeline, VkDescriptorSet set) const {
+    bind(rec, pipeline, set);
+    // Every stage but the edge fit runs one workgroup per tile, which loops over the lights: a
+    // workgroup per tile and light (until 2026-12-15 for the spatial stages) cost more to launch
+    // than most of them had to do.
     vkCmdDispatch(rec, groups(in_.gbuffer->width, VOLTEX_DENOISE_TILE), groups(in_.gbuffer->height, VOLTEX_DENOISE_TILE),
                   1);
 }
@@ -134,9 +138,6 @@ void ShadowDenoisePass::record(CommandRecorder& rec, const std::function<void(co
     using namespace access;
     const Access sampled = sampledRead(kCompute);
     const Access store = storageWrite(kCompute);
-    // The edge fit's list: its header the indirect dispatch, its items read by the shader.
-    const Access kIndirectAndStorageRead{VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT | kCompute,
-                                         VK_ACCESS_2_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT};
     const GBuffer& g = *in_.gbuffer;
     const uint32_t p = parity_;
     const Image& current = accumulation_[p];
@@ -190,11 +191,9 @@ void ShadowDenoisePass::record(CommandRecorder& rec, const std::function<void(co
     // Rewrites the filtered output in place where an edge fits this frame's and last frame's
     // rays (the accumulation gives the history length), one workgroup per listed tile and light.
     rec.require({read(*in_.raw, sampled), read(current, sampled), write(output_, storageReadWrite(kCompute)),
-                 read(labels_[1 - p], sampled), read(fitList_, kIndirectAndStorageRead)});
-    const uint32_t offset = in_.lights->offset(rec.frame());
-    vkCmdBindPipeline(rec, VK_PIPELINE_BIND_POINT_COMPUTE, edgeFit_);
-    vkCmdBindDescriptorSets(rec, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &edgeFitSets_.sets[p], 1, &offset);
-    vkCmdDispatchIndirect(rec, fitList_, 0);
+                 read(labels_[1 - p], sampled), read(fitList_, indirectAndBufferRead(kCompute))});
+    bind(rec, edgeFit_, edgeFitSets_.sets[p]);
+    vkCmdDispatchIndirect(rec, fitList_, 0);  // the list's header (edge_fit.h)
     parity_ = 1 - p;
 }
 

@@ -62,7 +62,8 @@ private:
     };
     void writeSet(VkDescriptorSet set, const Image& input, const Image& aux, const Image& output,
                   const Image& sideOutput, const Image& labels, const Image& previousLabels) const;
-    void dispatch(CommandRecorder& rec, VkPipeline pipeline, VkDescriptorSet set) const;
+    void bind(CommandRecorder& rec, VkPipeline pipeline, VkDescriptorSet set) const;
+    void dispatch(CommandRecorder& rec, VkPipeline pipeline, VkDescriptorSet set) const;  // one workgroup per tile
 
     const GpuContext& ctx_;
     Inputs in_{};
