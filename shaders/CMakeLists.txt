@@ -5,6 +5,7 @@ voltex_add_shaders(TARGET voltex_shaders SOURCES
   rt_soft_shadow.comp rt_soft_shadow.rgen rt_soft_shadow.rmiss rt_soft_shadow.rchit
   transparent.comp transparent.rgen transparent.rmiss transparent.rchit
   shadow_temporal.comp shadow_spatial_along.comp shadow_spatial_across.comp shadow_edge_fit.comp
+  shadow_edge_fit_lanes8.comp
   history_copy.comp
   ibl_environment.comp ibl_downsample.comp ibl_irradiance.comp ibl_prefilter.comp ibl_brdf_lut.comp
   ssgi_prepare.comp ssgi_trace.comp ssgi_denoise.comp ssgi_upsample.comp

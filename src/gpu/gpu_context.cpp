@@ -245,8 +245,19 @@ GpuContext::GpuContext(const GpuContextOptions& options) : validation_(options.v
         *ptail = &rtPipelineProps_;
         ptail = &rtPipelineProps_.pNext;
     }
-    if (hasAs) *ptail = &accelProps_;
+    if (hasAs) {
+        *ptail = &accelProps_;
+        ptail = &accelProps_.pNext;
+    }
+    VkPhysicalDeviceSubgroupProperties subgroupProps{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES};
+    VkPhysicalDeviceSubgroupSizeControlProperties subgroupSizeProps{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_SIZE_CONTROL_PROPERTIES};
+    subgroupProps.pNext = &subgroupSizeProps;
+    *ptail = &subgroupProps;
     vkGetPhysicalDeviceProperties2(physical_, &props2);
+    // Vulkan 1.3 (required above) has subgroup size control core: minSubgroupSize is set.
+    subgroups_ = {subgroupProps.subgroupSize, subgroupSizeProps.minSubgroupSize, subgroupSizeProps.maxSubgroupSize,
+                  (subgroupProps.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) ? subgroupProps.supportedOperations : 0u};
     properties_ = props2.properties;
     auto cap = [](auto& limit, auto lower) {
         if (lower != 0 && lower < limit) limit = lower;
@@ -255,6 +266,9 @@ GpuContext::GpuContext(const GpuContextOptions& options) : validation_(options.v
     cap(properties_.limits.maxComputeWorkGroupCount[0], options.limitCaps.maxComputeWorkGroupCountX);
     cap(accelProps_.maxPrimitiveCount, options.limitCaps.maxPrimitiveCount);
     cap(accelProps_.maxInstanceCount, options.limitCaps.maxInstanceCount);
+    cap(properties_.limits.maxComputeSharedMemorySize, options.limitCaps.maxComputeSharedMemorySize);
+    if (options.limitCaps.computeSubgroupOperations != 0)
+        subgroups_.computeOperations &= options.limitCaps.computeSubgroupOperations;
     if (options.presentation && !hasExtension(deviceExts, VK_KHR_SWAPCHAIN_EXTENSION_NAME))
         throw UserError(std::string(properties_.deviceName) + " lacks VK_KHR_swapchain (cannot present to a window)");
     rtPipelineProps_.pNext = nullptr;

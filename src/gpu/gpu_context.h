@@ -39,6 +39,10 @@ struct GpuContextOptions {
         uint32_t maxComputeWorkGroupCountX = 0;  // maxComputeWorkGroupCount[0]
         uint64_t maxPrimitiveCount = 0;          // acceleration structures
         uint64_t maxInstanceCount = 0;
+        uint32_t maxComputeSharedMemorySize = 0;
+        // Not a limit but a set: when non-zero, compute shaders have only these of the device's
+        // subgroup operations (VkSubgroupFeatureFlagBits).
+        uint32_t computeSubgroupOperations = 0;
     } limitCaps;
     // Presentation (the viewer): extra instance extensions (VK_KHR_surface and the window
     // system's, as glfwGetRequiredInstanceExtensions names them) and, with `presentation`,
@@ -134,6 +138,13 @@ public:
     const VkPhysicalDeviceAccelerationStructurePropertiesKHR& accelProperties() const {
         return accelProps_;
     }
+    // Subgroups in compute shaders: the usual size, the smallest a pipeline may get, and the
+    // operations (VkSubgroupFeatureFlagBits) compute shaders have.
+    struct Subgroups {
+        uint32_t size = 0, minSize = 0, maxSize = 0;
+        VkSubgroupFeatureFlags computeOperations = 0;
+    };
+    const Subgroups& subgroups() const { return subgroups_; }
     std::string deviceName() const { return properties_.deviceName; }
     std::string driverInfo() const { return driverInfo_; }  // e.g. "NVIDIA 580.95.05"
     bool validationEnabled() const { return validation_; }
@@ -218,6 +229,7 @@ private:
     VkPhysicalDeviceProperties properties_{};
     VkPhysicalDeviceRayTracingPipelinePropertiesKHR rtPipelineProps_{};
     VkPhysicalDeviceAccelerationStructurePropertiesKHR accelProps_{};
+    Subgroups subgroups_;
     std::string driverInfo_;
     ValidationCounters counters_;
 };

@@ -63,19 +63,33 @@ void ShadowDenoisePass::writeSet(VkDescriptorSet set, const Image& input, const 
 void ShadowDenoisePass::setInputs(const Inputs& in) {
     in_ = in;
     // Only when asked for: the edge fit's shader is large (lavapipe compiles it for seconds) and
-    // holds about 30 KB of shared memory per workgroup, more than the 16 KB Vulkan guarantees.
+    // holds about 24 KB of shared memory per workgroup, more than the 16 KB Vulkan guarantees.
     if (in.edgeFit && !edgeFit_) {
-        constexpr uint32_t kEdgeFitSharedBytes = 30 * 1024;
+        // By count 22,036 B; 24,084 B where a compiler pads its vec3 arrays to 16 bytes.
+        constexpr uint32_t kEdgeFitSharedBytes = 24 * 1024;
         if (ctx_.properties().limits.maxComputeSharedMemorySize < kEdgeFitSharedBytes)
             throw UserError("--edge-fit needs " + std::to_string(kEdgeFitSharedBytes / 1024) +
                                 " KiB of compute shared memory; this device has " +
                                 std::to_string(ctx_.properties().limits.maxComputeSharedMemorySize / 1024) + " KiB.",
                             2);
+        // The sweep runs a subgroup per pixel (shadow_edge_fit.glsl): it needs these subgroup
+        // operations, and its arrays are sized for the smallest subgroup a pipeline may get.
+        const VkSubgroupFeatureFlags ops = VK_SUBGROUP_FEATURE_BASIC_BIT | VK_SUBGROUP_FEATURE_VOTE_BIT |
+                                           VK_SUBGROUP_FEATURE_ARITHMETIC_BIT | VK_SUBGROUP_FEATURE_BALLOT_BIT |
+                                           VK_SUBGROUP_FEATURE_SHUFFLE_BIT;
+        const GpuContext::Subgroups& subgroups = ctx_.subgroups();
+        // Its two variants: for subgroups of 32-128 invocations, and of 8-32.
+        const bool wide = subgroups.minSize >= 32;
+        if ((subgroups.computeOperations & ops) != ops || subgroups.minSize < 8 || (!wide && subgroups.maxSize > 32))
+            throw UserError("--edge-fit needs subgroups of at least 8 invocations with vote, arithmetic, ballot and "
+                            "shuffle operations in compute shaders; this device lacks them.",
+                            2);
         // Constant 1: the list's dispatch row; the temporal stage's constant 0 (kEdgeFit): it
         // also keeps the labels and lists the fit's tiles.
         const uint32_t rows = in.edgeFitRowGroups ? in.edgeFitRowGroups : VOLTEX_EDGE_FIT_ROW_GROUPS;
         const uint32_t fitConstants[] = {0, rows}, temporalConstants[] = {1, rows};
-        edgeFit_ = createComputePipeline(ctx_, layout_, "shadow_edge_fit.comp", fitConstants);
+        edgeFit_ = createComputePipeline(
+            ctx_, layout_, wide ? "shadow_edge_fit.comp" : "shadow_edge_fit_lanes8.comp", fitConstants);
         temporalFit_ = createComputePipeline(ctx_, layout_, "shadow_temporal.comp", temporalConstants);
     }
     const uint32_t w = in.gbuffer->width, h = in.gbuffer->height, layers = in.layers;

@@ -88,5 +88,34 @@ TEST(DeviceLimits, SkinningPastTheWorkgroupCountLimitDeformsEveryVertex) {
     EXPECT_GT(moved, 50u) << "the pose at t = 1 must differ from t = 0 for the comparison to mean anything";
 }
 
+// The edge fit (--edge-fit) needs more compute shared memory than Vulkan guarantees and
+// subgroup ballots and shuffles; a device without them is refused in one sentence, not run.
+TEST(DeviceLimits, EdgeFitWithoutItsSharedMemoryOrSubgroupOperationsIsRefused) {
+    auto refusal = [](const GpuContextOptions::LimitCaps& caps) {
+        auto ctx = test::makeContext(0, caps);
+        test::requireRayTracing(*ctx);
+        DemoOptions o = test::options("builtin:default", ShadowMode::RayQuery, 64, 36);
+        o.edgeFit = true;
+        const std::string e = userErrorOf([&] { renderDemoFrame(*ctx, o); });
+        EXPECT_VALIDATION_CLEAN(*ctx);
+        return e;
+    };
+    GpuContextOptions::LimitCaps small;
+    small.maxComputeSharedMemorySize = 16384;  // Vulkan's least
+    const std::string memory = refusal(small);
+    EXPECT_NE(memory.find("--edge-fit needs 24 KiB of compute shared memory; this device has 16 KiB."), std::string::npos)
+        << memory;
+    GpuContextOptions::LimitCaps noShuffle;
+    noShuffle.computeSubgroupOperations = VK_SUBGROUP_FEATURE_BASIC_BIT | VK_SUBGROUP_FEATURE_VOTE_BIT |
+                                          VK_SUBGROUP_FEATURE_ARITHMETIC_BIT | VK_SUBGROUP_FEATURE_BALLOT_BIT;
+    const std::string subgroups = refusal(noShuffle);
+    EXPECT_NE(subgroups.find("--edge-fit needs subgroups of at least 8 invocations with vote, arithmetic, ballot and "
+                             "shuffle operations"),
+              std::string::npos)
+        << subgroups;
+    // And with the device's own, it renders.
+    EXPECT_EQ(refusal({}), "(no error)");
+}
+
 }  // namespace
 }  // namespace voltex

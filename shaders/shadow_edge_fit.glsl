@@ -1,0 +1,694 @@
+#extension GL_EXT_samplerless_texture_functions : require
+#extension GL_EXT_control_flow_attributes : require
+#extension GL_KHR_shader_subgroup_basic : require
+#extension GL_KHR_shader_subgroup_vote : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
+#extension GL_KHR_shader_subgroup_ballot : require
+#extension GL_KHR_shader_subgroup_shuffle : require
+// Denoiser stage 4: the edge fit (docs/soft_shadows.md, "The edge fit"). The spatial stages
+// average samples; across a ramp a fraction of a pixel wide that cannot tell where within it a
+// pixel's centre lies, and on the first frames of any penumbra it is noise. But this frame's
+// rays say more than their mean: each pixel's one ray went toward a known point of the light
+// (the sample sequence is recomputed here), so whether it was blocked says on which side of
+// the hard shadow's edge a known point of the receiver lies -- the point whose ray toward the
+// light's centre passes where this ray met the occluder, P + t (e - (e.n / a.n) a) for the
+// ray's offset e from the light's axis a, an occluder t away and the receiver's normal n.
+// Those points of a window, lit or blocked, bound where a straight edge can run: for each of
+// kAngles orientations every blocked point must lie on one side and every lit one on the
+// other, which leaves an interval of offsets. Averaged over every edge that fits (uniformly
+// over orientation and offset), the pixel's visibility is the light's profile across that
+// edge at the pixel's centre: the disc's visible share at that signed distance from the edge,
+// over the disc's extent along the edge's normal (the cone of directions projected onto the
+// receiver). The largest window (radius 2..kMaxRadius) in which some edge fits is used: a
+// longer edge is known better, a curving one fits only a small window. Where no edge fits,
+// two parallel ones may (a thin occluder's shadow, or light through a gap: stripSums()); where
+// neither does (a corner, noise) the filtered value stays.
+//
+// Where the light straddles the surface's horizon and no ray of the window met an occluder,
+// visibility is the part of the light above the horizon, known exactly from the normal (a
+// faceted sphere's terminator: constant per face, which its few samples per face estimate
+// badly).
+//
+// Where nothing moved and the light did not change, last frame's rays are points too (their
+// labels kept, 2 bits per light; their directions recomputed one frame back).
+//
+// Only with one ray per pixel per frame (`--shadow-rays 1`; with more the filtered mean is
+// the better estimate) and penumbrae under kMaxFitWidth pixels face-on (wider ones the
+// spatial stages resolve). The fit replaces the filtered value while the pixel's history is
+// short and fades out over kFitFrames frames (by then a still pixel's own samples know its
+// visibility better). Input: this frame's raw (visibility, hit distance) per light; aux:
+// this frame's accumulation (its history length); last frame's ray labels (the temporal stage
+// keeps them); the output is the spatial stages' result, rewritten in place.
+//
+// One workgroup per item of the temporal stage's work list (edge_fit.h): a tile and a light
+// with a pixel to fit. Per item: the window's rays loaded (loadGeometry(), loadLight()), each
+// pixel prepared (prepareFit(): the gates that need no point), the points computed where some
+// pixel needs the sweep (loadPoints()), then one subgroup per such pixel (fitPixel()): its
+// usable points, the straight edge, else the strip.
+#include "shadow_denoise_common.glsl"
+#include "shadow_sample_sequence.glsl"
+#include "shared/edge_fit.h"
+
+// Four invocations per pixel of the 8x8 tile: the first 64 are the pixels; all of them load
+// the window, and each subgroup sweeps a pixel at a time (a tile's pixels to fit are spread over
+// its 8 subgroups of 32, or 32 of 8).
+const uint kPixels = VOLTEX_DENOISE_TILE * VOLTEX_DENOISE_TILE;
+const uint kThreads = 4u * kPixels;
+layout(local_size_x = kThreads) in;
+layout(set = 0, binding = VOLTEX_BINDING_DENOISE_OUTPUT, rg16f) uniform image2DArray filtered;
+layout(set = 0, binding = VOLTEX_BINDING_DENOISE_PREV_LABELS) uniform utexture2DArray previousLabels;
+// The work list (edge_fit.h): one workgroup per item, a tile and a light.
+layout(std430, set = 0, binding = VOLTEX_BINDING_DENOISE_FIT_LIST) readonly buffer EdgeFitList {
+    EdgeFitListHeader header;
+    uint items[];
+} fitList;
+ivec2 gTile;  // the item's tile
+layout(constant_id = 1) const uint kRowGroups = VOLTEX_EDGE_FIT_ROW_GROUPS;  // (constant 0: none)
+
+// The strip fit's widest window: 5x5 (a bar's two edges are close; on the 0.53-degree sun at
+// 1080p wider windows changed no figure by 0.001, and cost half the stage on lavapipe).
+const int kStripRadius = 2;
+const int kMaxRadius = 4;        // the widest window: 9x9 pixels
+const int kAngles = 32;          // edge orientations over half a turn (5.6 degrees apart)
+const float kFitFrames = VOLTEX_EDGE_FIT_FRAMES;
+// Penumbrae wider than this on screen (face-on: penumbraPixels()) are the spatial stages' own,
+// which resolve them within the issue's targets; the fit is for the narrow ones they cannot.
+const float kMaxFitWidth = 4.0;
+const int kSide = VOLTEX_DENOISE_TILE + 2 * kMaxRadius;
+const float kPi = 3.14159265;
+const float kHuge = 3.0e38;
+
+// The tile and its halo. Positions and normals once; per light each pixel's ray label (0
+// blocked, 1 lit, 2 no ray) and, in tiles with both labels, its point on the receiver: where
+// the ray toward the light's centre from there passes the point this pixel's ray met the
+// occluder (or, lit, would have: the occluder distance from its neighbours), in world space --
+// the same for every pixel that fits it. Last frame's too (labels, surface, points), over the
+// same window shifted by the tile's motion, where last frame's rays are valid.
+shared vec4 sPosition[kSide * kSide];  // w 0: background
+shared uint sNormal[kSide * kSide];     // octahedral, packSnorm2x16 (normalOf())
+shared vec2 sRaw[kSide * kSide];       // visibility, hit distance
+shared uint sLabel[kSide * kSide];
+shared vec3 sPoint[kSide * kSide];
+shared vec4 sPrevPosition[kSide * kSide];
+shared uint sPrevNormal[kSide * kSide];
+shared uint sPrevLabel[kSide * kSide];
+shared vec3 sPrevPoint[kSide * kSide];
+shared uint sBoundary[kSide * kSide];  // bit 0: this frame's point can bound an edge, bit 1: last frame's
+shared uint sSeen;                     // bit 0 some lit sample, bit 1 some blocked one
+shared uint sNearestHit;               // the window's nearest occluder (float bits)
+shared ivec2 sShift;                   // last frame's window: this tile's moved by this
+
+int sharedIndex(ivec2 local) { return local.y * kSide + local.x; }
+
+// Unit normals in 32 bits (octahedral): the window's normals at a third of vec3's shared memory.
+uint packNormal(vec3 n) {
+    n /= abs(n.x) + abs(n.y) + abs(n.z);
+    vec2 e = n.z >= 0.0 ? n.xy : (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
+    return packSnorm2x16(e);
+}
+vec3 unpackNormal(uint bits) {
+    vec2 e = unpackSnorm2x16(bits);
+    vec3 n = vec3(e, 1.0 - abs(e.x) - abs(e.y));
+    float t = max(-n.z, 0.0);
+    n.xy += vec2(n.x >= 0.0 ? -t : t, n.y >= 0.0 ? -t : t);
+    return normalize(n);
+}
+vec3 normalOf(int i) { return unpackNormal(sNormal[i]); }
+vec3 prevNormalOf(int i) { return unpackNormal(sPrevNormal[i]); }
+
+void loadGeometry() {
+    ivec2 origin = gTile * VOLTEX_DENOISE_TILE - kMaxRadius;
+    for (uint i = gl_LocalInvocationIndex; i < uint(kSide * kSide); i += kThreads) {
+        ivec2 q = origin + ivec2(int(i) % kSide, int(i) / kSide);
+        bool inside = insideViewport(q);
+        sPosition[i] = inside ? texelFetch(gPosition, q, 0) : vec4(0.0);
+        sNormal[i] = packNormal(inside ? normalize(texelFetch(gNormal, q, 0).xyz) : vec3(0.0, 0.0, 1.0));
+    }
+    if (gl_LocalInvocationIndex == 0u) {
+        ivec2 centre = clamp(origin + kSide / 2, ivec2(0), ivec2(shadowLights.viewport.xy) - 1);
+        sShift = ivec2(floor(texelFetch(gMotion, centre, 0).xy + 0.5));
+    }
+}
+
+// Whether last frame's rays may be fitted with this frame's: they met this frame's geometry
+// (nothing moved), the light did not change, and its sequence did not restart (last frame's
+// directions are this one's one index back).
+bool previousRaysValid(uint layer) {
+    uint params = shadowLights.lights[layer].params.y;
+    return shadowLights.rays.y != 0.0 && (params & VOLTEX_LIGHT_FLAG_RESET_HISTORY) == 0u &&
+           (params >> VOLTEX_LIGHT_FRAMES_SHIFT) >= 1u;
+}
+
+// The point on the receiver (P, n) that a ray `framesBack` frames ago from pixel q stands for:
+// P + t (e - (e.n / a.n) a), e its direction's offset from the light's axis a, t the occluder's
+// distance (see the header).
+vec3 edgePoint(ivec2 q, uint layer, vec3 P, vec3 n, float t, uint framesBack) {
+    LightView v;
+    if (!viewLight(layer, P, n, v)) return P;
+    vec3 e = sampleDirection(q, layer, v, 0u, 1u, framesBack) - v.axis;
+    return P + t * (e - (dot(e, n) / dot(v.axis, n)) * v.axis);
+}
+
+// This frame's raw samples of one light over the tile and its halo, their labels, whether they
+// hold both (sSeen) and the nearest blocked ray's occluder (sNearestHit). Called in uniform
+// control flow; ends with a barrier.
+void loadLight(uint layer) {
+    ivec2 origin = gTile * VOLTEX_DENOISE_TILE - kMaxRadius;
+    for (uint i = gl_LocalInvocationIndex; i < uint(kSide * kSide); i += kThreads) {
+        ivec2 q = origin + ivec2(int(i) % kSide, int(i) / kSide);
+        vec2 raw = insideViewport(q) ? texelFetch(stageInput, ivec3(q, int(layer)), 0).xy : vec2(1.0, 0.0);
+        sRaw[i] = raw;
+        uint label = rayLabel(sPosition[i], raw);
+        // A ray whose light straddles its surface's horizon maps to no point of it (a.n near 0
+        // sends the point to infinity): no ray, for the fit.
+        if (label < 2u && straddlesHorizon(layer, sPosition[i].xyz, normalOf(int(i)))) label = 2u;
+        sLabel[i] = label;
+        // Blocked here includes rays below the horizon: the terminator's faces are fitted too.
+        if (sPosition[i].w != 0.0) atomicOr(sSeen, raw.x > 0.5 ? 1u : 2u);
+        if (label == 0u) atomicMin(sNearestHit, floatBitsToUint(raw.y));  // positive: ordered as uints
+    }
+    barrier();
+}
+
+// The points of the window's rays (this frame's and last frame's), where some pixel of the tile
+// needs the sweep. Called in uniform control flow; ends with a barrier.
+void loadPoints(uint layer) {
+    ivec2 origin = gTile * VOLTEX_DENOISE_TILE - kMaxRadius;
+    const bool previous = previousRaysValid(layer);
+    int labelLayer = int(layer) / VOLTEX_DENOISE_LABELS_PER_TEXEL;
+    uint labelShift = 2u * (layer % uint(VOLTEX_DENOISE_LABELS_PER_TEXEL));
+    for (uint i = gl_LocalInvocationIndex; i < uint(kSide * kSide); i += kThreads) {
+        ivec2 local = ivec2(int(i) % kSide, int(i) / kSide);
+        // The occluder's distance: the ray's own hit, or for a lit ray its 5x5's mean (kept in
+        // sRaw[i].y, which for a lit ray is no hit: nothing else reads it).
+        float t = sRaw[i].y;
+        if (sLabel[i] == 1u) {
+            vec2 hits = vec2(0.0);
+            for (int y = -2; y <= 2; ++y)
+                for (int x = -2; x <= 2; ++x) {
+                    ivec2 l = clamp(local + ivec2(x, y), ivec2(0), ivec2(kSide - 1));
+                    if (sLabel[sharedIndex(l)] == 0u) hits += vec2(sRaw[sharedIndex(l)].y, 1.0);
+                }
+            t = hits.y > 0.0 ? hits.x / hits.y : 0.0;
+            sRaw[i].y = t;
+        }
+        // Last frame's: its occluder distance is unknown (only labels are kept); this frame's
+        // here stands for it (the same place, give or take the motion).
+        ivec2 p = origin + local + sShift;
+        uint prevLabel = 2u;
+        if (previous && t > 0.0 && insideViewport(p)) {
+            uint label = (texelFetch(previousLabels, ivec3(p, labelLayer), 0).x >> labelShift) & 3u;
+            vec4 Q = texelFetch(gPrevPosition, p, 0);
+            vec3 nQ = normalize(texelFetch(gPrevNormal, p, 0).xyz);
+            sPrevPosition[i] = Q;
+            sPrevNormal[i] = packNormal(nQ);
+            if (label < 2u && Q.w != 0.0 && !straddlesHorizon(layer, Q.xyz, nQ)) prevLabel = label;
+        }
+        sPrevLabel[i] = prevLabel;
+    }
+    barrier();
+    // Which points can bound an edge at all (sBoundary): those with a point of another label
+    // (the same frame's) within 2 pixels. A point deeper inside its label's region lies behind
+    // its neighbours along every orientation that fits, by more than the points' offsets from
+    // their pixels (a fraction of the penumbra) can undo, so the largest blocked and the
+    // smallest lit projections are the boundary's. Measured (the 0.53-degree sun at 1080p): the
+    // same figures to 0.001; within 1 pixel the first frame's leaks grew from 0.11% to 0.13%
+    // (offsets at grazing angles reach past a neighbour).
+    for (uint i = gl_LocalInvocationIndex; i < uint(kSide * kSide); i += kThreads) {
+        ivec2 local = ivec2(int(i) % kSide, int(i) / kSide);
+        uint own = sLabel[i], prevOwn = sPrevLabel[i], flags = 0u;
+        for (int y = -2; y <= 2; ++y)
+            for (int x = -2; x <= 2; ++x) {
+                ivec2 l = local + ivec2(x, y);
+                if (any(lessThan(l, ivec2(0))) || any(greaterThanEqual(l, ivec2(kSide)))) continue;
+                if (sLabel[sharedIndex(l)] != own) flags |= 1u;
+                if (sPrevLabel[sharedIndex(l)] != prevOwn) flags |= 2u;
+            }
+        sBoundary[i] = flags;
+        // Only those need their points (the sample sequence recomputed, this frame's and last
+        // frame's).
+        ivec2 q = origin + local;
+        float t = sRaw[i].y;
+        if ((flags & 1u) != 0u && own < 2u) sPoint[i] = edgePoint(q, layer, sPosition[i].xyz, normalOf(int(i)), t, 0u);
+        if ((flags & 2u) != 0u && prevOwn < 2u)
+            sPrevPoint[i] = edgePoint(q + sShift, layer, sPrevPosition[i].xyz, prevNormalOf(int(i)), t, 1u);
+    }
+    barrier();
+}
+
+// The disc's visible fraction F(u) = (acos(-u) + u sqrt(1 - u^2)) / pi, the profile of a
+// uniform disc across a straight edge (u: the signed distance of the disc's centre beyond the
+// edge, in radii), and its integral from -infinity to u.
+float discProfile(float u) {
+    u = clamp(u, -1.0, 1.0);
+    return (acos(-u) + u * sqrt(1.0 - u * u)) / kPi;
+}
+float discProfileIntegral(float u) {
+    if (u >= 1.0) return u;
+    if (u <= -1.0) return 0.0;
+    float s = 1.0 - u * u;
+    return (u * acos(-u) + sqrt(s) - s * sqrt(s) / 3.0) / kPi;
+}
+// The mean over c in [lo, hi] of the disc's share below c, F(c / h) (h: the disc's half-extent
+// along the edge's normal).
+float meanProfile(float lo, float hi, float h) {
+    return h * (discProfileIntegral(hi / h) - discProfileIntegral(lo / h)) / max(hi - lo, 1e-30);
+}
+
+// The part of the light above the horizon of a surface of normal n (no occluder): the
+// disc's profile at the axis' height above the horizon, in the disc's radii.
+float aboveHorizon(LightView v, vec3 n) {
+    float na = dot(n, v.axis);
+    float sinMax = sqrt(max(0.0, 1.0 - v.cosMax * v.cosMax));
+    return discProfile(na / max(sinMax * sqrt(max(1.0 - na * na, 1e-12)), 1e-12));
+}
+
+// Whether a tap at Q with normal nQ, offset d pixels from the pixel, shows the pixel's
+// surface (P, n): on its plane (within a tolerance growing with distance), with its normal.
+bool sameSurface(vec4 Q, vec3 nQ, vec3 P, vec3 n, float footprint, ivec2 d) {
+    return Q.w != 0.0 && dot(n, nQ) >= 0.99 && abs(dot(n, Q.xyz - P)) <= 0.05 * footprint * (1.0 + length(vec2(d)));
+}
+
+// A pixel's window is visited ring by ring (ring r: the Chebyshev distance r, the 8r pixels
+// that a window of radius r adds); tap k of ring r has index ringStart(r) + k, so the window of
+// radius r is the taps below ringStart(r + 1).
+const int kTaps = (2 * kMaxRadius + 1) * (2 * kMaxRadius + 1);
+int ringStart(int r) { return r == 0 ? 0 : (2 * r - 1) * (2 * r - 1); }
+int ringTaps(int r) { return r == 0 ? 1 : 8 * r; }
+ivec2 ringTap(int r, int k) {
+    if (r == 0) return ivec2(0);
+    int side = k / (2 * r), t = k - side * 2 * r;
+    return side == 0 ? ivec2(-r + t, -r) : side == 1 ? ivec2(r, -r + t) : side == 2 ? ivec2(r - t, r) : ivec2(-r, r - t);
+}
+int ringOf(int tap) { return tap < 1 ? 0 : tap < 9 ? 1 : tap < 25 ? 2 : tap < 49 ? 3 : 4; }
+ivec2 tapOffset(int tap) {
+    int r = ringOf(tap);
+    return ringTap(r, tap - ringStart(r));
+}
+
+// The sweep: one subgroup per pixel to fit, one orientation per invocation. (Until 2026-12-24
+// (d) a workgroup-wide round of items, a slot's share of the orientations each, with barriers
+// between rounds: a warp's lanes then swept different pixels' windows, diverging at every tap,
+// and waited at every round for the tile's slowest pixel.) Here every lane of a subgroup
+// visits the same points in the same order -- no divergence, and a point is read once by its
+// lane and handed to the others (subgroupShuffle) -- and a pixel's result is a subgroup sum;
+// nothing waits for another pixel. Each lane holds one tap of every kMinSubgroupSize of the
+// window (kBatches) and kLaneAngles orientations; with NVIDIA's 32 lanes that is 3 taps and
+// one orientation. kMinSubgroupSize: the smallest subgroup the variant serves (the wrappers
+// shadow_edge_fit.comp, 32, and shadow_edge_fit_lanes8.comp, 8, for lavapipe's), which bounds
+// both. A compile-time size, not a specialization constant: arrays sized by one cannot be
+// initialised or returned in GLSL, and every array here must be indexed by constants only
+// (unrolled loops), or a GPU keeps it in memory instead of registers.
+const uint kMinSubgroupSize = VOLTEX_EDGE_FIT_LANES;
+// The ballot words a subgroup fills: subgroups of 8-32 (the 8-lane variant) fill one, of
+// 32-128 up to four.
+const int kBallotWords = kMinSubgroupSize >= 32u ? 4 : 1;
+const uint kBatches = (uint(kTaps) + kMinSubgroupSize - 1u) / kMinSubgroupSize;
+const uint kLaneAngles = (uint(kAngles) + kMinSubgroupSize - 1u) / kMinSubgroupSize;
+const uint kStripTaps = uint((2 * kStripRadius + 1) * (2 * kStripRadius + 1));
+
+// The pixels of the tile that need the sweep (their index in the tile), with their fit weight.
+shared uint sCandidates;
+shared uint sCandidate[kPixels];
+shared float sCandidateWeight[kPixels];
+
+// A pixel's frame for the sweep: its surface point P and plane (u1, u2: points are taken in
+// these coordinates, relative to P), and the disc's half-extent along an in-plane direction
+// m2, h(m2) = extent |(m2.B1p, m2.B2p)| (the cone's basis projected onto the receiver along the
+// axis, scaled by the occluder's distance).
+struct FitFrame {
+    vec3 P, u1, u2;
+    vec2 B1p, B2p;
+    float extent;
+};
+float halfExtent(FitFrame f, vec2 m2) { return f.extent * length(vec2(dot(m2, f.B1p), dot(m2, f.B2p))) + 1e-30; }
+// The in-plane direction at orientation `a` of the half turn from theta0.
+vec2 orientation(float theta0, uint a) {
+    float theta = theta0 + (float(a) + 0.5) * (kPi / float(kAngles));
+    return vec2(cos(theta), sin(theta));
+}
+
+// A lane's taps of the pixel's window, both frames: its point in the pixel's plane
+// coordinates, and flags: bit 0 this frame's point can bound an edge (a usable point of the
+// pixel's surface next to the other label), bit 1 it is lit; bits 2 and 3 last frame's.
+struct LaneTaps {
+    vec2 xy[kBatches][2];
+    uint flags[kBatches];
+};
+vec2 planePoint(FitFrame f, vec3 p) {
+    vec3 q = p - f.P;
+    return vec2(dot(q, f.u1), dot(q, f.u2));
+}
+
+// A point handed to the subgroup (from lane `lane` of batch `batch`), for both frames.
+struct SharedPoint {
+    uint flags;
+    vec2 xy0, xy1;
+};
+SharedPoint sharePoint(LaneTaps taps, uint batch, uint lane) {
+    SharedPoint s;
+    s.flags = subgroupShuffle(taps.flags[batch], lane);
+    s.xy0 = subgroupShuffle(taps.xy[batch][0], lane);
+    s.xy1 = subgroupShuffle(taps.xy[batch][1], lane);
+    return s;
+}
+// Which lanes of each batch hold a point (either frame): ballots (up to 128 lanes).
+struct PointLanes {
+    uvec4 lanes[kBatches];
+};
+PointLanes pointLanes(LaneTaps taps) {
+    PointLanes p;
+    [[unroll]] for (uint b = 0u; b < kBatches; ++b) p.lanes[b] = subgroupBallot((taps.flags[b] & 5u) != 0u);
+    return p;
+}
+// The bits [lo, hi) of a 32-bit word (either bound may lie outside it).
+uint bitRange(int lo, int hi) {
+    uint below = hi >= 32 ? ~0u : hi <= 0 ? 0u : (1u << uint(hi)) - 1u;
+    return lo <= 0 ? below : lo >= 32 ? 0u : below & (~0u << uint(lo));
+}
+// Word w of batch b's ballot, only the lanes holding taps [lo, hi). (The loops that use it are
+// unrolled over batches and words, so every array index is a constant: registers, not memory.)
+uint lanesOf(PointLanes p, uint b, int w, int lo, int hi) {
+    int first = int(b * gl_SubgroupSize) + 32 * w;
+    return p.lanes[b][w] & bitRange(lo - first, hi - first);
+}
+
+// One straight edge, per orientation m (an in-plane unit vector): every blocked point must
+// project below the edge's offset and every lit one above it, which leaves an interval [l, u]
+// of offsets; window radius r (2 .. kMaxRadius) adds (u - l) times the pixel's mean profile
+// across that interval (the visible share at offset c is F(-c / h)) and (u - l). Per lane its
+// kLaneAngles orientations. The windows grow ring by ring, so each window's interval is the
+// running one once its rings are done.
+void addPoint(inout float l[kLaneAngles], inout float u[kLaneAngles], vec2 cs[kLaneAngles], vec2 p, bool lit) {
+    [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) {
+        float s = dot(p, cs[j]);
+        if (lit) u[j] = min(u[j], s);
+        else l[j] = max(l[j], s);
+    }
+}
+// The fitted visibility from per-window sums (subgroup totals): the largest window in which
+// some edge fits; -1 where none does.
+float largestWindow(vec2 sums[kMaxRadius - 1], int windows) {
+    float value = -1.0;
+    [[unroll]] for (int r = 0; r < kMaxRadius - 1; ++r) {  // smallest first: the largest that fits wins
+        if (r >= windows) break;
+        vec2 total = subgroupAdd(sums[r]);
+        if (total.y > 0.0) value = clamp(total.x / total.y, 0.0, 1.0);
+    }
+    return value;
+}
+float halfPlaneFit(LaneTaps taps, PointLanes points, FitFrame f, float theta0) {
+    float l[kLaneAngles], u[kLaneAngles], h[kLaneAngles];
+    vec2 cs[kLaneAngles];
+    [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) {
+        // The lanes past kAngles (a subgroup wider than kAngles) sweep too, unused.
+        cs[j] = orientation(theta0, gl_SubgroupInvocationID + j * gl_SubgroupSize);
+        h[j] = halfExtent(f, cs[j]);
+        l[j] = -kHuge;
+        u[j] = kHuge;
+    }
+    vec2 sums[kMaxRadius - 1];
+    [[unroll]] for (int r = 2; r <= kMaxRadius; ++r) {
+        sums[r - 2] = vec2(0.0);
+        // Window r adds ring r (rings 0..2 for the first): taps [lo, hi).
+        const int lo = r == 2 ? 0 : ringStart(r), hi = ringStart(r + 1);
+        [[unroll]] for (uint b = 0u; b < kBatches; ++b)
+            [[unroll]] for (int w = 0; w < kBallotWords; ++w)
+                for (uint bits = lanesOf(points, b, w, lo, hi); bits != 0u; bits &= bits - 1u) {  // uniform
+                    SharedPoint s = sharePoint(taps, b, uint(32 * w + findLSB(bits)));
+                    if ((s.flags & 1u) != 0u) addPoint(l, u, cs, s.xy0, (s.flags & 2u) != 0u);
+                    if ((s.flags & 4u) != 0u) addPoint(l, u, cs, s.xy1, (s.flags & 8u) != 0u);
+                }
+        sums[r - 2] = vec2(0.0);
+        [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j)
+            if (gl_SubgroupInvocationID + j * gl_SubgroupSize < uint(kAngles) && l[j] > -kHuge && u[j] < kHuge && u[j] > l[j])
+                sums[r - 2] += vec2((u[j] - l[j]) * meanProfile(-u[j], -l[j], h[j]), u[j] - l[j]);
+    }
+    return largestWindow(sums, kMaxRadius - 1);
+}
+
+// Two parallel edges, where one does not fit: a thin occluder's shadow (blocked points inside
+// a strip [c1, c2], lit ones outside it) or a gap's light (the other way round) -- a fence's
+// bars, a slat. Per orientation the inside points' range [bmin, bmax] must hold no outside
+// point; c1 then lies in [L1, bmin] and c2 in [bmax, L2], L1 and L2 the nearest outside points
+// beyond it, and the pixel sees the share of the disc outside (or inside) the strip. Windows
+// of radius 1 and kStripRadius. Orientations over a half turn from 0 (a strip along m is the
+// one along -m); both kinds of strip at once (x: the blocked points inside, y: the lit ones).
+struct Strip {
+    vec2 bmin[kStripRadius + 1], bmax[kStripRadius + 1], L1[kStripRadius + 1], L2[kStripRadius + 1];
+    uint bad;  // bit 8 kind + r: an outside point within window r's inside range
+};
+void stripRange(inout vec2 lo, inout vec2 hi, float s, bool lit) {
+    if (lit) {
+        lo.y = min(lo.y, s);
+        hi.y = max(hi.y, s);
+    } else {
+        lo.x = min(lo.x, s);
+        hi.x = max(hi.x, s);
+    }
+}
+// A point of ring `ring` against every window's inside range of the other label.
+void stripBound(inout Strip st, float s, bool lit, int ring) {
+    // A lit point is outside the blocked strip (x), a blocked one outside the lit one (y).
+    int kind = lit ? 0 : 1;
+    [[unroll]] for (int r = 0; r <= kStripRadius; ++r) {
+        if (r < ring) continue;
+        float b0 = kind == 0 ? st.bmin[r].x : st.bmin[r].y, b1 = kind == 0 ? st.bmax[r].x : st.bmax[r].y;
+        if (s >= b0 && s <= b1) st.bad |= 1u << uint(8 * kind + r);
+        else if (s < b0) {
+            if (kind == 0) st.L1[r].x = max(st.L1[r].x, s);
+            else st.L1[r].y = max(st.L1[r].y, s);
+        } else {
+            if (kind == 0) st.L2[r].x = min(st.L2[r].x, s);
+            else st.L2[r].y = min(st.L2[r].y, s);
+        }
+    }
+}
+float stripFit(LaneTaps taps, PointLanes points, FitFrame f) {
+    // The lane's orientations side by side, as halfPlaneFit()'s: each point is handed over
+    // once for all of them.
+    vec2 m2[kLaneAngles];
+    Strip st[kLaneAngles];
+    vec2 lo[kLaneAngles], hi[kLaneAngles];
+    [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) {
+        m2[j] = orientation(0.0, gl_SubgroupInvocationID + j * gl_SubgroupSize);
+        lo[j] = vec2(kHuge);
+        hi[j] = vec2(-kHuge);
+        st[j].bad = 0u;
+    }
+    // Each label's range per window (rings accumulated outward), then every point against the
+    // other label's ranges.
+    [[unroll]] for (int r = 0; r <= kStripRadius; ++r) {
+        const int first = ringStart(r), end = ringStart(r + 1);
+        [[unroll]] for (uint b = 0u; b < kBatches; ++b)
+            [[unroll]] for (int w = 0; w < kBallotWords; ++w)
+                for (uint bits = lanesOf(points, b, w, first, end); bits != 0u; bits &= bits - 1u) {  // uniform
+                    SharedPoint s = sharePoint(taps, b, uint(32 * w + findLSB(bits)));
+                    [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) {
+                        if ((s.flags & 1u) != 0u) stripRange(lo[j], hi[j], dot(s.xy0, m2[j]), (s.flags & 2u) != 0u);
+                        if ((s.flags & 4u) != 0u) stripRange(lo[j], hi[j], dot(s.xy1, m2[j]), (s.flags & 8u) != 0u);
+                    }
+                }
+        [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) {
+            st[j].bmin[r] = lo[j];
+            st[j].bmax[r] = hi[j];
+            st[j].L1[r] = vec2(-kHuge);
+            st[j].L2[r] = vec2(kHuge);
+        }
+    }
+    [[unroll]] for (int ring = 0; ring <= kStripRadius; ++ring) {
+        const int first = ringStart(ring), end = ringStart(ring + 1);
+        [[unroll]] for (uint b = 0u; b < kBatches; ++b)
+            [[unroll]] for (int w = 0; w < kBallotWords; ++w)
+                for (uint bits = lanesOf(points, b, w, first, end); bits != 0u; bits &= bits - 1u) {  // uniform
+                    SharedPoint s = sharePoint(taps, b, uint(32 * w + findLSB(bits)));
+                    [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) {
+                        if ((s.flags & 1u) != 0u) stripBound(st[j], dot(s.xy0, m2[j]), (s.flags & 2u) != 0u, ring);
+                        if ((s.flags & 4u) != 0u) stripBound(st[j], dot(s.xy1, m2[j]), (s.flags & 8u) != 0u, ring);
+                    }
+                }
+    }
+    vec2 sums[kMaxRadius - 1];
+    [[unroll]] for (int r = 0; r < kMaxRadius - 1; ++r) sums[r] = vec2(0.0);
+    [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) {
+        if (gl_SubgroupInvocationID + j * gl_SubgroupSize >= uint(kAngles)) continue;
+        float h = halfExtent(f, m2[j]);
+        [[unroll]] for (int r = 1; r <= kStripRadius; ++r)
+            [[unroll]] for (int kind = 0; kind < 2; ++kind) {
+                float b0 = kind == 0 ? st[j].bmin[r].x : st[j].bmin[r].y, b1 = kind == 0 ? st[j].bmax[r].x : st[j].bmax[r].y;
+                float l1 = kind == 0 ? st[j].L1[r].x : st[j].L1[r].y, l2 = kind == 0 ? st[j].L2[r].x : st[j].L2[r].y;
+                if ((st[j].bad & (1u << uint(8 * kind + r))) != 0u || b0 >= kHuge || l1 <= -kHuge || l2 >= kHuge) continue;
+                float inside = meanProfile(b1, l2, h) - meanProfile(l1, b0, h);
+                float weight = (b0 - l1) * (l2 - b1);
+                sums[r - 1] += vec2(weight * (kind == 1 ? inside : 1.0 - inside), weight);
+            }
+    }
+    return largestWindow(sums, kStripRadius);
+}
+
+// The fit of one pixel (tile index `pixel`) by its subgroup, in subgroup-uniform control flow:
+// its window's usable points (a lane's taps), the gates that need them, the straight edge,
+// else the strip. Returns the fitted visibility, -1 where none fits.
+float fitPixel(uint layer, uint pixel, bool previous) {
+    ivec2 c = ivec2(int(pixel) % VOLTEX_DENOISE_TILE, int(pixel) / VOLTEX_DENOISE_TILE) + kMaxRadius;
+    FitFrame f;
+    f.P = sPosition[sharedIndex(c)].xyz;
+    vec3 n = normalOf(sharedIndex(c));
+    LightView v;
+    viewLight(layer, f.P, n, v);  // true: the pixel was taken after it was
+    float footprint = pixelFootprint(f.P);
+    f.u1 = normalize(abs(n.z) < 0.9 ? cross(n, vec3(0.0, 0.0, 1.0)) : cross(n, vec3(1.0, 0.0, 0.0)));
+    f.u2 = cross(n, f.u1);
+    // The window's taps, kBatches per lane: which are usable points of this surface, the
+    // occluder's distance (the mean over its blocked rays that met one), whether both labels
+    // lie within the 5x5, and the labels' centroids (over the points that can bound an edge).
+    LaneTaps taps;
+    vec2 hits = vec2(0.0);
+    vec3 litSum = vec3(0.0), blockedSum = vec3(0.0);
+    bool blockedNear = false, litNear = false;
+    [[unroll]] for (uint b = 0u; b < kBatches; ++b) {
+        int tap = int(b * gl_SubgroupSize + gl_SubgroupInvocationID);
+        taps.flags[b] = 0u;
+        taps.xy[b][0] = taps.xy[b][1] = vec2(0.0);
+        if (tap >= kTaps) continue;
+        ivec2 d = tapOffset(tap);
+        int i = sharedIndex(c + d);
+        uint label = sLabel[i], boundary = sBoundary[i];
+        bool near = ringOf(tap) <= 2;
+        if (label < 2u && sameSurface(sPosition[i], normalOf(i), f.P, n, footprint, d)) {
+            if (label == 1u) litNear = litNear || near;
+            else {
+                hits += vec2(sRaw[i].y, 1.0);
+                blockedNear = blockedNear || near;
+            }
+            if ((boundary & 1u) != 0u) {
+                vec2 p = planePoint(f, sPoint[i]);
+                taps.xy[b][0] = p;
+                taps.flags[b] |= label == 1u ? 3u : 1u;
+                if (label == 1u) litSum += vec3(p, 1.0);
+                else blockedSum += vec3(p, 1.0);
+            }
+        }
+        uint prevLabel = sPrevLabel[i];
+        if (previous && (boundary & 2u) != 0u && prevLabel < 2u &&
+            sameSurface(sPrevPosition[i], prevNormalOf(i), f.P, n, footprint, d)) {
+            taps.xy[b][1] = planePoint(f, sPrevPoint[i]);
+            taps.flags[b] |= prevLabel == 1u ? 12u : 4u;
+        }
+    }
+    hits = subgroupAdd(hits);
+    litSum = subgroupAdd(litSum);
+    blockedSum = subgroupAdd(blockedSum);
+    if (!subgroupAny(blockedNear) || !subgroupAny(litNear) || litSum.z == 0.0 || blockedSum.z == 0.0) return -1.0;
+    float t = hits.x / hits.y;
+    if (penumbraPixels(layer, f.P, t) >= kMaxFitWidth) return -1.0;
+    float an = dot(v.axis, n);
+    vec3 b1 = normalize(abs(v.axis.z) < 0.9 ? cross(v.axis, vec3(0.0, 0.0, 1.0)) : cross(v.axis, vec3(1.0, 0.0, 0.0)));
+    vec3 b2 = cross(v.axis, b1);
+    vec3 B1 = b1 - (dot(b1, n) / an) * v.axis, B2 = b2 - (dot(b2, n) / an) * v.axis;
+    f.B1p = vec2(dot(B1, f.u1), dot(B1, f.u2));
+    f.B2p = vec2(dot(B2, f.u1), dot(B2, f.u2));
+    f.extent = t * sqrt(max(0.0, 1.0 - v.cosMax * v.cosMax));
+    // Every lit point projects beyond every blocked one along an edge's normal, so it lies
+    // within 90 degrees of the lit points' mean minus the blocked ones': half a turn around it.
+    vec2 towardLit = litSum.xy / litSum.z - blockedSum.xy / blockedSum.z;
+    PointLanes points = pointLanes(taps);
+    float value = halfPlaneFit(taps, points, f, atan(towardLit.y, towardLit.x) - 0.5 * kPi);
+    return value >= 0.0 ? value : stripFit(taps, points, f);
+}
+
+// The pixel's part before the sweep (one invocation per pixel), where the fit applies with no
+// sweep (the terminator) or not at all: the visibility where that decides it, -1 where the fit
+// does not apply, -2 where the pixel needs the sweep.
+float prepareFit(uint layer, ivec2 c) {
+    vec4 P = sPosition[sharedIndex(c)];
+    vec3 n = normalOf(sharedIndex(c));
+    LightView v;
+    if (!viewLight(layer, P.xyz, n, v)) return -1.0;
+    // A face the light straddles, none of whose rays met an occluder: the part above the horizon
+    // (its rays carry no point, but still show an occluder).
+    if (straddlesHorizon(layer, P.xyz, n)) {
+        float footprint = pixelFootprint(P.xyz);
+        bool occluded = false;
+        for (int tap = 0; tap < kTaps; ++tap) {
+            ivec2 d = tapOffset(tap);
+            int i = sharedIndex(c + d);
+            occluded = occluded || (sRaw[i].x <= 0.5 && sRaw[i].y > 0.0 &&
+                                    sameSurface(sPosition[i], normalOf(i), P.xyz, n, footprint, d));
+        }
+        return occluded ? -1.0 : aboveHorizon(v, n);
+    }
+    // Only next to the edge: both labels within the 3x3 (of any surface; most pixels of a
+    // listed tile have not). Pixels farther out (within the 5x5, as before) took
+    // a third more of the stage's work on lavapipe and changed the 0.53-degree sun at 1080p by
+    // under 0.001 (the first frame's leaks 0.102% -> 0.109%).
+    uint seen = 0u;
+    for (int tap = 0; tap < 9; ++tap) {
+        uint label = sLabel[sharedIndex(c + tapOffset(tap))];
+        if (label < 2u) seen |= 1u << label;
+    }
+    if (seen != 3u) return -1.0;
+    // The sweep's own gate, penumbrae under kMaxFitWidth pixels for the occluder distance of
+    // the pixel's window, is at least as wide for the nearest blocked ray of the tile's window
+    // (the width grows with that distance): where even that one is too wide, no sweep.
+    if (penumbraPixels(layer, P.xyz, uintBitsToFloat(sNearestHit)) >= kMaxFitWidth) return -1.0;
+    return -2.0;
+}
+
+// The item's light over its tile: this frame's rays loaded, each pixel prepared, the points
+// computed where some pixel needs the sweep, then the sweep, a subgroup per pixel; the fit
+// blended into the filtered value at the pixel. Called in uniform control flow (the barriers).
+void fitLight(uint layer) {
+    loadLight(layer);
+    if (sSeen != 3u) return;  // uniform: nothing to fit (the list holds a superset)
+    // The first kPixels invocations are the tile's pixels.
+    if (gl_LocalInvocationIndex < kPixels) {
+        ivec2 local = ivec2(int(gl_LocalInvocationIndex) % VOLTEX_DENOISE_TILE, int(gl_LocalInvocationIndex) / VOLTEX_DENOISE_TILE);
+        ivec2 px = gTile * VOLTEX_DENOISE_TILE + local;
+        ivec3 id = ivec3(px, int(layer));
+        if (insideViewport(px) && sPosition[sharedIndex(local + kMaxRadius)].w != 0.0) {
+            float history = texelFetch(stageAux, id, 0).w;
+            float weight = clamp(1.0 - (history - 1.0) / kFitFrames, 0.0, 1.0);
+            float fit = weight > 0.0 ? prepareFit(layer, local + kMaxRadius) : -1.0;
+            if (fit == -2.0) {
+                uint k = atomicAdd(sCandidates, 1u);
+                sCandidate[k] = gl_LocalInvocationIndex;
+                sCandidateWeight[k] = weight;
+            } else if (fit >= 0.0) {
+                float value = imageLoad(filtered, id).x;
+                imageStore(filtered, id, vec4(mix(value, fit, weight), 0.0, 0.0, 0.0));
+            }
+        }
+    }
+    barrier();
+    if (sCandidates == 0u) return;  // uniform
+    loadPoints(layer);
+    const bool previous = previousRaysValid(layer);
+    const uint candidates = sCandidates;
+    for (uint k = gl_SubgroupID; k < candidates; k += gl_NumSubgroups) {  // uniform per subgroup
+        uint pixel = sCandidate[k];
+        float fit = fitPixel(layer, pixel, previous);
+        if (fit >= 0.0 && subgroupElect()) {
+            ivec2 local = ivec2(int(pixel) % VOLTEX_DENOISE_TILE, int(pixel) / VOLTEX_DENOISE_TILE);
+            ivec3 id = ivec3(gTile * VOLTEX_DENOISE_TILE + local, int(layer));
+            float value = imageLoad(filtered, id).x;
+            imageStore(filtered, id, vec4(mix(value, fit, sCandidateWeight[k]), 0.0, 0.0, 0.0));
+        }
+    }
+}
+
+void main() {
+    uint item = gl_WorkGroupID.y * kRowGroups + gl_WorkGroupID.x;
+    if (item >= fitList.header.dispatch.w) return;  // uniform: the last row's tail
+    uint code = fitList.items[item];
+    uint tile = code & VOLTEX_EDGE_FIT_TILE_MASK;
+    gTile = ivec2(tile % viewportTilesX(), tile / viewportTilesX());
+    if (gl_LocalInvocationIndex == 0u) {
+        sSeen = 0u;
+        sCandidates = 0u;
+        sNearestHit = floatBitsToUint(kHuge);
+    }
+    loadGeometry();
+    barrier();  // the geometry is loaded, the counters cleared
+    fitLight(code >> VOLTEX_EDGE_FIT_LAYER_SHIFT);
+}
