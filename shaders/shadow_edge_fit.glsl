@@ -51,7 +51,7 @@
 
 // Four invocations per pixel of the 8x8 tile: the first 64 are the pixels; all of them load
 // the window, and each subgroup sweeps a pixel at a time (a tile's pixels to fit are spread over
-// its 8 subgroups of 32, or 32 of 8).
+// its subgroups: 8 of 32 on NVIDIA, 4 of 64, 32 of 8 on lavapipe).
 const uint kPixels = VOLTEX_DENOISE_TILE * VOLTEX_DENOISE_TILE;
 const uint kThreads = 4u * kPixels;
 layout(local_size_x = kThreads) in;
@@ -409,7 +409,6 @@ float halfPlaneFit(LaneTaps taps, PointLanes points, FitFrame f, float theta0) {
     }
     vec2 sums[kMaxRadius - 1];
     [[unroll]] for (int r = 2; r <= kMaxRadius; ++r) {
-        sums[r - 2] = vec2(0.0);
         // Window r adds ring r (rings 0..2 for the first): taps [lo, hi).
         const int lo = r == 2 ? 0 : ringStart(r), hi = ringStart(r + 1);
         [[unroll]] for (uint b = 0u; b < kBatches; ++b)
