@@ -21,7 +21,7 @@
 // over the disc's extent along the edge's normal (the cone of directions projected onto the
 // receiver). The largest window (radius 2..kMaxRadius) in which some edge fits is used: a
 // longer edge is known better, a curving one fits only a small window. Where no edge fits,
-// two parallel ones may (a thin occluder's shadow, or light through a gap: stripSums()); where
+// two parallel ones may (a thin occluder's shadow, or light through a gap: stripFit()); where
 // neither does (a corner, noise) the filtered value stays.
 //
 // Where the light straddles the surface's horizon and no ray of the window met an occluder,
@@ -274,7 +274,6 @@ bool sameSurface(vec4 Q, vec3 nQ, vec3 P, vec3 n, float footprint, ivec2 d) {
 // radius r is the taps below ringStart(r + 1).
 const int kTaps = (2 * kMaxRadius + 1) * (2 * kMaxRadius + 1);
 int ringStart(int r) { return r == 0 ? 0 : (2 * r - 1) * (2 * r - 1); }
-int ringTaps(int r) { return r == 0 ? 1 : 8 * r; }
 ivec2 ringTap(int r, int k) {
     if (r == 0) return ivec2(0);
     int side = k / (2 * r), t = k - side * 2 * r;
@@ -305,7 +304,6 @@ const uint kMinSubgroupSize = VOLTEX_EDGE_FIT_LANES;
 const int kBallotWords = kMinSubgroupSize >= 32u ? 4 : 1;
 const uint kBatches = (uint(kTaps) + kMinSubgroupSize - 1u) / kMinSubgroupSize;
 const uint kLaneAngles = (uint(kAngles) + kMinSubgroupSize - 1u) / kMinSubgroupSize;
-const uint kStripTaps = uint((2 * kStripRadius + 1) * (2 * kStripRadius + 1));
 
 // The pixels of the tile that need the sweep (their index in the tile), with their fit weight.
 shared uint sCandidates;

@@ -256,7 +256,7 @@ GpuContext::GpuContext(const GpuContextOptions& options) : validation_(options.v
     *ptail = &subgroupProps;
     vkGetPhysicalDeviceProperties2(physical_, &props2);
     // Vulkan 1.3 (required above) has subgroup size control core: minSubgroupSize is set.
-    subgroups_ = {subgroupProps.subgroupSize, subgroupSizeProps.minSubgroupSize, subgroupSizeProps.maxSubgroupSize,
+    subgroups_ = {subgroupSizeProps.minSubgroupSize, subgroupSizeProps.maxSubgroupSize,
                   (subgroupProps.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) ? subgroupProps.supportedOperations : 0u};
     properties_ = props2.properties;
     auto cap = [](auto& limit, auto lower) {

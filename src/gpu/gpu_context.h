@@ -138,10 +138,10 @@ public:
     const VkPhysicalDeviceAccelerationStructurePropertiesKHR& accelProperties() const {
         return accelProps_;
     }
-    // Subgroups in compute shaders: the usual size, the smallest a pipeline may get, and the
+    // Subgroups in compute shaders: the smallest and largest size a pipeline may get, and the
     // operations (VkSubgroupFeatureFlagBits) compute shaders have.
     struct Subgroups {
-        uint32_t size = 0, minSize = 0, maxSize = 0;
+        uint32_t minSize = 0, maxSize = 0;
         VkSubgroupFeatureFlags computeOperations = 0;
     };
     const Subgroups& subgroups() const { return subgroups_; }
