@@ -288,20 +288,21 @@ ivec2 tapOffset(int tap) {
 // The sweep: one subgroup per pixel to fit, one orientation per invocation. (Until 2026-12-24
 // (d) a workgroup-wide round of items, a slot's share of the orientations each, with barriers
 // between rounds: a warp's lanes then swept different pixels' windows, diverging at every tap,
-// and waited at every round for the tile's slowest pixel.) Here every lane of a subgroup
-// visits the same points in the same order -- no divergence, and a point is read once by its
-// lane and handed to the others (subgroupShuffle) -- and a pixel's result is a subgroup sum;
-// nothing waits for another pixel. Each lane holds one tap of every kMinSubgroupSize of the
-// window (kBatches) and kLaneAngles orientations; with NVIDIA's 32 lanes that is 3 taps and
-// one orientation. kMinSubgroupSize: the smallest subgroup the variant serves (the wrappers
+// and waited at every round for the tile's slowest pixel.) The subgroup first lists its pixel's
+// usable points in shared memory (sList, ring by ring), then every lane reads the same list
+// entries (a broadcast) for its own orientations; a pixel's result is a subgroup sum, and
+// nothing waits for another pixel. (Session (d) handed each point from the lane that held its
+// tap to the others with subgroupShuffle instead, in a loop over ballot bits: every step waited
+// on the one before, and the taps held in registers through the sweep left NVIDIA room for two
+// workgroups per SM -- 0.54 ms for the 1080p sun on the H100, against 0.058 ms up to the
+// sweep.) Each lane gathers one tap of every kMinSubgroupSize of the window (kBatches) and
+// sweeps kLaneAngles orientations; with NVIDIA's 32 lanes that is 3 taps and one orientation.
+// kMinSubgroupSize: the smallest subgroup the variant serves (the wrappers
 // shadow_edge_fit.comp, 32, and shadow_edge_fit_lanes8.comp, 8, for lavapipe's), which bounds
 // both. A compile-time size, not a specialization constant: arrays sized by one cannot be
 // initialised or returned in GLSL, and every array here must be indexed by constants only
 // (unrolled loops), or a GPU keeps it in memory instead of registers.
 const uint kMinSubgroupSize = VOLTEX_EDGE_FIT_LANES;
-// The ballot words a subgroup fills: subgroups of 8-32 (the 8-lane variant) fill one, of
-// 32-128 up to four.
-const int kBallotWords = kMinSubgroupSize >= 32u ? 4 : 1;
 const uint kBatches = (uint(kTaps) + kMinSubgroupSize - 1u) / kMinSubgroupSize;
 const uint kLaneAngles = (uint(kAngles) + kMinSubgroupSize - 1u) / kMinSubgroupSize;
 
@@ -309,6 +310,24 @@ const uint kLaneAngles = (uint(kAngles) + kMinSubgroupSize - 1u) / kMinSubgroupS
 shared uint sCandidates;
 shared uint sCandidate[kPixels];
 shared float sCandidateWeight[kPixels];
+
+// The subgroups that sweep, each with its list: at most kSweepSlots (NVIDIA's 8 subgroups of
+// 32, AMD's 4 of 64; lavapipe's 32 of 8 sweep 8 at a time, its workgroup runs on one thread
+// anyway). A list holds up to kListPoints points: rings 0..3 hold at most 2 x 49 (both
+// frames), so only the widest window can be cut short, and then is not used. 8 KiB in all.
+const uint kSweepSlots = 8u;
+const uint kListPoints = 128u;
+shared uvec2 sList[kSweepSlots * kListPoints];
+// Whether the lists are guarded by subgroupBarrier() (the host's choice: shadow_denoise_pass.cpp).
+layout(constant_id = 2) const bool kSubgroupBarrier = true;
+// A listed point: its plane coordinates, x's lowest bit replaced by whether it is lit (an
+// ulp, far below the points' offsets).
+uvec2 packPoint(vec2 p, bool lit) { return uvec2((floatBitsToUint(p.x) & ~1u) | uint(lit), floatBitsToUint(p.y)); }
+// A subgroup's list: where it starts in sList, and where each ring's points end.
+struct PointList {
+    uint first;
+    uint end[kMaxRadius + 1];
+};
 
 // A pixel's frame for the sweep: its surface point P and plane (u1, u2: points are taken in
 // these coordinates, relative to P), and the disc's half-extent along an in-plane direction
@@ -325,50 +344,16 @@ vec2 orientation(float theta0, uint a) {
     float theta = theta0 + (float(a) + 0.5) * (kPi / float(kAngles));
     return vec2(cos(theta), sin(theta));
 }
-
-// A lane's taps of the pixel's window, both frames: its point in the pixel's plane
-// coordinates, and flags: bit 0 this frame's point can bound an edge (a usable point of the
-// pixel's surface next to the other label), bit 1 it is lit; bits 2 and 3 last frame's.
-struct LaneTaps {
-    vec2 xy[kBatches][2];
-    uint flags[kBatches];
-};
 vec2 planePoint(FitFrame f, vec3 p) {
     vec3 q = p - f.P;
     return vec2(dot(q, f.u1), dot(q, f.u2));
 }
 
-// A point handed to the subgroup (from lane `lane` of batch `batch`), for both frames.
-struct SharedPoint {
-    uint flags;
-    vec2 xy0, xy1;
-};
-SharedPoint sharePoint(LaneTaps taps, uint batch, uint lane) {
-    SharedPoint s;
-    s.flags = subgroupShuffle(taps.flags[batch], lane);
-    s.xy0 = subgroupShuffle(taps.xy[batch][0], lane);
-    s.xy1 = subgroupShuffle(taps.xy[batch][1], lane);
-    return s;
-}
-// Which lanes of each batch hold a point (either frame): ballots (up to 128 lanes).
-struct PointLanes {
-    uvec4 lanes[kBatches];
-};
-PointLanes pointLanes(LaneTaps taps) {
-    PointLanes p;
-    [[unroll]] for (uint b = 0u; b < kBatches; ++b) p.lanes[b] = subgroupBallot((taps.flags[b] & 5u) != 0u);
-    return p;
-}
-// The bits [lo, hi) of a 32-bit word (either bound may lie outside it).
-uint bitRange(int lo, int hi) {
-    uint below = hi >= 32 ? ~0u : hi <= 0 ? 0u : (1u << uint(hi)) - 1u;
-    return lo <= 0 ? below : lo >= 32 ? 0u : below & (~0u << uint(lo));
-}
-// Word w of batch b's ballot, only the lanes holding taps [lo, hi). (The loops that use it are
-// unrolled over batches and words, so every array index is a constant: registers, not memory.)
-uint lanesOf(PointLanes p, uint b, int w, int lo, int hi) {
-    int first = int(b * gl_SubgroupSize) + 32 * w;
-    return p.lanes[b][w] & bitRange(lo - first, hi - first);
+// The fitted visibility after one more window (windows from the smallest: the largest in
+// which some edge fits wins), from the lanes' sums over its edges; -1 while none fits.
+float windowValue(vec2 sums, float value) {
+    vec2 total = subgroupAdd(sums);
+    return total.y > 0.0 ? clamp(total.x / total.y, 0.0, 1.0) : value;
 }
 
 // One straight edge, per orientation m (an in-plane unit vector): every blocked point must
@@ -377,25 +362,7 @@ uint lanesOf(PointLanes p, uint b, int w, int lo, int hi) {
 // across that interval (the visible share at offset c is F(-c / h)) and (u - l). Per lane its
 // kLaneAngles orientations. The windows grow ring by ring, so each window's interval is the
 // running one once its rings are done.
-void addPoint(inout float l[kLaneAngles], inout float u[kLaneAngles], vec2 cs[kLaneAngles], vec2 p, bool lit) {
-    [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) {
-        float s = dot(p, cs[j]);
-        if (lit) u[j] = min(u[j], s);
-        else l[j] = max(l[j], s);
-    }
-}
-// The fitted visibility from per-window sums (subgroup totals): the largest window in which
-// some edge fits; -1 where none does.
-float largestWindow(vec2 sums[kMaxRadius - 1], int windows) {
-    float value = -1.0;
-    [[unroll]] for (int r = 0; r < kMaxRadius - 1; ++r) {  // smallest first: the largest that fits wins
-        if (r >= windows) break;
-        vec2 total = subgroupAdd(sums[r]);
-        if (total.y > 0.0) value = clamp(total.x / total.y, 0.0, 1.0);
-    }
-    return value;
-}
-float halfPlaneFit(LaneTaps taps, PointLanes points, FitFrame f, float theta0) {
+float halfPlaneFit(PointList list, FitFrame f, float theta0) {
     float l[kLaneAngles], u[kLaneAngles], h[kLaneAngles];
     vec2 cs[kLaneAngles];
     [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) {
@@ -405,23 +372,29 @@ float halfPlaneFit(LaneTaps taps, PointLanes points, FitFrame f, float theta0) {
         l[j] = -kHuge;
         u[j] = kHuge;
     }
-    vec2 sums[kMaxRadius - 1];
+    float value = -1.0;
+    uint i = list.first;
     [[unroll]] for (int r = 2; r <= kMaxRadius; ++r) {
-        // Window r adds ring r (rings 0..2 for the first): taps [lo, hi).
-        const int lo = r == 2 ? 0 : ringStart(r), hi = ringStart(r + 1);
-        [[unroll]] for (uint b = 0u; b < kBatches; ++b)
-            [[unroll]] for (int w = 0; w < kBallotWords; ++w)
-                for (uint bits = lanesOf(points, b, w, lo, hi); bits != 0u; bits &= bits - 1u) {  // uniform
-                    SharedPoint s = sharePoint(taps, b, uint(32 * w + findLSB(bits)));
-                    if ((s.flags & 1u) != 0u) addPoint(l, u, cs, s.xy0, (s.flags & 2u) != 0u);
-                    if ((s.flags & 4u) != 0u) addPoint(l, u, cs, s.xy1, (s.flags & 8u) != 0u);
-                }
-        sums[r - 2] = vec2(0.0);
+        // Window r adds ring r (rings 0..2 for the first); a window cut short by the list ends
+        // the sweep (uniform).
+        if (list.end[r] > kListPoints) break;
+        for (const uint end = list.first + list.end[r]; i < end; ++i) {
+            uvec2 e = sList[i];
+            vec2 p = uintBitsToFloat(e);
+            bool lit = (e.x & 1u) != 0u;
+            [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) {
+                float s = dot(p, cs[j]);
+                u[j] = lit ? min(u[j], s) : u[j];
+                l[j] = lit ? l[j] : max(l[j], s);
+            }
+        }
+        vec2 sums = vec2(0.0);
         [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j)
             if (gl_SubgroupInvocationID + j * gl_SubgroupSize < uint(kAngles) && l[j] > -kHuge && u[j] < kHuge && u[j] > l[j])
-                sums[r - 2] += vec2((u[j] - l[j]) * meanProfile(-u[j], -l[j], h[j]), u[j] - l[j]);
+                sums += vec2((u[j] - l[j]) * meanProfile(-u[j], -l[j], h[j]), u[j] - l[j]);
+        value = windowValue(sums, value);
     }
-    return largestWindow(sums, kMaxRadius - 1);
+    return value;
 }
 
 // Two parallel edges, where one does not fit: a thin occluder's shadow (blocked points inside
@@ -429,104 +402,86 @@ float halfPlaneFit(LaneTaps taps, PointLanes points, FitFrame f, float theta0) {
 // bars, a slat. Per orientation the inside points' range [bmin, bmax] must hold no outside
 // point; c1 then lies in [L1, bmin] and c2 in [bmax, L2], L1 and L2 the nearest outside points
 // beyond it, and the pixel sees the share of the disc outside (or inside) the strip. Windows
-// of radius 1 and kStripRadius. Orientations over a half turn from 0 (a strip along m is the
-// one along -m); both kinds of strip at once (x: the blocked points inside, y: the lit ones).
-struct Strip {
-    vec2 bmin[kStripRadius + 1], bmax[kStripRadius + 1], L1[kStripRadius + 1], L2[kStripRadius + 1];
-    uint bad;  // bit 8 kind + r: an outside point within window r's inside range
+// of radius 1 and kStripRadius (2). Orientations over a half turn from 0 (a strip along m is
+// the one along -m); both kinds of strip at once (x: the blocked points inside, y: the lit
+// ones).
+struct StripWindow {
+    vec2 bmin, bmax, L1, L2;
+    uint bad;  // bit kind: an outside point within the window's inside range of that kind
 };
-void stripRange(inout vec2 lo, inout vec2 hi, float s, bool lit) {
+void stripRange(inout StripWindow w, float s, bool lit) {
     if (lit) {
-        lo.y = min(lo.y, s);
-        hi.y = max(hi.y, s);
+        w.bmin.y = min(w.bmin.y, s);
+        w.bmax.y = max(w.bmax.y, s);
     } else {
-        lo.x = min(lo.x, s);
-        hi.x = max(hi.x, s);
+        w.bmin.x = min(w.bmin.x, s);
+        w.bmax.x = max(w.bmax.x, s);
     }
 }
-// A point of ring `ring` against every window's inside range of the other label.
-void stripBound(inout Strip st, float s, bool lit, int ring) {
-    // A lit point is outside the blocked strip (x), a blocked one outside the lit one (y).
-    int kind = lit ? 0 : 1;
-    [[unroll]] for (int r = 0; r <= kStripRadius; ++r) {
-        if (r < ring) continue;
-        float b0 = kind == 0 ? st.bmin[r].x : st.bmin[r].y, b1 = kind == 0 ? st.bmax[r].x : st.bmax[r].y;
-        if (s >= b0 && s <= b1) st.bad |= 1u << uint(8 * kind + r);
-        else if (s < b0) {
-            if (kind == 0) st.L1[r].x = max(st.L1[r].x, s);
-            else st.L1[r].y = max(st.L1[r].y, s);
-        } else {
-            if (kind == 0) st.L2[r].x = min(st.L2[r].x, s);
-            else st.L2[r].y = min(st.L2[r].y, s);
-        }
+// A point against the window's inside range of the other label: a lit point is outside the
+// blocked strip (x), a blocked one outside the lit one (y).
+void stripBound(inout StripWindow w, float s, bool lit) {
+    float b0 = lit ? w.bmin.x : w.bmin.y, b1 = lit ? w.bmax.x : w.bmax.y;
+    if (s >= b0 && s <= b1) w.bad |= lit ? 1u : 2u;
+    else if (s < b0) {
+        if (lit) w.L1.x = max(w.L1.x, s);
+        else w.L1.y = max(w.L1.y, s);
+    } else {
+        if (lit) w.L2.x = min(w.L2.x, s);
+        else w.L2.y = min(w.L2.y, s);
     }
 }
-float stripFit(LaneTaps taps, PointLanes points, FitFrame f) {
-    // The lane's orientations side by side, as halfPlaneFit()'s: each point is handed over
-    // once for all of them.
+// The window's share of the sums: both kinds, each weighted by its intervals' product.
+vec2 stripSums(StripWindow w, float h) {
+    vec2 sums = vec2(0.0);
+    [[unroll]] for (int kind = 0; kind < 2; ++kind) {
+        float b0 = kind == 0 ? w.bmin.x : w.bmin.y, b1 = kind == 0 ? w.bmax.x : w.bmax.y;
+        float l1 = kind == 0 ? w.L1.x : w.L1.y, l2 = kind == 0 ? w.L2.x : w.L2.y;
+        if ((w.bad & (1u << uint(kind))) != 0u || b0 >= kHuge || l1 <= -kHuge || l2 >= kHuge) continue;
+        float inside = meanProfile(b1, l2, h) - meanProfile(l1, b0, h);
+        float weight = (b0 - l1) * (l2 - b1);
+        sums += vec2(weight * (kind == 1 ? inside : 1.0 - inside), weight);
+    }
+    return sums;
+}
+// Window [first, end) of the list (rings 0..r): each label's range per orientation, then every
+// point against the other label's.
+vec2 stripWindow(uint first, uint end, vec2 m2[kLaneAngles], float h[kLaneAngles]) {
+    StripWindow w[kLaneAngles];
+    [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j)
+        w[j] = StripWindow(vec2(kHuge), vec2(-kHuge), vec2(-kHuge), vec2(kHuge), 0u);
+    for (uint i = first; i < end; ++i) {
+        uvec2 e = sList[i];
+        [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) stripRange(w[j], dot(uintBitsToFloat(e), m2[j]), (e.x & 1u) != 0u);
+    }
+    for (uint i = first; i < end; ++i) {
+        uvec2 e = sList[i];
+        [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) stripBound(w[j], dot(uintBitsToFloat(e), m2[j]), (e.x & 1u) != 0u);
+    }
+    vec2 sums = vec2(0.0);
+    [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j)
+        if (gl_SubgroupInvocationID + j * gl_SubgroupSize < uint(kAngles)) sums += stripSums(w[j], h[j]);
+    return sums;
+}
+// Windows of radius 1 .. kStripRadius, one at a time (side by side they held twice the
+// registers; window 1's points, at most 18, are read twice more).
+float stripFit(PointList list, FitFrame f) {
     vec2 m2[kLaneAngles];
-    Strip st[kLaneAngles];
-    vec2 lo[kLaneAngles], hi[kLaneAngles];
+    float h[kLaneAngles];
     [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) {
         m2[j] = orientation(0.0, gl_SubgroupInvocationID + j * gl_SubgroupSize);
-        lo[j] = vec2(kHuge);
-        hi[j] = vec2(-kHuge);
-        st[j].bad = 0u;
+        h[j] = halfExtent(f, m2[j]);
     }
-    // Each label's range per window (rings accumulated outward), then every point against the
-    // other label's ranges.
-    [[unroll]] for (int r = 0; r <= kStripRadius; ++r) {
-        const int first = ringStart(r), end = ringStart(r + 1);
-        [[unroll]] for (uint b = 0u; b < kBatches; ++b)
-            [[unroll]] for (int w = 0; w < kBallotWords; ++w)
-                for (uint bits = lanesOf(points, b, w, first, end); bits != 0u; bits &= bits - 1u) {  // uniform
-                    SharedPoint s = sharePoint(taps, b, uint(32 * w + findLSB(bits)));
-                    [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) {
-                        if ((s.flags & 1u) != 0u) stripRange(lo[j], hi[j], dot(s.xy0, m2[j]), (s.flags & 2u) != 0u);
-                        if ((s.flags & 4u) != 0u) stripRange(lo[j], hi[j], dot(s.xy1, m2[j]), (s.flags & 8u) != 0u);
-                    }
-                }
-        [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) {
-            st[j].bmin[r] = lo[j];
-            st[j].bmax[r] = hi[j];
-            st[j].L1[r] = vec2(-kHuge);
-            st[j].L2[r] = vec2(kHuge);
-        }
-    }
-    [[unroll]] for (int ring = 0; ring <= kStripRadius; ++ring) {
-        const int first = ringStart(ring), end = ringStart(ring + 1);
-        [[unroll]] for (uint b = 0u; b < kBatches; ++b)
-            [[unroll]] for (int w = 0; w < kBallotWords; ++w)
-                for (uint bits = lanesOf(points, b, w, first, end); bits != 0u; bits &= bits - 1u) {  // uniform
-                    SharedPoint s = sharePoint(taps, b, uint(32 * w + findLSB(bits)));
-                    [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) {
-                        if ((s.flags & 1u) != 0u) stripBound(st[j], dot(s.xy0, m2[j]), (s.flags & 2u) != 0u, ring);
-                        if ((s.flags & 4u) != 0u) stripBound(st[j], dot(s.xy1, m2[j]), (s.flags & 8u) != 0u, ring);
-                    }
-                }
-    }
-    vec2 sums[kMaxRadius - 1];
-    [[unroll]] for (int r = 0; r < kMaxRadius - 1; ++r) sums[r] = vec2(0.0);
-    [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) {
-        if (gl_SubgroupInvocationID + j * gl_SubgroupSize >= uint(kAngles)) continue;
-        float h = halfExtent(f, m2[j]);
-        [[unroll]] for (int r = 1; r <= kStripRadius; ++r)
-            [[unroll]] for (int kind = 0; kind < 2; ++kind) {
-                float b0 = kind == 0 ? st[j].bmin[r].x : st[j].bmin[r].y, b1 = kind == 0 ? st[j].bmax[r].x : st[j].bmax[r].y;
-                float l1 = kind == 0 ? st[j].L1[r].x : st[j].L1[r].y, l2 = kind == 0 ? st[j].L2[r].x : st[j].L2[r].y;
-                if ((st[j].bad & (1u << uint(8 * kind + r))) != 0u || b0 >= kHuge || l1 <= -kHuge || l2 >= kHuge) continue;
-                float inside = meanProfile(b1, l2, h) - meanProfile(l1, b0, h);
-                float weight = (b0 - l1) * (l2 - b1);
-                sums[r - 1] += vec2(weight * (kind == 1 ? inside : 1.0 - inside), weight);
-            }
-    }
-    return largestWindow(sums, kStripRadius);
+    float value = -1.0;
+    [[unroll]] for (int r = 1; r <= kStripRadius; ++r)
+        value = windowValue(stripWindow(list.first, list.first + list.end[r], m2, h), value);
+    return value;
 }
 
-// The fit of one pixel (tile index `pixel`) by its subgroup, in subgroup-uniform control flow:
-// its window's usable points (a lane's taps), the gates that need them, the straight edge,
-// else the strip. Returns the fitted visibility, -1 where none fits.
-float fitPixel(uint layer, uint pixel, bool previous) {
+// The fit of one pixel (tile index `pixel`) by its subgroup (sweep slot `slot`), in
+// subgroup-uniform control flow: its window's usable points listed, the gates that need them,
+// the straight edge, else the strip. Returns the fitted visibility, -1 where none fits.
+float fitPixel(uint layer, uint pixel, bool previous, uint slot) {
     ivec2 c = ivec2(int(pixel) % VOLTEX_DENOISE_TILE, int(pixel) / VOLTEX_DENOISE_TILE) + kMaxRadius;
     FitFrame f;
     f.P = sPosition[sharedIndex(c)].xyz;
@@ -536,43 +491,63 @@ float fitPixel(uint layer, uint pixel, bool previous) {
     float footprint = pixelFootprint(f.P);
     f.u1 = normalize(abs(n.z) < 0.9 ? cross(n, vec3(0.0, 0.0, 1.0)) : cross(n, vec3(1.0, 0.0, 0.0)));
     f.u2 = cross(n, f.u1);
-    // The window's taps, kBatches per lane: which are usable points of this surface, the
-    // occluder's distance (the mean over its blocked rays that met one), whether both labels
-    // lie within the 5x5, and the labels' centroids (over the points that can bound an edge).
-    LaneTaps taps;
+    // The window's taps, kBatches per lane: which are usable points of this surface (listed,
+    // this frame's and last frame's), the occluder's distance (the mean over its blocked rays
+    // that met one), whether both labels lie within the 5x5, and the labels' centroids (over
+    // this frame's points that can bound an edge).
+    PointList list;
+    list.first = slot * kListPoints;
+    uint listed = 0u;  // uniform
     vec2 hits = vec2(0.0);
     vec3 litSum = vec3(0.0), blockedSum = vec3(0.0);
     bool blockedNear = false, litNear = false;
-    [[unroll]] for (uint b = 0u; b < kBatches; ++b) {
+    if (kSubgroupBarrier) subgroupBarrier();  // the subgroup's last pixel's sweep has read its list
+    // Not unrolled: nothing here is an array indexed by the batch, and batches side by side
+    // would hold their taps' registers at once.
+    [[dont_unroll]] for (uint b = 0u; b < kBatches; ++b) {
         int tap = int(b * gl_SubgroupSize + gl_SubgroupInvocationID);
-        taps.flags[b] = 0u;
-        taps.xy[b][0] = taps.xy[b][1] = vec2(0.0);
-        if (tap >= kTaps) continue;
-        ivec2 d = tapOffset(tap);
-        int i = sharedIndex(c + d);
-        uint label = sLabel[i], boundary = sBoundary[i];
-        bool near = ringOf(tap) <= 2;
-        if (label < 2u && sameSurface(sPosition[i], normalOf(i), f.P, n, footprint, d)) {
-            if (label == 1u) litNear = litNear || near;
-            else {
-                hits += vec2(sRaw[i].y, 1.0);
-                blockedNear = blockedNear || near;
+        bool has0 = false, has1 = false, lit0 = false, lit1 = false;
+        vec2 p0 = vec2(0.0), p1 = vec2(0.0);
+        if (tap < kTaps) {
+            ivec2 d = tapOffset(tap);
+            int i = sharedIndex(c + d);
+            uint label = sLabel[i], boundary = sBoundary[i];
+            bool near = ringOf(tap) <= 2;
+            if (label < 2u && sameSurface(sPosition[i], normalOf(i), f.P, n, footprint, d)) {
+                if (label == 1u) litNear = litNear || near;
+                else {
+                    hits += vec2(sRaw[i].y, 1.0);
+                    blockedNear = blockedNear || near;
+                }
+                if ((boundary & 1u) != 0u) {
+                    p0 = planePoint(f, sPoint[i]);
+                    has0 = true;
+                    lit0 = label == 1u;
+                    if (lit0) litSum += vec3(p0, 1.0);
+                    else blockedSum += vec3(p0, 1.0);
+                }
             }
-            if ((boundary & 1u) != 0u) {
-                vec2 p = planePoint(f, sPoint[i]);
-                taps.xy[b][0] = p;
-                taps.flags[b] |= label == 1u ? 3u : 1u;
-                if (label == 1u) litSum += vec3(p, 1.0);
-                else blockedSum += vec3(p, 1.0);
+            uint prevLabel = sPrevLabel[i];
+            if (previous && (boundary & 2u) != 0u && prevLabel < 2u &&
+                sameSurface(sPrevPosition[i], prevNormalOf(i), f.P, n, footprint, d)) {
+                p1 = planePoint(f, sPrevPoint[i]);
+                has1 = true;
+                lit1 = prevLabel == 1u;
             }
         }
-        uint prevLabel = sPrevLabel[i];
-        if (previous && (boundary & 2u) != 0u && prevLabel < 2u &&
-            sameSurface(sPrevPosition[i], prevNormalOf(i), f.P, n, footprint, d)) {
-            taps.xy[b][1] = planePoint(f, sPrevPoint[i]);
-            taps.flags[b] |= prevLabel == 1u ? 12u : 4u;
+        // The batch's points go to the list in tap order (so ring by ring); each ring's end is
+        // the offset past its last tap's points.
+        uint count = uint(has0) + uint(has1);
+        uint offset = listed + subgroupExclusiveAdd(count);
+        if (has0 && offset < kListPoints) sList[list.first + offset] = packPoint(p0, lit0);
+        if (has1 && offset + uint(has0) < kListPoints) sList[list.first + offset + uint(has0)] = packPoint(p1, lit1);
+        [[unroll]] for (int r = 0; r <= kMaxRadius; ++r) {
+            int last = ringStart(r + 1) - 1 - int(b * gl_SubgroupSize);  // its lane in this batch
+            if (last >= 0 && last < int(gl_SubgroupSize)) list.end[r] = subgroupShuffle(offset + count, uint(last));
         }
+        listed += subgroupAdd(count);
     }
+    if (kSubgroupBarrier) subgroupBarrier();  // the list is written
     hits = subgroupAdd(hits);
     litSum = subgroupAdd(litSum);
     blockedSum = subgroupAdd(blockedSum);
@@ -589,9 +564,8 @@ float fitPixel(uint layer, uint pixel, bool previous) {
     // Every lit point projects beyond every blocked one along an edge's normal, so it lies
     // within 90 degrees of the lit points' mean minus the blocked ones': half a turn around it.
     vec2 towardLit = litSum.xy / litSum.z - blockedSum.xy / blockedSum.z;
-    PointLanes points = pointLanes(taps);
-    float value = halfPlaneFit(taps, points, f, atan(towardLit.y, towardLit.x) - 0.5 * kPi);
-    return value >= 0.0 ? value : stripFit(taps, points, f);
+    float value = halfPlaneFit(list, f, atan(towardLit.y, towardLit.x) - 0.5 * kPi);
+    return value >= 0.0 ? value : stripFit(list, f);
 }
 
 // The pixel's part before the sweep (one invocation per pixel), where the fit applies with no
@@ -661,10 +635,11 @@ void fitLight(uint layer) {
     if (sCandidates == 0u) return;  // uniform
     loadPoints(layer);
     const bool previous = previousRaysValid(layer);
-    const uint candidates = sCandidates;
-    for (uint k = gl_SubgroupID; k < candidates; k += gl_NumSubgroups) {  // uniform per subgroup
+    const uint candidates = sCandidates, slots = min(gl_NumSubgroups, kSweepSlots);
+    if (gl_SubgroupID >= slots) return;  // uniform per subgroup
+    for (uint k = gl_SubgroupID; k < candidates; k += slots) {  // uniform per subgroup
         uint pixel = sCandidate[k];
-        float fit = fitPixel(layer, pixel, previous);
+        float fit = fitPixel(layer, pixel, previous, gl_SubgroupID);
         if (fit >= 0.0 && subgroupElect()) {
             ivec2 local = ivec2(int(pixel) % VOLTEX_DENOISE_TILE, int(pixel) / VOLTEX_DENOISE_TILE);
             ivec3 id = ivec3(gTile * VOLTEX_DENOISE_TILE + local, int(layer));

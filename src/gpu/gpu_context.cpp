@@ -274,6 +274,7 @@ GpuContext::GpuContext(const GpuContextOptions& options) : validation_(options.v
     rtPipelineProps_.pNext = nullptr;
     accelProps_.pNext = nullptr;
     driverInfo_ = formatDriver(driverProps, properties_);
+    driverId_ = driverProps.driverID;
 
     VkPhysicalDeviceAccelerationStructureFeaturesKHR asF{
         VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_ACCELERATION_STRUCTURE_FEATURES_KHR};

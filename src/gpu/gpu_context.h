@@ -147,6 +147,7 @@ public:
     const Subgroups& subgroups() const { return subgroups_; }
     std::string deviceName() const { return properties_.deviceName; }
     std::string driverInfo() const { return driverInfo_; }  // e.g. "NVIDIA 580.95.05"
+    VkDriverId driverId() const { return driverId_; }
     bool validationEnabled() const { return validation_; }
     // Why a feature is absent: "not supported by the device" or "masked off".
     std::string featureReport() const;
@@ -231,6 +232,7 @@ private:
     VkPhysicalDeviceAccelerationStructurePropertiesKHR accelProps_{};
     Subgroups subgroups_;
     std::string driverInfo_;
+    VkDriverId driverId_{};
     ValidationCounters counters_;
 };
 

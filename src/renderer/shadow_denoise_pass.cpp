@@ -63,10 +63,10 @@ void ShadowDenoisePass::writeSet(VkDescriptorSet set, const Image& input, const 
 void ShadowDenoisePass::setInputs(const Inputs& in) {
     in_ = in;
     // Only when asked for: the edge fit's shader is large (lavapipe compiles it for seconds) and
-    // holds about 24 KB of shared memory per workgroup, more than the 16 KB Vulkan guarantees.
+    // holds about 32 KB of shared memory per workgroup, more than the 16 KB Vulkan guarantees.
     if (in.edgeFit && !edgeFit_) {
-        // By count 22,036 B; 24,084 B where a compiler pads its vec3 arrays to 16 bytes.
-        constexpr uint32_t kEdgeFitSharedBytes = 24 * 1024;
+        // By count 30,228 B; 32,276 B where a compiler pads its vec3 arrays to 16 bytes.
+        constexpr uint32_t kEdgeFitSharedBytes = 32 * 1024;
         if (ctx_.properties().limits.maxComputeSharedMemorySize < kEdgeFitSharedBytes)
             throw UserError("--edge-fit needs " + std::to_string(kEdgeFitSharedBytes / 1024) +
                                 " KiB of compute shared memory; this device has " +
@@ -87,7 +87,14 @@ void ShadowDenoisePass::setInputs(const Inputs& in) {
         // Constant 1: the list's dispatch row; the temporal stage's constant 0 (kEdgeFit): it
         // also keeps the labels and lists the fit's tiles.
         const uint32_t rows = in.edgeFitRowGroups ? in.edgeFitRowGroups : VOLTEX_EDGE_FIT_ROW_GROUPS;
-        const uint32_t fitConstants[] = {0, rows}, temporalConstants[] = {1, rows};
+        // Constant 2: whether the sweep's lists are guarded by subgroupBarrier(). Not on
+        // lavapipe (Mesa 25.0), where a subgroup's barrier in a workgroup whose subgroups have
+        // parted ways (each sweeps its own pixels) corrupts the lists -- the first frame's
+        // penumbra error on the 0.53-degree sun at 1080p went from 0.117 to 0.203; its subgroup
+        // is one thread's SIMD vector, whose writes the next instruction sees.
+        const uint32_t subgroupBarrier = ctx_.driverId() != VK_DRIVER_ID_MESA_LLVMPIPE;
+        const uint32_t fitConstants[] = {0, rows, subgroupBarrier},
+                       temporalConstants[] = {1, rows};
         edgeFit_ = createComputePipeline(
             ctx_, layout_, wide ? "shadow_edge_fit.comp" : "shadow_edge_fit_lanes8.comp", fitConstants);
         temporalFit_ = createComputePipeline(ctx_, layout_, "shadow_temporal.comp", temporalConstants);
