@@ -68,7 +68,10 @@ layout(constant_id = 1) const uint kRowGroups = VOLTEX_EDGE_FIT_ROW_GROUPS;  // 
 // The strip fit's widest window: 5x5 (a bar's two edges are close; on the 0.53-degree sun at
 // 1080p wider windows changed no figure by 0.001, and cost half the stage on lavapipe).
 const int kStripRadius = 2;
-const int kMaxRadius = 4;        // the widest window: 9x9 pixels
+// The straight edge's widest window: 7x7. (9x9 until 2026-12-24 (e): on the 0.53-degree sun at
+// 1080p it changed the first frame's penumbra error by under 0.0001 and the orbit's by 0.002,
+// 0.090 -> 0.092, for a third more of the window to load and sweep.)
+const int kMaxRadius = 3;
 const int kAngles = 32;          // edge orientations over half a turn (5.6 degrees apart)
 const float kFitFrames = VOLTEX_EDGE_FIT_FRAMES;
 // Penumbrae wider than this on screen (face-on: penumbraPixels()) are the spatial stages' own,
@@ -313,16 +316,24 @@ shared float sCandidateWeight[kPixels];
 
 // The subgroups that sweep, each with its list: at most kSweepSlots (NVIDIA's 8 subgroups of
 // 32, AMD's 4 of 64; lavapipe's 32 of 8 sweep 8 at a time, its workgroup runs on one thread
-// anyway). A list holds up to kListPoints points: rings 0..3 hold at most 2 x 49 (both
-// frames), so only the widest window can be cut short, and then is not used. 8 KiB in all.
+// anyway). A list holds every tap's points, both frames': 6 KiB in all.
 const uint kSweepSlots = 8u;
-const uint kListPoints = 128u;
+const uint kListPoints = 2u * uint(kTaps);
 shared uvec2 sList[kSweepSlots * kListPoints];
 // Whether the lists are guarded by subgroupBarrier() (the host's choice: shadow_denoise_pass.cpp).
 layout(constant_id = 2) const bool kSubgroupBarrier = true;
 // A listed point: its plane coordinates, x's lowest bit replaced by whether it is lit (an
 // ulp, far below the points' offsets).
 uvec2 packPoint(vec2 p, bool lit) { return uvec2((floatBitsToUint(p.x) & ~1u) | uint(lit), floatBitsToUint(p.y)); }
+// The list entries [i, i + kListReads) of a list ending at `end` (> i), the last one repeated
+// past it: the loads are issued together instead of each after the last one's use, and a
+// repeated point changes nothing (every use of a point is a min, a max or a flag).
+const uint kListReads = 4u;
+uvec2[kListReads] listEntries(uint i, uint end) {
+    uvec2 e[kListReads];
+    [[unroll]] for (uint k = 0u; k < kListReads; ++k) e[k] = sList[min(i + k, end - 1u)];
+    return e;
+}
 // A subgroup's list: where it starts in sList, and where each ring's points end.
 struct PointList {
     uint first;
@@ -363,35 +374,47 @@ float windowValue(vec2 sums, float value) {
 // kLaneAngles orientations. The windows grow ring by ring, so each window's interval is the
 // running one once its rings are done.
 float halfPlaneFit(PointList list, FitFrame f, float theta0) {
-    float l[kLaneAngles], u[kLaneAngles], h[kLaneAngles];
+    // The interval per orientation and per entry of a read (kListReads intervals side by side,
+    // merged at each window's end: each its own chain of min and max, not one chain for all).
+    float l[kListReads][kLaneAngles], u[kListReads][kLaneAngles], h[kLaneAngles];
     vec2 cs[kLaneAngles];
     [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) {
         // The lanes past kAngles (a subgroup wider than kAngles) sweep too, unused.
         cs[j] = orientation(theta0, gl_SubgroupInvocationID + j * gl_SubgroupSize);
         h[j] = halfExtent(f, cs[j]);
-        l[j] = -kHuge;
-        u[j] = kHuge;
+        [[unroll]] for (uint k = 0u; k < kListReads; ++k) {
+            l[k][j] = -kHuge;
+            u[k][j] = kHuge;
+        }
     }
     float value = -1.0;
-    uint i = list.first;
+    uint start = list.first;
     [[unroll]] for (int r = 2; r <= kMaxRadius; ++r) {
-        // Window r adds ring r (rings 0..2 for the first); a window cut short by the list ends
-        // the sweep (uniform).
-        if (list.end[r] > kListPoints) break;
-        for (const uint end = list.first + list.end[r]; i < end; ++i) {
-            uvec2 e = sList[i];
-            vec2 p = uintBitsToFloat(e);
-            bool lit = (e.x & 1u) != 0u;
-            [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) {
-                float s = dot(p, cs[j]);
-                u[j] = lit ? min(u[j], s) : u[j];
-                l[j] = lit ? l[j] : max(l[j], s);
+        // Window r adds ring r (rings 0..2 for the first).
+        const uint end = list.first + list.end[r];
+        for (uint i = start; i < end; i += kListReads) {
+            uvec2 e[kListReads] = listEntries(i, end);
+            [[unroll]] for (uint k = 0u; k < kListReads; ++k) {
+                vec2 p = uintBitsToFloat(e[k]);
+                bool lit = (e[k].x & 1u) != 0u;
+                [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) {
+                    float s = dot(p, cs[j]);
+                    u[k][j] = lit ? min(u[k][j], s) : u[k][j];
+                    l[k][j] = lit ? l[k][j] : max(l[k][j], s);
+                }
             }
         }
+        start = end;
         vec2 sums = vec2(0.0);
-        [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j)
-            if (gl_SubgroupInvocationID + j * gl_SubgroupSize < uint(kAngles) && l[j] > -kHuge && u[j] < kHuge && u[j] > l[j])
-                sums += vec2((u[j] - l[j]) * meanProfile(-u[j], -l[j], h[j]), u[j] - l[j]);
+        [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) {
+            float lo = l[0][j], hi = u[0][j];
+            [[unroll]] for (uint k = 1u; k < kListReads; ++k) {
+                lo = max(lo, l[k][j]);
+                hi = min(hi, u[k][j]);
+            }
+            if (gl_SubgroupInvocationID + j * gl_SubgroupSize < uint(kAngles) && lo > -kHuge && hi < kHuge && hi > lo)
+                sums += vec2((hi - lo) * meanProfile(-hi, -lo, h[j]), hi - lo);
+        }
         value = windowValue(sums, value);
     }
     return value;
@@ -450,13 +473,17 @@ vec2 stripWindow(uint first, uint end, vec2 m2[kLaneAngles], float h[kLaneAngles
     StripWindow w[kLaneAngles];
     [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j)
         w[j] = StripWindow(vec2(kHuge), vec2(-kHuge), vec2(-kHuge), vec2(kHuge), 0u);
-    for (uint i = first; i < end; ++i) {
-        uvec2 e = sList[i];
-        [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) stripRange(w[j], dot(uintBitsToFloat(e), m2[j]), (e.x & 1u) != 0u);
+    for (uint i = first; i < end; i += kListReads) {
+        uvec2 e[kListReads] = listEntries(i, end);
+        [[unroll]] for (uint k = 0u; k < kListReads; ++k)
+            [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j)
+                stripRange(w[j], dot(uintBitsToFloat(e[k]), m2[j]), (e[k].x & 1u) != 0u);
     }
-    for (uint i = first; i < end; ++i) {
-        uvec2 e = sList[i];
-        [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) stripBound(w[j], dot(uintBitsToFloat(e), m2[j]), (e.x & 1u) != 0u);
+    for (uint i = first; i < end; i += kListReads) {
+        uvec2 e[kListReads] = listEntries(i, end);
+        [[unroll]] for (uint k = 0u; k < kListReads; ++k)
+            [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j)
+                stripBound(w[j], dot(uintBitsToFloat(e[k]), m2[j]), (e[k].x & 1u) != 0u);
     }
     vec2 sums = vec2(0.0);
     [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j)
@@ -539,8 +566,8 @@ float fitPixel(uint layer, uint pixel, bool previous, uint slot) {
         // the offset past its last tap's points.
         uint count = uint(has0) + uint(has1);
         uint offset = listed + subgroupExclusiveAdd(count);
-        if (has0 && offset < kListPoints) sList[list.first + offset] = packPoint(p0, lit0);
-        if (has1 && offset + uint(has0) < kListPoints) sList[list.first + offset + uint(has0)] = packPoint(p1, lit1);
+        if (has0) sList[list.first + offset] = packPoint(p0, lit0);
+        if (has1) sList[list.first + offset + uint(has0)] = packPoint(p1, lit1);
         [[unroll]] for (int r = 0; r <= kMaxRadius; ++r) {
             int last = ringStart(r + 1) - 1 - int(b * gl_SubgroupSize);  // its lane in this batch
             if (last >= 0 && last < int(gl_SubgroupSize)) list.end[r] = subgroupShuffle(offset + count, uint(last));

@@ -63,10 +63,10 @@ void ShadowDenoisePass::writeSet(VkDescriptorSet set, const Image& input, const 
 void ShadowDenoisePass::setInputs(const Inputs& in) {
     in_ = in;
     // Only when asked for: the edge fit's shader is large (lavapipe compiles it for seconds) and
-    // holds about 32 KB of shared memory per workgroup, more than the 16 KB Vulkan guarantees.
+    // holds about 24 KB of shared memory per workgroup, more than the 16 KB Vulkan guarantees.
     if (in.edgeFit && !edgeFit_) {
-        // By count 30,228 B; 32,276 B where a compiler pads its vec3 arrays to 16 bytes.
-        constexpr uint32_t kEdgeFitSharedBytes = 32 * 1024;
+        // By count 23,268 B; 24,836 B where a compiler pads its vec3 arrays to 16 bytes.
+        constexpr uint32_t kEdgeFitSharedBytes = 25 * 1024;
         if (ctx_.properties().limits.maxComputeSharedMemorySize < kEdgeFitSharedBytes)
             throw UserError("--edge-fit needs " + std::to_string(kEdgeFitSharedBytes / 1024) +
                                 " KiB of compute shared memory; this device has " +

@@ -103,7 +103,7 @@ TEST(DeviceLimits, EdgeFitWithoutItsSharedMemoryOrSubgroupOperationsIsRefused) {
     GpuContextOptions::LimitCaps small;
     small.maxComputeSharedMemorySize = 16384;  // Vulkan's least
     const std::string memory = refusal(small);
-    EXPECT_NE(memory.find("--edge-fit needs 32 KiB of compute shared memory; this device has 16 KiB."), std::string::npos)
+    EXPECT_NE(memory.find("--edge-fit needs 25 KiB of compute shared memory; this device has 16 KiB."), std::string::npos)
         << memory;
     GpuContextOptions::LimitCaps noShuffle;
     noShuffle.computeSubgroupOperations = VK_SUBGROUP_FEATURE_BASIC_BIT | VK_SUBGROUP_FEATURE_VOTE_BIT |
