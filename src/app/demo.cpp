@@ -89,13 +89,6 @@ std::string numbered(const std::string& pattern, uint32_t frame) {
     return pattern.substr(0, at) + buf + pattern.substr(end + 1);
 }
 
-// --orbit: `c` turned by `degrees` about the vertical (world +Y) through its target.
-Camera orbitCamera(Camera c, float degrees) {
-    const glm::mat4 turn = glm::rotate(glm::mat4(1.0f), glm::radians(degrees), glm::vec3(0, 1, 0));
-    c.eye = c.target + glm::vec3(turn * glm::vec4(c.eye - c.target, 0.0f));
-    return c;
-}
-
 // The median of the GPU frame times so far (0 before any completed).
 double medianMs(std::vector<double> ms) {
     if (ms.empty()) return 0.0;
@@ -154,7 +147,7 @@ DemoFrame renderDemoFrame(const GpuContext& ctx, const DemoOptions& o) {
             u.pose = evaluatePose(f.scene, f.animation, f.time);
             f.pipeline->update(u);
         }
-        if (o.orbitDegrees != 0.0f && i > 0) f.pipeline->update({.camera = orbitCamera(f.pipeline->camera(), o.orbitDegrees)});
+        if (o.orbitDegrees != 0.0f && i > 0) f.pipeline->update({.camera = f.pipeline->camera().orbited(o.orbitDegrees)});
         f.pipeline->submitFrame();
         collect(f.pipeline->takeCompletedTimings());
         if (!o.outDir.empty() || perFrameDump) {  // each waits for its frame (readback)

@@ -276,6 +276,7 @@ int benchMain(const std::vector<std::string>& args, std::ostream& out, std::ostr
             report.command = "voltex_bench " + o.commandLine;
             report.warmup = o.warmup;
             report.frames = o.frames;
+            report.orbitDegrees = o.orbitDegrees;
             report.validation = o.validation;
             report.loadBefore = loadAverage();
             report.rows = runSoftBench(ctx, o, rt, err);

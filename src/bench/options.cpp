@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <optional>
 #include <utility>
 
@@ -140,6 +141,13 @@ BenchOptions parseBenchArgs(const std::vector<std::string>& args) {
     cl.option("--lights", [&](const std::string& v) { softLights = counts("--lights", v, 32); });
     bool edgeFitGiven = false;
     cl.flag("--edge-fit", [&] { o.edgeFit = edgeFitGiven = true; });
+    bool orbitGiven = false;
+    cl.option("--orbit", [&](const std::string& v) {
+        o.orbitDegrees = parseFloat("--orbit", v);
+        if (!(std::abs(o.orbitDegrees) > 0.0f && std::abs(o.orbitDegrees) <= 90.0f))
+            bad("--orbit expects degrees per frame, not 0, within -90..90, got '" + v + "'");
+        orbitGiven = true;
+    });
     cl.flag("--validation", [&] { o.validation = true; });
     cl.option("--gpu", [&](const std::string& v) {
         if (v.empty()) bad("--gpu needs (part of) a device's name, not ''");
@@ -160,6 +168,7 @@ BenchOptions parseBenchArgs(const std::vector<std::string>& args) {
     cl.parse(args);
 
     if (edgeFitGiven && !o.soft) bad("--edge-fit belongs to --soft, which is not given");
+    if (orbitGiven && !o.soft) bad("--orbit belongs to --soft, which is not given");
     if (softRays || softLights) {
         if (!o.soft) bad(std::string(softRays ? "--rays" : "--lights") + " belongs to --soft, which is not given");
         if (softRays) o.softRays = *softRays;
@@ -255,6 +264,8 @@ backends also rays/s, a bare shadow-ray kernel on the same rays, and Embree on t
   --rays N,.. --lights N,..   with --soft: rays per light per pixel (1-64)   [1,4]
                               and local-light counts (1-32)                   [1,8,32]
   --edge-fit                  with --soft: the denoiser's edge fit on (docs/soft_shadows.md)
+  --orbit DEG                 with --soft: the camera turns DEG a frame about the scene's
+                              vertical, warm-up included (still by default)
   --no-embree                 skip the Embree CPU comparison (it is skipped anyway, with a
                               note, where lib/libvoltex_bench_embree.so or Embree is missing)
   --model FILE.obj            the model the tri* series instances

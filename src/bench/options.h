@@ -39,6 +39,9 @@ struct BenchOptions {
     std::vector<uint32_t> softRays{1, 4};        // --rays: per light per pixel per frame
     std::vector<uint32_t> softLights{1, 8, 32};  // --lights: how many of room32's lights
     bool edgeFit = false;                        // --edge-fit: RenderSettings::edgeFit
+    // --orbit: the camera turns this many degrees a frame, warm-up included (the denoiser's
+    // history under motion, as the orbit test); 0: still.
+    float orbitDegrees = 0.0f;
     bool validation = false;
     std::string gpu;
     uint32_t maskedFeatures = 0;

@@ -61,8 +61,19 @@ SoftRow measure(const GpuContext& ctx, const Scene& scene, const SoftCase& c, Re
     // footprint narrows as 1/sqrt(history) (shadow_spatial_common.glsl), so fewer taps run until the
     // history saturates at 32 frames. A run with fewer warm-up frames measures the denoiser
     // of a young history, an upper bound of the steady state's.
-    for (uint32_t i = 0; i < o.warmup; ++i) pipeline.renderFrame();
-    for (uint32_t i = 0; i < o.frames; ++i) pipeline.submitFrame();
+    // With --orbit every frame turns the camera: the history then holds what reprojection
+    // keeps, as in the orbit test.
+    auto turn = [&] {
+        if (o.orbitDegrees != 0.0f) pipeline.update({.camera = pipeline.camera().orbited(o.orbitDegrees)});
+    };
+    for (uint32_t i = 0; i < o.warmup; ++i) {
+        turn();
+        pipeline.renderFrame();
+    }
+    for (uint32_t i = 0; i < o.frames; ++i) {
+        turn();
+        pipeline.submitFrame();
+    }
     pipeline.finish();
 
     std::vector<std::string> order;

@@ -77,6 +77,9 @@ std::vector<SoftFigure> softFigures(const SoftReport& r) {
 
 void printSoftReport(const SoftReport& r, std::ostream& out) {
     printRunHeader(out, "voltex_bench --soft", r);
+    out << (r.orbitDegrees != 0.0f ? "camera orbiting " + fmt("%g", r.orbitDegrees) + " degrees a frame, warm-up included"
+                                   : std::string("still camera"))
+        << "\n";
     out << "\nSoft shadows per pass, GPU ms (median/p95). per light = shadow_denoise / lights; history = the\n"
            "G-buffer copy the denoiser reprojects against; shadows = rays + denoise, per frame\n";
     Table t({"scene", "lights", "rays", "resolution", "backend", "rt_shadow", "rt_soft_shadow", "shadow_denoise",
@@ -119,6 +122,7 @@ void writeSoftJson(const SoftReport& r, const std::string& path) {
     js << "  \"device\": " << quoted(r.device) << ",\n  \"driver\": " << quoted(r.driver) << ",\n";
     js << "  \"date\": " << quoted(r.date) << ",\n  \"command\": " << quoted(r.command) << ",\n";
     js << "  \"warmup\": " << r.warmup << ",\n  \"frames\": " << r.frames << ",\n";
+    js << "  \"orbit_degrees\": " << num(r.orbitDegrees) << ",\n";
     js << "  \"validation\": " << (r.validation ? "true" : "false") << ",\n";
     js << "  \"load_before\": " << num(r.loadBefore) << ",\n  \"load_after\": " << num(r.loadAfter) << ",\n";
     js << "  \"configs\": [";

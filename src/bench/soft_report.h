@@ -36,6 +36,7 @@ struct SoftRow {
 struct SoftReport {
     std::string device, driver, date, command;
     uint32_t warmup = 0, frames = 0;
+    float orbitDegrees = 0.0f;  // --orbit: the camera's turn per frame (0: still)
     bool validation = false;
     double loadBefore = -1, loadAfter = -1;  // the host's 1-minute load average (lavapipe)
     std::vector<SoftRow> rows;

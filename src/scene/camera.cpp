@@ -31,6 +31,13 @@ glm::mat4 Camera::projectionMatrix(float aspect, float znear, float zfar) const 
     return proj;
 }
 
+Camera Camera::orbited(float degrees) const {
+    const glm::mat4 turn = glm::rotate(glm::mat4(1.0f), glm::radians(degrees), glm::vec3(0, 1, 0));
+    Camera c = *this;
+    c.eye = target + glm::vec3(turn * glm::vec4(eye - target, 0.0f));
+    return c;
+}
+
 ClipRange clipRange(const Camera& camera, const Bounds& sceneBounds) {
     const float radius = std::max(sceneBounds.radius(), 1e-6f);
     const float dist = glm::length(camera.eye - sceneBounds.center());

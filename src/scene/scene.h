@@ -228,6 +228,9 @@ struct Camera {
     glm::mat4 view() const;
     // View -> Vulkan clip space (depth 0..1, y down) for an image of `aspect` = width / height.
     glm::mat4 projectionMatrix(float aspect, float znear, float zfar) const;
+    // This camera turned by `degrees` about the vertical (world +Y) through its target: the
+    // demo's and the soft bench's --orbit.
+    Camera orbited(float degrees) const;
 };
 
 

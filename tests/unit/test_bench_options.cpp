@@ -89,6 +89,10 @@ TEST(BenchCli, BadValuesAreOneSentenceAndExitCode2) {
         {"--rays", "1,4"},  // without --soft
         {"--lights", "8"},
         {"--edge-fit"},  // without --soft
+        {"--orbit", "1"},  // without --soft
+        {"--orbit", "0", "--soft"},
+        {"--orbit", "91", "--soft"},
+        {"--orbit", "x", "--soft"},
         {"--rays", "0", "--soft"},
         {"--rays", "65", "--soft"},
         {"--lights", "33", "--soft"},  // room32 has 32
@@ -164,6 +168,8 @@ TEST(BenchCli, SoftTakesRaysAndLightsAndKeepsThePresetsSizesNotItsSeries) {
               (std::vector<std::string>{"tri10k", "thin"}));
     EXPECT_EQ(parseBenchArgs({"--soft", "--backends", "pipeline"}).backends,
               std::vector<ShadowBackend>{ShadowBackend::Pipeline});
+    EXPECT_EQ(defaults.orbitDegrees, 0.0f);
+    EXPECT_EQ(parseBenchArgs({"--soft", "--orbit", "-1.5"}).orbitDegrees, -1.5f);
 }
 
 TEST(BenchCli, SoftCasesAreTheHardSunThenTheSizedSunThenTheLocalLightsAtEveryRayCount) {
