@@ -68,13 +68,23 @@ const float kSharpA = -0.75;
 const int kMaxTaps = 16;
 struct Reprojection {
     ivec2 base;  // the tap at (-1, -1) of the 4x4; the pixel itself when still
-    vec4 wx, wy;      // Catmull-Rom
-    vec4 sx, sy;      // the sharper cubic (kSharpA)
+    vec2 f;           // the reprojected position past the 4x4's tap (0, 0): its weights' input
     bool still;       // no motion: the same pixel, no resampling at all
     float moving;     // 0 still .. 1 moving a quarter pixel per frame or more
     uint surfaceTaps;  // bit i: tap i shows this surface
 };
-vec3 tapPosition[kMaxTaps];  // last frame's world position at each tap (the reach test per light)
+// Last frame's world position at each tap, relative to the pixel's (the reach test per light),
+// as half floats, and the 4x4's weights recomputed per light from the fraction: both are held
+// through the loop over the lights, and this stage's time follows its registers closely (NVIDIA:
+// 64 invocations a workgroup, so the registers set the workgroups per SM). On the H100, 96 -> 80
+// registers took the still sun 0.129 -> 0.114 ms and 32 orbited lights 1.95 -> 1.88 ms; 117
+// took the sun to 0.221 (docs/benchmarks.md runs 33 and 35). A tap lies within a few pixels'
+// footprint of the pixel, where a half float errs by a thousandth of that: only a tap right at
+// a light's range or cone can fall on the other side (on lavapipe, 23 pixels of one light of
+// the room's ten, orbiting at 480x270, differed).
+uvec2 tapOffset[kMaxTaps];
+uvec2 packOffset(vec3 d) { return uvec2(packHalf2x16(d.xy), packHalf2x16(vec2(d.z, 0.0))); }
+vec3 unpackOffset(uvec2 p) { return vec3(unpackHalf2x16(p.x), unpackHalf2x16(p.y).x); }
 
 bool lastSurface(ivec2 q, vec3 P, vec3 n, out vec3 prevP) {
     prevP = vec3(0.0);
@@ -95,19 +105,20 @@ Reprojection reproject(ivec2 px, vec3 P, vec3 n) {
     r.base = ivec2(floor(prevPos));
     vec2 f = prevPos - vec2(r.base);
     r.still = f == vec2(0.0);
-    r.wx = cubicWeights(f.x, -0.5);
-    r.wy = cubicWeights(f.y, -0.5);
-    r.sx = cubicWeights(f.x, kSharpA);
-    r.sy = cubicWeights(f.y, kSharpA);
+    r.f = f;
+    vec4 wx = cubicWeights(f.x, -0.5), wy = cubicWeights(f.y, -0.5);
     r.surfaceTaps = 0u;
+    vec3 prevP;
     if (r.still) {
-        if (lastSurface(px, P, n, tapPosition[0])) r.surfaceTaps = 1u;
+        if (lastSurface(px, P, n, prevP)) r.surfaceTaps = 1u;
+        tapOffset[0] = packOffset(prevP - P);
         return r;
     }
     for (int i = 0; i < kMaxTaps; ++i) {
         int x = i % 4, y = i / 4;
-        if (r.wx[x] * r.wy[y] != 0.0 && lastSurface(r.base + ivec2(x - 1, y - 1), P, n, tapPosition[i]))
+        if (wx[x] * wy[y] != 0.0 && lastSurface(r.base + ivec2(x - 1, y - 1), P, n, prevP))
             r.surfaceTaps |= 1u << uint(i);
+        tapOffset[i] = packOffset(prevP - P);
     }
     return r;
 }
@@ -116,24 +127,27 @@ Reprojection reproject(ivec2 px, vec3 P, vec3 n) {
 // show the surface and lie on this side of the light's range or spot cone -- that cut is as
 // sharp as a geometric edge (0 by rule beyond it), and resampling across it darkens the lit
 // side under motion. False when too little of it is usable.
-bool lightHistory(Reprojection r, uint layer, out vec4 history, out float sharp) {
+bool lightHistory(Reprojection r, uint layer, vec3 P, out vec4 history, out float sharp) {
     history = vec4(0.0);
     sharp = 0.0;
     if (r.still) {
-        if ((r.surfaceTaps & 1u) == 0u || !withinReach(layer, tapPosition[0])) return false;
+        if ((r.surfaceTaps & 1u) == 0u || !withinReach(layer, P + unpackOffset(tapOffset[0]))) return false;
         history = texelFetch(stageAux, ivec3(r.base, int(layer)), 0);
         sharp = history.x;
         return true;
     }
     float weights = 0.0, coverage = 0.0, sharpWeights = 0.0;
+    // Recomputed per light rather than held (above).
+    const vec4 wx = cubicWeights(r.f.x, -0.5), wy = cubicWeights(r.f.y, -0.5);
+    const vec4 sx = cubicWeights(r.f.x, kSharpA), sy = cubicWeights(r.f.y, kSharpA);
     for (int i = 0; i < kMaxTaps; ++i) {
-        if ((r.surfaceTaps & (1u << uint(i))) == 0u || !withinReach(layer, tapPosition[i])) continue;
+        if ((r.surfaceTaps & (1u << uint(i))) == 0u || !withinReach(layer, P + unpackOffset(tapOffset[i]))) continue;
         int x = i % 4, y = i / 4;
-        float w = r.wx[x] * r.wy[y];
+        float w = wx[x] * wy[y];
         vec4 tap = texelFetch(stageAux, ivec3(r.base + ivec2(x - 1, y - 1), int(layer)), 0);
         history += w * tap;
         weights += w;
-        float ws = r.sx[x] * r.sy[y];
+        float ws = sx[x] * sy[y];
         sharp += ws * tap.x;
         sharpWeights += ws;
         if (x >= 1 && x <= 2 && y >= 1 && y <= 2) coverage += abs(w);
@@ -223,7 +237,7 @@ vec4 accumulate(uint layer, bool hard, vec3 P, Reprojection r, vec2 raw) {
     vec4 history;
     float sharp;
     if ((shadowLights.lights[layer].params.y & VOLTEX_LIGHT_FLAG_RESET_HISTORY) != 0u ||
-        !lightHistory(r, layer, history, sharp))
+        !lightHistory(r, layer, P, history, sharp))
         return current;
     float maxHistory = kMaxHistory;
     if (r.moving > 0.0) {
