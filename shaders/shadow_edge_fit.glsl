@@ -3,7 +3,6 @@
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_vote : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
-#extension GL_KHR_shader_subgroup_ballot : require
 #extension GL_KHR_shader_subgroup_shuffle : require
 // Denoiser stage 4: the edge fit (docs/soft_shadows.md, "The edge fit"). The spatial stages
 // average samples; across a ramp a fraction of a pixel wide that cannot tell where within it a
@@ -51,7 +50,7 @@
 
 // Four invocations per pixel of the 8x8 tile: the first 64 are the pixels; all of them load
 // the window, and each subgroup sweeps a pixel at a time (a tile's pixels to fit are spread over
-// its subgroups: 8 of 32 on NVIDIA, 4 of 64, 32 of 8 on lavapipe).
+// its subgroups: 8 of 32 on NVIDIA, 4 of 64; on lavapipe 8 of its 32 subgroups of 8).
 const uint kPixels = VOLTEX_DENOISE_TILE * VOLTEX_DENOISE_TILE;
 const uint kThreads = 4u * kPixels;
 layout(local_size_x = kThreads) in;

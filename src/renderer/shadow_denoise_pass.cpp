@@ -75,13 +75,12 @@ void ShadowDenoisePass::setInputs(const Inputs& in) {
         // The sweep runs a subgroup per pixel (shadow_edge_fit.glsl): it needs these subgroup
         // operations, and its arrays are sized for the smallest subgroup a pipeline may get.
         const VkSubgroupFeatureFlags ops = VK_SUBGROUP_FEATURE_BASIC_BIT | VK_SUBGROUP_FEATURE_VOTE_BIT |
-                                           VK_SUBGROUP_FEATURE_ARITHMETIC_BIT | VK_SUBGROUP_FEATURE_BALLOT_BIT |
-                                           VK_SUBGROUP_FEATURE_SHUFFLE_BIT;
+                                           VK_SUBGROUP_FEATURE_ARITHMETIC_BIT | VK_SUBGROUP_FEATURE_SHUFFLE_BIT;
         const GpuContext::Subgroups& subgroups = ctx_.subgroups();
         // Its two variants: for subgroups of 32-128 invocations, and of 8-32.
         const bool wide = subgroups.minSize >= 32;
         if ((subgroups.computeOperations & ops) != ops || subgroups.minSize < 8 || (!wide && subgroups.maxSize > 32))
-            throw UserError("--edge-fit needs subgroups of at least 8 invocations with vote, arithmetic, ballot and "
+            throw UserError("--edge-fit needs subgroups of at least 8 invocations with vote, arithmetic and "
                             "shuffle operations in compute shaders; this device lacks them.",
                             2);
         // Constant 1: the list's dispatch row; the temporal stage's constant 0 (kEdgeFit): it

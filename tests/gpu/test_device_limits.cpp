@@ -89,7 +89,7 @@ TEST(DeviceLimits, SkinningPastTheWorkgroupCountLimitDeformsEveryVertex) {
 }
 
 // The edge fit (--edge-fit) needs more compute shared memory than Vulkan guarantees and
-// subgroup ballots and shuffles; a device without them is refused in one sentence, not run.
+// subgroup sums and shuffles; a device without them is refused in one sentence, not run.
 TEST(DeviceLimits, EdgeFitWithoutItsSharedMemoryOrSubgroupOperationsIsRefused) {
     auto refusal = [](const GpuContextOptions::LimitCaps& caps) {
         auto ctx = test::makeContext(0, caps);
@@ -107,9 +107,9 @@ TEST(DeviceLimits, EdgeFitWithoutItsSharedMemoryOrSubgroupOperationsIsRefused) {
         << memory;
     GpuContextOptions::LimitCaps noShuffle;
     noShuffle.computeSubgroupOperations = VK_SUBGROUP_FEATURE_BASIC_BIT | VK_SUBGROUP_FEATURE_VOTE_BIT |
-                                          VK_SUBGROUP_FEATURE_ARITHMETIC_BIT | VK_SUBGROUP_FEATURE_BALLOT_BIT;
+                                          VK_SUBGROUP_FEATURE_ARITHMETIC_BIT;
     const std::string subgroups = refusal(noShuffle);
-    EXPECT_NE(subgroups.find("--edge-fit needs subgroups of at least 8 invocations with vote, arithmetic, ballot and "
+    EXPECT_NE(subgroups.find("--edge-fit needs subgroups of at least 8 invocations with vote, arithmetic and "
                              "shuffle operations"),
               std::string::npos)
         << subgroups;
