@@ -48,6 +48,22 @@ bool withinReach(uint index, vec3 P) {
     return light.params.x != VOLTEX_LIGHT_SPOT || dot(fromLight / d, light.directionAngle.xyz) >= uintBitsToFloat(light.params.z);
 }
 
+// A lower bound on how far any point Q may lie from P and share P's side of the light's range
+// and spot-cone cuts (positive inside its reach): each cut is the zero set of a function whose
+// gradient is at most 1 (range - |Q - L|) or 1 + |cos| (the cone: dot(Q - L, axis) - cos |Q - L|)
+// long, so its value at P over that bound is a distance no point nearer crosses.
+float reachMargin(uint index, vec3 P) {
+    if (light.params.x == VOLTEX_LIGHT_DIRECTIONAL) return 3.4e38;
+    vec3 fromLight = P - light.positionRadius.xyz;
+    float d = length(fromLight);
+    float margin = light.colorRange.w > 0.0 ? light.colorRange.w - d : 3.4e38;
+    if (light.params.x == VOLTEX_LIGHT_SPOT) {
+        float cosOuter = uintBitsToFloat(light.params.z);
+        margin = min(margin, (dot(fromLight, light.directionAngle.xyz) - cosOuter * d) / (1.0 + abs(cosOuter)));
+    }
+    return margin;
+}
+
 // Penumbra width in world units at P for an occluder meanHit away (toward the light): the
 // light's angular size seen past the occluder. Sun: hit * 2 tan(half-angle); sphere light at
 // distance D: 2 r hit / (D - hit), similar triangles.

@@ -72,20 +72,17 @@ struct Reprojection {
     bool still;       // no motion: the same pixel, no resampling at all
     float moving;     // 0 still .. 1 moving a quarter pixel per frame or more
     uint surfaceTaps;  // bit i: tap i shows this surface
+    float reach;      // the distance from this pixel's surface point to the farthest of those taps
 };
-// Last frame's world position at each tap, relative to the pixel's (the reach test per light),
-// as half floats, and the 4x4's weights recomputed per light from the fraction: both are held
-// through the loop over the lights, and this stage's time follows its registers closely (NVIDIA:
-// 64 invocations a workgroup, so the registers set the workgroups per SM). On the H100, 96 -> 80
-// registers took the still sun 0.129 -> 0.114 ms and 32 orbited lights 1.95 -> 1.88 ms; 117
-// took the sun to 0.221 (docs/benchmarks.md runs 33 and 35). A tap lies within a few pixels'
-// footprint of the pixel, where a half float errs by a thousandth of that: only a tap right at
-// a light's range or cone can fall on the other side (on lavapipe, 23 pixels of one light of
-// the room's ten, orbiting at 480x270, differed).
-uvec2 tapOffset[kMaxTaps];
-uvec2 packOffset(vec3 d) { return uvec2(packHalf2x16(d.xy), packHalf2x16(vec2(d.z, 0.0))); }
-vec3 unpackOffset(uvec2 p) { return vec3(unpackHalf2x16(p.x), unpackHalf2x16(p.y).x); }
-
+// The taps' own last-frame positions are not held through the loop over the lights. This
+// stage's time follows its registers closely (NVIDIA: 64 invocations a workgroup, so the
+// registers set the workgroups per SM), and 16 positions a pixel were most of them: held as
+// half floats they cost 80 registers, now 56; on the H100 the still sun's stage went 0.115 ->
+// 0.090 ms and 32 orbiting lights' 1.88 -> 1.31 ms (docs/benchmarks.md run 37; 117 registers
+// had taken the sun to 0.221, run 33). Per light, lightHistory() needs to know only which taps
+// lie on this side of the light's range or cone cut. Where the cut is farther from the pixel's
+// surface point than the farthest tap (reachMargin(); nearly everywhere) every tap does; only
+// near the cut are the taps' positions fetched again and tested one by one, at full precision.
 bool lastSurface(ivec2 q, vec3 P, vec3 n, out vec3 prevP) {
     prevP = vec3(0.0);
     if (!insideViewport(q)) return false;
@@ -108,17 +105,15 @@ Reprojection reproject(ivec2 px, vec3 P, vec3 n) {
     r.f = f;
     vec4 wx = cubicWeights(f.x, -0.5), wy = cubicWeights(f.y, -0.5);
     r.surfaceTaps = 0u;
+    r.reach = 0.0;
     vec3 prevP;
-    if (r.still) {
-        if (lastSurface(px, P, n, prevP)) r.surfaceTaps = 1u;
-        tapOffset[0] = packOffset(prevP - P);
-        return r;
-    }
-    for (int i = 0; i < kMaxTaps; ++i) {
+    for (int i = 0; i < (r.still ? 1 : kMaxTaps); ++i) {
         int x = i % 4, y = i / 4;
-        if (wx[x] * wy[y] != 0.0 && lastSurface(r.base + ivec2(x - 1, y - 1), P, n, prevP))
+        ivec2 q = r.still ? r.base : r.base + ivec2(x - 1, y - 1);
+        if ((r.still || wx[x] * wy[y] != 0.0) && lastSurface(q, P, n, prevP)) {
             r.surfaceTaps |= 1u << uint(i);
-        tapOffset[i] = packOffset(prevP - P);
+            r.reach = max(r.reach, length(prevP - P));
+        }
     }
     return r;
 }
@@ -130,8 +125,11 @@ Reprojection reproject(ivec2 px, vec3 P, vec3 n) {
 bool lightHistory(Reprojection r, uint layer, vec3 P, out vec4 history, out float sharp) {
     history = vec4(0.0);
     sharp = 0.0;
+    // Every tap lies within the light's reach (P does: accumulate()), or each is tested.
+    const bool reachAll = reachMargin(layer, P) > r.reach * 1.001 + 1e-6;
     if (r.still) {
-        if ((r.surfaceTaps & 1u) == 0u || !withinReach(layer, P + unpackOffset(tapOffset[0]))) return false;
+        if ((r.surfaceTaps & 1u) == 0u ||
+            !(reachAll || withinReach(layer, texelFetch(gPrevPosition, r.base, 0).xyz))) return false;
         history = texelFetch(stageAux, ivec3(r.base, int(layer)), 0);
         sharp = history.x;
         return true;
@@ -141,10 +139,12 @@ bool lightHistory(Reprojection r, uint layer, vec3 P, out vec4 history, out floa
     const vec4 wx = cubicWeights(r.f.x, -0.5), wy = cubicWeights(r.f.y, -0.5);
     const vec4 sx = cubicWeights(r.f.x, kSharpA), sy = cubicWeights(r.f.y, kSharpA);
     for (int i = 0; i < kMaxTaps; ++i) {
-        if ((r.surfaceTaps & (1u << uint(i))) == 0u || !withinReach(layer, P + unpackOffset(tapOffset[i]))) continue;
+        if ((r.surfaceTaps & (1u << uint(i))) == 0u) continue;
         int x = i % 4, y = i / 4;
+        ivec2 q = r.base + ivec2(x - 1, y - 1);
+        if (!reachAll && !withinReach(layer, texelFetch(gPrevPosition, q, 0).xyz)) continue;
         float w = wx[x] * wy[y];
-        vec4 tap = texelFetch(stageAux, ivec3(r.base + ivec2(x - 1, y - 1), int(layer)), 0);
+        vec4 tap = texelFetch(stageAux, ivec3(q, int(layer)), 0);
         history += w * tap;
         weights += w;
         float ws = sx[x] * sy[y];
