@@ -4,6 +4,7 @@
 // is and how wide it can be, and a spatial filter whose footprint follows that penumbra width.
 #include "shared/bindings.h"
 #include "shared/shadow_lights.h"
+#include "history_surface.glsl"
 
 layout(std140, set = 0, binding = VOLTEX_BINDING_DENOISE_LIGHTS) uniform ShadowLightsBlock {
     ShadowLightsUniform shadowLights;
@@ -12,7 +13,6 @@ layout(set = 0, binding = VOLTEX_BINDING_DENOISE_POSITION) uniform texture2D gPo
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_NORMAL) uniform texture2D gNormal;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_MOTION) uniform texture2D gMotion;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_PREV_POSITION) uniform texture2D gPrevPosition;
-layout(set = 0, binding = VOLTEX_BINDING_DENOISE_PREV_NORMAL) uniform texture2D gPrevNormal;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_INPUT) uniform texture2DArray stageInput;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_AUX) uniform texture2DArray stageAux;
 

@@ -201,7 +201,7 @@ void loadPoints(uint layer) {
         if (previous && t > 0.0 && insideViewport(p)) {
             uint label = (texelFetch(previousLabels, ivec3(p, labelLayer), 0).x >> labelShift) & 3u;
             vec4 Q = texelFetch(gPrevPosition, p, 0);
-            vec3 nQ = normalize(texelFetch(gPrevNormal, p, 0).xyz);
+            vec3 nQ = Q.w != 0.0 ? unpackHistoryNormal(Q.w) : vec3(0.0, 0.0, 1.0);
             sPrevPosition[i] = Q;
             sPrevNormal[i] = packNormal(nQ);
             if (label < 2u && Q.w != 0.0 && !straddlesHorizon(layer, Q.xyz, nQ)) prevLabel = label;

@@ -89,7 +89,7 @@ bool lastSurface(ivec2 q, vec3 P, vec3 n, out vec3 prevP) {
     vec4 prev = texelFetch(gPrevPosition, q, 0);
     if (prev.w == 0.0) return false;
     prevP = prev.xyz;
-    vec3 prevN = normalize(texelFetch(gPrevNormal, q, 0).xyz);
+    vec3 prevN = unpackHistoryNormal(prev.w);
     float tolerance = 2.0 * pixelFootprint(P) + 1e-4 * length(P - shadowLights.camera.xyz);
     return abs(dot(n, P - prevP)) < tolerance && dot(n, prevN) > 0.9;
 }

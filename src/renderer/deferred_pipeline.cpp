@@ -127,7 +127,6 @@ void DeferredPipeline::createSizeDependent() {
     softWasActive_ = false;
     if (softPass_) softPass_->setInputs(*gbuffer_, *accel_, shadowLights_, lightCount());
     if (denoisePass_) denoisePass_->setInputs({settings_.edgeFit, gbuffer_.get(), history_ ? &history_->position : &gbuffer_->position,
-                                               history_ ? &history_->normal : &gbuffer_->normal,
                                                &softPass_->rawVisibility(), &shadowLights_, softPass_->layers(),
                                                settings_.edgeFitRowGroups});
     bindPasses();

@@ -23,7 +23,7 @@
 //
 // Resources: per-frame (uniform slices, TLAS instance slices, command buffers, timestamps),
 // transient per frame (G-buffer, mask, HDR: rewritten whole each frame) and persistent (the
-// optional history: last frame's shadow factor and G-buffer position/normal, for temporal
+// optional history: last frame's shadow factor and G-buffer surface (position, normal), for temporal
 // filters). Whatever a resize() or a TLAS change replaces is retired to the context, which
 // destroys it when the frames that may use it have completed.
 #pragma once

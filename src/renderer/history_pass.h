@@ -1,6 +1,7 @@
 // HistoryPass: keeps the frame before for temporal filters -- the shadow factor lighting
-// applied, the G-buffer position and geometric normal -- copied by a compute dispatch
-// before this frame overwrites them.
+// applied, and the G-buffer's surface: position and geometric normal packed in one texel
+// (shaders/history_surface.glsl) -- copied by a compute dispatch before this frame overwrites
+// them.
 //
 // Inputs : this frame's images before they are redrawn (sampled).
 // Outputs: History, written whole (storage images); persistent across frames, recreated
@@ -14,7 +15,7 @@ namespace voltex {
 
 struct History {
     History(const GpuContext& ctx, uint32_t width, uint32_t height);
-    Image shadowFactor, position, normal;  // the frame before
+    Image shadowFactor, position;  // the frame before; position.w: the packed normal
 };
 
 class HistoryPass {

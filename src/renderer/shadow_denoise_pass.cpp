@@ -23,7 +23,6 @@ ShadowDenoisePass::ShadowDenoisePass(const GpuContext& ctx) : ctx_(ctx) {
                                   {VOLTEX_BINDING_DENOISE_NORMAL, img, cs},
                                   {VOLTEX_BINDING_DENOISE_MOTION, img, cs},
                                   {VOLTEX_BINDING_DENOISE_PREV_POSITION, img, cs},
-                                  {VOLTEX_BINDING_DENOISE_PREV_NORMAL, img, cs},
                                   {VOLTEX_BINDING_DENOISE_INPUT, img, cs},
                                   {VOLTEX_BINDING_DENOISE_AUX, img, cs},
                                   {VOLTEX_BINDING_DENOISE_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs},
@@ -47,8 +46,7 @@ void ShadowDenoisePass::writeSet(VkDescriptorSet set, const Image& input, const 
         .image(VOLTEX_BINDING_DENOISE_POSITION, g.position.view(), ro)
         .image(VOLTEX_BINDING_DENOISE_NORMAL, g.normal.view(), ro)
         .image(VOLTEX_BINDING_DENOISE_MOTION, g.motion.view(), ro)
-        .image(VOLTEX_BINDING_DENOISE_PREV_POSITION, in_.previousPosition->view(), ro)
-        .image(VOLTEX_BINDING_DENOISE_PREV_NORMAL, in_.previousNormal->view(), ro)
+        .image(VOLTEX_BINDING_DENOISE_PREV_POSITION, in_.previousSurface->view(), ro)
         .image(VOLTEX_BINDING_DENOISE_INPUT, input.view(), ro)
         .image(VOLTEX_BINDING_DENOISE_AUX, aux.view(), ro)
         .image(VOLTEX_BINDING_DENOISE_OUTPUT, output.view(), VK_IMAGE_LAYOUT_GENERAL, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)
@@ -187,7 +185,7 @@ void ShadowDenoisePass::record(CommandRecorder& rec, const std::function<void(co
     }
     stage("denoise_temporal");
     rec.require({read(g.position, sampled), read(g.normal, sampled), read(g.motion, sampled),
-                 read(*in_.previousPosition, sampled), read(*in_.previousNormal, sampled), read(*in_.raw, sampled),
+                 read(*in_.previousSurface, sampled), read(*in_.raw, sampled),
                  read(previous, sampled), write(current, store, true), write(tileInfo_, store, true)});
     // The labels are the temporal shader's either way (its non-fit pipeline never stores them,
     // but a specialization constant does not take the binding out of its interface).
