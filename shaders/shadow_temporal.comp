@@ -1,6 +1,7 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_samplerless_texture_functions : require
+#extension GL_EXT_control_flow_attributes : require
 // Denoiser stage 1: temporal accumulation, and the tiles' classification (SIGMA's idea).
 // Input: this frame's raw (visibility, mean hit distance) per light; aux: last frame's
 // accumulation. Outputs per light: (visibility, hit distance * occlusion, occlusion, history
@@ -83,15 +84,16 @@ struct Reprojection {
 // lie on this side of the light's range or cone cut. Where the cut is farther from the pixel's
 // surface point than the farthest tap (reachMargin(); nearly everywhere) every tap does; only
 // near the cut are the taps' positions fetched again and tested one by one, at full precision.
-bool lastSurface(ivec2 q, vec3 P, vec3 n, out vec3 prevP) {
-    prevP = vec3(0.0);
-    if (!insideViewport(q)) return false;
-    vec4 prev = texelFetch(gPrevPosition, q, 0);
-    if (prev.w == 0.0) return false;
-    prevP = prev.xyz;
-    vec3 prevN = unpackHistoryNormal(prev.w);
-    float tolerance = 2.0 * pixelFootprint(P) + 1e-4 * length(P - shadowLights.camera.xyz);
-    return abs(dot(n, P - prevP)) < tolerance && dot(n, prevN) > 0.9;
+// reproject() fetches the 4x4's last-frame surfaces a row at a time, unconditionally (at the
+// viewport's edge clamped into it, and then not used): fetches behind a per-tap branch were
+// waited for one after another. On the H100 (run 40) that took the orbiting sun's stage 0.184
+// -> 0.150 ms at the same 56 registers. The same for each light's accumulation taps in
+// lightHistory() cost registers (64 and 72) and the still 32 lights 0.79 -> 0.86 ms: not done.
+ivec2 tapTexel(ivec2 q) { return clamp(q, ivec2(0), ivec2(shadowLights.viewport.xy) - 1); }
+
+// Whether prev, last frame's surface at a tap inside the viewport, shows the surface at P.
+bool lastSurface(vec4 prev, vec3 P, vec3 n, float tolerance) {
+    return prev.w != 0.0 && abs(dot(n, P - prev.xyz)) < tolerance && dot(n, unpackHistoryNormal(prev.w)) > 0.9;
 }
 
 Reprojection reproject(ivec2 px, vec3 P, vec3 n) {
@@ -106,14 +108,23 @@ Reprojection reproject(ivec2 px, vec3 P, vec3 n) {
     vec4 wx = cubicWeights(f.x, -0.5), wy = cubicWeights(f.y, -0.5);
     r.surfaceTaps = 0u;
     r.reach = 0.0;
-    vec3 prevP;
-    for (int i = 0; i < (r.still ? 1 : kMaxTaps); ++i) {
-        int x = i % 4, y = i / 4;
-        ivec2 q = r.still ? r.base : r.base + ivec2(x - 1, y - 1);
-        if ((r.still || wx[x] * wy[y] != 0.0) && lastSurface(q, P, n, prevP)) {
-            r.surfaceTaps |= 1u << uint(i);
-            r.reach = max(r.reach, length(prevP - P));
+    const float tolerance = 2.0 * pixelFootprint(P) + 1e-4 * length(P - shadowLights.camera.xyz);
+    if (r.still) {
+        vec4 prev = texelFetch(gPrevPosition, tapTexel(r.base), 0);
+        if (insideViewport(r.base) && lastSurface(prev, P, n, tolerance)) {
+            r.surfaceTaps = 1u;
+            r.reach = length(prev.xyz - P);
         }
+        return r;
+    }
+    for (int y = 0; y < 4; ++y) {
+        vec4 prev[4];
+        [[unroll]] for (int x = 0; x < 4; ++x) prev[x] = texelFetch(gPrevPosition, tapTexel(r.base + ivec2(x - 1, y - 1)), 0);
+        [[unroll]] for (int x = 0; x < 4; ++x)
+            if (wx[x] * wy[y] != 0.0 && insideViewport(r.base + ivec2(x - 1, y - 1)) && lastSurface(prev[x], P, n, tolerance)) {
+                r.surfaceTaps |= 1u << uint(4 * y + x);
+                r.reach = max(r.reach, length(prev[x].xyz - P));
+            }
     }
     return r;
 }
