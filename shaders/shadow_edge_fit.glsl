@@ -365,6 +365,10 @@ float windowValue(vec2 sums, float value) {
     vec2 total = subgroupAdd(sums);
     return total.y > 0.0 ? clamp(total.x / total.y, 0.0, 1.0) : value;
 }
+// Whether no larger window can fit an edge either: none fits this one, and every orientation's
+// interval is bounded on both sides (a wider window's points only shrink a bounded interval;
+// an unbounded one, a label missing from this window, may still close into a fitting one).
+bool noWiderFit(vec2 sums, bool unbounded) { return subgroupAdd(sums.y) == 0.0 && !subgroupAny(unbounded); }
 
 // One straight edge, per orientation m (an in-plane unit vector): every blocked point must
 // project below the edge's offset and every lit one above it, which leaves an interval [l, u]
@@ -405,15 +409,21 @@ float halfPlaneFit(PointList list, FitFrame f, float theta0) {
         }
         start = end;
         vec2 sums = vec2(0.0);
+        bool unbounded = false;
         [[unroll]] for (uint j = 0u; j < kLaneAngles; ++j) {
             float lo = l[0][j], hi = u[0][j];
             [[unroll]] for (uint k = 1u; k < kListReads; ++k) {
                 lo = max(lo, l[k][j]);
                 hi = min(hi, u[k][j]);
             }
-            if (gl_SubgroupInvocationID + j * gl_SubgroupSize < uint(kAngles) && lo > -kHuge && hi < kHuge && hi > lo)
-                sums += vec2((hi - lo) * meanProfile(-hi, -lo, h[j]), hi - lo);
+            bool used = gl_SubgroupInvocationID + j * gl_SubgroupSize < uint(kAngles);
+            bool bounded = lo > -kHuge && hi < kHuge;
+            unbounded = unbounded || (used && !bounded);
+            if (used && bounded && hi > lo) sums += vec2((hi - lo) * meanProfile(-hi, -lo, h[j]), hi - lo);
         }
+        // The windows' value is kept only while it fits (the first window's -1 otherwise), so
+        // where none fits and none wider can, the rest of the rings change nothing.
+        if (value < 0.0 && r < kMaxRadius && noWiderFit(sums, unbounded)) return -1.0;
         value = windowValue(sums, value);
     }
     return value;
