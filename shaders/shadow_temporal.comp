@@ -31,6 +31,9 @@ layout(set = 0, binding = VOLTEX_BINDING_DENOISE_SIDE_OUTPUT, rg16f) uniform wri
 // in), bit 1 a blocked one, bit 2 a pixel of the tile within the fit's frames.
 layout(constant_id = 0) const bool kEdgeFit = false;
 layout(constant_id = 1) const uint kRowGroups = VOLTEX_EDGE_FIT_ROW_GROUPS;
+// Whether lightHistory() may take every tap as within a light's reach by reachMargin() (off only
+// in tests, which hold it to the image of every tap tested: RenderSettings::temporalReachShortcut).
+layout(constant_id = 2) const bool kReachShortcut = true;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_LABELS, r32ui) uniform writeonly uimage2DArray labels;
 layout(std430, set = 0, binding = VOLTEX_BINDING_DENOISE_FIT_LIST) buffer EdgeFitList {
     EdgeFitListHeader header;
@@ -137,7 +140,7 @@ bool lightHistory(Reprojection r, uint layer, vec3 P, out vec4 history, out floa
     history = vec4(0.0);
     sharp = 0.0;
     // Every tap lies within the light's reach (P does: accumulate()), or each is tested.
-    const bool reachAll = reachMargin(layer, P) > r.reach * 1.001 + 1e-6;
+    const bool reachAll = kReachShortcut && reachMargin(layer, P) > r.reach * 1.001 + 1e-6;
     if (r.still) {
         if ((r.surfaceTaps & 1u) == 0u ||
             !(reachAll || withinReach(layer, texelFetch(gPrevPosition, r.base, 0).xyz))) return false;

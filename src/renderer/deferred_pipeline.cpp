@@ -128,7 +128,7 @@ void DeferredPipeline::createSizeDependent() {
     if (softPass_) softPass_->setInputs(*gbuffer_, *accel_, shadowLights_, lightCount());
     if (denoisePass_) denoisePass_->setInputs({settings_.edgeFit, gbuffer_.get(), history_ ? &history_->position : &gbuffer_->position,
                                                &softPass_->rawVisibility(), &shadowLights_, softPass_->layers(),
-                                               settings_.edgeFitRowGroups});
+                                               settings_.edgeFitRowGroups, settings_.temporalReachShortcut});
     bindPasses();
 }
 

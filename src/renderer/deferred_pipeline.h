@@ -84,6 +84,11 @@ struct RenderSettings {
     // Its work list's dispatch row, in workgroups (0: shaders/shared/edge_fit.h's 32768); tests
     // set a few so that a small frame's list takes several rows.
     uint32_t edgeFitRowGroups = 0;
+    // The denoiser's temporal stage takes every reprojection tap as within a local light's reach
+    // where the light's range and cone cuts lie farther from the pixel than its farthest tap
+    // (reachMargin(), shaders/shadow_denoise_common.glsl). Off, it tests every tap: tests hold
+    // the two to the same image.
+    bool temporalReachShortcut = true;
     // docs/images.md: a manual exposure (EV100), else automatic from the frame's luminance;
     // FXAA on the final view.
     std::optional<float> exposureEv100;

@@ -60,6 +60,16 @@ void ShadowDenoisePass::writeSet(VkDescriptorSet set, const Image& input, const 
 
 void ShadowDenoisePass::setInputs(const Inputs& in) {
     in_ = in;
+    const uint32_t rows = in.edgeFitRowGroups ? in.edgeFitRowGroups : VOLTEX_EDGE_FIT_ROW_GROUPS;
+    // The temporal stage's constant 2: the reach shortcut (RenderSettings::temporalReachShortcut).
+    if (in.reachShortcut != reachShortcut_) {
+        reachShortcut_ = in.reachShortcut;
+        const uint32_t constants[] = {0, rows, reachShortcut_};
+        ctx_.retire(std::move(temporal_));
+        temporal_ = createComputePipeline(ctx_, layout_, "shadow_temporal.comp", constants);
+        ctx_.retire(std::move(temporalFit_));  // both remade below, where the fit is on
+        ctx_.retire(std::move(edgeFit_));
+    }
     // Only when asked for: the edge fit's shader is large (lavapipe compiles it for seconds) and
     // holds about 24 KB of shared memory per workgroup, more than the 16 KB Vulkan guarantees.
     if (in.edgeFit && !edgeFit_) {
@@ -83,7 +93,6 @@ void ShadowDenoisePass::setInputs(const Inputs& in) {
                             2);
         // Constant 1: the list's dispatch row; the temporal stage's constant 0 (kEdgeFit): it
         // also keeps the labels and lists the fit's tiles.
-        const uint32_t rows = in.edgeFitRowGroups ? in.edgeFitRowGroups : VOLTEX_EDGE_FIT_ROW_GROUPS;
         // Constant 2: whether the sweep's lists are guarded by subgroupBarrier(). Not on
         // lavapipe (Mesa 25.0), where a subgroup's barrier in a workgroup whose subgroups have
         // parted ways (each sweeps its own pixels) corrupts the lists -- the first frame's
@@ -91,7 +100,7 @@ void ShadowDenoisePass::setInputs(const Inputs& in) {
         // is one thread's SIMD vector, whose writes the next instruction sees.
         const uint32_t subgroupBarrier = ctx_.driverId() != VK_DRIVER_ID_MESA_LLVMPIPE;
         const uint32_t fitConstants[] = {0, rows, subgroupBarrier},
-                       temporalConstants[] = {1, rows};
+                       temporalConstants[] = {1, rows, reachShortcut_};
         edgeFit_ = createComputePipeline(
             ctx_, layout_, wide ? "shadow_edge_fit.comp" : "shadow_edge_fit_lanes8.comp", fitConstants);
         temporalFit_ = createComputePipeline(ctx_, layout_, "shadow_temporal.comp", temporalConstants);

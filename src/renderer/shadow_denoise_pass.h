@@ -43,6 +43,7 @@ public:
         const PerFrameUniform* lights;
         uint32_t layers;
         uint32_t edgeFitRowGroups = 0;  // RenderSettings::edgeFitRowGroups (0: edge_fit.h's)
+        bool reachShortcut = true;      // RenderSettings::temporalReachShortcut
     };
 
     explicit ShadowDenoisePass(const GpuContext& ctx);
@@ -70,6 +71,7 @@ private:
     UniquePipelineLayout layout_;
     UniquePipeline temporal_, along_, across_, edgeFit_;
     UniquePipeline temporalFit_;  // temporal_ that also keeps the labels and lists the fit's tiles
+    bool reachShortcut_ = true;   // what temporal_ and temporalFit_ were made with
     DescriptorPool pool_;
     Stage temporalSets_, alongSets_, acrossSets_, edgeFitSets_;
     Image accumulation_[2], tileInfo_, alongImage_, output_;

@@ -388,6 +388,39 @@ TEST(SoftShadowPath, EdgeFitListSpansDispatchRows) {
     EXPECT_VALIDATION_CLEAN(*ctx);
 }
 
+// The temporal stage skips each tap's reach test for a local light where the light's range and
+// cone cuts lie farther from the pixel than its farthest tap (reachMargin(), a bound from the
+// cut functions' gradients). Orbiting the room, whose spots' cones and lights' ranges end on
+// its walls and floor, that gives the image of every tap tested, bit for bit, for every light.
+// (A broken bound that took every tap as within reach failed this on 8 of the 10 lights.)
+TEST(SoftShadowPath, TemporalReachShortcutChangesNothing) {
+    auto ctx = test::makeContext();
+    test::requireRayTracing(*ctx);
+    Scene scene = loadScene("builtin:room");
+    ASSERT_FALSE(scene.localLights.empty());
+    std::vector<Image8> visibility[2];
+    for (int run = 0; run < 2; ++run) {
+        RenderSettings rs;
+        rs.width = 320;
+        rs.height = 180;
+        rs.backend = ShadowBackend::RayQuery;
+        rs.ibl.enabled = false;
+        rs.ssgi = false;
+        rs.temporalReachShortcut = run == 0;
+        DeferredPipeline p(*ctx, scene, rs);
+        for (int frame = 0; frame < 6; ++frame) {
+            SceneUpdate u;
+            u.camera = scene.camera.orbited(float(frame));
+            p.update(u);
+            p.submitFrame();
+        }
+        p.finish();
+        for (uint32_t i = 0; i < scene.localLights.size(); ++i) visibility[run].push_back(p.readVisibility(i));
+    }
+    for (size_t i = 0; i < visibility[0].size(); ++i) EXPECT_EQ(visibility[0][i].pixels, visibility[1][i].pixels) << "light " << i;
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
 // The denoiser's temporal stage serves every light of a pixel in one invocation (a loop, the
 // tiles' classification per light in shared memory): with the most lights a frame holds, each
 // layer is denoised as its own light. The room's lights repeated to 64 trace the same samples
