@@ -77,9 +77,9 @@ struct RenderSettings {
     // Soft shadows (docs/soft_shadows.md): samples per light per pixel per frame.
     uint32_t shadowRays = 1;
     // The denoiser's edge fit (docs/soft_shadows.md, "The edge fit"): meets the quality targets
-    // for penumbrae narrower than a pixel, but its GPU cost (0.169 ms for the sun on an H100 in
-    // the 16 frames after a reset, docs/benchmarks.md run 28) is above the denoiser's budget:
-    // opt-in.
+    // for penumbrae narrower than a pixel, but its GPU cost (on an H100 the sun's 0.169 ms in the
+    // 16 frames after a reset and 0.130 ms orbiting, docs/benchmarks.md run 43) is above what the
+    // denoiser's budget leaves it: opt-in.
     bool edgeFit = false;
     // Its work list's dispatch row, in workgroups (0: shaders/shared/edge_fit.h's 32768); tests
     // set a few so that a small frame's list takes several rows.

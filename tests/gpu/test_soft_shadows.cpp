@@ -359,6 +359,17 @@ TEST(SoftShadowPath, EdgeFitChangesOnlyPixelsNextToAnEdge) {
     EXPECT_VALIDATION_CLEAN(*ctx);
 }
 
+// 320x180, ray queries, no IBL or SSGI: the denoised visibility is all these tests compare.
+RenderSettings shadowsOnly320x180() {
+    RenderSettings rs;
+    rs.width = 320;
+    rs.height = 180;
+    rs.backend = ShadowBackend::RayQuery;
+    rs.ibl.enabled = false;
+    rs.ssgi = false;
+    return rs;
+}
+
 // The fit's work list is dispatched in rows (edge_fit.h: 32768 workgroups, below Vulkan's least
 // maxComputeWorkGroupCount[0]); a frame with more items takes more rows. Rows of 3 make the
 // contact scene's list take many: the image equals the one-row image bit for bit (so every
@@ -370,12 +381,7 @@ TEST(SoftShadowPath, EdgeFitListSpansDispatchRows) {
     scene.light.angularDiameter = glm::radians(0.53f);
     Image8 visibility[3];
     for (int run = 0; run < 3; ++run) {
-        RenderSettings rs;
-        rs.width = 320;
-        rs.height = 180;
-        rs.backend = ShadowBackend::RayQuery;
-        rs.ibl.enabled = false;
-        rs.ssgi = false;
+        RenderSettings rs = shadowsOnly320x180();
         rs.edgeFit = run < 2;
         rs.edgeFitRowGroups = run == 1 ? 3 : 0;
         DeferredPipeline p(*ctx, scene, rs);
@@ -400,12 +406,7 @@ TEST(SoftShadowPath, TemporalReachShortcutChangesNothing) {
     ASSERT_FALSE(scene.localLights.empty());
     std::vector<Image8> visibility[2];
     for (int run = 0; run < 2; ++run) {
-        RenderSettings rs;
-        rs.width = 320;
-        rs.height = 180;
-        rs.backend = ShadowBackend::RayQuery;
-        rs.ibl.enabled = false;
-        rs.ssgi = false;
+        RenderSettings rs = shadowsOnly320x180();
         rs.temporalReachShortcut = run == 0;
         DeferredPipeline p(*ctx, scene, rs);
         for (int frame = 0; frame < 6; ++frame) {
