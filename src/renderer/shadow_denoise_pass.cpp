@@ -210,10 +210,8 @@ void ShadowDenoisePass::record(CommandRecorder& rec, const std::function<void(co
     // The along stage wrote the output's tiles without a penumbra near them; this one the rest.
     rec.require({read(alongImage_, sampled), write(output_, store)});
     dispatch(rec, across_, acrossSets_.sets[p]);
-    if (!in_.edgeFit) {
-        parity_ = 1 - p;
-        return;
-    }
+    parity_ = 1 - p;  // next frame writes the other accumulation; p stays this frame's below
+    if (!in_.edgeFit) return;
     stage("denoise_edge_fit");
     // Rewrites the filtered output in place where an edge fits this frame's and last frame's
     // rays (the accumulation gives the history length), one workgroup per listed tile and light.
@@ -221,7 +219,6 @@ void ShadowDenoisePass::record(CommandRecorder& rec, const std::function<void(co
                  read(labels_[1 - p], sampled), read(fitList_, indirectAndBufferRead(kCompute))});
     bind(rec, edgeFit_, edgeFitSets_.sets[p]);
     vkCmdDispatchIndirect(rec, fitList_, 0);  // the list's header (edge_fit.h)
-    parity_ = 1 - p;
 }
 
 }  // namespace voltex
