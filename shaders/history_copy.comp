@@ -4,7 +4,7 @@
 // History: last frame's shadow factor, and its surface (position and packed geometric normal,
 // history_surface.glsl), copied before this frame overwrites them (the denoiser reprojects
 // against them). A compute copy, not
-// vkCmdCopyImage: on the H100 the transfer path took 1.03 ms at 1080p for these 50 MB,
+// vkCmdCopyImage: on the H100 the transfer path took 1.03 ms at 1080p for the 50 MB these images then were,
 // more than the whole denoiser (docs/benchmarks.md, run 5); a dispatch runs at memory speed.
 #include "shared/bindings.h"
 #include "history_surface.glsl"

@@ -3,7 +3,8 @@
 // float in [1, 2^24] (exact in a float's 24-bit significand), 0 where no surface was. The
 // denoiser's reprojection tests 16 taps of it per pixel when the view moves; one fetch a tap
 // instead of a position's and a normal's is a third of that stage's texture reads.
-// (12 bits: within 0.03 degrees, against the 0.9 cosine -- 26 degrees -- its tests allow.)
+// (12 bits: within 0.06 degrees, against the 0.9 cosine -- 26 degrees -- and the edge fit's
+// 0.99 -- 8 degrees -- that its tests allow.)
 #ifndef VOLTEX_HISTORY_SURFACE_GLSL
 #define VOLTEX_HISTORY_SURFACE_GLSL
 

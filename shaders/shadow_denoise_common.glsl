@@ -51,7 +51,10 @@ bool withinReach(uint index, vec3 P) {
 // A lower bound on how far any point Q may lie from P and share P's side of the light's range
 // and spot-cone cuts (positive inside its reach): each cut is the zero set of a function whose
 // gradient is at most 1 (range - |Q - L|) or 1 + |cos| (the cone: dot(Q - L, axis) - cos |Q - L|)
-// long, so its value at P over that bound is a distance no point nearer crosses.
+// long, so its value at P over that bound is a distance no point nearer crosses. Less what float
+// rounding of withinReach()'s own test may move a cut by (a few ulps of the coordinates, the
+// distance and the range), so that a point the bound admits the test admits too: in a scene far
+// from the origin an ulp of a coordinate outgrows a few pixels' footprint.
 float reachMargin(uint index, vec3 P) {
     if (light.params.x == VOLTEX_LIGHT_DIRECTIONAL) return 3.4e38;
     vec3 fromLight = P - light.positionRadius.xyz;
@@ -61,7 +64,7 @@ float reachMargin(uint index, vec3 P) {
         float cosOuter = uintBitsToFloat(light.params.z);
         margin = min(margin, (dot(fromLight, light.directionAngle.xyz) - cosOuter * d) / (1.0 + abs(cosOuter)));
     }
-    return margin;
+    return margin - 1e-5 * (length(P) + length(light.positionRadius.xyz) + d + light.colorRange.w);
 }
 
 // Penumbra width in world units at P for an occluder meanHit away (toward the light): the

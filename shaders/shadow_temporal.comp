@@ -71,9 +71,9 @@ const float kSharpA = -0.75;
 // moves).
 const int kMaxTaps = 16;
 struct Reprojection {
-    ivec2 base;  // the tap at (-1, -1) of the 4x4; the pixel itself when still
+    ivec2 base;  // the tap at (-1, -1) of the 4x4; when still, the one tap
     vec2 f;           // the reprojected position past the 4x4's tap (0, 0): its weights' input
-    bool still;       // no motion: the same pixel, no resampling at all
+    bool still;       // a whole-pixel motion (none, nearly always): one tap, no resampling
     float moving;     // 0 still .. 1 moving a quarter pixel per frame or more
     uint surfaceTaps;  // bit i: tap i shows this surface
     float reach;      // the distance from this pixel's surface point to the farthest of those taps
@@ -140,7 +140,7 @@ bool lightHistory(Reprojection r, uint layer, vec3 P, out vec4 history, out floa
     history = vec4(0.0);
     sharp = 0.0;
     // Every tap lies within the light's reach (P does: accumulate()), or each is tested.
-    const bool reachAll = kReachShortcut && reachMargin(layer, P) > r.reach * 1.001 + 1e-6;
+    const bool reachAll = kReachShortcut && reachMargin(layer, P) > r.reach;
     if (r.still) {
         if ((r.surfaceTaps & 1u) == 0u ||
             !(reachAll || withinReach(layer, texelFetch(gPrevPosition, r.base, 0).xyz))) return false;

@@ -126,6 +126,10 @@ void DeferredPipeline::createSizeDependent() {
     historyValid_ = false;
     softWasActive_ = false;
     if (softPass_) softPass_->setInputs(*gbuffer_, *accel_, shadowLights_, lightCount());
+    // Without a history (no soft light yet, so the denoiser does not run) the G-buffer's position
+    // stands in for last frame's surface only to complete the descriptor sets: its w is no
+    // packed normal (history_surface.glsl), and prepareSoftShadows() makes the history before the
+    // denoiser's first frame.
     if (denoisePass_) denoisePass_->setInputs({settings_.edgeFit, gbuffer_.get(), history_ ? &history_->position : &gbuffer_->position,
                                                &softPass_->rawVisibility(), &shadowLights_, softPass_->layers(),
                                                settings_.edgeFitRowGroups, settings_.temporalReachShortcut});

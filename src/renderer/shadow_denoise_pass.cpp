@@ -67,8 +67,7 @@ void ShadowDenoisePass::setInputs(const Inputs& in) {
         const uint32_t constants[] = {0, rows, reachShortcut_};
         ctx_.retire(std::move(temporal_));
         temporal_ = createComputePipeline(ctx_, layout_, "shadow_temporal.comp", constants);
-        ctx_.retire(std::move(temporalFit_));  // both remade below, where the fit is on
-        ctx_.retire(std::move(edgeFit_));
+        ctx_.retire(std::move(temporalFit_));  // remade below where the fit is on
     }
     // Only when asked for: the edge fit's shader is large (lavapipe compiles it for seconds) and
     // holds about 24 KB of shared memory per workgroup, more than the 16 KB Vulkan guarantees.
@@ -99,11 +98,13 @@ void ShadowDenoisePass::setInputs(const Inputs& in) {
         // penumbra error on the 0.53-degree sun at 1080p went from 0.117 to 0.203; its subgroup
         // is one thread's SIMD vector, whose writes the next instruction sees.
         const uint32_t subgroupBarrier = ctx_.driverId() != VK_DRIVER_ID_MESA_LLVMPIPE;
-        const uint32_t fitConstants[] = {0, rows, subgroupBarrier},
-                       temporalConstants[] = {1, rows, reachShortcut_};
+        const uint32_t fitConstants[] = {0, rows, subgroupBarrier};
         edgeFit_ = createComputePipeline(
             ctx_, layout_, wide ? "shadow_edge_fit.comp" : "shadow_edge_fit_lanes8.comp", fitConstants);
-        temporalFit_ = createComputePipeline(ctx_, layout_, "shadow_temporal.comp", temporalConstants);
+    }
+    if (in.edgeFit && !temporalFit_) {
+        const uint32_t constants[] = {1, rows, reachShortcut_};
+        temporalFit_ = createComputePipeline(ctx_, layout_, "shadow_temporal.comp", constants);
     }
     const uint32_t w = in.gbuffer->width, h = in.gbuffer->height, layers = in.layers;
     for (Image* image : {&accumulation_[0], &accumulation_[1], &tileInfo_, &alongImage_, &output_, &labels_[0], &labels_[1]})

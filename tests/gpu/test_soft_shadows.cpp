@@ -397,28 +397,33 @@ TEST(SoftShadowPath, EdgeFitListSpansDispatchRows) {
 // The temporal stage skips each tap's reach test for a local light where the light's range and
 // cone cuts lie farther from the pixel than its farthest tap (reachMargin(), a bound from the
 // cut functions' gradients). Orbiting the room, whose spots' cones and lights' ranges end on
-// its walls and floor, that gives the image of every tap tested, bit for bit, for every light.
-// (A broken bound that took every tap as within reach failed this on 8 of the 10 lights.)
+// its walls and floor, and then standing still, that gives the image of every tap tested, bit
+// for bit, for every light; with the edge fit too (the temporal stage's other pipeline). (A
+// broken bound that took every tap as within reach failed this on 8 of the 10 lights.)
 TEST(SoftShadowPath, TemporalReachShortcutChangesNothing) {
     auto ctx = test::makeContext();
     test::requireRayTracing(*ctx);
     Scene scene = loadScene("builtin:room");
     ASSERT_FALSE(scene.localLights.empty());
-    std::vector<Image8> visibility[2];
-    for (int run = 0; run < 2; ++run) {
-        RenderSettings rs = shadowsOnly320x180();
-        rs.temporalReachShortcut = run == 0;
-        DeferredPipeline p(*ctx, scene, rs);
-        for (int frame = 0; frame < 6; ++frame) {
-            SceneUpdate u;
-            u.camera = scene.camera.orbited(float(frame));
-            p.update(u);
-            p.submitFrame();
+    for (bool edgeFit : {false, true}) {
+        std::vector<Image8> visibility[2];
+        for (int run = 0; run < 2; ++run) {
+            RenderSettings rs = shadowsOnly320x180();
+            rs.edgeFit = edgeFit;
+            rs.temporalReachShortcut = run == 0;
+            DeferredPipeline p(*ctx, scene, rs);
+            for (int frame = 0; frame < 8; ++frame) {
+                SceneUpdate u;
+                u.camera = scene.camera.orbited(float(std::min(frame, 5)));  // frames 6 and 7 still
+                p.update(u);
+                p.submitFrame();
+            }
+            p.finish();
+            for (uint32_t i = 0; i < scene.localLights.size(); ++i) visibility[run].push_back(p.readVisibility(i));
         }
-        p.finish();
-        for (uint32_t i = 0; i < scene.localLights.size(); ++i) visibility[run].push_back(p.readVisibility(i));
+        for (size_t i = 0; i < visibility[0].size(); ++i)
+            EXPECT_EQ(visibility[0][i].pixels, visibility[1][i].pixels) << "light " << i << (edgeFit ? ", edge fit" : "");
     }
-    for (size_t i = 0; i < visibility[0].size(); ++i) EXPECT_EQ(visibility[0][i].pixels, visibility[1][i].pixels) << "light " << i;
     EXPECT_VALIDATION_CLEAN(*ctx);
 }
 
