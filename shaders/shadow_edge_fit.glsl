@@ -40,7 +40,7 @@
 // keeps them); the output is the spatial stages' result, rewritten in place.
 //
 // One workgroup per item of the temporal stage's work list (edge_fit.h): a tile and a light
-// with a pixel to fit. Per item: the window's rays loaded (loadGeometry(), loadLight()), each
+// with a pixel to fit. Per item: the window's geometry and rays loaded (loadWindow()), each
 // pixel prepared (prepareFit(): the gates that need no point), the points computed where some
 // pixel needs the sweep (loadPoints()), then one subgroup per such pixel (fitPixel()): its
 // usable points, the straight edge, else the strip.
@@ -96,8 +96,12 @@ shared uint sPrevNormal[kSide * kSide];
 shared uint sPrevLabel[kSide * kSide];
 shared vec3 sPrevPoint[kSide * kSide];
 shared uint sBoundary[kSide * kSide];  // bit 0: this frame's point can bound an edge, bit 1: last frame's
-shared uint sSeen;                     // bit 0 some lit sample, bit 1 some blocked one
-shared uint sNearestHit;               // the window's nearest occluder (float bits)
+// Per subgroup (loadWindow()): bit 0 some lit sample, bit 1 some blocked one; the nearest
+// occluder (float bits). Sized for the smallest subgroups a variant serves.
+shared uint sSeenPart[kThreads / VOLTEX_EDGE_FIT_LANES];
+shared uint sNearestPart[kThreads / VOLTEX_EDGE_FIT_LANES];
+float gNearestHit;  // the window's nearest occluder
+shared uint sCandidates;  // the tile's pixels that need the sweep (sCandidate[], below)
 shared ivec2 sShift;                   // last frame's window: this tile's moved by this
 
 int sharedIndex(ivec2 local) { return local.y * kSide + local.x; }
@@ -118,20 +122,6 @@ vec3 unpackNormal(uint bits) {
 vec3 normalOf(int i) { return unpackNormal(sNormal[i]); }
 vec3 prevNormalOf(int i) { return unpackNormal(sPrevNormal[i]); }
 
-void loadGeometry() {
-    ivec2 origin = gTile * VOLTEX_DENOISE_TILE - kMaxRadius;
-    for (uint i = gl_LocalInvocationIndex; i < uint(kSide * kSide); i += kThreads) {
-        ivec2 q = origin + ivec2(int(i) % kSide, int(i) / kSide);
-        bool inside = insideViewport(q);
-        sPosition[i] = inside ? texelFetch(gPosition, q, 0) : vec4(0.0);
-        sNormal[i] = packNormal(inside ? normalize(texelFetch(gNormal, q, 0).xyz) : vec3(0.0, 0.0, 1.0));
-    }
-    if (gl_LocalInvocationIndex == 0u) {
-        ivec2 centre = clamp(origin + kSide / 2, ivec2(0), ivec2(shadowLights.viewport.xy) - 1);
-        sShift = ivec2(floor(texelFetch(gMotion, centre, 0).xy + 0.5));
-    }
-}
-
 // Whether last frame's rays may be fitted with this frame's: they met this frame's geometry
 // (nothing moved), the light did not change, and its sequence did not restart (last frame's
 // directions are this one's one index back).
@@ -151,25 +141,53 @@ vec3 edgePoint(ivec2 q, uint layer, vec3 P, vec3 n, float t, uint framesBack) {
     return P + t * (e - (dot(e, n) / dot(v.axis, n)) * v.axis);
 }
 
-// This frame's raw samples of one light over the tile and its halo, their labels, whether they
-// hold both (sSeen) and the nearest blocked ray's occluder (sNearestHit). Called in uniform
-// control flow; ends with a barrier.
-void loadLight(uint layer) {
+// The tile and its halo: positions, normals, this frame's raw samples of the item's light and
+// their labels, each invocation's texels fetched at once; whether they hold both labels and the
+// nearest blocked ray's occluder, as each subgroup's share (no counter to clear first, so one
+// barrier for all of it: windowSeen(), gNearestHit). Called in uniform control flow; ends with
+// a barrier. (Until 2026-12-25 the geometry and the light's samples were loaded one after the
+// other, a barrier after each.)
+void loadWindow(uint layer) {
     ivec2 origin = gTile * VOLTEX_DENOISE_TILE - kMaxRadius;
+    uint seen = 0u, nearest = floatBitsToUint(kHuge);
     for (uint i = gl_LocalInvocationIndex; i < uint(kSide * kSide); i += kThreads) {
         ivec2 q = origin + ivec2(int(i) % kSide, int(i) / kSide);
-        vec2 raw = insideViewport(q) ? texelFetch(stageInput, ivec3(q, int(layer)), 0).xy : vec2(1.0, 0.0);
+        bool inside = insideViewport(q);
+        vec4 P = inside ? texelFetch(gPosition, q, 0) : vec4(0.0);
+        vec3 n = inside ? normalize(texelFetch(gNormal, q, 0).xyz) : vec3(0.0, 0.0, 1.0);
+        vec2 raw = inside ? texelFetch(stageInput, ivec3(q, int(layer)), 0).xy : vec2(1.0, 0.0);
+        sPosition[i] = P;
+        sNormal[i] = packNormal(n);
         sRaw[i] = raw;
-        uint label = rayLabel(sPosition[i], raw);
+        uint label = rayLabel(P, raw);
         // A ray whose light straddles its surface's horizon maps to no point of it (a.n near 0
-        // sends the point to infinity): no ray, for the fit.
-        if (label < 2u && straddlesHorizon(layer, sPosition[i].xyz, normalOf(int(i)))) label = 2u;
+        // sends the point to infinity): no ray, for the fit. (The normal as the window keeps it.)
+        if (label < 2u && straddlesHorizon(layer, P.xyz, normalOf(int(i)))) label = 2u;
         sLabel[i] = label;
         // Blocked here includes rays below the horizon: the terminator's faces are fitted too.
-        if (sPosition[i].w != 0.0) atomicOr(sSeen, raw.x > 0.5 ? 1u : 2u);
-        if (label == 0u) atomicMin(sNearestHit, floatBitsToUint(raw.y));  // positive: ordered as uints
+        if (P.w != 0.0) seen |= raw.x > 0.5 ? 1u : 2u;
+        if (label == 0u) nearest = min(nearest, floatBitsToUint(raw.y));  // positive: ordered as uints
+    }
+    seen = subgroupOr(seen);
+    nearest = subgroupMin(nearest);
+    if (subgroupElect()) {
+        sSeenPart[gl_SubgroupID] = seen;
+        sNearestPart[gl_SubgroupID] = nearest;
+    }
+    if (gl_LocalInvocationIndex == 0u) {
+        ivec2 centre = clamp(origin + kSide / 2, ivec2(0), ivec2(shadowLights.viewport.xy) - 1);
+        sShift = ivec2(floor(texelFetch(gMotion, centre, 0).xy + 0.5));
+        sCandidates = 0u;
     }
     barrier();
+    uint hit = floatBitsToUint(kHuge);
+    for (uint k = 0u; k < gl_NumSubgroups; ++k) hit = min(hit, sNearestPart[k]);
+    gNearestHit = uintBitsToFloat(hit);
+}
+uint windowSeen() {
+    uint seen = 0u;
+    for (uint k = 0u; k < gl_NumSubgroups; ++k) seen |= sSeenPart[k];
+    return seen;
 }
 
 // The points of the window's rays (this frame's and last frame's), where some pixel of the tile
@@ -309,7 +327,6 @@ const uint kBatches = (uint(kTaps) + kMinSubgroupSize - 1u) / kMinSubgroupSize;
 const uint kLaneAngles = (uint(kAngles) + kMinSubgroupSize - 1u) / kMinSubgroupSize;
 
 // The pixels of the tile that need the sweep (their index in the tile), with their fit weight.
-shared uint sCandidates;
 shared uint sCandidate[kPixels];
 shared float sCandidateWeight[kPixels];
 
@@ -638,7 +655,7 @@ float prepareFit(uint layer, ivec2 c) {
     // The sweep's own gate, penumbrae under kMaxFitWidth pixels for the occluder distance of
     // the pixel's window, is at least as wide for the nearest blocked ray of the tile's window
     // (the width grows with that distance): where even that one is too wide, no sweep.
-    if (penumbraPixels(layer, P.xyz, uintBitsToFloat(sNearestHit)) >= kMaxFitWidth) return -1.0;
+    if (penumbraPixels(layer, P.xyz, gNearestHit) >= kMaxFitWidth) return -1.0;
     return -2.0;
 }
 
@@ -646,8 +663,8 @@ float prepareFit(uint layer, ivec2 c) {
 // computed where some pixel needs the sweep, then the sweep, a subgroup per pixel; the fit
 // blended into the filtered value at the pixel. Called in uniform control flow (the barriers).
 void fitLight(uint layer) {
-    loadLight(layer);
-    if (sSeen != 3u) return;  // uniform: nothing to fit (the list holds a superset)
+    loadWindow(layer);
+    if (windowSeen() != 3u) return;  // uniform: nothing to fit (the list holds a superset)
     // The first kPixels invocations are the tile's pixels.
     if (gl_LocalInvocationIndex < kPixels) {
         ivec2 local = ivec2(int(gl_LocalInvocationIndex) % VOLTEX_DENOISE_TILE, int(gl_LocalInvocationIndex) / VOLTEX_DENOISE_TILE);
@@ -691,12 +708,5 @@ void main() {
     uint code = fitList.items[item];
     uint tile = code & VOLTEX_EDGE_FIT_TILE_MASK;
     gTile = ivec2(tile % viewportTilesX(), tile / viewportTilesX());
-    if (gl_LocalInvocationIndex == 0u) {
-        sSeen = 0u;
-        sCandidates = 0u;
-        sNearestHit = floatBitsToUint(kHuge);
-    }
-    loadGeometry();
-    barrier();  // the geometry is loaded, the counters cleared
     fitLight(code >> VOLTEX_EDGE_FIT_LAYER_SHIFT);
 }

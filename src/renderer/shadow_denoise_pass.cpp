@@ -72,7 +72,8 @@ void ShadowDenoisePass::setInputs(const Inputs& in) {
     // Only when asked for: the edge fit's shader is large (lavapipe compiles it for seconds) and
     // holds about 24 KB of shared memory per workgroup, more than the 16 KB Vulkan guarantees.
     if (in.edgeFit && !edgeFit_) {
-        // By count 23,268 B; 24,836 B where a compiler pads its vec3 arrays to 16 bytes.
+        // By count 23,324 B (the 8-lane variant 23,516 B); NVIDIA, padding its vec3 arrays to 16
+        // bytes, reports 24,896 B.
         constexpr uint32_t kEdgeFitSharedBytes = 25 * 1024;
         if (ctx_.properties().limits.maxComputeSharedMemorySize < kEdgeFitSharedBytes)
             throw UserError("--edge-fit needs " + std::to_string(kEdgeFitSharedBytes / 1024) +
