@@ -1,4 +1,4 @@
-// Last frame's surface in one texel (History::position, written by history_copy.comp): xyz its
+// Last frame's surface in one texel (History::surface, written by history_copy.comp): xyz its
 // world position, w its geometric normal, octahedral, 12 bits a component, as an integer-valued
 // float in [1, 2^24] (exact in a float's 24-bit significand), 0 where no surface was. The
 // denoiser's reprojection tests 16 taps of it per pixel when the view moves; one fetch a tap
@@ -7,21 +7,16 @@
 // 0.99 -- 8 degrees -- that its tests allow.)
 #ifndef VOLTEX_HISTORY_SURFACE_GLSL
 #define VOLTEX_HISTORY_SURFACE_GLSL
+#include "octahedral.glsl"
 
 float packHistoryNormal(vec3 n) {
-    n /= abs(n.x) + abs(n.y) + abs(n.z);
-    vec2 e = n.z >= 0.0 ? n.xy : (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
-    uvec2 q = uvec2(round(clamp(e * 0.5 + 0.5, 0.0, 1.0) * 4095.0));
+    uvec2 q = uvec2(round(clamp(octahedralEncode(n) * 0.5 + 0.5, 0.0, 1.0) * 4095.0));
     return float(1u + q.x + 4096u * q.y);
 }
 
 vec3 unpackHistoryNormal(float w) {
     uint bits = uint(w) - 1u;
-    vec2 e = vec2(bits & 4095u, bits >> 12u) / 4095.0 * 2.0 - 1.0;
-    vec3 n = vec3(e, 1.0 - abs(e.x) - abs(e.y));
-    float t = max(-n.z, 0.0);
-    n.xy += vec2(n.x >= 0.0 ? -t : t, n.y >= 0.0 ? -t : t);
-    return normalize(n);
+    return octahedralDecode(vec2(bits & 4095u, bits >> 12u) / 4095.0 * 2.0 - 1.0);
 }
 
 #endif

@@ -12,7 +12,7 @@ layout(std140, set = 0, binding = VOLTEX_BINDING_DENOISE_LIGHTS) uniform ShadowL
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_POSITION) uniform texture2D gPosition;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_NORMAL) uniform texture2D gNormal;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_MOTION) uniform texture2D gMotion;
-layout(set = 0, binding = VOLTEX_BINDING_DENOISE_PREV_POSITION) uniform texture2D gPrevPosition;
+layout(set = 0, binding = VOLTEX_BINDING_DENOISE_PREV_SURFACE) uniform texture2D gPrevSurface;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_INPUT) uniform texture2DArray stageInput;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_AUX) uniform texture2DArray stageAux;
 

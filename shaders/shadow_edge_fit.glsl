@@ -107,18 +107,8 @@ shared ivec2 sShift;                   // last frame's window: this tile's moved
 int sharedIndex(ivec2 local) { return local.y * kSide + local.x; }
 
 // Unit normals in 32 bits (octahedral): the window's normals at a third of vec3's shared memory.
-uint packNormal(vec3 n) {
-    n /= abs(n.x) + abs(n.y) + abs(n.z);
-    vec2 e = n.z >= 0.0 ? n.xy : (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
-    return packSnorm2x16(e);
-}
-vec3 unpackNormal(uint bits) {
-    vec2 e = unpackSnorm2x16(bits);
-    vec3 n = vec3(e, 1.0 - abs(e.x) - abs(e.y));
-    float t = max(-n.z, 0.0);
-    n.xy += vec2(n.x >= 0.0 ? -t : t, n.y >= 0.0 ? -t : t);
-    return normalize(n);
-}
+uint packNormal(vec3 n) { return packSnorm2x16(octahedralEncode(n)); }
+vec3 unpackNormal(uint bits) { return octahedralDecode(unpackSnorm2x16(bits)); }
 vec3 normalOf(int i) { return unpackNormal(sNormal[i]); }
 vec3 prevNormalOf(int i) { return unpackNormal(sPrevNormal[i]); }
 
@@ -218,7 +208,7 @@ void loadPoints(uint layer) {
         uint prevLabel = 2u;
         if (previous && t > 0.0 && insideViewport(p)) {
             uint label = (texelFetch(previousLabels, ivec3(p, labelLayer), 0).x >> labelShift) & 3u;
-            vec4 Q = texelFetch(gPrevPosition, p, 0);
+            vec4 Q = texelFetch(gPrevSurface, p, 0);
             vec3 nQ = Q.w != 0.0 ? unpackHistoryNormal(Q.w) : vec3(0.0, 0.0, 1.0);
             sPrevPosition[i] = Q;
             sPrevNormal[i] = packNormal(nQ);

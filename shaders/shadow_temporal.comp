@@ -113,7 +113,7 @@ Reprojection reproject(ivec2 px, vec3 P, vec3 n) {
     r.reach = 0.0;
     const float tolerance = 2.0 * pixelFootprint(P) + 1e-4 * length(P - shadowLights.camera.xyz);
     if (r.still) {
-        vec4 prev = texelFetch(gPrevPosition, tapTexel(r.base), 0);
+        vec4 prev = texelFetch(gPrevSurface, tapTexel(r.base), 0);
         if (insideViewport(r.base) && lastSurface(prev, P, n, tolerance)) {
             r.surfaceTaps = 1u;
             r.reach = length(prev.xyz - P);
@@ -122,7 +122,7 @@ Reprojection reproject(ivec2 px, vec3 P, vec3 n) {
     }
     for (int y = 0; y < 4; ++y) {
         vec4 prev[4];
-        [[unroll]] for (int x = 0; x < 4; ++x) prev[x] = texelFetch(gPrevPosition, tapTexel(r.base + ivec2(x - 1, y - 1)), 0);
+        [[unroll]] for (int x = 0; x < 4; ++x) prev[x] = texelFetch(gPrevSurface, tapTexel(r.base + ivec2(x - 1, y - 1)), 0);
         [[unroll]] for (int x = 0; x < 4; ++x)
             if (wx[x] * wy[y] != 0.0 && insideViewport(r.base + ivec2(x - 1, y - 1)) && lastSurface(prev[x], P, n, tolerance)) {
                 r.surfaceTaps |= 1u << uint(4 * y + x);
@@ -143,7 +143,7 @@ bool lightHistory(Reprojection r, uint layer, vec3 P, out vec4 history, out floa
     const bool reachAll = kReachShortcut && reachMargin(layer, P) > r.reach;
     if (r.still) {
         if ((r.surfaceTaps & 1u) == 0u ||
-            !(reachAll || withinReach(layer, texelFetch(gPrevPosition, r.base, 0).xyz))) return false;
+            !(reachAll || withinReach(layer, texelFetch(gPrevSurface, r.base, 0).xyz))) return false;
         history = texelFetch(stageAux, ivec3(r.base, int(layer)), 0);
         sharp = history.x;
         return true;
@@ -156,7 +156,7 @@ bool lightHistory(Reprojection r, uint layer, vec3 P, out vec4 history, out floa
         if ((r.surfaceTaps & (1u << uint(i))) == 0u) continue;
         int x = i % 4, y = i / 4;
         ivec2 q = r.base + ivec2(x - 1, y - 1);
-        if (!reachAll && !withinReach(layer, texelFetch(gPrevPosition, q, 0).xyz)) continue;
+        if (!reachAll && !withinReach(layer, texelFetch(gPrevSurface, q, 0).xyz)) continue;
         float w = wx[x] * wy[y];
         vec4 tap = texelFetch(stageAux, ivec3(q, int(layer)), 0);
         history += w * tap;

@@ -82,7 +82,7 @@
 #define VOLTEX_BINDING_DENOISE_POSITION 1       // texture2D, G-buffer world position
 #define VOLTEX_BINDING_DENOISE_NORMAL 2         // texture2D, G-buffer geometric normal
 #define VOLTEX_BINDING_DENOISE_MOTION 3         // texture2D, G-buffer motion (pixels)
-#define VOLTEX_BINDING_DENOISE_PREV_POSITION 4  // texture2D, last frame's surface (history_surface.glsl)
+#define VOLTEX_BINDING_DENOISE_PREV_SURFACE 4  // texture2D, last frame's surface (history_surface.glsl)
 #define VOLTEX_BINDING_DENOISE_INPUT 6          // texture2DArray: the stage's input
 #define VOLTEX_BINDING_DENOISE_AUX 7            // texture2DArray: temporal: last accumulation; spatial: tiles
 #define VOLTEX_BINDING_DENOISE_OUTPUT 8         // image2DArray: the stage's output
@@ -105,7 +105,7 @@
 #define VOLTEX_BINDING_HISTORY_POSITION_IN 1   // texture2D rgba32f: G-buffer position
 #define VOLTEX_BINDING_HISTORY_NORMAL_IN 2     // texture2D rgba16f: G-buffer geometric normal
 #define VOLTEX_BINDING_HISTORY_SHADOW_OUT 3    // image2D r8
-#define VOLTEX_BINDING_HISTORY_POSITION_OUT 4  // image2D rgba32f: position, packed normal (history_surface.glsl)
+#define VOLTEX_BINDING_HISTORY_SURFACE_OUT 4  // image2D rgba32f: position, packed normal (history_surface.glsl)
 
 // ---- Tonemap set 0.
 #define VOLTEX_BINDING_TONEMAP_HDR 0       // texture2D, lighting output

@@ -130,7 +130,7 @@ void DeferredPipeline::createSizeDependent() {
     // stands in for last frame's surface only to complete the descriptor sets: its w is no
     // packed normal (history_surface.glsl), and prepareSoftShadows() makes the history before the
     // denoiser's first frame.
-    if (denoisePass_) denoisePass_->setInputs({settings_.edgeFit, gbuffer_.get(), history_ ? &history_->position : &gbuffer_->position,
+    if (denoisePass_) denoisePass_->setInputs({settings_.edgeFit, gbuffer_.get(), history_ ? &history_->surface : &gbuffer_->position,
                                                &softPass_->rawVisibility(), &shadowLights_, softPass_->layers(),
                                                settings_.edgeFitRowGroups, settings_.temporalReachShortcut});
     bindPasses();

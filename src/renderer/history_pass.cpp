@@ -8,7 +8,7 @@ History::History(const GpuContext& ctx, uint32_t w, uint32_t h) {
     // TRANSFER_SRC: readbacks (readPreviousShadowFactor, tests).
     const VkImageUsageFlags usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
     shadowFactor = Image(ctx, {VK_FORMAT_R8_UNORM, w, h, 1, 1, false, usage, "history shadow factor"});
-    position = Image(ctx, {VK_FORMAT_R32G32B32A32_SFLOAT, w, h, 1, 1, false, usage, "history surface"});
+    surface = Image(ctx, {VK_FORMAT_R32G32B32A32_SFLOAT, w, h, 1, 1, false, usage, "history surface"});
 }
 
 HistoryPass::HistoryPass(const GpuContext& ctx) : ctx_(ctx) {
@@ -19,7 +19,7 @@ HistoryPass::HistoryPass(const GpuContext& ctx) : ctx_(ctx) {
                                   {VOLTEX_BINDING_HISTORY_POSITION_IN, img, cs},
                                   {VOLTEX_BINDING_HISTORY_NORMAL_IN, img, cs},
                                   {VOLTEX_BINDING_HISTORY_SHADOW_OUT, storage, cs},
-                                  {VOLTEX_BINDING_HISTORY_POSITION_OUT, storage, cs}},
+                                  {VOLTEX_BINDING_HISTORY_SURFACE_OUT, storage, cs}},
                                  "history");
     layout_ = createPipelineLayout(ctx, {setLayout_});
     pipeline_ = createComputePipeline(ctx, layout_, "history_copy.comp");
@@ -37,7 +37,7 @@ void HistoryPass::setInputs(const Inputs& in, const History& out) {
         .image(VOLTEX_BINDING_HISTORY_POSITION_IN, in.position->view(), ro)
         .image(VOLTEX_BINDING_HISTORY_NORMAL_IN, in.normal->view(), ro)
         .image(VOLTEX_BINDING_HISTORY_SHADOW_OUT, out.shadowFactor.view(), general, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)
-        .image(VOLTEX_BINDING_HISTORY_POSITION_OUT, out.position.view(), general, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)
+        .image(VOLTEX_BINDING_HISTORY_SURFACE_OUT, out.surface.view(), general, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)
         .update(ctx_.device(), set_);
 }
 
@@ -45,11 +45,11 @@ void HistoryPass::record(CommandRecorder& rec) const {
     using namespace access;
     rec.require({read(*in_.shadowFactor, sampledRead(kCompute)), read(*in_.position, sampledRead(kCompute)),
                  read(*in_.normal, sampledRead(kCompute)), write(out_->shadowFactor, storageWrite(kCompute), true),
-                 write(out_->position, storageWrite(kCompute), true)});
+                 write(out_->surface, storageWrite(kCompute), true)});
     vkCmdBindPipeline(rec, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
     vkCmdBindDescriptorSets(rec, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set_, 0, nullptr);
     const uint32_t wg = VOLTEX_SCREEN_WORKGROUP;
-    vkCmdDispatch(rec, (out_->position.width() + wg - 1) / wg, (out_->position.height() + wg - 1) / wg, 1);
+    vkCmdDispatch(rec, (out_->surface.width() + wg - 1) / wg, (out_->surface.height() + wg - 1) / wg, 1);
 }
 
 }  // namespace voltex

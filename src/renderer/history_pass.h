@@ -15,7 +15,8 @@ namespace voltex {
 
 struct History {
     History(const GpuContext& ctx, uint32_t width, uint32_t height);
-    Image shadowFactor, position;  // the frame before; position.w: the packed normal
+    Image shadowFactor;
+    Image surface;  // position, and the geometric normal packed in w (shaders/history_surface.glsl)
 };
 
 class HistoryPass {

@@ -22,7 +22,7 @@ ShadowDenoisePass::ShadowDenoisePass(const GpuContext& ctx) : ctx_(ctx) {
                                   {VOLTEX_BINDING_DENOISE_POSITION, img, cs},
                                   {VOLTEX_BINDING_DENOISE_NORMAL, img, cs},
                                   {VOLTEX_BINDING_DENOISE_MOTION, img, cs},
-                                  {VOLTEX_BINDING_DENOISE_PREV_POSITION, img, cs},
+                                  {VOLTEX_BINDING_DENOISE_PREV_SURFACE, img, cs},
                                   {VOLTEX_BINDING_DENOISE_INPUT, img, cs},
                                   {VOLTEX_BINDING_DENOISE_AUX, img, cs},
                                   {VOLTEX_BINDING_DENOISE_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs},
@@ -46,7 +46,7 @@ void ShadowDenoisePass::writeSet(VkDescriptorSet set, const Image& input, const 
         .image(VOLTEX_BINDING_DENOISE_POSITION, g.position.view(), ro)
         .image(VOLTEX_BINDING_DENOISE_NORMAL, g.normal.view(), ro)
         .image(VOLTEX_BINDING_DENOISE_MOTION, g.motion.view(), ro)
-        .image(VOLTEX_BINDING_DENOISE_PREV_POSITION, in_.previousSurface->view(), ro)
+        .image(VOLTEX_BINDING_DENOISE_PREV_SURFACE, in_.previousSurface->view(), ro)
         .image(VOLTEX_BINDING_DENOISE_INPUT, input.view(), ro)
         .image(VOLTEX_BINDING_DENOISE_AUX, aux.view(), ro)
         .image(VOLTEX_BINDING_DENOISE_OUTPUT, output.view(), VK_IMAGE_LAYOUT_GENERAL, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)

@@ -38,7 +38,7 @@ public:
     struct Inputs {
         bool edgeFit;  // run the edge-fit stage (RenderSettings::edgeFit)
         const GBuffer* gbuffer;
-        const Image* previousSurface;  // History::position: position, packed normal
+        const Image* previousSurface;  // History::surface: position, packed normal
         const Image* raw;  // RG16F array, `layers` layers
         const PerFrameUniform* lights;
         uint32_t layers;
