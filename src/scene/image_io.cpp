@@ -82,7 +82,8 @@ void checkDimensions(int w, int h, uint32_t maxDimension, const char* what,
 // says 6666x16130 took seconds and 430 MB (found by fuzz_image). An RLE packet holds at most
 // 128 pixels in at least 2 bytes and a BMP pixel at least 1 bit, so a real file of either has
 // fewer than 128 pixels per byte; more means the data is missing. PNG and JPEG stop at the
-// end of their stream (and PNG's 1-bit rows after deflate can legitimately exceed this).
+// end of their stream (and PNG's 1-bit rows after deflate can legitimately exceed this), but
+// a PNG's chunks must fit in the file (checkPngChunkLengths).
 // A JPEG as stb recognises one: 0xFF fill bytes, then SOI (0xD8).
 bool looksLikeJpeg(const uint8_t* data, size_t size) {
     size_t i = 0;
@@ -125,11 +126,36 @@ void checkJpegHuffmanTables(const uint8_t* data, size_t size) {
     }
 }
 
+// stb's PNG reader grows its IDAT buffer to a chunk's declared length (doubling, up to 2 GiB
+// for a length of 2^30, the most it allows) before it reads the chunk, so a 90-byte file whose
+// third IDAT claims 1 GiB made it allocate 2 GiB (found by fuzz_image: out of memory). Every
+// chunk's data up to IEND must fit in the bytes the file has.
+void checkPngChunkLengths(const uint8_t* data, size_t size,
+                          const std::function<std::runtime_error(const std::string&)>& fail) {
+    size_t at = 8;  // past the signature
+    while (at + 8 <= size) {
+        const size_t length = size_t(data[at]) << 24 | size_t(data[at + 1]) << 16 |
+                              size_t(data[at + 2]) << 8 | size_t(data[at + 3]);
+        const std::string type(reinterpret_cast<const char*>(data + at + 4), 4);
+        const size_t left = size - (at + 8);
+        if (length > left) {  // stb reads a missing CRC as zeros, but not missing data
+            std::string name;
+            for (char c : type) name += std::isalpha(static_cast<unsigned char>(c)) ? c : '?';
+            throw fail("cannot decode image (PNG chunk " + name + " claims " + std::to_string(length) +
+                       " bytes, more than the " + std::to_string(left) +
+                       " left in the file)");
+        }
+        if (type == "IEND") return;
+        at += 12 + length;
+    }
+}
+
 void checkDataCoversPixels(const uint8_t* data, size_t size, int w, int h,
                            const std::function<std::runtime_error(const std::string&)>& fail) {
     bool png = size >= 8 && std::memcmp(data, "\x89PNG\r\n\x1a\n", 8) == 0;
+    if (png) return checkPngChunkLengths(data, size, fail);
     bool jpeg = looksLikeJpeg(data, size);
-    if (png || jpeg || looksLikeWebp(data, size)) return;
+    if (jpeg || looksLikeWebp(data, size)) return;
     constexpr uint64_t kMaxPixelsPerByte = 128;
     if (uint64_t(w) * uint64_t(h) > kMaxPixelsPerByte * size) {
         throw fail("cannot decode image (the TGA/BMP header claims " + std::to_string(w) + "x" +

@@ -666,6 +666,14 @@ def main():
     at = ok.index(b"IDAT") - 4
     raw("png_empty_first_idat.png", ok[:at] + struct.pack(">I", 0) + b"IDAT" +
         struct.pack(">I", zlib.crc32(b"IDAT")) + ok[at:], 0, "3x2 PNG", "png")
+    # An IDAT longer than the file: stb grew its buffer to the declared length first (2 GiB for
+    # the fuzz input's 2^30, libFuzzer's out-of-memory), so each chunk's data must fit.
+    raw("png_fuzz_idat_2e30.png", base64.b64decode(
+        "iVBORw0KGgoAAAANSUhEUgAAAAMAAAkCCAIAAAASFvFNAAAAAElEQVQ1rwYeAAAADklEQVR42mNoAAGAAWDgAgAAABIW"
+        "8U1AAAAASURBVDWvBoI="), 1,
+        "PNG chunk IDAT claims 1073741824 bytes, more than the 4 left in the file", "png")
+    raw("png_idat_past_end.png", ok[:at] + struct.pack(">I", 1000) + ok[at + 4:], 1,
+        "PNG chunk IDAT claims 1000 bytes, more than the", "png")
     # JPEG Huffman tables whose 16 counts add up to more than 256 codes (stb wrote past its
     # 257-entry size list): the fuzz input, and a well-formed DHT segment with 16 x 255.
     raw("jpeg_fuzz_dht_overflow.jpg", base64.b64decode("///////Y/8TExAAAAQLExP///+//AA=="), 1,
