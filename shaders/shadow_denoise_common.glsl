@@ -40,7 +40,9 @@ bool hardLight(uint index) {
 
 // False where a local light's range or spot cone ends before P: there visibility is 0 by
 // rule, not by occlusion, and the spatial filter must not blur that cut into the lit side.
+// False everywhere for a dark light (no ray traced it: nothing to denoise).
 bool withinReach(uint index, vec3 P) {
+    if ((light.params.y & VOLTEX_LIGHT_FLAG_DARK) != 0u) return false;
     if (light.params.x == VOLTEX_LIGHT_DIRECTIONAL) return true;
     vec3 fromLight = P - light.positionRadius.xyz;
     float d = length(fromLight);

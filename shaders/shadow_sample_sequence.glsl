@@ -131,14 +131,15 @@ struct LightView {
     bool sun;
 };
 
-// False when the light cannot reach the point at all: out of range, outside the spot's outer
-// cone (seen from the light's centre) or wholly below the surface's horizon. Those pixels get
-// visibility 0 without a ray -- the light cannot light them.
+// False when the light cannot reach the point at all: dark (VOLTEX_LIGHT_FLAG_DARK), out of
+// range, outside the spot's outer cone (seen from the light's centre) or wholly below the
+// surface's horizon. Those pixels get visibility 0 without a ray -- the light cannot light them.
 // (Lights are read from the block by index, never copied whole: a std140 struct copied into
 // a local becomes OpCopyLogical, which this glslang cannot validate.)
 #define light shadowLights.lights[index]
 bool viewLight(uint index, vec3 P, vec3 n, out LightView v) {
     v.sun = light.params.x == VOLTEX_LIGHT_DIRECTIONAL;
+    if ((light.params.y & VOLTEX_LIGHT_FLAG_DARK) != 0u) return false;
     v.radius = light.positionRadius.w;
     if (v.sun) {
         v.axis = -normalize(light.directionAngle.xyz);

@@ -253,7 +253,7 @@ int runSoft(const Options& o, const ref::DumpData& dump, const ref::EmbreeScene&
     size_t compared = 0;
     for (size_t i = first; i < last; ++i) {
         if (!lights[i].shadowed) {
-            std::printf("light %zu (%s): not shadowed by this dump's backend (\"shadowed\": false), "
+            std::printf("light %zu (%s): not shadowed in this dump (\"shadowed\": false: its backend lit it unoccluded, or it is dark), "
                         "not compared\n", i, describe(lights[i]).c_str());
             continue;
         }

@@ -15,6 +15,10 @@
 // since the light's history last restarted (0 on the frame it restarts, mod 2^24): the index of
 // the frame's point in the shadow sample sequence (shaders/shadow_sampling.glsl).
 #define VOLTEX_LIGHT_FLAG_RESET_HISTORY 1u  // the light moved or changed: no temporal reuse
+// The light emits nothing (colour or intensity 0: a lamp switched off, a placeholder): no pixel
+// traces it (viewLight() and withinReach() are false), its layer is 0 and the dump calls it
+// unshadowed. Turning on or off restarts its history (sameLight()).
+#define VOLTEX_LIGHT_FLAG_DARK 2u
 #define VOLTEX_LIGHT_FLAGS_MASK 0xFFu
 #define VOLTEX_LIGHT_FRAMES_SHIFT 8u
 

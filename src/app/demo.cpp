@@ -226,9 +226,11 @@ std::string lightsJson(const DeferredPipeline& p) {
     if (const DirectionalLight& sun = p.light(); sun.enabled()) {
         s << sep << "{\"type\": \"directional\", \"direction\": " << json(glm::normalize(sun.direction))
           << ", \"color\": " << json(sun.color) << ", \"intensity\": " << sun.intensity
-          << ", \"angular_diameter_degrees\": " << glm::degrees(sun.angularDiameter) << ", \"shadowed\": true}";
+          << ", \"angular_diameter_degrees\": " << glm::degrees(sun.angularDiameter)
+          << ", \"shadowed\": " << (p.lightShadowed(0) ? "true" : "false") << "}";
         sep = ",\n    ";
     }
+    uint32_t index = p.light().enabled() ? 1u : 0u;
     for (const LocalLight& l : p.localLights()) {
         const bool spot = l.type == LocalLightType::Spot;
         s << sep << "{\"type\": " << (spot ? "\"spot\"" : "\"point\"") << ", \"position\": " << json(l.position);
@@ -237,7 +239,7 @@ std::string lightsJson(const DeferredPipeline& p) {
           << ", \"radius\": " << l.radius;
         if (spot)
             s << ", \"inner_cone_angle\": " << l.innerConeAngle << ", \"outer_cone_angle\": " << l.outerConeAngle;
-        s << ", \"shadowed\": " << (p.localLightsShadowed() ? "true" : "false") << "}";
+        s << ", \"shadowed\": " << (p.lightShadowed(index++) ? "true" : "false") << "}";
         sep = ",\n    ";
     }
     s << (p.lightCount() > 0 ? "\n  ]" : "]");
@@ -252,9 +254,11 @@ void writeDump(const std::filesystem::path& dir, const DemoFrame& f, const GpuCo
     writePfm(dir / "position.pfm", p.readPositions());
     writePfm(dir / "normal.pfm", p.readNormals());
     // Light 0's visibility. Without the soft path readVisibility(0) is the sun's shadow factor
-    // where there is a sun, and a lit image for a first local light PCF does not shadow.
+    // where there is a sun, and a lit image for a first local light PCF does not shadow (as
+    // for a dark light 0, which no ray traced).
     writePng(dir / "shadow.png",
-             p.lightCount() > 0 && !p.localLightsShadowed() ? p.readVisibility(0) : p.readShadowFactor());
+             p.lightCount() > 0 && (!p.localLightsShadowed() || !p.lightShadowed(0)) ? p.readVisibility(0)
+                                                                                    : p.readShadowFactor());
     writePng(dir / "final.png", p.readFinal());
     for (uint32_t i = 0; i < p.lightCount(); ++i)
         writePng(dir / ("visibility_" + std::to_string(i) + ".png"), p.readVisibility(i));

@@ -129,7 +129,8 @@ struct DumpLight {
     double innerConeAngle = 0.0;             // spot, radians
     double outerConeAngle = 3.14159265358979323846 / 4.0;  // spot, radians (the glTF default)
     // "shadowed": false where the dump's backend lit the light unoccluded (PCF and point or
-    // spot lights): its visibility_<i>.png is all 1 by design, nothing to compare.
+    // spot lights), or the light is dark (colour or intensity 0: no ray traced it): its
+    // visibility_<i>.png is all 1 by design, nothing to compare.
     bool shadowed = true;
     // A light of size 0 casts hard shadows: one ray, as traceReference traces the sun.
     bool sized() const {

@@ -455,12 +455,20 @@ Image8 DeferredPipeline::readVisibility(uint32_t index) const {
     // Without the soft path (PCF, or the hard mask of a sun alone) only the sun is shadowed:
     // its visibility is the shadow factor, and a point or spot light lights every pixel it
     // reaches unoccluded (deferred_lighting.comp), visibility 1.
-    if (!softWasActive_) {
-        if (index == 0 && light_.enabled()) return readShadowFactor();
+    // A dark light lit nothing and was traced by no ray: unshadowed, as such a point light is.
+    if (!lightShadowed(index))
         return Image8{settings_.width, settings_.height, 1,
                       std::vector<uint8_t>(size_t(settings_.width) * settings_.height, 255)};
-    }
+    if (!softWasActive_) return readShadowFactor();  // the sun's (lightShadowed: index 0, a sun)
     return readVisibilityLayer(ctx_, denoisePass_->output(), index);
+}
+
+bool DeferredPipeline::lightShadowed(uint32_t index) const {
+    if (index >= lightsRendered_)
+        throw std::out_of_range("light " + std::to_string(index) + " of the " + std::to_string(lightsRendered_) +
+                                " the last frame rendered");
+    if (!softWasActive_) return index == 0 && light_.enabled();
+    return (lastShadowLights_.lights[index].params.y & VOLTEX_LIGHT_FLAG_DARK) == 0u;
 }
 
 Image8 DeferredPipeline::readRawVisibility(uint32_t index) const {

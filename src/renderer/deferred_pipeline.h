@@ -176,6 +176,11 @@ public:
     // Whether the last frame shadowed its point and spot lights (the soft path); PCF lights
     // them unshadowed (docs/soft_shadows.md).
     bool localLightsShadowed() const { return softWasActive_; }
+    // Whether the last frame shadowed light `index` of the dump's order: the sun always (by its
+    // mask or shadow map), a point or spot light on the soft path; a dark light (colour or
+    // intensity 0, VOLTEX_LIGHT_FLAG_DARK) never, as no ray traced it. Throws out_of_range
+    // past the lights that frame rendered.
+    bool lightShadowed(uint32_t index) const;
     // Whether FXAA runs: on the final view only (debug views show their buffers as they are).
     bool fxaaActive() const { return fxaaPass_ && settings_.viewMode == VOLTEX_VIEW_FINAL; }
     ImageRgb32f readPositions() const; // NaN where background

@@ -17,11 +17,16 @@ uint32_t floatBits(float f) {
 
 // Whether light b casts the shadows a did: the same place, size, direction, range and cone.
 // Its colour and intensity change what it lights, not what it sees, so they keep the
-// visibility history (a dimmed lamp's shadows do not go back to one frame's noise).
+// visibility history (a dimmed lamp's shadows do not go back to one frame's noise) -- unless
+// it goes dark or comes back, which no ray traced in between.
 bool sameLight(const gpu::ShadowLight& a, const gpu::ShadowLight& b) {
     return a.positionRadius == b.positionRadius && a.directionAngle == b.directionAngle &&
            a.colorRange.w == b.colorRange.w && a.params.x == b.params.x && a.params.z == b.params.z &&
-           a.params.w == b.params.w;
+           a.params.w == b.params.w && (a.params.y & VOLTEX_LIGHT_FLAG_DARK) == (b.params.y & VOLTEX_LIGHT_FLAG_DARK);
+}
+// Light of this colour times intensity lights nothing: no rays for it (VOLTEX_LIGHT_FLAG_DARK).
+uint32_t darkFlag(const glm::vec3& radiance) {
+    return glm::any(glm::greaterThan(radiance, glm::vec3(0.0f))) ? 0u : VOLTEX_LIGHT_FLAG_DARK;
 }
 }  // namespace
 
@@ -60,7 +65,7 @@ gpu::ShadowLightsUniform packShadowLights(const DirectionalLight& sun, const std
         l.directionAngle = glm::vec4(glm::normalize(sun.direction), 0.5f * sun.angularDiameter);
         // Lux and candela in the renderer's units (shaders/shared/exposure.h).
         l.colorRange = glm::vec4(sun.color * sun.intensity / float(VOLTEX_NITS_PER_UNIT), 0.0f);
-        l.params = {VOLTEX_LIGHT_DIRECTIONAL, 0u, 0u, 0u};
+        l.params = {VOLTEX_LIGHT_DIRECTIONAL, darkFlag(glm::vec3(l.colorRange)), 0u, 0u};
         add(l);
     }
     for (const LocalLight& local : locals) {
@@ -73,7 +78,7 @@ gpu::ShadowLightsUniform packShadowLights(const DirectionalLight& sun, const std
         glm::vec3 axis = spot && glm::length(local.direction) > 0.0f ? glm::normalize(local.direction) : glm::vec3(0, -1, 0);
         l.directionAngle = glm::vec4(axis, 0.0f);
         l.colorRange = glm::vec4(local.color * local.intensity / float(VOLTEX_NITS_PER_UNIT), std::max(local.range, 0.0f));
-        l.params = {spot ? VOLTEX_LIGHT_SPOT : VOLTEX_LIGHT_POINT, 0u,
+        l.params = {spot ? VOLTEX_LIGHT_SPOT : VOLTEX_LIGHT_POINT, darkFlag(glm::vec3(l.colorRange)),
                     floatBits(spot ? std::cos(local.outerConeAngle) : -1.0f),
                     floatBits(spot ? std::cos(local.innerConeAngle) : -1.0f)};
         add(l);

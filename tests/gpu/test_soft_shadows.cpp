@@ -427,6 +427,62 @@ TEST(SoftShadowPath, TemporalReachShortcutChangesNothing) {
     EXPECT_VALIDATION_CLEAN(*ctx);
 }
 
+// A light of intensity 0 lights nothing, so no pixel traces it (VOLTEX_LIGHT_FLAG_DARK): its
+// raw layer is 0 everywhere, the dump calls it unshadowed (visibility 255), and every other
+// light's visibility is bit for bit the one it has beside the light switched on. Switched on,
+// it is traced from then on (with the edge fit, whose labels and list are per light too).
+TEST(SoftShadowPath, DarkLightsAreNotTraced) {
+    auto ctx = test::makeContext();
+    test::requireRayTracing(*ctx);
+    Scene scene = loadScene("builtin:room");
+    ASSERT_GE(scene.localLights.size(), 3u);
+    ASSERT_FALSE(scene.light.enabled());
+    const uint32_t dark = 2;
+    std::vector<LocalLight> switchedOff = scene.localLights;
+    switchedOff[dark].intensity = 0.0f;
+    std::vector<Image8> visibility[2];
+    for (int run = 0; run < 2; ++run) {
+        RenderSettings rs = shadowsOnly320x180();
+        rs.edgeFit = true;
+        DeferredPipeline p(*ctx, scene, rs);
+        if (run == 1) p.update({.localLights = switchedOff});
+        for (int frame = 0; frame < 3; ++frame) p.submitFrame();
+        p.finish();
+        for (uint32_t i = 0; i < p.lightCount(); ++i) visibility[run].push_back(p.readVisibility(i));
+        if (run == 0) continue;
+        EXPECT_FALSE(p.lightShadowed(dark));
+        EXPECT_TRUE(p.lightShadowed(dark + 1));
+        const Image8 raw = p.readRawVisibility(dark);
+        // 0 on every surface, as where a light cannot reach (the background reads 1 for every light).
+        const ImageRgb32f positions = p.readPositions();
+        size_t surfaces = 0, unlit = 0;
+        for (size_t k = 0; k < raw.pixels.size(); ++k) {
+            if (!std::isfinite(positions.pixels[k].x)) continue;
+            ++surfaces;
+            unlit += raw.pixels[k] == 0;
+        }
+        EXPECT_GT(surfaces, raw.pixels.size() / 2);
+        EXPECT_EQ(unlit, surfaces) << "a dark light was traced";
+        EXPECT_TRUE(std::all_of(visibility[1][dark].pixels.begin(), visibility[1][dark].pixels.end(),
+                                [](uint8_t x) { return x == 255; }));
+        // Switched on again: traced, its history started afresh.
+        p.update({.localLights = scene.localLights});
+        p.submitFrame();
+        p.finish();
+        EXPECT_TRUE(p.lightShadowed(dark));
+        const Image8 on = p.readRawVisibility(dark);
+        EXPECT_TRUE(std::any_of(on.pixels.begin(), on.pixels.end(), [](uint8_t x) { return x == 255; }));
+        EXPECT_TRUE(std::any_of(on.pixels.begin(), on.pixels.end(), [](uint8_t x) { return x == 0; }));
+    }
+    ASSERT_EQ(visibility[0].size(), visibility[1].size());
+    for (uint32_t i = 0; i < visibility[0].size(); ++i) {
+        if (i != dark) {
+            EXPECT_EQ(visibility[0][i].pixels, visibility[1][i].pixels) << "light " << i;
+        }
+    }
+    EXPECT_VALIDATION_CLEAN(*ctx);
+}
+
 // The denoiser's temporal stage serves every light of a pixel in one invocation (a loop, the
 // tiles' classification per light in shared memory): with the most lights a frame holds, each
 // layer is denoised as its own light. The room's lights repeated to 64 trace the same samples

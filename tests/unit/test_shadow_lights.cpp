@@ -97,6 +97,38 @@ TEST(ShadowLights, OnlyChangedLightsResetTheirHistory) {
     EXPECT_TRUE(turned.lights[1].params.y & VOLTEX_LIGHT_FLAG_RESET_HISTORY);
 }
 
+// A light of colour or intensity 0 lights nothing: it is flagged dark (no pixel traces it),
+// keeps its layer, and restarts its history when it goes dark or comes back on -- no ray saw
+// the scene for it in between -- but not while it only dims or stays dark.
+TEST(ShadowLights, DarkLightsAreFlaggedAndRestartWhenSwitched) {
+    DirectionalLight sun;
+    LocalLight on, off, black;
+    on.position = {1, 0, 0};
+    off.position = {2, 0, 0};
+    off.intensity = 0.0f;
+    black.position = {3, 0, 0};
+    black.color = glm::vec3(0.0f);
+    const gpu::ShadowLightsUniform first = packShadowLights(sun, {on, off, black}, frame(), nullptr);
+    ASSERT_EQ(first.counts.x, 4u);
+    EXPECT_FALSE(first.lights[0].params.y & VOLTEX_LIGHT_FLAG_DARK);
+    EXPECT_FALSE(first.lights[1].params.y & VOLTEX_LIGHT_FLAG_DARK);
+    EXPECT_TRUE(first.lights[2].params.y & VOLTEX_LIGHT_FLAG_DARK);
+    EXPECT_TRUE(first.lights[3].params.y & VOLTEX_LIGHT_FLAG_DARK);
+    const gpu::ShadowLightsUniform still = packShadowLights(sun, {on, off, black}, frame(), &first);
+    for (uint32_t i = 0; i < 4; ++i) EXPECT_FALSE(still.lights[i].params.y & VOLTEX_LIGHT_FLAG_RESET_HISTORY) << i;
+    EXPECT_TRUE(still.lights[2].params.y & VOLTEX_LIGHT_FLAG_DARK) << "flags survive the frame count";
+    std::swap(on.intensity, off.intensity);  // one switched off, the other on
+    const gpu::ShadowLightsUniform switched = packShadowLights(sun, {on, off, black}, frame(), &still);
+    EXPECT_TRUE(switched.lights[1].params.y & VOLTEX_LIGHT_FLAG_DARK);
+    EXPECT_FALSE(switched.lights[2].params.y & VOLTEX_LIGHT_FLAG_DARK);
+    EXPECT_TRUE(switched.lights[1].params.y & VOLTEX_LIGHT_FLAG_RESET_HISTORY);
+    EXPECT_TRUE(switched.lights[2].params.y & VOLTEX_LIGHT_FLAG_RESET_HISTORY);
+    EXPECT_FALSE(switched.lights[3].params.y & VOLTEX_LIGHT_FLAG_RESET_HISTORY);
+    // A sun of colour 0 is dark too (intensity 0 is no sun at all).
+    sun.color = glm::vec3(0.0f);
+    EXPECT_TRUE(packShadowLights(sun, {}, frame(), nullptr).lights[0].params.y & VOLTEX_LIGHT_FLAG_DARK);
+}
+
 TEST(ShadowLights, NoSunMeansLocalLightsFromLayerZero) {
     DirectionalLight off;
     off.intensity = 0.0f;

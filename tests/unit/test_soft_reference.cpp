@@ -776,7 +776,7 @@ TEST(ReferenceCliSoft, UnshadowedLightsAreListedNotCompared) {
     d.writeVisibility(1, pointLight({0, 3, 0}, 0.3), 255);  // all lit, as PCF lights it
     std::string out;
     EXPECT_EQ(d.run("", out), 0) << out;
-    EXPECT_NE(out.find("light 1 (point radius 0.3): not shadowed by this dump's backend (\"shadowed\": false), "
+    EXPECT_NE(out.find("light 1 (point radius 0.3): not shadowed in this dump (\"shadowed\": false: its backend lit it unoccluded, or it is dark), "
                        "not compared\n"),
               std::string::npos)
         << out;
