@@ -90,6 +90,8 @@ public:
                 ++total_[2];
             } else if (t[0] == "s") {
                 smoothingStatements_ = true;
+            } else if (t[0] == "vw") {
+                ++vertexWeightStatements_;
             } else if (t[0] == "mtllib" && t.size() > 1) {
                 // The whole rest of the line: tinyobjloader splits it at spaces into several
                 // names, so "mtllib My Model.mtl" tries 'My' and 'Model.mtl'.
@@ -115,6 +117,7 @@ public:
     const std::vector<std::string>& materialLibraries() const { return mtllibs_; }
     const std::vector<std::string>& freeFormKinds() const { return freeForm_; }
     size_t freeFormStatements() const { return freeFormStatements_; }
+    size_t vertexWeightStatements() const { return vertexWeightStatements_; }
 
 private:
     // Free-form curves and surfaces (and their parameter-space vertices), which tinyobjloader
@@ -195,7 +198,26 @@ private:
     std::vector<std::string> mtllibs_;
     std::vector<std::string> freeForm_;  // the kinds of statement, in order of first use
     size_t freeFormStatements_ = 0;
+    size_t vertexWeightStatements_ = 0;  // "vw" (withoutVertexWeights())
 };
+
+// tinyobjloader's skin weights ("vw vertex joint weight ...", its own extension, not OBJ's):
+// Voltex does not skin OBJ meshes, and tinyobjloader converts each joint to int unchecked (a
+// joint of 1e40 is undefined behaviour, found by fuzz_obj). Those lines are blanked, the line
+// count kept, before tinyobjloader reads the text; the loader says they were ignored.
+std::string withoutVertexWeights(const std::string& text) {
+    std::string out = text;
+    for (size_t pos = 0; pos < out.size();) {
+        size_t end = out.find('\n', pos);
+        if (end == std::string::npos) end = out.size();
+        std::string_view line(out.data() + pos, end - pos);
+        if (size_t hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+        const std::vector<std::string_view> tokens = splitTokens(line);
+        if (!tokens.empty() && tokens[0] == "vw") std::fill(out.begin() + std::ptrdiff_t(pos), out.begin() + std::ptrdiff_t(end), ' ');
+        pos = end + 1;
+    }
+    return out;
+}
 
 // A backslash at the end of a line continues the statement on the next one (the OBJ
 // specification's line continuation); tinyobjloader would read the backslash as a token and the
@@ -313,7 +335,11 @@ public:
         ObjPrescan prescan(path_, text);
         prescan.run();
         smoothingGroups_ = prescan.hasSmoothingStatements();
-        parse(text, prescan);
+        parse(prescan.vertexWeightStatements() > 0 ? withoutVertexWeights(text) : text, prescan);
+        if (prescan.vertexWeightStatements() > 0)
+            warn("its " + std::to_string(prescan.vertexWeightStatements()) +
+                 " vertex-weight statements (vw, tinyobjloader's skinning extension) are ignored: "
+                 "Voltex does not skin OBJ meshes");
         reportVertexColors(prescan);
         convertMaterials();
         buildMeshes();

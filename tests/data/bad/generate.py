@@ -638,6 +638,18 @@ def main():
     raw("obj_face_two.obj", quad + "f 1 2\n", 1, "contains no triangles")
     raw("obj_binary_garbage.obj", bytes(range(256)) * 4, 1, "")
     rows[-1] = (rows[-1][0], "scene", "1", "obj_binary_garbage.obj: ")
+    # tinyobjloader's skin weights ("vw"): it converted a joint of 1e40 to int unchecked (UBSan,
+    # found by fuzz_obj); Voltex skins no OBJ, so the lines are ignored, with a warning.
+    raw("obj_fuzz_vw_huge_joint.obj", base64.b64decode(
+        "ICh0aWNlcyn///90aSn///9oLgptdGxsMCAw/2guCm10bGwwIDAgMQp2dyAodGljZWguiv////Blcyn/////////"
+        "////////////////////////////dGljZXMp////aC4KbXRsbDAgMCAxCnZ3ICh0aWNlaGxsMCAwIDEKdncgKCAx"
+        "CnZ3ICh0dGkp////aC4KbXRsbDAgMP9oLgptdGxsMCAwIDEKdncgKHRpY2VoLor////wZXMp////////////////"
+        "/////////zc3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3"
+        "Nzc3Nzc3byA3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3Nzc3////////////dGljZXMp"
+        "////aC4KbXRsbP//////////+///////////dGljZXMpRkZGRkZGRkZGRkZGRkZGRkZGRkZGRkZGRkZGRkZGRkZG"
+        "RkZGRkZGRkZGRkZGRkZGRkZGRkZGRkYp////aDAgMQp2dyAoI3RpY2V2dzQK"), 1, "contains no triangles")
+    raw("obj_vertex_weights.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvw 1 0 0.5 1 0.5\nvw 2 1e40 1\nf 1 2 3\n", 0,
+        "its 2 vertex-weight statements (vw, tinyobjloader's skinning extension) are ignored")
     raw("obj_concave_u.obj", "v 0 0 0\nv 3 0 0\nv 3 3 0\nv 2 3 0\nv 2 1 0\nv 1 1 0\nv 1 3 0\nv 0 3 0\n"
         "f 1 2 3 4 5 6 7 8\n", 0, "6 triangles")
     raw("obj_self_intersecting.obj", "v 0 0 0\nv 1 1 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 4\n", 0, "2 triangles")
