@@ -16,10 +16,10 @@
 namespace voltex::fuzz {
 
 inline std::filesystem::path writeInput(const uint8_t* data, size_t size, const char* extension) {
+    static const char* const scratch = std::getenv("VOLTEX_FUZZ_SCRATCH");
     static const std::filesystem::path path =
-        std::getenv("VOLTEX_FUZZ_SCRATCH")
-            ? std::filesystem::path(std::string(std::getenv("VOLTEX_FUZZ_SCRATCH")) + extension)
-            : std::filesystem::temp_directory_path() / ("voltex_fuzz_" + std::to_string(getpid()) + extension);
+        scratch ? std::filesystem::path(scratch + std::string(extension))
+                : std::filesystem::temp_directory_path() / ("voltex_fuzz_" + std::to_string(getpid()) + extension);
     std::ofstream(path, std::ios::binary | std::ios::trunc)
         .write(reinterpret_cast<const char*>(data), std::streamsize(size));
     return path;

@@ -91,7 +91,9 @@ public:
             } else if (t[0] == "s") {
                 smoothingStatements_ = true;
             } else if (t[0] == "vw") {
-                ++vertexWeightStatements_;
+                // The statement's text (a comment after it stays): withoutVertexWeights().
+                const size_t from = size_t(t[0].data() - text_.data());
+                vertexWeights_.emplace_back(from, size_t(t.back().data() + t.back().size() - text_.data()) - from);
             } else if (t[0] == "mtllib" && t.size() > 1) {
                 // The whole rest of the line: tinyobjloader splits it at spaces into several
                 // names, so "mtllib My Model.mtl" tries 'My' and 'Model.mtl'.
@@ -117,7 +119,17 @@ public:
     const std::vector<std::string>& materialLibraries() const { return mtllibs_; }
     const std::vector<std::string>& freeFormKinds() const { return freeForm_; }
     size_t freeFormStatements() const { return freeFormStatements_; }
-    size_t vertexWeightStatements() const { return vertexWeightStatements_; }
+    size_t vertexWeightStatements() const { return vertexWeights_.size(); }
+    // tinyobjloader's skin weights ("vw vertex joint weight ...", its own extension, not OBJ's):
+    // Voltex does not skin OBJ meshes, and tinyobjloader converts each joint to int unchecked (a
+    // joint of 1e40 is undefined behaviour, found by fuzz_obj). The text with those statements
+    // blanked (every line where it was), for tinyobjloader to read; the loader says they were
+    // ignored.
+    std::string withoutVertexWeights() const {
+        std::string out = text_;
+        for (const auto& [from, length] : vertexWeights_) out.replace(from, length, length, ' ');
+        return out;
+    }
 
 private:
     // Free-form curves and surfaces (and their parameter-space vertices), which tinyobjloader
@@ -198,26 +210,8 @@ private:
     std::vector<std::string> mtllibs_;
     std::vector<std::string> freeForm_;  // the kinds of statement, in order of first use
     size_t freeFormStatements_ = 0;
-    size_t vertexWeightStatements_ = 0;  // "vw" (withoutVertexWeights())
+    std::vector<std::pair<size_t, size_t>> vertexWeights_;  // "vw" statements: offset, length in text_
 };
-
-// tinyobjloader's skin weights ("vw vertex joint weight ...", its own extension, not OBJ's):
-// Voltex does not skin OBJ meshes, and tinyobjloader converts each joint to int unchecked (a
-// joint of 1e40 is undefined behaviour, found by fuzz_obj). Those lines are blanked, the line
-// count kept, before tinyobjloader reads the text; the loader says they were ignored.
-std::string withoutVertexWeights(const std::string& text) {
-    std::string out = text;
-    for (size_t pos = 0; pos < out.size();) {
-        size_t end = out.find('\n', pos);
-        if (end == std::string::npos) end = out.size();
-        std::string_view line(out.data() + pos, end - pos);
-        if (size_t hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
-        const std::vector<std::string_view> tokens = splitTokens(line);
-        if (!tokens.empty() && tokens[0] == "vw") std::fill(out.begin() + std::ptrdiff_t(pos), out.begin() + std::ptrdiff_t(end), ' ');
-        pos = end + 1;
-    }
-    return out;
-}
 
 // A backslash at the end of a line continues the statement on the next one (the OBJ
 // specification's line continuation); tinyobjloader would read the backslash as a token and the
@@ -335,7 +329,7 @@ public:
         ObjPrescan prescan(path_, text);
         prescan.run();
         smoothingGroups_ = prescan.hasSmoothingStatements();
-        parse(prescan.vertexWeightStatements() > 0 ? withoutVertexWeights(text) : text, prescan);
+        parse(prescan.vertexWeightStatements() > 0 ? prescan.withoutVertexWeights() : text, prescan);
         if (prescan.vertexWeightStatements() > 0)
             warn("its " + std::to_string(prescan.vertexWeightStatements()) +
                  " vertex-weight statements (vw, tinyobjloader's skinning extension) are ignored: "

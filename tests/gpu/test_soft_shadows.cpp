@@ -429,8 +429,9 @@ TEST(SoftShadowPath, TemporalReachShortcutChangesNothing) {
 
 // A light of intensity 0 lights nothing, so no pixel traces it (VOLTEX_LIGHT_FLAG_DARK): its
 // raw layer is 0 everywhere, the dump calls it unshadowed (visibility 255), and every other
-// light's visibility is bit for bit the one it has beside the light switched on. Switched on,
-// it is traced from then on (with the edge fit, whose labels and list are per light too).
+// light's visibility is bit for bit the one it has beside the light switched on (with the edge
+// fit, whose labels and list are per light too). Switched on again, it is traced again. (That
+// switching restarts its history is ShadowLights.DarkLightsAreFlaggedAndRestartWhenSwitched.)
 TEST(SoftShadowPath, DarkLightsAreNotTraced) {
     auto ctx = test::makeContext();
     test::requireRayTracing(*ctx);
@@ -455,24 +456,28 @@ TEST(SoftShadowPath, DarkLightsAreNotTraced) {
         const Image8 raw = p.readRawVisibility(dark);
         // 0 on every surface, as where a light cannot reach (the background reads 1 for every light).
         const ImageRgb32f positions = p.readPositions();
-        size_t surfaces = 0, unlit = 0;
-        for (size_t k = 0; k < raw.pixels.size(); ++k) {
-            if (!std::isfinite(positions.pixels[k].x)) continue;
-            ++surfaces;
-            unlit += raw.pixels[k] == 0;
-        }
+        auto onSurfaces = [&](const Image8& image, uint8_t value) {
+            size_t surfaces = 0, matching = 0;
+            for (size_t k = 0; k < image.pixels.size(); ++k) {
+                if (!std::isfinite(positions.pixels[k].x)) continue;
+                ++surfaces;
+                matching += image.pixels[k] == value;
+            }
+            return std::pair{surfaces, matching};
+        };
+        const auto [surfaces, unlit] = onSurfaces(raw, 0);
         EXPECT_GT(surfaces, raw.pixels.size() / 2);
         EXPECT_EQ(unlit, surfaces) << "a dark light was traced";
         EXPECT_TRUE(std::all_of(visibility[1][dark].pixels.begin(), visibility[1][dark].pixels.end(),
                                 [](uint8_t x) { return x == 255; }));
-        // Switched on again: traced, its history started afresh.
+        // Switched on again: traced, some surfaces lit and some shadowed.
         p.update({.localLights = scene.localLights});
         p.submitFrame();
         p.finish();
         EXPECT_TRUE(p.lightShadowed(dark));
         const Image8 on = p.readRawVisibility(dark);
-        EXPECT_TRUE(std::any_of(on.pixels.begin(), on.pixels.end(), [](uint8_t x) { return x == 255; }));
-        EXPECT_TRUE(std::any_of(on.pixels.begin(), on.pixels.end(), [](uint8_t x) { return x == 0; }));
+        EXPECT_GT(onSurfaces(on, 255).second, 0u);
+        EXPECT_GT(onSurfaces(on, 0).second, 0u);
     }
     ASSERT_EQ(visibility[0].size(), visibility[1].size());
     for (uint32_t i = 0; i < visibility[0].size(); ++i) {
