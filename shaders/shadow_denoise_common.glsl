@@ -87,7 +87,9 @@ float penumbraPixels(uint index, vec3 P, float meanHit) {
 // Whether the light's cone of directions (sun) or visible cap (sphere) straddles the horizon
 // of the surface at P: part of the light is below it, so visibility there is partial without
 // any occluder, constant over a flat face and changing wherever the normal does.
-bool straddlesHorizon(uint index, vec3 P, vec3 n) {
+// (Within `margin` of straddling counts too: the temporal stage's list gate, which must pass
+// wherever the edge fit's test with its 32-bit normals does.)
+bool straddlesHorizonWithin(uint index, vec3 P, vec3 n, float margin) {
     vec3 axis;
     float sinMax;
     if (light.params.x == VOLTEX_LIGHT_DIRECTIONAL) {
@@ -99,6 +101,7 @@ bool straddlesHorizon(uint index, vec3 P, vec3 n) {
         axis = toLight / d;
         sinMax = d > light.positionRadius.w ? light.positionRadius.w / d : 1.0;
     }
-    return abs(dot(n, axis)) < sinMax;
+    return abs(dot(n, axis)) < sinMax + margin;
 }
+bool straddlesHorizon(uint index, vec3 P, vec3 n) { return straddlesHorizonWithin(index, P, n, 0.0); }
 #undef light
