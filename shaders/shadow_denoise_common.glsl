@@ -87,9 +87,7 @@ float penumbraPixels(uint index, vec3 P, float meanHit) {
 // Whether the light's cone of directions (sun) or visible cap (sphere) straddles the horizon
 // of the surface at P: part of the light is below it, so visibility there is partial without
 // any occluder, constant over a flat face and changing wherever the normal does.
-// (Within `margin` of straddling counts too: the temporal stage's list gate, which must pass
-// wherever the edge fit's test with its 32-bit normals does.)
-bool straddlesHorizonWithin(uint index, vec3 P, vec3 n, float margin) {
+bool straddlesHorizon(uint index, vec3 P, vec3 n) {
     vec3 axis;
     float sinMax;
     if (light.params.x == VOLTEX_LIGHT_DIRECTIONAL) {
@@ -101,7 +99,6 @@ bool straddlesHorizonWithin(uint index, vec3 P, vec3 n, float margin) {
         axis = toLight / d;
         sinMax = d > light.positionRadius.w ? light.positionRadius.w / d : 1.0;
     }
-    return abs(dot(n, axis)) < sinMax + margin;
+    return abs(dot(n, axis)) < sinMax;
 }
-bool straddlesHorizon(uint index, vec3 P, vec3 n) { return straddlesHorizonWithin(index, P, n, 0.0); }
 #undef light

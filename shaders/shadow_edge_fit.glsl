@@ -70,12 +70,12 @@ const int kStripRadius = 2;
 // The straight edge's widest window: 7x7. (9x9 until 2026-12-24 (e): on the 0.53-degree sun at
 // 1080p it changed the first frame's penumbra error by under 0.0001 and the orbit's by 0.002,
 // 0.090 -> 0.092, for a third more of the window to load and sweep.)
-const int kMaxRadius = VOLTEX_EDGE_FIT_MAX_RADIUS;
+const int kMaxRadius = 3;
 const int kAngles = 32;          // edge orientations over half a turn (5.6 degrees apart)
 const float kFitFrames = VOLTEX_EDGE_FIT_FRAMES;
 // Penumbrae wider than this on screen (face-on: penumbraPixels()) are the spatial stages' own,
 // which resolve them within the issue's targets; the fit is for the narrow ones they cannot.
-const float kMaxFitWidth = VOLTEX_EDGE_FIT_MAX_WIDTH;
+const float kMaxFitWidth = 4.0;
 const int kSide = VOLTEX_DENOISE_TILE + 2 * kMaxRadius;
 const float kPi = 3.14159265;
 const float kHuge = 3.0e38;

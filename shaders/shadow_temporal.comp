@@ -28,25 +28,18 @@ layout(set = 0, binding = VOLTEX_BINDING_DENOISE_SIDE_OUTPUT, rg16f) uniform wri
 // keeps this frame's ray labels for the fit's next frame (2 bits per light, 16 lights a texel)
 // and lists the tiles the fit must look at (edge_fit.h), from what it reads anyway: per light,
 // bit 0 a lit ray within the tile and 1 pixel around it (every 3x3 the fit needs both labels
-// in), bit 1 a blocked one, bit 2 a pixel of the tile within the fit's frames, bit 3 a pixel
-// that passes the fit's own gates before any point (fitMayChange()).
+// in), bit 1 a blocked one, bit 2 a pixel of the tile within the fit's frames.
 layout(constant_id = 0) const bool kEdgeFit = false;
 layout(constant_id = 1) const uint kRowGroups = VOLTEX_EDGE_FIT_ROW_GROUPS;
 // Whether lightHistory() may take every tap as within a light's reach by reachMargin() (off only
 // in tests, which hold it to the image of every tap tested: RenderSettings::temporalReachShortcut).
 layout(constant_id = 2) const bool kReachShortcut = true;
-// Whether bit 3 is asked of a listed tile (off only in tests, which hold the shorter list to the
-// longer one's image: RenderSettings::edgeFitListGate).
-layout(constant_id = 3) const bool kFitListGate = true;
 layout(set = 0, binding = VOLTEX_BINDING_DENOISE_LABELS, r32ui) uniform writeonly uimage2DArray labels;
 layout(std430, set = 0, binding = VOLTEX_BINDING_DENOISE_FIT_LIST) buffer EdgeFitList {
     EdgeFitListHeader header;
     uint items[];
 } fitList;
 shared uint sFitFlags[VOLTEX_MAX_SHADOW_LIGHTS];
-// Per light, the nearest occluder (float bits) of the blocked rays in the fit's window of the
-// tile (VOLTEX_EDGE_FIT_MAX_RADIUS around it), for fitMayChange().
-shared uint sFitNearest[VOLTEX_MAX_SHADOW_LIGHTS];
 
 void appendFitItem(uint layer) {
     uint i = atomicAdd(fitList.header.dispatch.w, 1u);
@@ -225,48 +218,17 @@ const int kClampRadius = 2;
 const int kClampSide = VOLTEX_DENOISE_TILE + 2 * kClampRadius;
 shared float sRaw[kClampSide][kClampSide];
 
-// With the edge fit, over the fit's wider window (VOLTEX_EDGE_FIT_MAX_RADIUS around the tile),
-// whose hit distances give sFitNearest.
-const int kFitRadius = VOLTEX_EDGE_FIT_MAX_RADIUS;
-const int kFitSide = VOLTEX_DENOISE_TILE + 2 * kFitRadius;
 void loadRawWindow(uint layer) {
-    const int radius = kEdgeFit && kFitListGate ? kFitRadius : kClampRadius;
-    const int side = VOLTEX_DENOISE_TILE + 2 * radius;
-    ivec2 origin = ivec2(gl_WorkGroupID.xy) * VOLTEX_DENOISE_TILE - radius;
-    for (uint i = gl_LocalInvocationIndex; i < uint(side * side); i += gl_WorkGroupSize.x * gl_WorkGroupSize.y) {
-        ivec2 local = ivec2(int(i) % side, int(i) / side);
+    ivec2 origin = ivec2(gl_WorkGroupID.xy) * VOLTEX_DENOISE_TILE - kClampRadius;
+    for (uint i = gl_LocalInvocationIndex; i < uint(kClampSide * kClampSide); i += gl_WorkGroupSize.x * gl_WorkGroupSize.y) {
+        ivec2 local = ivec2(int(i) % kClampSide, int(i) / kClampSide);
         ivec2 q = clamp(origin + local, ivec2(0), ivec2(shadowLights.viewport.xy) - 1);
-        vec2 v = texelFetch(stageInput, ivec3(q, int(layer)), 0).xy;
-        // The fit's nearest blocked ray is one of these (clamped ones repeat a pixel of the
-        // window): the minimum here is at most the fit's.
-        if (kEdgeFit && kFitListGate && v.x <= 0.5 && v.y > 0.0) atomicMin(sFitNearest[layer], floatBitsToUint(v.y));
-        local -= radius - kClampRadius;  // in the clamp's window
-        if (any(lessThan(local, ivec2(0))) || any(greaterThanEqual(local, ivec2(kClampSide)))) continue;
-        sRaw[local.y][local.x] = v.x;
+        float v = texelFetch(stageInput, ivec3(q, int(layer)), 0).x;
+        sRaw[local.y][local.x] = v;
         // The fit's pixels hold both labels in their 3x3: the tile and 1 pixel around it.
         bool nearTile = all(greaterThanEqual(local, ivec2(kClampRadius - 1))) && all(lessThan(local, ivec2(kClampSide - kClampRadius + 1)));
-        if (kEdgeFit && nearTile) atomicOr(sFitFlags[layer], v.x > 0.5 ? 1u : 2u);
+        if (kEdgeFit && nearTile) atomicOr(sFitFlags[layer], v > 0.5 ? 1u : 2u);
     }
-}
-
-// Whether the edge fit may change this pixel's value (shadow_edge_fit.glsl, prepareFit(): the
-// gates it tests before any point, each loosened here so that what passes there passes here --
-// the list it gates is then a superset of the tiles the fit changes, and the fit's image is the
-// one every tile listed would give): the light straddles the surface's horizon (the terminator's
-// exact value), or both labels lie in the pixel's 3x3 and the penumbra the window's nearest
-// occluder implies is narrow enough to fit. Most listed tiles of a room light fail the last:
-// its penumbrae are wider than the fit's.
-bool fitMayChange(uint layer, vec3 P) {
-    vec3 n = normalize(texelFetch(gNormal, ivec2(gl_GlobalInvocationID.xy), 0).xyz);
-    // The margin: the fit tests the normal as its window keeps it (32 bits, octahedral).
-    if (straddlesHorizonWithin(layer, P, n, 1e-3)) return true;
-    uint seen = 0u;
-    ivec2 c = ivec2(gl_LocalInvocationID.xy) + kClampRadius;
-    for (int y = -1; y <= 1; ++y)
-        for (int x = -1; x <= 1; ++x) seen |= sRaw[c.y + y][c.x + x] > 0.5 ? 1u : 2u;
-    if (seen != 3u) return false;
-    // 1e-3: the same expression compiled into another shader may round otherwise.
-    return penumbraPixels(layer, P, uintBitsToFloat(sFitNearest[layer])) < VOLTEX_EDGE_FIT_MAX_WIDTH * (1.0 + 1e-3);
 }
 
 // This frame's own sample as an accumulation of one frame: (visibility, hit distance *
@@ -345,7 +307,6 @@ void main() {
         sTileFlags[layer] = 0u;
         sTileRadiusBits[layer] = 0u;
         sFitFlags[layer] = 0u;
-        sFitNearest[layer] = floatBitsToUint(3.0e38);
     }
     if (t < uint(sReached.length())) sReached[t] = 0u;
     bool inside = insideViewport(px);
@@ -393,10 +354,7 @@ void main() {
             uint label = fitRays && !hard ? rayLabel(position, raw) : 2u;
             uint shift = 2u * (layer % uint(VOLTEX_DENOISE_LABELS_PER_TEXEL));
             labelWord = (labelWord & ~(3u << shift)) | (label << shift);
-            bool young = acc.w < VOLTEX_EDGE_FIT_FRAMES + 1.0;  // within the fit's frames
-            if (label < 2u && young) atomicOr(sFitFlags[layer], 4u);
-            if (fitRays && kFitListGate && !hard && surface && young && fitMayChange(layer, position.xyz))
-                atomicOr(sFitFlags[layer], 8u);
+            if (label < 2u && acc.w < VOLTEX_EDGE_FIT_FRAMES + 1.0) atomicOr(sFitFlags[layer], 4u);
         }
         if (kEdgeFit && ((layer + 1u) % uint(VOLTEX_DENOISE_LABELS_PER_TEXEL) == 0u || layer + 1u == shadowLights.counts.x)) {
             if (inside) imageStore(labels, ivec3(px, int(layer) / VOLTEX_DENOISE_LABELS_PER_TEXEL), uvec4(labelWord));
@@ -407,6 +365,6 @@ void main() {
     for (uint layer = t; layer < shadowLights.counts.x; layer += groupSize) {
         float mixed = sTileFlags[layer] == 3u ? 1.0 : 0.0;
         imageStore(tiles, ivec3(gl_WorkGroupID.xy, int(layer)), vec4(uintBitsToFloat(sTileRadiusBits[layer]), mixed, 0.0, 0.0));
-        if (kEdgeFit && sFitFlags[layer] == (kFitListGate ? 15u : 7u)) appendFitItem(layer);
+        if (kEdgeFit && sFitFlags[layer] == 7u) appendFitItem(layer);
     }
 }

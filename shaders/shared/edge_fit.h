@@ -18,11 +18,6 @@
 #define VOLTEX_EDGE_FIT_TILE_MASK 0x3FFFFFFu
 // The fit replaces the filtered value on a history's first frame and fades out over this many.
 #define VOLTEX_EDGE_FIT_FRAMES 16.0
-// The straight edge's widest window, 2 * radius + 1 pixels square; the tile's window reaches
-// this far past the tile.
-#define VOLTEX_EDGE_FIT_MAX_RADIUS 3
-// Penumbrae wider than this many pixels on screen (face-on) are the spatial stages' own.
-#define VOLTEX_EDGE_FIT_MAX_WIDTH 4.0
 
 VOLTEX_BEGIN_NAMESPACE
 

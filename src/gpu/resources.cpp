@@ -276,22 +276,4 @@ std::vector<uint8_t> readbackImage(const GpuContext& ctx, const Image& image, ui
     return out;
 }
 
-std::vector<uint8_t> readbackBuffer(const GpuContext& ctx, const Buffer& buffer, VkDeviceSize offset, VkDeviceSize bytes) {
-    if (offset + bytes > buffer.size())
-        throw std::out_of_range("readbackBuffer: " + std::to_string(bytes) + " bytes at " + std::to_string(offset) +
-                                " of a buffer of " + std::to_string(buffer.size()));
-    Buffer staging(ctx, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                   VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT, "readback");
-    ctx.submitAndWait([&](CommandRecorder& rec) {
-        rec.require({read(buffer, {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT}),
-                     write(staging, {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT})});
-        const VkBufferCopy region{offset, 0, bytes};
-        vkCmdCopyBuffer(rec, buffer, staging, 1, &region);
-        rec.require({read(staging, access::kHostRead)});
-    });
-    std::vector<uint8_t> out(bytes);
-    memcpy(out.data(), staging.data(), bytes);
-    return out;
-}
-
 }  // namespace voltex

@@ -199,7 +199,5 @@ void uploadImageWithMips(const GpuContext& ctx, const Image& image, const void* 
 // Copies mip 0 of one layer (colour or depth aspect) back to the host, tightly packed, after
 // whatever was submitted before (the image's tracked state says what to wait for).
 std::vector<uint8_t> readbackImage(const GpuContext& ctx, const Image& image, uint32_t layer = 0);
-// `bytes` of `buffer` from `offset` (it needs TRANSFER_SRC usage), after the work submitted so far.
-std::vector<uint8_t> readbackBuffer(const GpuContext& ctx, const Buffer& buffer, VkDeviceSize offset, VkDeviceSize bytes);
 
 }  // namespace voltex

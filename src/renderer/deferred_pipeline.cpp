@@ -132,8 +132,7 @@ void DeferredPipeline::createSizeDependent() {
     // denoiser's first frame.
     if (denoisePass_) denoisePass_->setInputs({settings_.edgeFit, gbuffer_.get(), history_ ? &history_->surface : &gbuffer_->position,
                                                &softPass_->rawVisibility(), &shadowLights_, softPass_->layers(),
-                                               settings_.edgeFitRowGroups, settings_.temporalReachShortcut,
-                                               settings_.edgeFitListGate});
+                                               settings_.edgeFitRowGroups, settings_.temporalReachShortcut});
     bindPasses();
 }
 
@@ -470,10 +469,6 @@ bool DeferredPipeline::lightShadowed(uint32_t index) const {
                                 " the last frame rendered");
     if (!softWasActive_) return index == 0 && light_.enabled();
     return (lastShadowLights_.lights[index].params.y & VOLTEX_LIGHT_FLAG_DARK) == 0u;
-}
-
-uint32_t DeferredPipeline::edgeFitItems() const {
-    return denoisePass_ && softWasActive_ ? denoisePass_->edgeFitItems() : 0;
 }
 
 Image8 DeferredPipeline::readRawVisibility(uint32_t index) const {

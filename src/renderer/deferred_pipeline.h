@@ -89,10 +89,6 @@ struct RenderSettings {
     // (reachMargin(), shaders/shadow_denoise_common.glsl). Off, it tests every tap: tests hold
     // the two to the same image.
     bool temporalReachShortcut = true;
-    // The temporal stage lists a tile for the edge fit only where some pixel passes the fit's
-    // gates that need no point (fitMayChange(), shaders/shadow_temporal.comp). Off, it lists
-    // every tile an edge may cross: tests hold the two to the same image.
-    bool edgeFitListGate = true;
     // docs/images.md: a manual exposure (EV100), else automatic from the frame's luminance;
     // FXAA on the final view.
     std::optional<float> exposureEv100;
@@ -185,8 +181,6 @@ public:
     // intensity 0, VOLTEX_LIGHT_FLAG_DARK) never, as no ray traced it. Throws out_of_range
     // past the lights that frame rendered.
     bool lightShadowed(uint32_t index) const;
-    // The edge fit's items (tile and light pairs) in the last frame's work list; 0 without it.
-    uint32_t edgeFitItems() const;
     // Whether FXAA runs: on the final view only (debug views show their buffers as they are).
     bool fxaaActive() const { return fxaaPass_ && settings_.viewMode == VOLTEX_VIEW_FINAL; }
     ImageRgb32f readPositions() const; // NaN where background

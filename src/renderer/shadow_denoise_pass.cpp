@@ -1,6 +1,5 @@
 #include "renderer/shadow_denoise_pass.h"
 
-#include <cstring>
 #include <string>
 
 #include "common/errors.h"
@@ -70,11 +69,6 @@ void ShadowDenoisePass::setInputs(const Inputs& in) {
         temporal_ = createComputePipeline(ctx_, layout_, "shadow_temporal.comp", constants);
         ctx_.retire(std::move(temporalFit_));  // remade below where the fit is on
     }
-    // Its fit pipeline's constant 3: the list's gate (RenderSettings::edgeFitListGate).
-    if (in.fitListGate != fitListGate_) {
-        fitListGate_ = in.fitListGate;
-        ctx_.retire(std::move(temporalFit_));
-    }
     // Only when asked for: the edge fit's shader is large (lavapipe compiles it for seconds) and
     // holds about 24 KB of shared memory per workgroup, more than the 16 KB Vulkan guarantees.
     if (in.edgeFit && !edgeFit_) {
@@ -110,7 +104,7 @@ void ShadowDenoisePass::setInputs(const Inputs& in) {
             ctx_, layout_, wide ? "shadow_edge_fit.comp" : "shadow_edge_fit_lanes8.comp", fitConstants);
     }
     if (in.edgeFit && !temporalFit_) {
-        const uint32_t constants[] = {1, rows, reachShortcut_, fitListGate_};
+        const uint32_t constants[] = {1, rows, reachShortcut_};
         temporalFit_ = createComputePipeline(ctx_, layout_, "shadow_temporal.comp", constants);
     }
     const uint32_t w = in.gbuffer->width, h = in.gbuffer->height, layers = in.layers;
@@ -135,8 +129,7 @@ void ShadowDenoisePass::setInputs(const Inputs& in) {
     ctx_.retire(std::move(fitList_));
     const VkDeviceSize items = in.edgeFit ? VkDeviceSize(groups(w, VOLTEX_DENOISE_TILE)) * groups(h, VOLTEX_DENOISE_TILE) * layers : 1;
     fitList_ = Buffer(ctx_, sizeof(gpu::EdgeFitListHeader) + items * sizeof(uint32_t),
-                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
-                          VK_BUFFER_USAGE_TRANSFER_DST_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                      VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
                       VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, "edge fit list");
     ctx_.retire(std::move(pool_));
     pool_ = DescriptorPool(ctx_, 8);  // 4 stages x 2 parities
@@ -228,14 +221,6 @@ void ShadowDenoisePass::record(CommandRecorder& rec, const std::function<void(co
                  read(labels_[1 - p], sampled), read(fitList_, indirectAndBufferRead(kCompute))});
     bind(rec, edgeFit_, edgeFitSets_.sets[p]);
     vkCmdDispatchIndirect(rec, fitList_, 0);  // the list's header (edge_fit.h)
-}
-
-uint32_t ShadowDenoisePass::edgeFitItems() const {
-    if (!in_.edgeFit) return 0;
-    gpu::EdgeFitListHeader header{};
-    const std::vector<uint8_t> bytes = readbackBuffer(ctx_, fitList_, 0, sizeof(header));
-    memcpy(&header, bytes.data(), sizeof(header));
-    return header.dispatch.w;
 }
 
 }  // namespace voltex

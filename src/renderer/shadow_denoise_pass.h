@@ -44,7 +44,6 @@ public:
         uint32_t layers;
         uint32_t edgeFitRowGroups = 0;  // RenderSettings::edgeFitRowGroups (0: edge_fit.h's)
         bool reachShortcut = true;      // RenderSettings::temporalReachShortcut
-        bool fitListGate = true;        // RenderSettings::edgeFitListGate
     };
 
     explicit ShadowDenoisePass(const GpuContext& ctx);
@@ -56,9 +55,6 @@ public:
     // apart.
     void record(CommandRecorder& rec, const std::function<void(const char* stage)>& beginStage = {});
     const Image& output() const { return output_; }
-    // The edge fit's items in the last recorded frame's work list (edge_fit.h), read back after
-    // that frame completed; 0 without the fit. For tests.
-    uint32_t edgeFitItems() const;
 
 private:
     struct Stage {
@@ -76,7 +72,6 @@ private:
     UniquePipeline temporal_, along_, across_, edgeFit_;
     UniquePipeline temporalFit_;  // temporal_ that also keeps the labels and lists the fit's tiles
     bool reachShortcut_ = true;   // what temporal_ and temporalFit_ were made with
-    bool fitListGate_ = true;     // what temporalFit_ was made with
     DescriptorPool pool_;
     Stage temporalSets_, alongSets_, acrossSets_, edgeFitSets_;
     Image accumulation_[2], tileInfo_, alongImage_, output_;

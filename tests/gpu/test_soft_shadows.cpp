@@ -9,7 +9,6 @@
 // The figures go to build/test-output/soft_shadows.tsv (docs/soft_shadows.md).
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
@@ -392,52 +391,6 @@ TEST(SoftShadowPath, EdgeFitListSpansDispatchRows) {
     }
     EXPECT_EQ(visibility[1].pixels, visibility[0].pixels);
     EXPECT_NE(visibility[2].pixels, visibility[0].pixels);
-    EXPECT_VALIDATION_CLEAN(*ctx);
-}
-
-// The temporal stage lists a tile for the edge fit only where some pixel passes the fit's gates
-// that need no point (fitMayChange(): the terminator, both labels in its 3x3, a penumbra narrow
-// enough for the window's nearest occluder), loosened so that the list stays a superset of the
-// tiles the fit changes. So the shorter list gives the longer one's image, bit for bit, for every
-// light, on the 0.53-degree sun (the sphere's terminator in view) and the room's ten lights
-// (many penumbrae wider than the fit's 4 px), orbiting and then still. And it is shorter: at this
-// size on the room by more than a third (5,190 items over the six frames against 8,958 when
-// measured), on the sun by a fifth (519 against 655); at 1920x1080, where the same penumbrae are
-// six times as many pixels wide, by more.
-TEST(SoftShadowPath, EdgeFitListGateChangesNothing) {
-    auto ctx = test::makeContext();
-    test::requireRayTracing(*ctx);
-    for (const char* name : {"builtin:default", "builtin:room"}) {
-        Scene scene = loadScene(name);
-        scene.light.angularDiameter = glm::radians(0.53f);
-        std::vector<Image8> visibility[2];
-        uint64_t items[2] = {0, 0};
-        for (int run = 0; run < 2; ++run) {
-            RenderSettings rs = shadowsOnly320x180();
-            rs.edgeFit = true;
-            rs.edgeFitListGate = run == 0;
-            DeferredPipeline p(*ctx, scene, rs);
-            for (int frame = 0; frame < 6; ++frame) {
-                SceneUpdate u;
-                u.camera = scene.camera.orbited(float(std::min(frame, 3)));  // frames 4 and 5 still
-                p.update(u);
-                p.submitFrame();
-                items[run] += p.edgeFitItems();
-            }
-            p.finish();
-            for (uint32_t i = 0; i < p.lightCount(); ++i) visibility[run].push_back(p.readVisibility(i));
-        }
-        ASSERT_EQ(visibility[0].size(), visibility[1].size());
-        for (size_t i = 0; i < visibility[0].size(); ++i)
-            EXPECT_EQ(visibility[0][i].pixels, visibility[1][i].pixels) << name << ", light " << i;
-        EXPECT_GT(items[0], 0u) << name;
-        EXPECT_LT(items[0], items[1]) << name;
-        if (std::string(name) == "builtin:room") {
-            EXPECT_LT(3 * items[0], 2 * items[1]) << name;
-        }
-        std::printf("%s: %llu items listed with the gate, %llu without\n", name, (unsigned long long)items[0],
-                    (unsigned long long)items[1]);
-    }
     EXPECT_VALIDATION_CLEAN(*ctx);
 }
 
