@@ -61,9 +61,6 @@ float keys(float x, float a) {
 vec4 cubicWeights(float t, float a) { return vec4(keys(t + 1.0, a), keys(t, a), keys(1.0 - t, a), keys(2.0 - t, a)); }
 const float kSharpA = -0.75;
 
-// Bilinear filtering for the resampling of last frame's accumulation (catmullRom5()).
-layout(set = 0, binding = VOLTEX_BINDING_DENOISE_LINEAR_SAMPLER) uniform sampler linearSampler;
-
 // Where this pixel's surface was last frame, the same for every light: the 4x4 taps around
 // its reprojected position (1 tap in a still view) and which of them show this very surface
 // -- on its plane (the tolerance grows with distance: reprojection lands within a pixel of
@@ -135,31 +132,6 @@ Reprojection reproject(ivec2 px, vec3 P, vec3 n) {
     return r;
 }
 
-// The 4x4 resample of last frame's accumulation (Keys' cubic with parameter a) without its
-// corners, in 5 bilinear fetches instead of 12 point ones: along each axis the middle two taps'
-// weights are both positive, so one bilinear fetch between them, at their weights' ratio, is
-// their weighted sum (Jimenez's 5-tap Catmull-Rom, as TAA resolves use). The corners' weights
-// are products of two small negative ones (at most 0.004 for Catmull-Rom); the rest is
-// renormalised. For a pixel whose 12 taps all show its surface within the light's reach
-// (nearly every one away from a geometric edge or a cut): under motion the 16 point fetches per
-// light were a third of this stage's time (H200, run 51: the orbiting sun's stage 0.151 ->
-// 0.109 ms with one fetch, 32 lights 1.31 -> 0.75).
-vec4 catmullRom5(uint layer, Reprojection r, float a) {
-    const vec4 wx = cubicWeights(r.f.x, a), wy = cubicWeights(r.f.y, a);
-    const vec2 middle = vec2(wx.y + wx.z, wy.y + wy.z);
-    // Texel centres, in texels: base - 1, the middle pair (base, base + 1), base + 2.
-    const vec2 c = vec2(r.base) + 0.5 + vec2(wx.z, wy.z) / middle;
-    const vec2 lo = vec2(r.base) - 0.5, hi = vec2(r.base) + 2.5;
-    const vec2 texel = 1.0 / vec2(textureSize(stageAux, 0).xy);
-    const float l = float(layer);
-#define VOLTEX_TAP(x, y) textureLod(sampler2DArray(stageAux, linearSampler), vec3(vec2(x, y) * texel, l), 0.0)
-    vec4 sum = middle.x * (wy.x * VOLTEX_TAP(c.x, lo.y) + middle.y * VOLTEX_TAP(c.x, c.y) + wy.w * VOLTEX_TAP(c.x, hi.y)) +
-               middle.y * (wx.x * VOLTEX_TAP(lo.x, c.y) + wx.w * VOLTEX_TAP(hi.x, c.y));
-#undef VOLTEX_TAP
-    return sum / (middle.x * (wy.x + middle.y + wy.w) + middle.y * (wx.x + wx.w));
-}
-const uint kNoCorners = 0x6FF6u;  // the 4x4's taps but its corners (bits 0, 3, 12, 15)
-
 // Last frame's accumulation of this light where this pixel's surface was, over the taps that
 // show the surface and lie on this side of the light's range or spot cone -- that cut is as
 // sharp as a geometric edge (0 by rule beyond it), and resampling across it darkens the lit
@@ -175,22 +147,6 @@ bool lightHistory(Reprojection r, uint layer, vec3 P, out vec4 history, out floa
         history = texelFetch(stageAux, ivec3(r.base, int(layer)), 0);
         sharp = history.x;
         return true;
-    }
-    // Every tap but the corners usable: the 5-fetch resample. `sharp` (< 0) is left to
-    // accumulate(), which needs it only for a short history (another 5 fetches there).
-    if ((r.surfaceTaps & kNoCorners) == kNoCorners) {
-        bool reached = true;
-        if (!reachAll)
-            for (int i = 0; i < kMaxTaps; ++i)
-                if ((kNoCorners & (1u << uint(i))) != 0u)
-                    reached = reached && withinReach(layer, texelFetch(gPrevSurface, r.base + ivec2(i % 4 - 1, i / 4 - 1), 0).xyz);
-        if (reached) {
-            history = catmullRom5(layer, r, -0.5);
-            history.xyz = clamp(history.xyz, vec3(0.0), vec3(1.0e4, 1.0e4, 1.0));
-            history.x = min(history.x, 1.0);
-            sharp = -1.0;
-            return true;
-        }
     }
     float weights = 0.0, coverage = 0.0, sharpWeights = 0.0;
     // Recomputed per light rather than held (above).
@@ -309,7 +265,6 @@ vec4 accumulate(uint layer, bool hard, vec3 P, Reprojection r, vec2 raw) {
         // a period of 6 px) compounds too, into noise and ringing, over a wide penumbra's 32
         // frames (the contact shadow's orbit RMSE went 0.024 -> 0.033 with it everywhere).
         float narrow = 1.0 - smoothstep(kMinMovingHistory, 16.0, movingLength);
-        if (sharp < 0.0) sharp = narrow > 0.0 ? clamp(catmullRom5(layer, r, kSharpA).x, 0.0, 1.0) : history.x;
         history.x = mix(history.x, sharp, narrow * r.moving);
     }
     // Where this frame's 5x5 neighbourhood is uniform -- all rays blocked (an umbra) or none

@@ -83,7 +83,6 @@
 #define VOLTEX_BINDING_DENOISE_NORMAL 2         // texture2D, G-buffer geometric normal
 #define VOLTEX_BINDING_DENOISE_MOTION 3         // texture2D, G-buffer motion (pixels)
 #define VOLTEX_BINDING_DENOISE_PREV_SURFACE 4  // texture2D, last frame's surface (history_surface.glsl)
-#define VOLTEX_BINDING_DENOISE_LINEAR_SAMPLER 5  // sampler, bilinear, clamped (the temporal stage's resampling)
 #define VOLTEX_BINDING_DENOISE_INPUT 6          // texture2DArray: the stage's input
 #define VOLTEX_BINDING_DENOISE_AUX 7            // texture2DArray: temporal: last accumulation; spatial: tiles
 #define VOLTEX_BINDING_DENOISE_OUTPUT 8         // image2DArray: the stage's output

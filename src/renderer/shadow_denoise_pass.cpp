@@ -23,7 +23,6 @@ ShadowDenoisePass::ShadowDenoisePass(const GpuContext& ctx) : ctx_(ctx) {
                                   {VOLTEX_BINDING_DENOISE_NORMAL, img, cs},
                                   {VOLTEX_BINDING_DENOISE_MOTION, img, cs},
                                   {VOLTEX_BINDING_DENOISE_PREV_SURFACE, img, cs},
-                                  {VOLTEX_BINDING_DENOISE_LINEAR_SAMPLER, VK_DESCRIPTOR_TYPE_SAMPLER, cs},
                                   {VOLTEX_BINDING_DENOISE_INPUT, img, cs},
                                   {VOLTEX_BINDING_DENOISE_AUX, img, cs},
                                   {VOLTEX_BINDING_DENOISE_OUTPUT, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, cs},
@@ -33,7 +32,6 @@ ShadowDenoisePass::ShadowDenoisePass(const GpuContext& ctx) : ctx_(ctx) {
                                   {VOLTEX_BINDING_DENOISE_FIT_LIST, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, cs}},
                                  "shadow denoise");
     layout_ = createPipelineLayout(ctx, {setLayout_});
-    linearSampler_ = createSampler(ctx, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
     temporal_ = createComputePipeline(ctx, layout_, "shadow_temporal.comp");
     along_ = createComputePipeline(ctx, layout_, "shadow_spatial_along.comp");
     across_ = createComputePipeline(ctx, layout_, "shadow_spatial_across.comp");
@@ -49,7 +47,6 @@ void ShadowDenoisePass::writeSet(VkDescriptorSet set, const Image& input, const 
         .image(VOLTEX_BINDING_DENOISE_NORMAL, g.normal.view(), ro)
         .image(VOLTEX_BINDING_DENOISE_MOTION, g.motion.view(), ro)
         .image(VOLTEX_BINDING_DENOISE_PREV_SURFACE, in_.previousSurface->view(), ro)
-        .sampler(VOLTEX_BINDING_DENOISE_LINEAR_SAMPLER, linearSampler_.get())
         .image(VOLTEX_BINDING_DENOISE_INPUT, input.view(), ro)
         .image(VOLTEX_BINDING_DENOISE_AUX, aux.view(), ro)
         .image(VOLTEX_BINDING_DENOISE_OUTPUT, output.view(), VK_IMAGE_LAYOUT_GENERAL, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)

@@ -69,7 +69,6 @@ private:
     Inputs in_{};
     UniqueDescriptorSetLayout setLayout_;
     UniquePipelineLayout layout_;
-    UniqueSampler linearSampler_;  // the temporal stage's bilinear resampling of the history
     UniquePipeline temporal_, along_, across_, edgeFit_;
     UniquePipeline temporalFit_;  // temporal_ that also keeps the labels and lists the fit's tiles
     bool reachShortcut_ = true;   // what temporal_ and temporalFit_ were made with
