@@ -63,6 +63,20 @@ std::string_view withoutByteOrderMark(std::string_view text) {
     return text;
 }
 
+std::string objText(std::string_view bytes) {
+    bytes = withoutByteOrderMark(bytes);
+    std::string text;
+    text.reserve(bytes.size());
+    for (size_t i = 0; i < bytes.size(); ++i) {
+        if (bytes[i] != '\r') {
+            text += bytes[i];
+        } else if (i + 1 == bytes.size() || bytes[i + 1] != '\n') {
+            text += '\n';  // "\r\n" becomes the "\n" that follows
+        }
+    }
+    return text;
+}
+
 MtlTextureStatement parseTextureStatement(std::string_view arguments) {
     MtlTextureStatement statement;
     const std::vector<std::pair<size_t, size_t>> spans = tokenSpans(arguments);

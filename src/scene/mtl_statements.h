@@ -62,4 +62,10 @@ const MtlTextureStatement* textureStatement(const MtlMaterialStatements& written
 // statement unknown to tinyobjloader, which skips it without a word (a lost mtllib, vertex).
 std::string_view withoutByteOrderMark(std::string_view text);
 
+// The text of an OBJ or MTL as Voltex's own scans read it: without a byte-order mark, and every
+// line ending ("\r\n", or a lone "\r" as classic Mac OS writes) a "\n". tinyobjloader ends a
+// line at a lone "\r" too; the scans, which split at "\n", saw such a file as one line, so its
+// statements reached tinyobjloader unchecked (a vw joint of 1e40: undefined behaviour).
+std::string objText(std::string_view bytes);
+
 }  // namespace voltex

@@ -227,8 +227,7 @@ std::string joinContinuedLines(std::string_view text) {
         const char c = text[i];
         if (c == '#') comment = true;
         if (c == '\\' && !comment) {
-            size_t next = i + 1;
-            if (next < text.size() && text[next] == '\r') ++next;
+            const size_t next = i + 1;  // objText() made every line end a '\n'
             if (next < text.size() && text[next] == '\n') {
                 out += ' ';
                 ++joined;
@@ -271,10 +270,9 @@ public:
             if (warn) *warn += "material library '" + file.string() + "': " + mtl.problem + "\n";
             return false;
         }
-        const std::string_view text = withoutByteOrderMark(
-            std::string_view(reinterpret_cast<const char*>(mtl.bytes.data()), mtl.bytes.size()));
+        const std::string text = objText(std::string_view(reinterpret_cast<const char*>(mtl.bytes.data()), mtl.bytes.size()));
         for (auto& [material, found] : scanMtl(text)) statements_[material] = std::move(found);
-        std::istringstream in{std::string(text)};
+        std::istringstream in{text};
         tinyobj::LoadMtl(materialMap, materials, &in, warn, err);
         return true;
     }
@@ -323,8 +321,8 @@ public:
 
     Scene load() {
         std::vector<uint8_t> bytes = readRegularFileOrThrow(path_, kMaxSceneFileBytes);
-        const std::string text = joinContinuedLines(
-            withoutByteOrderMark(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size())));
+        const std::string text =
+            joinContinuedLines(objText(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size())));
         bytes = {};
         ObjPrescan prescan(path_, text);
         prescan.run();

@@ -157,6 +157,16 @@ TEST(ObjStatements, AByteOrderMarkIsSkippedInObjAndMtl) {
     EXPECT_EQ(load(tmp.write("bom_v.obj", "\xEF\xBB\xBF" + kQuad + kQuadFace), &warnings).triangleCount(), 2u);
 }
 
+// tinyobjloader ends a line at a lone "\r" (classic Mac OS) as at "\n" and "\r\n"; Voltex's own
+// scans of OBJ and MTL text read what objText() makes of it, so they see the same lines (the
+// hostile corpus's obj_cr_line_ends_* files: a vw statement and a bad face index after them).
+TEST(ObjStatements, EveryLineEndIsANewlineToTheScans) {
+    EXPECT_EQ(objText("\xEF\xBB\xBFv 0 0 0\rv 1 0 0\r\nv 0 1 0\n\r\rf 1 2 3\r"), "v 0 0 0\nv 1 0 0\nv 0 1 0\n\n\nf 1 2 3\n");
+    const auto materials = scanMtl(objText("newmtl a\rmap_Kd -bm 2 a.png\rnewmtl b\r"));
+    ASSERT_EQ(materials.size(), 2u);
+    EXPECT_EQ(textureStatement(materials.at("a"), "map_Kd")->file, "a.png");
+}
+
 TEST(ObjStatements, AMaterialLibraryNameWithASpaceIsOneFile) {
     TempDir tmp;
     std::string warnings;

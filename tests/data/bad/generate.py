@@ -650,6 +650,12 @@ def main():
         "RkZGRkZGRkZGRkZGRkZGRkZGRkZGRkYp////aDAgMQp2dyAoI3RpY2V2dzQK"), 1, "contains no triangles")
     raw("obj_vertex_weights.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvw 1 0 0.5 1 0.5\nvw 2 1e40 1\nf 1 2 3\n", 0,
         "its 2 vertex-weight statements (vw, tinyobjloader's skinning extension) are ignored")
+    # Lone "\r" line ends (classic Mac OS): tinyobjloader ends lines there, so the pre-scan must
+    # too -- it saw one line, and the statements reached tinyobjloader unchecked.
+    raw("obj_cr_line_ends_vw.obj", "o x\rv 0 0 0\rv 1 0 0\rv 0 1 0\rvw 1 1e40 1\rf 1 2 3\r", 0,
+        "its 1 vertex-weight statements (vw, tinyobjloader's skinning extension) are ignored")
+    raw("obj_cr_line_ends_bad_face.obj", "o x\rv 0 0 0\rv 1 0 0\rv 0 1 0\rf 1 2 9\r", 1,
+        "line 5: face vertex index '9' is malformed or out of range (3 defined)")
     raw("obj_concave_u.obj", "v 0 0 0\nv 3 0 0\nv 3 3 0\nv 2 3 0\nv 2 1 0\nv 1 1 0\nv 1 3 0\nv 0 3 0\n"
         "f 1 2 3 4 5 6 7 8\n", 0, "6 triangles")
     raw("obj_self_intersecting.obj", "v 0 0 0\nv 1 1 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 4\n", 0, "2 triangles")
